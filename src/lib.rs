@@ -1,0 +1,28 @@
+//! workcell: a terminal simulator for robot arms sharing a work cell.
+//!
+//! It checks whether planned motions collide and finds the smallest start delay that makes
+//! them safe, after Lee & Lee, "Multi-Robot Simulator for Collision Avoidance".
+//!
+//! - [`model`]: DH chains, wireframe solids and collision volumes of an arm.
+//! - [`motion`]: joint angles at each sample.
+//! - [`scenario`]: scenario files, validated.
+//! - [`geometry`]: segments, capsules, spheres and exact distances.
+//! - [`collision`]: volumes of every robot at every sample, and pair tests.
+//! - [`search`]: blind, heuristic and exact start-delay searches.
+//! - [`plan`]: everything the searches say about one scenario.
+//! - [`programme`]: the rewritten schedule (the paper's Table 4).
+//! - [`sweep`]: delay against base distance (the paper's Fig. 4.3).
+//! - [`error`]: input errors with file, line and key.
+//! - [`cli`]: the command-line front end.
+
+pub mod cli;
+pub mod collision;
+pub mod error;
+pub mod geometry;
+pub mod model;
+pub mod motion;
+pub mod plan;
+pub mod programme;
+pub mod scenario;
+pub mod search;
+pub mod sweep;

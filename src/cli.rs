@@ -1,0 +1,140 @@
+//! The command-line front end: argument parsing and the headless commands.
+//!
+//! - [`args`]: the clap definitions.
+//! - [`report`]: text and JSON for `plan`, `distances`, `sweep`, `check` and `programme`.
+//!
+//! Exit status: 0 on success, 2 for bad input (file, key or flag), 1 when output fails.
+
+pub mod args;
+pub mod report;
+
+use std::io::Write as _;
+use std::path::Path;
+use std::process::ExitCode;
+
+use clap::Parser as _;
+
+use crate::error::InputError;
+use crate::scenario::Scenario;
+use crate::scenario::builtin::default_scenario;
+
+pub use args::{Cli, Command, Overrides};
+
+/// Why a command failed.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum CliError {
+    /// A bad file.
+    #[error("{0}")]
+    Input(#[from] InputError),
+    /// A bad flag value.
+    #[error("{0}")]
+    Flag(String),
+    /// Writing the output failed.
+    #[error("cannot write output: {0}")]
+    Output(#[from] std::io::Error),
+    /// The terminal UI failed.
+    #[error("terminal: {0}")]
+    Terminal(String),
+}
+
+impl CliError {
+    /// The process exit code for this error.
+    #[must_use]
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Self::Input(_) | Self::Flag(_) => 2,
+            Self::Output(_) | Self::Terminal(_) => 1,
+        }
+    }
+}
+
+/// Loads the scenario at `file`, or the built-in default when there is none.
+///
+/// # Errors
+/// The file's [`InputError`].
+pub fn load_scenario(file: Option<&Path>) -> Result<Scenario, InputError> {
+    match file {
+        Some(path) => Scenario::load(path),
+        None => default_scenario(),
+    }
+}
+
+/// Parses the process arguments and runs the command.
+#[must_use]
+pub fn main() -> ExitCode {
+    let cli = Cli::parse();
+    match run(cli) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(CliError::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
+        Err(e) => {
+            let _ = writeln!(std::io::stderr(), "error: {e}");
+            ExitCode::from(e.exit_code())
+        }
+    }
+}
+
+/// Runs one parsed command line.
+///
+/// # Errors
+/// Bad input, bad flags, or failed output.
+pub fn run(cli: Cli) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    let text = match cli.command {
+        None => return open_terminal(cli.file.as_deref()),
+        Some(Command::Run { file }) => return open_terminal(file.as_deref()),
+        Some(Command::Plan {
+            file,
+            overrides,
+            json,
+        }) => {
+            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            report::plan(&scenario, json)
+        }
+        Some(Command::Distances {
+            file,
+            delay,
+            overrides,
+            json,
+            csv,
+        }) => {
+            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            report::distances(&scenario, delay, report::Format::pick(json, csv))
+        }
+        Some(Command::Sweep {
+            file,
+            from,
+            to,
+            step,
+            overrides,
+            json,
+            csv,
+        }) => {
+            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            report::sweep(&scenario, from, to, step, report::Format::pick(json, csv))?
+        }
+        Some(Command::Check { file, json }) => {
+            report::check(&load_scenario(file.as_deref())?, json)
+        }
+        Some(Command::Programme {
+            file,
+            delay,
+            overrides,
+            json,
+        }) => {
+            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            report::programme(&scenario, delay, json)
+        }
+    };
+    out.write_all(text.as_bytes())?;
+    out.flush()?;
+    Ok(())
+}
+
+/// Opens the terminal simulator; until it exists, prints the plan of the scenario.
+fn open_terminal(file: Option<&Path>) -> Result<(), CliError> {
+    let scenario = load_scenario(file)?;
+    let mut out = std::io::stdout().lock();
+    out.write_all(report::plan(&scenario, false).as_bytes())?;
+    Ok(())
+}

@@ -1,0 +1,154 @@
+//! Command-line arguments (clap).
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+use crate::cli::CliError;
+use crate::scenario::Scenario;
+
+/// Terminal simulator for robot arms sharing a work cell: collision checks and start-delay planning.
+///
+/// With no command, opens the simulator on FILE, or on the built-in default scenario
+/// (the paper's simulation 1, literal reading).
+#[derive(Debug, Parser)]
+#[command(name = "workcell", version, args_conflicts_with_subcommands = true)]
+pub struct Cli {
+    /// Scenario file to open in the simulator (default: the built-in scenario).
+    pub file: Option<PathBuf>,
+    /// The command; none opens the simulator.
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// The commands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Open the terminal simulator on a scenario.
+    Run {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+    },
+    /// Check for collisions and search for the smallest start delay (blind, heuristic, exact).
+    Plan {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        #[command(flatten)]
+        overrides: Overrides,
+        /// Print one JSON document.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Per global sample: the clearance, and every pair's distance and threshold.
+    Distances {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        /// Start delay of the delayed robot, samples.
+        #[arg(long, default_value_t = 0)]
+        delay: usize,
+        #[command(flatten)]
+        overrides: Overrides,
+        /// Print one JSON document.
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        /// Print CSV.
+        #[arg(long)]
+        csv: bool,
+    },
+    /// Delay against the distance between the two bases (the paper's Fig. 4.3).
+    Sweep {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        /// Smallest base distance, mm.
+        #[arg(long, default_value_t = 1000.0, allow_negative_numbers = true)]
+        from: f64,
+        /// Largest base distance, mm.
+        #[arg(long, default_value_t = 2200.0, allow_negative_numbers = true)]
+        to: f64,
+        /// Step, mm.
+        #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
+        step: f64,
+        #[command(flatten)]
+        overrides: Overrides,
+        /// Print one JSON document.
+        #[arg(long, conflicts_with = "csv")]
+        json: bool,
+        /// Print CSV.
+        #[arg(long)]
+        csv: bool,
+    },
+    /// Validate a scenario and print its warnings.
+    Check {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        /// Print one JSON document.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print the rewritten schedule with the start delay applied (the paper's Table 4).
+    Programme {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        /// Delay to apply (default: the minimal free delay found by the exact search).
+        #[arg(long)]
+        delay: Option<usize>,
+        #[command(flatten)]
+        overrides: Overrides,
+        /// Print one JSON document.
+        #[arg(long)]
+        json: bool,
+    },
+}
+
+/// Flags that override the scenario's own planning settings.
+#[derive(Debug, Clone, Default, Args)]
+pub struct Overrides {
+    /// Robot whose start is delayed: a 1-based number or a robot name.
+    #[arg(long, value_name = "N")]
+    pub delayed_robot: Option<String>,
+    /// Margin added to the radii, mm.
+    #[arg(long, value_name = "MM", allow_negative_numbers = true)]
+    pub margin_mm: Option<f64>,
+    /// Largest delay to try, samples.
+    #[arg(long, value_name = "D")]
+    pub max_delay: Option<usize>,
+}
+
+impl Overrides {
+    /// Applies the flags to a scenario.
+    ///
+    /// # Errors
+    /// A robot that does not exist, or a margin that is negative or not finite.
+    pub fn apply(&self, mut scenario: Scenario) -> Result<Scenario, CliError> {
+        if let Some(r) = &self.delayed_robot {
+            scenario.delayed_robot = resolve_robot(&scenario, r).ok_or_else(|| {
+                let names: Vec<&str> = scenario.robots.iter().map(|x| x.name.as_str()).collect();
+                CliError::Flag(format!(
+                    "--delayed-robot '{r}': no such robot; give 1 to {} or one of {names:?}",
+                    scenario.robots.len()
+                ))
+            })?;
+        }
+        if let Some(m) = self.margin_mm {
+            if !m.is_finite() || m < 0.0 {
+                return Err(CliError::Flag(format!(
+                    "--margin-mm '{m}': must be a finite number >= 0"
+                )));
+            }
+            scenario.margin_mm = m;
+        }
+        if let Some(d) = self.max_delay {
+            scenario.max_delay = d;
+        }
+        Ok(scenario)
+    }
+}
+
+/// A robot by 1-based number or by name.
+#[must_use]
+pub fn resolve_robot(scenario: &Scenario, text: &str) -> Option<usize> {
+    if let Ok(n) = text.trim().parse::<usize>() {
+        return (1..=scenario.robots.len()).contains(&n).then(|| n - 1);
+    }
+    scenario.robots.iter().position(|r| r.name == text)
+}

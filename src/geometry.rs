@@ -1,0 +1,22 @@
+//! Geometry for collision checks between arm links. This module holds:
+//!
+//! - [`Segment`]: a straight line segment, used as the axis of a link volume.
+//! - [`Capsule`], [`Sphere`] and [`Volume`]: the bounding volumes that stand in for links.
+//! - [`ClosestPoints`] and the `distance_*` queries: exact closest points between segments and
+//!   points, with squared variants for quick yes/no tests.
+//! - [`axis_distance`]: the distance between the core shapes (axes and centres) of two volumes,
+//!   which the caller compares against `r_a + r_b + margin`.
+//!
+//! Queries are named `<operation>_<shape1>_<shape2>`, and every shape is a plain value that
+//! [`Segment::transformed`] or [`Volume::transformed`] moves from its link frame into the world.
+
+mod distance;
+mod segment;
+mod shape;
+
+pub use distance::{
+    ClosestPoints, distance_point_point, distance_point_segment, distance_segment_segment,
+    distance_squared_point_segment, distance_squared_segment_segment,
+};
+pub use segment::Segment;
+pub use shape::{Capsule, Sphere, Volume, axis_distance};

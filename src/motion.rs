@@ -1,0 +1,157 @@
+//! Joint-space motions: where each joint is at every sample.
+//!
+//! Time is an integer sample index `s` (one sampling period each). A motion of duration `T`
+//! is defined for `s = 0..=T`; before 0 it holds its start pose and after `T` its end pose.
+
+use std::path::PathBuf;
+
+use crate::model::JOINTS;
+
+/// A joint pose in degrees, θ1..θ6.
+pub type PoseDeg = [f64; JOINTS];
+
+/// One robot's programmed motion.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Motion {
+    /// Rest-to-rest cubic per joint, θ(s) = θ0 + (θf − θ0)(3(s/T)² − 2(s/T)³) (paper §4.1).
+    Cubic {
+        /// Start pose.
+        from_deg: PoseDeg,
+        /// End pose.
+        to_deg: PoseDeg,
+        /// Duration T in samples.
+        samples: usize,
+    },
+    /// Explicit per-joint cubic θ(t) = c0 + c1·t + c2·t² + c3·t³, t in samples (Table 3).
+    Polynomial {
+        /// `[c0, c1, c2, c3]` for each joint, degrees and samples.
+        coefficients: [[f64; 4]; JOINTS],
+        /// Duration T in samples.
+        samples: usize,
+    },
+    /// One pose per sample, read from a CSV (paths from another planner or a controller).
+    Samples {
+        /// The CSV path as written in the scenario (relative to it).
+        csv: PathBuf,
+        /// Pose at each sample; the duration is `rows.len() - 1`.
+        rows: Vec<PoseDeg>,
+    },
+}
+
+impl Motion {
+    /// The motion's duration T in samples.
+    #[must_use]
+    pub fn duration(&self) -> usize {
+        match self {
+            Self::Cubic { samples, .. } | Self::Polynomial { samples, .. } => *samples,
+            Self::Samples { rows, .. } => rows.len().saturating_sub(1),
+        }
+    }
+
+    /// The pose at local sample `s`, clamped to `0..=T`.
+    #[must_use]
+    pub fn pose_deg(&self, s: usize) -> PoseDeg {
+        let s = s.min(self.duration());
+        match self {
+            Self::Cubic {
+                from_deg,
+                to_deg,
+                samples,
+            } => {
+                let u = if *samples == 0 {
+                    1.0
+                } else {
+                    to_f64(s) / to_f64(*samples)
+                };
+                let blend = u * u * (3.0 - 2.0 * u);
+                std::array::from_fn(|j| from_deg[j] + (to_deg[j] - from_deg[j]) * blend)
+            }
+            Self::Polynomial { coefficients, .. } => {
+                let t = to_f64(s);
+                coefficients.map(|[c0, c1, c2, c3]| c0 + t * (c1 + t * (c2 + t * c3)))
+            }
+            Self::Samples { rows, .. } => rows.get(s).copied().unwrap_or([0.0; JOINTS]),
+        }
+    }
+
+    /// The start pose.
+    #[must_use]
+    pub fn start_deg(&self) -> PoseDeg {
+        self.pose_deg(0)
+    }
+
+    /// The end pose.
+    #[must_use]
+    pub fn end_deg(&self) -> PoseDeg {
+        self.pose_deg(self.duration())
+    }
+
+    /// A short name of the motion kind, as written in scenario files.
+    #[must_use]
+    pub fn kind_name(&self) -> &'static str {
+        match self {
+            Self::Cubic { .. } => "cubic",
+            Self::Polynomial { .. } => "polynomial",
+            Self::Samples { .. } => "samples",
+        }
+    }
+
+    /// Per-joint cubic coefficients `[c0, c1, c2, c3]` in local samples, where the motion has them.
+    ///
+    /// A rest-to-rest cubic over T has c0 = θ0, c1 = 0, c2 = 3Δ/T², c3 = −2Δ/T³.
+    #[must_use]
+    pub fn coefficients(&self) -> Option<[[f64; 4]; JOINTS]> {
+        match self {
+            Self::Cubic {
+                from_deg,
+                to_deg,
+                samples,
+            } => {
+                let t = to_f64((*samples).max(1));
+                Some(std::array::from_fn(|j| {
+                    let delta = to_deg[j] - from_deg[j];
+                    [
+                        from_deg[j],
+                        0.0,
+                        3.0 * delta / (t * t),
+                        -2.0 * delta / (t * t * t),
+                    ]
+                }))
+            }
+            Self::Polynomial { coefficients, .. } => Some(*coefficients),
+            Self::Samples { .. } => None,
+        }
+    }
+}
+
+/// Sample counts are far below 2^52, so the conversion is exact.
+#[allow(clippy::cast_precision_loss)]
+#[must_use]
+pub fn to_f64(n: usize) -> f64 {
+    n as f64
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn cubic_matches_the_papers_printed_theta1() {
+        // Paper §4.1: robot 1 θ1(t) = 0.00168t³ − 0.126t² + 135 for 135 → 30 over 50 samples.
+        let m = Motion::Cubic {
+            from_deg: [135.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            to_deg: [30.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            samples: 50,
+        };
+        let c = m.coefficients().unwrap_or([[0.0; 4]; JOINTS]);
+        assert!((c[0][3] - 0.00168).abs() < 1e-12);
+        assert!((c[0][2] + 0.126).abs() < 1e-12);
+        for s in 0..=50 {
+            let t = to_f64(s);
+            let printed = 0.00168 * t * t * t - 0.126 * t * t + 135.0;
+            assert!((m.pose_deg(s)[0] - printed).abs() < 1e-9);
+        }
+        assert_eq!(m.end_deg()[0], 30.0);
+        assert_eq!(m.pose_deg(80)[0], 30.0);
+    }
+}

@@ -1,0 +1,40 @@
+//! Every free delay in `0..=max_delay`: the ground truth the other searches are judged by.
+
+use serde::Serialize;
+
+use crate::search::DelayProblem;
+
+/// All free delays, as closed intervals.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+pub struct ExactResult {
+    /// The minimal free delay, or None.
+    pub delay: Option<usize>,
+    /// Free delays as `[from, to]` closed intervals, ascending.
+    pub free_delays: Vec<(usize, usize)>,
+}
+
+/// Builds closed intervals from a per-delay free flag.
+#[must_use]
+pub fn intervals(free: impl IntoIterator<Item = bool>) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for (d, is_free) in free.into_iter().enumerate() {
+        if !is_free {
+            continue;
+        }
+        match out.last_mut() {
+            Some((_, to)) if *to + 1 == d => *to = d,
+            _ => out.push((d, d)),
+        }
+    }
+    out
+}
+
+/// Checks every delay from 0 to `max_delay`.
+#[must_use]
+pub fn exact_search(problem: &DelayProblem<'_>, max_delay: usize) -> ExactResult {
+    let free_delays = intervals((0..=max_delay).map(|d| problem.is_free(d)));
+    ExactResult {
+        delay: free_delays.first().map(|&(from, _)| from),
+        free_delays,
+    }
+}

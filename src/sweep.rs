@@ -1,0 +1,126 @@
+//! Delay against base distance (the paper's simulation 2, Fig. 4.3).
+//!
+//! The two bases move apart along the line between them, keeping their midpoint; at every
+//! distance the plan is searched again.
+
+use crate::collision::Tracks;
+use crate::scenario::Scenario;
+use crate::search::{DelayProblem, blind_search};
+
+/// One distance of a sweep.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SweepRow {
+    /// Distance between the two bases, mm.
+    pub base_distance_mm: f64,
+    /// Minimal free delay of the delayed robot, or None when no delay up to max_delay works.
+    pub delay: Option<usize>,
+}
+
+/// Why a sweep cannot run.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum SweepError {
+    /// The scenario does not have exactly two robots.
+    #[error("a base-distance sweep needs exactly two robots; this scenario has {0}")]
+    NotTwoRobots(usize),
+    /// The two bases coincide, so there is no line between them.
+    #[error("the two bases are at the same point, so there is no line to move them along")]
+    SameBase,
+    /// from/to/step make no range.
+    #[error("--from {from} --to {to} --step {step}: {reason}")]
+    BadRange {
+        from: String,
+        to: String,
+        step: String,
+        reason: String,
+    },
+}
+
+/// The distances `from, from + step, …` up to `to` (inclusive, with a small tolerance).
+///
+/// # Errors
+/// Non-finite values, a step ≤ 0, to < from, negative distances, or more than 100 000 points.
+pub fn distances(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> {
+    let bad = |reason: &str| SweepError::BadRange {
+        from: from.to_string(),
+        to: to.to_string(),
+        step: step.to_string(),
+        reason: reason.to_string(),
+    };
+    if !(from.is_finite() && to.is_finite() && step.is_finite()) {
+        return Err(bad("values must be finite numbers"));
+    }
+    if step <= 0.0 {
+        return Err(bad("the step must be > 0"));
+    }
+    if from < 0.0 || to < from {
+        return Err(bad("need 0 <= from <= to"));
+    }
+    let count = ((to - from) / step + 1e-9).floor();
+    if count > 100_000.0 {
+        return Err(bad("more than 100000 distances"));
+    }
+    // count is a small non-negative whole number here.
+    #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+    let n = count as usize;
+    Ok((0..=n)
+        .map(|i| from + step * crate::motion::to_f64(i))
+        .collect())
+}
+
+/// The scenario with its two bases `distance_mm` apart, midpoint and direction kept.
+///
+/// # Errors
+/// Not two robots, or both bases at one point.
+pub fn with_base_distance(scenario: &Scenario, distance_mm: f64) -> Result<Scenario, SweepError> {
+    let [a, b] = scenario.robots.as_slice() else {
+        return Err(SweepError::NotTwoRobots(scenario.robots.len()));
+    };
+    let mid = (a.base_mm + b.base_mm) / 2.0;
+    let along = b.base_mm - a.base_mm;
+    let norm = along.norm();
+    if norm <= f64::EPSILON {
+        return Err(SweepError::SameBase);
+    }
+    let half = along / norm * (distance_mm / 2.0);
+    let mut out = scenario.clone();
+    out.robots[0].base_mm = mid - half;
+    out.robots[1].base_mm = mid + half;
+    Ok(out)
+}
+
+/// Re-plans at every distance.
+///
+/// # Errors
+/// As [`with_base_distance`].
+pub fn sweep(scenario: &Scenario, distances: &[f64]) -> Result<Vec<SweepRow>, SweepError> {
+    distances
+        .iter()
+        .map(|&d| {
+            let moved = with_base_distance(scenario, d)?;
+            let tracks = Tracks::new(&moved);
+            let problem = DelayProblem {
+                tracks: &tracks,
+                delayed_robot: moved.delayed_robot,
+            };
+            Ok(SweepRow {
+                base_distance_mm: d,
+                delay: blind_search(&problem, moved.max_delay).delay,
+            })
+        })
+        .collect()
+}
+
+/// The smallest swept distance from which every row is collision-free without delay.
+#[must_use]
+pub fn collision_free_from_mm(rows: &[SweepRow]) -> Option<f64> {
+    let mut from = None;
+    for row in rows {
+        if row.delay == Some(0) {
+            from = from.or(Some(row.base_distance_mm));
+        } else {
+            from = None;
+        }
+    }
+    from
+}
