@@ -2,10 +2,12 @@
 //!
 //! - [`args`]: the clap definitions.
 //! - [`report`]: text and JSON for `plan`, `distances`, `sweep`, `check` and `programme`.
+//! - [`render`]: `workcell render`, one frame as text.
 //!
 //! Exit status: 0 on success, 2 for bad input (file, key or flag), 1 when output fails.
 
 pub mod args;
+pub mod render;
 pub mod report;
 
 use std::io::Write as _;
@@ -81,8 +83,13 @@ pub fn main() -> ExitCode {
 pub fn run(cli: Cli) -> Result<(), CliError> {
     let mut out = std::io::stdout().lock();
     let text = match cli.command {
-        None => return open_terminal(cli.file.as_deref()),
-        Some(Command::Run { file }) => return open_terminal(file.as_deref()),
+        None => return open_terminal(cli.file.as_deref(), cli.marker),
+        Some(Command::Run { file, marker }) => return open_terminal(file.as_deref(), marker),
+        Some(Command::Render { file, sample, delay, size, view, marker, wireframe, volumes, help_overlay, ansi, overrides }) => {
+            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            let options = render::RenderOptions { sample, delay, size, view, marker, wireframe, volumes, help_overlay, ansi };
+            render::render(scenario, &options)
+        }
         Some(Command::Plan {
             file,
             overrides,
@@ -131,10 +138,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     Ok(())
 }
 
-/// Opens the terminal simulator; until it exists, prints the plan of the scenario.
-fn open_terminal(file: Option<&Path>) -> Result<(), CliError> {
+/// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.
+fn open_terminal(file: Option<&Path>, marker: crate::tui::MarkerKind) -> Result<(), CliError> {
     let scenario = load_scenario(file)?;
-    let mut out = std::io::stdout().lock();
-    out.write_all(report::plan(&scenario, false).as_bytes())?;
-    Ok(())
+    crate::tui::run(scenario, marker).map_err(|e| CliError::Terminal(e.to_string()))
 }

@@ -76,13 +76,111 @@ impl InputError {
     }
 
     /// A TOML deserialisation error, with the line and column of its span.
+    ///
+    /// When the span is exactly a key, a value or a table header of the document, the message
+    /// starts with that key's path (`'samples': invalid type: ...`), and Rust type names in
+    /// serde's wording are replaced by TOML's (`expected an integer`, not `expected i64`).
     #[must_use]
     pub fn from_toml(file: &Path, source: &str, err: &toml::de::Error) -> Self {
+        let span = err.span();
+        let message = plain_type_names(err.message().trim());
+        let message = match span.clone().and_then(|s| key_path_of_span(source, s)) {
+            Some(key) => format!("'{key}': {message}"),
+            None => message,
+        };
         Self::Syntax {
             file: file.to_path_buf(),
-            location: err.span().map(|s| Location::of_offset(source, s.start)),
-            message: err.message().trim().to_string(),
+            location: span.map(|s| Location::of_offset(source, s.start)),
+            message,
         }
+    }
+}
+
+/// Rewrites serde's Rust type names in a message into the names TOML users know.
+fn plain_type_names(message: &str) -> String {
+    let mut out = message
+        .replace("expected i64", "expected an integer")
+        .replace("expected f64", "expected a number")
+        .replace("expected a sequence", "expected an array");
+    // `expected struct RawMotion` and the like: a table was wanted.
+    while let Some(at) = out.find("expected struct ") {
+        let rest = &out[at + "expected struct ".len()..];
+        let name_len = rest
+            .find(|c: char| !(c.is_alphanumeric() || c == '_'))
+            .unwrap_or(rest.len());
+        let end = at + "expected struct ".len() + name_len;
+        out.replace_range(at..end, "expected a table");
+    }
+    out
+}
+
+/// The display path of the key, value or table header whose span is exactly `span`, if any.
+fn key_path_of_span(source: &str, span: std::ops::Range<usize>) -> Option<String> {
+    let doc = toml_edit::Document::parse(source).ok()?;
+    let mut path = Vec::new();
+    let found = span_in_table(doc.as_table(), None, &span, &mut path);
+    (found && !path.is_empty()).then(|| key_path_display(&path))
+}
+
+fn span_in_table<'a>(
+    table: &'a dyn toml_edit::TableLike,
+    own: Option<std::ops::Range<usize>>,
+    span: &std::ops::Range<usize>,
+    path: &mut Vec<KeySeg<'a>>,
+) -> bool {
+    for (k, child) in table.iter() {
+        path.push(KeySeg::Key(k));
+        let key_hit = table
+            .get_key_value(k)
+            .is_some_and(|(key, _)| key.span().as_ref() == Some(span));
+        if key_hit || span_in_item(child, span, path) {
+            return true;
+        }
+        path.pop();
+    }
+    own.as_ref() == Some(span)
+}
+
+fn span_in_item<'a>(
+    item: &'a toml_edit::Item,
+    span: &std::ops::Range<usize>,
+    path: &mut Vec<KeySeg<'a>>,
+) -> bool {
+    match item {
+        toml_edit::Item::None => false,
+        toml_edit::Item::Value(v) => span_in_value(v, span, path),
+        toml_edit::Item::Table(t) => span_in_table(t, t.span(), span, path),
+        toml_edit::Item::ArrayOfTables(a) => {
+            for (i, t) in a.iter().enumerate() {
+                path.push(KeySeg::Index(i));
+                if span_in_table(t, t.span(), span, path) {
+                    return true;
+                }
+                path.pop();
+            }
+            a.span().as_ref() == Some(span)
+        }
+    }
+}
+
+fn span_in_value<'a>(
+    value: &'a toml_edit::Value,
+    span: &std::ops::Range<usize>,
+    path: &mut Vec<KeySeg<'a>>,
+) -> bool {
+    match value {
+        toml_edit::Value::Array(a) => {
+            for (i, v) in a.iter().enumerate() {
+                path.push(KeySeg::Index(i));
+                if span_in_value(v, span, path) {
+                    return true;
+                }
+                path.pop();
+            }
+            a.span().as_ref() == Some(span)
+        }
+        toml_edit::Value::InlineTable(t) => span_in_table(t, t.span(), span, path),
+        other => other.span().as_ref() == Some(span),
     }
 }
 

@@ -12,8 +12,11 @@
 //! - [`plan`]: everything the searches say about one scenario.
 //! - [`programme`]: the rewritten schedule (the paper's Table 4).
 //! - [`sweep`]: delay against base distance (the paper's Fig. 4.3).
+//! - [`projection`]: cameras, and wireframe solids to 2-D strokes with hidden-line removal.
+//! - [`scene`]: what one frame shows, as strokes.
 //! - [`error`]: input errors with file, line and key.
 //! - [`cli`]: the command-line front end.
+//! - [`tui`]: the terminal simulator (the only module that names ratatui or crossterm).
 
 pub mod cli;
 pub mod collision;
@@ -23,6 +26,9 @@ pub mod model;
 pub mod motion;
 pub mod plan;
 pub mod programme;
+pub mod projection;
 pub mod scenario;
+pub mod scene;
 pub mod search;
 pub mod sweep;
+pub mod tui;

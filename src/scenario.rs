@@ -146,7 +146,7 @@ impl RangeWarning {
         format!(
             "{name}: θ{} = {} at sample {} is outside its range {}..{}",
             self.joint + 1,
-            self.value_deg,
+            crate::programme::format_number((self.value_deg * 100.0).round() / 100.0),
             self.sample,
             self.range_deg[0],
             self.range_deg[1]

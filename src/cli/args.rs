@@ -5,7 +5,35 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::cli::CliError;
+use crate::projection::ViewPreset;
 use crate::scenario::Scenario;
+use crate::tui::MarkerKind;
+
+/// Parses `120x40`.
+///
+/// # Errors
+/// Anything but two whole numbers from 1 to 1000 joined by `x`.
+pub fn parse_size(text: &str) -> Result<(u16, u16), String> {
+    let bad = || format!("'{text}': expected COLUMNSxROWS, e.g. 120x40, each from 1 to 1000");
+    let (w, h) = text.split_once(['x', 'X']).ok_or_else(bad)?;
+    let w: u16 = w.trim().parse().map_err(|_| bad())?;
+    let h: u16 = h.trim().parse().map_err(|_| bad())?;
+    if !(1..=1000).contains(&w) || !(1..=1000).contains(&h) {
+        return Err(bad());
+    }
+    Ok((w, h))
+}
+
+/// Parses a view preset name.
+///
+/// # Errors
+/// An unknown name; the message lists the known ones.
+pub fn parse_view(text: &str) -> Result<ViewPreset, String> {
+    ViewPreset::from_name(text).ok_or_else(|| {
+        let names: Vec<&str> = ViewPreset::ALL.iter().map(|v| v.name()).collect();
+        format!("'{text}': unknown view; use one of {}", names.join(", "))
+    })
+}
 
 /// Terminal simulator for robot arms sharing a work cell: collision checks and start-delay planning.
 ///
@@ -16,6 +44,9 @@ use crate::scenario::Scenario;
 pub struct Cli {
     /// Scenario file to open in the simulator (default: the built-in scenario).
     pub file: Option<PathBuf>,
+    /// Canvas marker, for fonts without braille.
+    #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
+    pub marker: MarkerKind,
     /// The command; none opens the simulator.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -28,6 +59,43 @@ pub enum Command {
     Run {
         /// Scenario file (default: the built-in scenario).
         file: Option<PathBuf>,
+        /// Canvas marker, for fonts without braille.
+        #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
+        marker: MarkerKind,
+    },
+    /// Print one frame of the simulator as text (screenshots for docs, checks in scripts).
+    Render {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        /// Global sample to show.
+        #[arg(long, default_value_t = 0)]
+        sample: usize,
+        /// Apply this start delay to the delayed robot (default: none, the plan as programmed).
+        #[arg(long)]
+        delay: Option<usize>,
+        /// Frame size, COLUMNSxROWS.
+        #[arg(long, default_value = "120x40", value_parser = parse_size)]
+        size: (u16, u16),
+        /// Camera preset: front, side, top, phi30, phi60 (default: the 3/4 view).
+        #[arg(long, value_parser = parse_view)]
+        view: Option<ViewPreset>,
+        /// Canvas marker.
+        #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
+        marker: MarkerKind,
+        /// Plain wireframe instead of hidden-line removal.
+        #[arg(long)]
+        wireframe: bool,
+        /// Outline every collision volume.
+        #[arg(long)]
+        volumes: bool,
+        /// Show the help overlay.
+        #[arg(long)]
+        help_overlay: bool,
+        /// Keep colours, as ANSI escape codes.
+        #[arg(long)]
+        ansi: bool,
+        #[command(flatten)]
+        overrides: Overrides,
     },
     /// Check for collisions and search for the smallest start delay (blind, heuristic, exact).
     Plan {

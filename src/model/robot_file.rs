@@ -13,7 +13,7 @@ use crate::error::{InputError, KeySeg, invalid};
 use crate::geometry::{Capsule, Segment, Sphere, Volume};
 use crate::model::dh::{DhJoint, JOINTS};
 use crate::model::robot_model::{LinkSolid, LinkVolume, RobotModel};
-use crate::model::solid::Solid;
+use crate::model::solid::{Solid, SolidDefect};
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -54,6 +54,19 @@ struct RawVolume {
     to_mm: Option<[f64; 3]>,
     centre_mm: Option<[f64; 3]>,
     radius_mm: f64,
+}
+
+/// The 1-based face a solid defect is about, if it is about one face.
+fn defect_face(defect: &SolidDefect) -> Option<usize> {
+    match defect {
+        SolidDefect::TooFewVertices { face, .. }
+        | SolidDefect::IndexOutOfRange { face, .. }
+        | SolidDefect::RepeatedVertex { face, .. }
+        | SolidDefect::NotPlanar { face, .. }
+        | SolidDefect::Degenerate { face }
+        | SolidDefect::OpenOrInconsistentEdge { face, .. } => Some(*face),
+        SolidDefect::InsideOut => None,
+    }
 }
 
 /// Parses and validates a robot model file's text.
@@ -173,11 +186,21 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             faces,
         };
         solid.validate().map_err(|defect| {
-            bad(
-                &at("faces"),
-                format!("link '{}'", l.name),
-                defect.to_string(),
-            )
+            // Point at the face the defect names, when it names one.
+            let face = defect_face(&defect).and_then(|f| Some((f, l.faces.get(f.checked_sub(1)?)?)));
+            match face {
+                Some((f, vertices)) => bad(
+                    &[
+                        KeySeg::Key("link"),
+                        KeySeg::Index(i),
+                        KeySeg::Key("faces"),
+                        KeySeg::Index(f - 1),
+                    ],
+                    format!("{vertices:?}"),
+                    format!("link '{}': {defect}", l.name),
+                ),
+                None => bad(&at("faces"), format!("link '{}'", l.name), defect.to_string()),
+            }
         })?;
         links.push(LinkSolid {
             name: l.name,

@@ -15,11 +15,43 @@ pub struct RawScenario {
 }
 
 /// A robot named by 1-based index or by name.
-#[derive(Debug, Clone, Deserialize, Serialize)]
+#[derive(Debug, Clone, Serialize)]
 #[serde(untagged)]
 pub enum RawRobotRef {
     Index(i64),
     Name(String),
+}
+
+/// Written by hand so that a value of the wrong type (`delayed_robot = 1.5`) says what is
+/// expected, instead of serde's "data did not match any variant of untagged enum".
+impl<'de> Deserialize<'de> for RawRobotRef {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        struct RobotRefVisitor;
+
+        impl serde::de::Visitor<'_> for RobotRefVisitor {
+            type Value = RawRobotRef;
+
+            fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.write_str("a robot number (1 is the first [[robot]]) or a robot name")
+            }
+
+            fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<RawRobotRef, E> {
+                Ok(RawRobotRef::Index(v))
+            }
+
+            fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<RawRobotRef, E> {
+                i64::try_from(v)
+                    .map(RawRobotRef::Index)
+                    .map_err(|_| E::invalid_value(serde::de::Unexpected::Unsigned(v), &self))
+            }
+
+            fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RawRobotRef, E> {
+                Ok(RawRobotRef::Name(v.to_owned()))
+            }
+        }
+
+        deserializer.deserialize_any(RobotRefVisitor)
+    }
 }
 
 /// One `[[robot]]` table.

@@ -80,9 +80,13 @@ impl Validator<'_> {
                 })?,
         };
         if raw.robot.len() < 2 {
+            let count = match raw.robot.len() {
+                1 => "1 [[robot]] table".to_string(),
+                n => format!("{n} [[robot]] tables"),
+            };
             return Err(self.bad(
-                &[KeySeg::Key("name")],
-                format!("{} [[robot]] table(s)", raw.robot.len()),
+                &[KeySeg::Key("robot")],
+                count,
                 "a scenario needs at least two robots",
             ));
         }
@@ -244,11 +248,12 @@ impl Validator<'_> {
                 KeySeg::Key(key),
             ]
         };
-        let unused = |keys: &[(&'static str, bool)]| -> Result<(), InputError> {
-            match keys.iter().find(|(_, present)| *present) {
-                Some((key, _)) => Err(self.bad(
+        // The keys a kind does not use, with their values as given (for the message).
+        let unused = |keys: &[(&'static str, Option<String>)]| -> Result<(), InputError> {
+            match keys.iter().find_map(|(key, value)| value.as_ref().map(|v| (key, v))) {
+                Some((key, value)) => Err(self.bad(
                     &at(key),
-                    "(given)",
+                    value,
                     format!(
                         "is not used by a '{}' motion; remove it or change 'kind'",
                         m.kind
@@ -257,12 +262,16 @@ impl Validator<'_> {
                 None => Ok(()),
             }
         };
+        let from_given = m.from_deg.as_deref().map(fmt_list);
+        let to_given = m.to_deg.as_deref().map(fmt_list);
+        let coefficients_given = m.coefficients.as_ref().map(|rows| {
+            let rows: Vec<String> = rows.iter().map(|r| fmt_list(r)).collect();
+            format!("[{}]", rows.join(", "))
+        });
+        let csv_given = m.csv.as_ref().map(|c| format!("'{c}'"));
         match m.kind.as_str() {
             "cubic" => {
-                unused(&[
-                    ("coefficients", m.coefficients.is_some()),
-                    ("csv", m.csv.is_some()),
-                ])?;
+                unused(&[("coefficients", coefficients_given), ("csv", csv_given)])?;
                 Ok(Motion::Cubic {
                     from_deg: self.pose(&at("from_deg"), m.from_deg.as_ref(), "cubic")?,
                     to_deg: self.pose(&at("to_deg"), m.to_deg.as_ref(), "cubic")?,
@@ -271,9 +280,9 @@ impl Validator<'_> {
             }
             "polynomial" => {
                 unused(&[
-                    ("from_deg", m.from_deg.is_some()),
-                    ("to_deg", m.to_deg.is_some()),
-                    ("csv", m.csv.is_some()),
+                    ("from_deg", from_given),
+                    ("to_deg", to_given),
+                    ("csv", csv_given),
                 ])?;
                 let Some(rows) = &m.coefficients else {
                     return Err(self.bad(
@@ -325,9 +334,9 @@ impl Validator<'_> {
             }
             "samples" => {
                 unused(&[
-                    ("from_deg", m.from_deg.is_some()),
-                    ("to_deg", m.to_deg.is_some()),
-                    ("coefficients", m.coefficients.is_some()),
+                    ("from_deg", from_given),
+                    ("to_deg", to_given),
+                    ("coefficients", coefficients_given),
                 ])?;
                 let Some(csv) = &m.csv else {
                     return Err(self.bad(

@@ -1,0 +1,57 @@
+//! `workcell render`: one frame of the simulator as text.
+
+use crate::projection::{Camera, ViewPreset};
+use crate::scenario::Scenario;
+use crate::tui::app::{Found, MarkerKind};
+use crate::tui::text_render::{buffer_to_ansi, buffer_to_text, render_buffer};
+use crate::tui::{App, SearchKind};
+
+/// What to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RenderOptions {
+    /// Global sample.
+    pub sample: usize,
+    /// Delay to apply to the delayed robot, if any.
+    pub delay: Option<usize>,
+    /// Columns × rows.
+    pub size: (u16, u16),
+    /// Camera preset.
+    pub view: Option<ViewPreset>,
+    /// Canvas marker.
+    pub marker: MarkerKind,
+    /// Plain wireframe.
+    pub wireframe: bool,
+    /// Outline every volume.
+    pub volumes: bool,
+    /// Show the help overlay.
+    pub help_overlay: bool,
+    /// ANSI colours.
+    pub ansi: bool,
+}
+
+/// Builds the app state a render shows.
+#[must_use]
+pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
+    let mut app = App::new(scenario);
+    app.marker = o.marker;
+    app.hidden_lines = !o.wireframe;
+    app.show_volumes = o.volumes;
+    app.show_help = o.help_overlay;
+    if let Some(view) = o.view {
+        app.camera = Camera { zoom: 1.0, ..Camera::preset(view) };
+    }
+    if let Some(d) = o.delay {
+        app.found = Some(Found { kind: SearchKind::Given, delay: Some(d), checks: 0 });
+        app.delay_applied = true;
+    }
+    app.sample = o.sample.min(app.horizon());
+    app
+}
+
+/// The frame as text.
+#[must_use]
+pub fn render(scenario: Scenario, o: &RenderOptions) -> String {
+    let app = app_for(scenario, o);
+    let buf = render_buffer(&app, o.size.0, o.size.1);
+    if o.ansi { buffer_to_ansi(&buf) } else { buffer_to_text(&buf) }
+}

@@ -1,0 +1,386 @@
+//! What one frame shows, as plain 2-D strokes: the robots' wireframes, the floor grid, base
+//! markers, world axes, collision volumes and the closest pair.
+//!
+//! This is the bridge from the simulation to any drawing surface. It knows cameras and
+//! viewports but nothing of terminals: the TUI turns [`FrameStrokes`] into canvas lines and maps
+//! each [`StrokeKind`] to a colour.
+
+use nalgebra::{Point2, Point3, Vector3};
+
+use crate::collision::{PairDistance, Tracks};
+use crate::geometry::Volume;
+use crate::projection::{
+    Camera, HiddenLineRenderer, Mesh, Stroke, Viewport, depth_tested_polyline_strokes, polyline_strokes,
+    wireframe_strokes,
+};
+use crate::scenario::Scenario;
+
+/// What a stroke depicts; the TUI picks a colour per kind.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum StrokeKind {
+    /// A link edge of robot `i`.
+    Robot(usize),
+    /// The floor grid.
+    Grid,
+    /// World x axis.
+    AxisX,
+    /// World y axis.
+    AxisY,
+    /// World z axis.
+    AxisZ,
+    /// The marker around robot `i`'s base.
+    BaseMarker(usize),
+    /// Outline of a collision volume of robot `i`, clear of collision.
+    Volume(usize),
+    /// Outline of a volume that collides now.
+    CollidingVolume,
+    /// The shortest segment between the closest pair's core shapes.
+    ClosestPair {
+        /// Whether that pair collides.
+        colliding: bool,
+    },
+}
+
+/// A text label at a canvas position (dots, y up).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Label {
+    /// Where the text starts.
+    pub at: Point2<f64>,
+    /// The text.
+    pub text: String,
+    /// What it labels.
+    pub kind: StrokeKind,
+}
+
+/// Everything one frame draws.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct FrameStrokes {
+    /// Strokes; each `style` indexes [`FrameStrokes::kinds`].
+    pub strokes: Vec<Stroke>,
+    /// The kind of each style id.
+    pub kinds: Vec<StrokeKind>,
+    /// Text labels.
+    pub labels: Vec<Label>,
+}
+
+impl FrameStrokes {
+    /// The kind of a stroke.
+    #[must_use]
+    pub fn kind_of(&self, stroke: &Stroke) -> Option<StrokeKind> {
+        self.kinds.get(stroke.style).copied()
+    }
+
+    fn style(&mut self, kind: StrokeKind) -> usize {
+        if let Some(i) = self.kinds.iter().position(|k| *k == kind) {
+            return i;
+        }
+        self.kinds.push(kind);
+        self.kinds.len() - 1
+    }
+}
+
+/// Drawing options for one frame.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SceneOptions {
+    /// Remove hidden lines (back faces culled, per-dot depth test) instead of a plain wireframe.
+    pub hidden_lines: bool,
+    /// Outline every collision volume, not only the colliding ones.
+    pub show_volumes: bool,
+    /// The cell's extent; the floor grid covers its footprint.
+    pub bounds: CellBounds,
+}
+
+/// Every robot's solids in world coordinates at one global sample.
+#[derive(Debug, Clone, Default)]
+pub struct WorldSolids {
+    /// (robot, world vertices, faces) per solid.
+    pub solids: Vec<(usize, Vec<Point3<f64>>, Vec<Vec<usize>>)>,
+}
+
+impl WorldSolids {
+    /// Poses every link solid of every robot at global sample `k` under `delays`.
+    #[must_use]
+    pub fn at(scenario: &Scenario, delays: &[usize], k: usize) -> Self {
+        let mut solids = Vec::new();
+        for (r, robot) in scenario.robots.iter().enumerate() {
+            let pose = scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), k);
+            let frames = robot.model.frames_deg(&pose);
+            let world_from_base = robot.world_from_base();
+            for link in &robot.model.links {
+                let Some(base_from_frame) = frames.get(link.frame) else {
+                    continue;
+                };
+                let world_from_frame = world_from_base * base_from_frame;
+                let vertices = link.solid.vertices.iter().map(|v| world_from_frame * v).collect();
+                solids.push((r, vertices, link.solid.faces.clone()));
+            }
+        }
+        Self { solids }
+    }
+
+    /// The lowest world z of any robot's base-frame solid (the floor), or 0 without any.
+    #[must_use]
+    pub fn floor_z(scenario: &Scenario) -> f64 {
+        let mut floor = f64::INFINITY;
+        for robot in &scenario.robots {
+            let world_from_base = robot.world_from_base();
+            for link in robot.model.links.iter().filter(|l| l.frame == 0) {
+                for v in &link.solid.vertices {
+                    floor = floor.min((world_from_base * v).z);
+                }
+            }
+        }
+        if floor.is_finite() { floor } else { 0.0 }
+    }
+}
+
+/// Points around a circle of `radius` about `centre` in the plane spanned by `u` and `v`.
+fn circle(centre: &Point3<f64>, u: &Vector3<f64>, v: &Vector3<f64>, radius: f64, steps: usize) -> Vec<Point3<f64>> {
+    (0..=steps)
+        .map(|i| {
+            let t = std::f64::consts::TAU * crate::motion::to_f64(i) / crate::motion::to_f64(steps.max(1));
+            centre + (u * t.cos() + v * t.sin()) * radius
+        })
+        .collect()
+}
+
+/// The on-screen outline of a volume: circles facing the camera, joined by tangent lines.
+fn volume_outline(volume: &Volume, camera: &Camera) -> Vec<Vec<Point3<f64>>> {
+    let right = camera.right();
+    let up = camera.up();
+    match volume {
+        Volume::Sphere(s) => vec![circle(&s.centre, &right, &up, s.radius, 32)],
+        Volume::Capsule(c) => {
+            let (a, b) = (c.axis.start, c.axis.end);
+            let mut out = vec![circle(&a, &right, &up, c.radius, 32), circle(&b, &right, &up, c.radius, 32)];
+            let along = b - a;
+            let view = camera.view_direction();
+            let in_plane = along - view * along.dot(&view);
+            if in_plane.norm() > 1e-9 {
+                let side = view.cross(&in_plane).normalize() * c.radius;
+                out.push(vec![a + side, b + side]);
+                out.push(vec![a - side, b - side]);
+            }
+            out
+        }
+    }
+}
+
+/// Builds one frame's strokes.
+///
+/// `renderer` keeps its buffers between frames; the output depends only on the arguments.
+#[allow(clippy::too_many_arguments)]
+#[must_use]
+pub fn frame_strokes(
+    scenario: &Scenario,
+    tracks: &Tracks,
+    delays: &[usize],
+    k: usize,
+    camera: &Camera,
+    vp: &Viewport,
+    options: SceneOptions,
+    renderer: &mut HiddenLineRenderer,
+) -> FrameStrokes {
+    let mut frame = FrameStrokes::default();
+    if !vp.is_drawable() {
+        return frame;
+    }
+    let world = WorldSolids::at(scenario, delays, k);
+    let mut styles = Vec::with_capacity(world.solids.len());
+    for (r, _, _) in &world.solids {
+        styles.push(frame.style(StrokeKind::Robot(*r)));
+    }
+    let meshes: Vec<Mesh<'_>> = world
+        .solids
+        .iter()
+        .zip(&styles)
+        .map(|((_, v, f), &style)| Mesh::new(v, f, style))
+        .collect();
+    let mut robot_strokes = Vec::new();
+    if options.hidden_lines {
+        renderer.render_strokes(&meshes, camera, vp, &mut robot_strokes);
+    } else {
+        robot_strokes = wireframe_strokes(&meshes, camera, vp);
+    }
+
+    // Floor, bases and axes first, so the robots draw over them.
+    let floor = WorldSolids::floor_z(scenario);
+    let grid_style = frame.style(StrokeKind::Grid);
+    let (lo, hi) = grid_extent(&options.bounds);
+    let line = |frame: &mut FrameStrokes, points: &[Point3<f64>], style: usize| {
+        let strokes = if options.hidden_lines {
+            depth_tested_polyline_strokes(points, style, camera, vp, renderer.depth_buffer())
+        } else {
+            polyline_strokes(points, style, camera, vp)
+        };
+        frame.strokes.extend(strokes);
+    };
+    let mut x = lo.x;
+    while x <= hi.x + 1e-6 {
+        line(&mut frame, &[Point3::new(x, lo.y, floor), Point3::new(x, hi.y, floor)], grid_style);
+        x += GRID_STEP_MM;
+    }
+    let mut y = lo.y;
+    while y <= hi.y + 1e-6 {
+        line(&mut frame, &[Point3::new(lo.x, y, floor), Point3::new(hi.x, y, floor)], grid_style);
+        y += GRID_STEP_MM;
+    }
+    for (r, robot) in scenario.robots.iter().enumerate() {
+        let style = frame.style(StrokeKind::BaseMarker(r));
+        let c = Point3::new(robot.base_mm.x, robot.base_mm.y, floor);
+        let ring = circle(&c, &Vector3::x(), &Vector3::y(), 220.0, 24);
+        line(&mut frame, &ring, style);
+        if let Some(p) = camera.project(&(c + Vector3::new(240.0, 0.0, 0.0)), vp) {
+            frame.labels.push(Label { at: Point2::new(p.x, p.y), text: robot.name.clone(), kind: StrokeKind::BaseMarker(r) });
+        }
+    }
+    let origin = Point3::new(0.0, 0.0, floor);
+    for (kind, dir) in [(StrokeKind::AxisX, Vector3::x()), (StrokeKind::AxisY, Vector3::y()), (StrokeKind::AxisZ, Vector3::z())] {
+        let style = frame.style(kind);
+        line(&mut frame, &[origin, origin + dir * AXIS_LENGTH_MM], style);
+    }
+    frame.strokes.extend(robot_strokes);
+
+    // Volumes and the closest pair go on top: they are what the user is checking.
+    let pairs = tracks.pairs_at(delays, k);
+    let colliding: Vec<(usize, usize)> = pairs
+        .iter()
+        .filter(|p| p.collided())
+        .flat_map(|p| [(p.a.robot, p.a.volume), (p.b.robot, p.b.volume)])
+        .collect();
+    for r in 0..tracks.robots() {
+        let s = tracks.local_sample(r, delays.get(r).copied().unwrap_or(0), k);
+        for (i, volume) in tracks.volumes_at(r, s).iter().enumerate() {
+            let hit = colliding.contains(&(r, i));
+            if !hit && !options.show_volumes {
+                continue;
+            }
+            let style = frame.style(if hit { StrokeKind::CollidingVolume } else { StrokeKind::Volume(r) });
+            for outline in volume_outline(volume, camera) {
+                frame.strokes.extend(polyline_strokes(&outline, style, camera, vp));
+            }
+        }
+    }
+    if let Some(worst) = pairs.iter().min_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm())) {
+        let style = frame.style(StrokeKind::ClosestPair { colliding: worst.collided() });
+        frame.strokes.extend(polyline_strokes(&[worst.closest.on_first, worst.closest.on_second], style, camera, vp));
+    }
+    frame
+}
+
+/// Spacing of the floor grid, mm.
+pub const GRID_STEP_MM: f64 = 500.0;
+/// Length of the drawn world axes, mm.
+pub const AXIS_LENGTH_MM: f64 = 400.0;
+
+/// The grid covers the cell's footprint, snapped outwards to the grid step.
+fn grid_extent(bounds: &CellBounds) -> (Point2<f64>, Point2<f64>) {
+    let down = |v: f64| (v / GRID_STEP_MM).floor() * GRID_STEP_MM;
+    let up = |v: f64| (v / GRID_STEP_MM).ceil() * GRID_STEP_MM;
+    (Point2::new(down(bounds.min.x), down(bounds.min.y)), Point2::new(up(bounds.max.x), up(bounds.max.y)))
+}
+
+/// An axis-aligned box around everything a scenario ever shows.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CellBounds {
+    /// Lower corner, mm.
+    pub min: Point3<f64>,
+    /// Upper corner, mm.
+    pub max: Point3<f64>,
+}
+
+impl CellBounds {
+    /// The box's centre.
+    #[must_use]
+    pub fn centre(&self) -> Point3<f64> {
+        nalgebra::center(&self.min, &self.max)
+    }
+
+    /// Its eight corners.
+    #[must_use]
+    pub fn corners(&self) -> [Point3<f64>; 8] {
+        let (a, b) = (self.min, self.max);
+        std::array::from_fn(|i| {
+            Point3::new(
+                if i & 1 == 0 { a.x } else { b.x },
+                if i & 2 == 0 { a.y } else { b.y },
+                if i & 4 == 0 { a.z } else { b.z },
+            )
+        })
+    }
+}
+
+/// The box around every collision volume at every sample, and every base-frame solid.
+#[must_use]
+pub fn cell_bounds(scenario: &Scenario, tracks: &Tracks) -> CellBounds {
+    let mut min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+    let mut max = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+    let mut grow = |p: &Point3<f64>, r: f64| {
+        for i in 0..3 {
+            min[i] = min[i].min(p[i] - r);
+            max[i] = max[i].max(p[i] + r);
+        }
+    };
+    for r in 0..tracks.robots() {
+        for s in 0..=tracks.duration(r) {
+            for v in tracks.volumes_at(r, s) {
+                match v {
+                    Volume::Capsule(c) => {
+                        grow(&c.axis.start, c.radius);
+                        grow(&c.axis.end, c.radius);
+                    }
+                    Volume::Sphere(sp) => grow(&sp.centre, sp.radius),
+                }
+            }
+        }
+    }
+    for robot in &scenario.robots {
+        let world_from_base = robot.world_from_base();
+        for link in robot.model.links.iter().filter(|l| l.frame == 0) {
+            for v in &link.solid.vertices {
+                grow(&(world_from_base * v), 0.0);
+            }
+        }
+    }
+    if !(min.x.is_finite() && max.x.is_finite()) {
+        return CellBounds { min: Point3::new(-1000.0, -1000.0, -700.0), max: Point3::new(1000.0, 1000.0, 1000.0) };
+    }
+    CellBounds { min, max }
+}
+
+/// The camera as drawn: centred on the cell and scaled so the cell fills the viewport at zoom 1.
+///
+/// `camera.zoom` and `camera.pan` act on top of that fit, so zoom 1 always shows the whole cell
+/// whatever the terminal size; the target is the cell's centre.
+#[must_use]
+pub fn fitted_camera(camera: &Camera, vp: &Viewport, bounds: &CellBounds) -> Camera {
+    let mut probe = *camera;
+    probe.target = bounds.centre();
+    probe.zoom = 1.0;
+    probe.pan = nalgebra::Vector2::zeros();
+    probe.kind = crate::projection::ProjectionKind::Orthographic;
+    let centre = vp.center();
+    let (mut ex, mut ey) = (0.0_f64, 0.0_f64);
+    for corner in bounds.corners() {
+        if let Some(p) = probe.project(&corner, vp) {
+            ex = ex.max((p.x - centre.x).abs());
+            ey = ey.max((p.y - centre.y).abs());
+        }
+    }
+    let fit_x = if ex > 0.0 { 0.95 * centre.x / ex } else { 1.0 };
+    let fit_y = if ey > 0.0 { 0.95 * centre.y / ey } else { 1.0 };
+    let fit = fit_x.min(fit_y);
+    let mut out = *camera;
+    out.target = bounds.centre();
+    out.zoom = camera.zoom * if fit.is_finite() && fit > 0.0 { fit } else { 1.0 };
+    out
+}
+
+/// The worst (smallest-clearance) pair at global sample `k`, if any.
+#[must_use]
+pub fn worst_pair(tracks: &Tracks, delays: &[usize], k: usize) -> Option<PairDistance> {
+    tracks
+        .pairs_at(delays, k)
+        .into_iter()
+        .min_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()))
+}

@@ -1,0 +1,75 @@
+//! The terminal simulator: a thin TEA-shaped shell over the simulation core.
+//!
+//! - [`app`]: the [`App`] model and its one `update`.
+//! - [`action`]: the [`Action`] messages.
+//! - [`keymap`]: the pure key map and the help table.
+//! - [`ui`]: `impl Widget for &App` and the layout.
+//! - [`view3d`], [`panes`], [`timeline`]: the parts of the screen.
+//! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
+//!
+//! Only this module names ratatui or crossterm.
+
+pub mod action;
+pub mod app;
+pub mod keymap;
+pub mod panes;
+pub mod text_render;
+pub mod timeline;
+pub mod ui;
+pub mod view3d;
+
+use std::time::{Duration, Instant};
+
+use crossterm::event::{self, Event, KeyEventKind};
+
+pub use action::{Action, SearchKind};
+pub use app::{App, MarkerKind, PlayState};
+
+use crate::scenario::Scenario;
+
+/// Runs the app until the user quits. The terminal is restored on every exit path; ratatui's
+/// panic hook restores it after a panic too.
+///
+/// # Errors
+/// Terminal I/O failures.
+pub fn run(scenario: Scenario, marker: MarkerKind) -> std::io::Result<()> {
+    let mut app = App::new(scenario);
+    app.marker = marker;
+    let result = ratatui::try_init().and_then(|mut terminal| event_loop(&mut terminal, &mut app));
+    ratatui::restore();
+    result
+}
+
+fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
+    let mut last_tick = Instant::now();
+    loop {
+        app.poll_planner();
+        terminal.draw(|frame| frame.render_widget(&*app, frame.area()))?;
+        if app.should_quit {
+            return Ok(());
+        }
+        let period = Duration::from_secs_f64(1.0 / f64::from(app.speed().max(1)));
+        let timeout = if app.play == PlayState::Playing {
+            period.saturating_sub(last_tick.elapsed())
+        } else if app.busy() {
+            Duration::from_millis(50)
+        } else {
+            Duration::from_millis(500)
+        };
+        if event::poll(timeout)? {
+            match event::read()? {
+                Event::Key(key) if key.kind == KeyEventKind::Press => {
+                    if let Some(action) = keymap::action_for(key) {
+                        app.update(action);
+                    }
+                }
+                // A resize only needs the redraw at the top of the loop.
+                _ => {}
+            }
+        }
+        if app.play == PlayState::Playing && last_tick.elapsed() >= period {
+            app.update(Action::Tick);
+            last_tick = Instant::now();
+        }
+    }
+}

@@ -1,0 +1,80 @@
+//! Every message the app understands: the only way its state changes.
+
+use crate::projection::ViewPreset;
+
+/// Which search a key reruns.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SearchKind {
+    /// The paper's halving search.
+    Heuristic,
+    /// The paper's blind search.
+    Blind,
+    /// Every delay checked.
+    Exact,
+    /// A delay given on the command line (`render --delay`).
+    Given,
+}
+
+impl SearchKind {
+    /// Name for display.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Heuristic => "heuristic",
+            Self::Blind => "blind",
+            Self::Exact => "exact",
+            Self::Given => "--delay",
+        }
+    }
+}
+
+/// A message to [`App::update`](crate::tui::app::App::update).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Action {
+    /// Leave the app (or close the help overlay first).
+    Quit,
+    /// Advance time by one animation tick (sent by the event loop while playing).
+    Tick,
+    /// Play or pause.
+    TogglePlay,
+    /// One sample forward.
+    StepForward,
+    /// One sample back.
+    StepBack,
+    /// Jump to sample 0.
+    JumpStart,
+    /// Jump to the last sample.
+    JumpEnd,
+    /// Play faster.
+    SpeedUp,
+    /// Play slower.
+    SlowDown,
+    /// Loop at the end, or stop there.
+    ToggleLoop,
+    /// Turn the camera: azimuth and elevation change, degrees.
+    Orbit(f64, f64),
+    /// Multiply the zoom.
+    Zoom(f64),
+    /// Move the view, in fractions of the view's size.
+    Pan(f64, f64),
+    /// Back to the default camera.
+    ResetCamera,
+    /// Orthographic or perspective.
+    ToggleProjection,
+    /// A preset view.
+    View(ViewPreset),
+    /// Hidden-line removal on or off.
+    ToggleHiddenLines,
+    /// Outline every collision volume, or only the colliding ones.
+    ToggleVolumes,
+    /// Rerun a search.
+    RunSearch(SearchKind),
+    /// Apply the found delay or go back to the plan as programmed (Fig. 4.2 / Fig. 4.1).
+    ToggleDelay,
+    /// Delay the next robot instead.
+    NextDelayedRobot,
+    /// Change the margin, mm.
+    AdjustMargin(f64),
+    /// Show or hide the key list.
+    ToggleHelp,
+}

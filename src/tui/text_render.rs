@@ -1,0 +1,93 @@
+//! A rendered frame as text: plain symbols, or with ANSI colours.
+
+use std::fmt::Write as _;
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Modifier};
+use ratatui::widgets::Widget;
+
+use crate::tui::app::App;
+
+/// Renders the app into a fresh buffer of `width` × `height` cells.
+#[must_use]
+pub fn render_buffer(app: &App, width: u16, height: u16) -> Buffer {
+    let area = Rect::new(0, 0, width, height);
+    let mut buf = Buffer::empty(area);
+    app.render(area, &mut buf);
+    buf
+}
+
+/// The buffer's symbols, one line per row, trailing spaces trimmed.
+#[must_use]
+pub fn buffer_to_text(buf: &Buffer) -> String {
+    let mut out = String::new();
+    let area = buf.area;
+    for y in area.top()..area.bottom() {
+        let mut line = String::new();
+        for x in area.left()..area.right() {
+            if let Some(cell) = buf.cell((x, y)) {
+                line.push_str(cell.symbol());
+            }
+        }
+        out.push_str(line.trim_end());
+        out.push('\n');
+    }
+    out
+}
+
+fn sgr_color(c: Color, foreground: bool) -> Option<String> {
+    let base = if foreground { 30 } else { 40 };
+    let code = match c {
+        Color::Reset => return None,
+        Color::Black => base,
+        Color::Red => base + 1,
+        Color::Green => base + 2,
+        Color::Yellow => base + 3,
+        Color::Blue => base + 4,
+        Color::Magenta => base + 5,
+        Color::Cyan => base + 6,
+        Color::Gray => base + 7,
+        Color::DarkGray => base + 60,
+        Color::LightRed => base + 61,
+        Color::LightGreen => base + 62,
+        Color::LightYellow => base + 63,
+        Color::LightBlue => base + 64,
+        Color::LightMagenta => base + 65,
+        Color::LightCyan => base + 66,
+        Color::White => base + 67,
+        Color::Indexed(i) => return Some(format!("{};5;{i}", base + 8)),
+        Color::Rgb(r, g, b) => return Some(format!("{};2;{r};{g};{b}", base + 8)),
+    };
+    Some(code.to_string())
+}
+
+/// The buffer with ANSI SGR colour codes, reset at the end of every line.
+#[must_use]
+pub fn buffer_to_ansi(buf: &Buffer) -> String {
+    let mut out = String::new();
+    let area = buf.area;
+    for y in area.top()..area.bottom() {
+        let mut current = String::new();
+        for x in area.left()..area.right() {
+            let Some(cell) = buf.cell((x, y)) else { continue };
+            let mut codes = Vec::new();
+            codes.extend(sgr_color(cell.fg, true));
+            codes.extend(sgr_color(cell.bg, false));
+            if cell.modifier.contains(Modifier::BOLD) {
+                codes.push("1".to_string());
+            }
+            let sgr = codes.join(";");
+            if sgr != current {
+                let _ = write!(out, "\x1b[0m");
+                if !sgr.is_empty() {
+                    let _ = write!(out, "\x1b[{sgr}m");
+                }
+                current = sgr;
+            }
+            out.push_str(cell.symbol());
+        }
+        out.push_str("\x1b[0m\n");
+    }
+    out
+}

@@ -1,0 +1,83 @@
+//! The timeline strip: minimum clearance over time, collision intervals, and the cursor.
+
+use ratatui::buffer::Buffer;
+use ratatui::layout::Rect;
+use ratatui::style::{Color, Style};
+use ratatui::widgets::{Block, Widget};
+
+use crate::search::exact::intervals;
+use crate::tui::app::App;
+use crate::tui::ui::COLLISION_COLOR;
+
+const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"];
+
+/// Draws the strip into `area`.
+pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
+    let Some(planned) = &app.planned else {
+        Block::bordered().title(" clearance over time: planning… ").render(area, buf);
+        return;
+    };
+    let delays = app.delays();
+    let clearance = planned.tracks.clearance_timeline(&delays);
+    let collisions = intervals(clearance.iter().map(|c| *c < 0.0));
+    let worst = clearance
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, c)| (k, *c));
+    let mut title = String::from(" min clearance over time");
+    if let Some((k, c)) = worst {
+        title.push_str(&format!(": worst {c:.0} mm at t = {k}"));
+    }
+    if collisions.is_empty() {
+        title.push_str("; no collision ");
+    } else {
+        let list: Vec<String> = collisions.iter().map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}..{b}") }).collect();
+        title.push_str(&format!("; collides at t = {} ", list.join(", ")));
+    }
+    let block = Block::bordered().title(title);
+    let inner = block.inner(area);
+    block.render(area, buf);
+    let width = usize::from(inner.width);
+    if width == 0 || inner.height < 2 || clearance.is_empty() {
+        return;
+    }
+    let n = clearance.len();
+    let top = clearance.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(1.0);
+    let bottom = clearance.iter().copied().fold(f64::INFINITY, f64::min).min(0.0);
+    let span = (top - bottom).max(1.0);
+    let bar_rows = usize::from(inner.height - 1);
+    let cursor_col = app.sample.min(n - 1) * width / n;
+    for col in 0..width {
+        let from = col * n / width;
+        let to = ((col + 1) * n / width).max(from + 1).min(n);
+        let Some(value) = clearance.get(from..to).map(|s| s.iter().copied().fold(f64::INFINITY, f64::min)) else {
+            continue;
+        };
+        let collided = value < 0.0;
+        let color = if collided { COLLISION_COLOR } else { Color::Green };
+        // Eighths of a cell, from the bottom row up.
+        let eighths = (((value - bottom) / span) * crate::motion::to_f64(bar_rows * 8)).round();
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let mut eighths = eighths.max(1.0) as usize;
+        let x = inner.x + u16::try_from(col).unwrap_or(0);
+        for row in (0..bar_rows).rev() {
+            let level = eighths.min(8);
+            eighths -= level;
+            let y = inner.y + u16::try_from(row).unwrap_or(0);
+            if let Some(cell) = buf.cell_mut((x, y)) {
+                cell.set_symbol(LEVELS[level]).set_style(Style::default().fg(color));
+            }
+        }
+        let y = inner.y + inner.height - 1;
+        if let Some(cell) = buf.cell_mut((x, y)) {
+            if col == cursor_col {
+                cell.set_symbol("▲").set_style(Style::default().fg(Color::White));
+            } else if collided {
+                cell.set_symbol("━").set_style(Style::default().fg(COLLISION_COLOR));
+            } else {
+                cell.set_symbol("─").set_style(Style::default().fg(Color::DarkGray));
+            }
+        }
+    }
+}
