@@ -231,10 +231,8 @@ pub fn locate(source: &str, path: &[KeySeg<'_>]) -> Option<Location> {
     for seg in path {
         let next = match seg {
             KeySeg::Key(k) => {
-                if let Some(table) = item.as_table_like() {
-                    if let Some((key, _)) = table.get_key_value(k) {
-                        span = key.span().or(span);
-                    }
+                if let Some((key, _)) = item.as_table_like().and_then(|t| t.get_key_value(k)) {
+                    span = key.span().or(span);
                 }
                 item.get(*k)?
             }

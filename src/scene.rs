@@ -90,11 +90,22 @@ pub struct SceneOptions {
     pub bounds: CellBounds,
 }
 
+/// One link solid moved into the world.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WorldSolid {
+    /// The robot it belongs to.
+    pub robot: usize,
+    /// Vertices in world coordinates, mm.
+    pub vertices: Vec<Point3<f64>>,
+    /// Faces, as in the model.
+    pub faces: Vec<Vec<usize>>,
+}
+
 /// Every robot's solids in world coordinates at one global sample.
 #[derive(Debug, Clone, Default)]
 pub struct WorldSolids {
-    /// (robot, world vertices, faces) per solid.
-    pub solids: Vec<(usize, Vec<Point3<f64>>, Vec<Vec<usize>>)>,
+    /// Every solid of every robot.
+    pub solids: Vec<WorldSolid>,
 }
 
 impl WorldSolids {
@@ -112,7 +123,7 @@ impl WorldSolids {
                 };
                 let world_from_frame = world_from_base * base_from_frame;
                 let vertices = link.solid.vertices.iter().map(|v| world_from_frame * v).collect();
-                solids.push((r, vertices, link.solid.faces.clone()));
+                solids.push(WorldSolid { robot: r, vertices, faces: link.solid.faces.clone() });
             }
         }
         Self { solids }
@@ -187,14 +198,14 @@ pub fn frame_strokes(
     }
     let world = WorldSolids::at(scenario, delays, k);
     let mut styles = Vec::with_capacity(world.solids.len());
-    for (r, _, _) in &world.solids {
-        styles.push(frame.style(StrokeKind::Robot(*r)));
+    for solid in &world.solids {
+        styles.push(frame.style(StrokeKind::Robot(solid.robot)));
     }
     let meshes: Vec<Mesh<'_>> = world
         .solids
         .iter()
         .zip(&styles)
-        .map(|((_, v, f), &style)| Mesh::new(v, f, style))
+        .map(|(solid, &style)| Mesh::new(&solid.vertices, &solid.faces, style))
         .collect();
     let mut robot_strokes = Vec::new();
     if options.hidden_lines {
@@ -345,7 +356,9 @@ pub fn cell_bounds(scenario: &Scenario, tracks: &Tracks) -> CellBounds {
     if !(min.x.is_finite() && max.x.is_finite()) {
         return CellBounds { min: Point3::new(-1000.0, -1000.0, -700.0), max: Point3::new(1000.0, 1000.0, 1000.0) };
     }
-    CellBounds { min, max }
+    // The floor grid spans the footprint snapped outwards; the view fits the grid too.
+    let (lo, hi) = grid_extent(&CellBounds { min, max });
+    CellBounds { min: Point3::new(lo.x, lo.y, min.z), max: Point3::new(hi.x, hi.y, max.z) }
 }
 
 /// The camera as drawn: centred on the cell and scaled so the cell fills the viewport at zoom 1.

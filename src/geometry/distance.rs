@@ -1,6 +1,7 @@
 //! Exact closest points between segments and points.
 //!
-//! All queries share two habits that keep them exact for finite input of any size:
+//! All queries share two habits that keep them accurate, and free of NaN, for finite input of
+//! any size:
 //!
 //! - Coordinates are first scaled by a power of two so the largest is near 1. That is exact, and
 //!   it keeps the squared and fourth-power terms below overflow and above underflow, so huge or
@@ -46,16 +47,20 @@ impl ClosestPoints {
 /// unit square is either the stationary point of the two infinite lines or lies on an edge of the
 /// square. Where Ericson branches on which edge is active, this takes the smallest of all five
 /// candidates (the four endpoint-to-segment distances, and the line-line solution clamped and
-/// polished by one projection each way). Every candidate is a real pair of points, so the result
-/// can never undershoot, and the edges cover the parallel case without any tolerance.
+/// polished by one projection each way). Every candidate is a real pair of points, so beyond
+/// rounding the result can never undershoot, and the edges cover the parallel case without any
+/// tolerance.
 ///
-/// The line-line solution uses the cross product `n = da × db` rather than Ericson's
-/// `(da·da)(db·db) − (da·db)²`: near-parallel axes cancel that difference down to noise (at
-/// 1e-9 rad it loses every digit), while `|n|²` keeps its relative accuracy.
+/// The line-line solution divides by `|da × db|²` rather than by Ericson's
+/// `(da·da)(db·db) − (da·db)²`. Both equal `|da|²|db|² sin²θ`, but the difference cancels to a
+/// relative error of ~1e-16/θ², pure noise at θ = 1e-9 rad, while the cross product's error,
+/// ~1e-16/θ, is no worse than rounding the endpoints themselves.
 ///
 /// Robust for parallel, anti-parallel and collinear segments (the points returned are then one of
 /// many valid pairs, but the distance is exact), crossing or touching segments, segments of zero
-/// length and coordinates of any finite size. The distance is never NaN for finite input.
+/// length and coordinates of any finite size. The distance is never NaN for finite input. For
+/// nearly parallel segments the points are ill-conditioned along the axes (at 1e-9 rad, rounding
+/// the input can slide them by hundreds of mm), but the distance is not.
 ///
 /// ```
 /// use nalgebra::Point3;
@@ -70,11 +75,11 @@ impl ClosestPoints {
 /// ```
 #[must_use]
 pub fn distance_segment_segment(a: &Segment, b: &Segment) -> ClosestPoints {
-    let found = closest_segment_segment(a, b);
+    let (s, t, gap) = closest_segment_segment(a, b);
     ClosestPoints {
-        distance: found.distance(),
-        on_first: a.point_at(found.s),
-        on_second: b.point_at(found.t),
+        distance: gap.distance(),
+        on_first: a.point_at(s),
+        on_second: b.point_at(t),
     }
 }
 
@@ -84,7 +89,7 @@ pub fn distance_segment_segment(a: &Segment, b: &Segment) -> ClosestPoints {
 /// a squared threshold. Overflows to `+∞` only when the squared distance exceeds `f64::MAX`.
 #[must_use]
 pub fn distance_squared_segment_segment(a: &Segment, b: &Segment) -> f64 {
-    closest_segment_segment(a, b).distance_squared()
+    closest_segment_segment(a, b).2.squared()
 }
 
 /// Returns the closest points between point `p` and segment `s`; `on_first` is `p` itself.
@@ -103,11 +108,11 @@ pub fn distance_squared_segment_segment(a: &Segment, b: &Segment) -> f64 {
 /// ```
 #[must_use]
 pub fn distance_point_segment(p: &Point3<f64>, s: &Segment) -> ClosestPoints {
-    let found = closest_point_segment(p, s);
+    let (t, gap) = closest_point_segment(p, s);
     ClosestPoints {
-        distance: found.distance(),
+        distance: gap.distance(),
         on_first: *p,
-        on_second: s.point_at(found.t),
+        on_second: s.point_at(t),
     }
 }
 
@@ -116,7 +121,7 @@ pub fn distance_point_segment(p: &Point3<f64>, s: &Segment) -> ClosestPoints {
 /// Same maths as [`distance_point_segment`] without the square root.
 #[must_use]
 pub fn distance_squared_point_segment(p: &Point3<f64>, s: &Segment) -> f64 {
-    closest_point_segment(p, s).distance_squared()
+    closest_point_segment(p, s).1.squared()
 }
 
 /// Returns the distance between points `p` and `q`, with `p` and `q` as the closest points.
@@ -131,42 +136,25 @@ pub fn distance_point_point(p: &Point3<f64>, q: &Point3<f64>) -> ClosestPoints {
     }
 }
 
-/// Parameters of a closest pair on two segments, with their squared distance in scaled units.
-struct SegmentPair {
-    s: f64,
-    t: f64,
-    scaled_distance_squared: f64,
+/// A squared distance in the scaled units of one query, with the scale to undo.
+#[derive(Clone, Copy)]
+struct ScaledSquare {
+    value: f64,
     scale: UnitScale,
 }
 
-impl SegmentPair {
-    fn distance(&self) -> f64 {
-        self.scale.up_length(self.scaled_distance_squared.sqrt())
+impl ScaledSquare {
+    fn distance(self) -> f64 {
+        self.scale.up_length(self.value.sqrt())
     }
 
-    fn distance_squared(&self) -> f64 {
-        self.scale.up_area(self.scaled_distance_squared)
-    }
-}
-
-/// Parameter of the closest point on a segment, with its squared distance in scaled units.
-struct PointOnSegment {
-    t: f64,
-    scaled_distance_squared: f64,
-    scale: UnitScale,
-}
-
-impl PointOnSegment {
-    fn distance(&self) -> f64 {
-        self.scale.up_length(self.scaled_distance_squared.sqrt())
-    }
-
-    fn distance_squared(&self) -> f64 {
-        self.scale.up_area(self.scaled_distance_squared)
+    fn squared(self) -> f64 {
+        self.scale.up_area(self.value)
     }
 }
 
-fn closest_segment_segment(a: &Segment, b: &Segment) -> SegmentPair {
+/// Returns the parameters `(s, t)` of a closest pair on `a` and `b`, and its squared distance.
+fn closest_segment_segment(a: &Segment, b: &Segment) -> (f64, f64, ScaledSquare) {
     let scale = UnitScale::for_points(&[&a.start, &a.end, &b.start, &b.end]);
     let origin = scale.down(&a.start);
     let a_end = scale.down(&a.end) - origin;
@@ -201,34 +189,32 @@ fn closest_segment_segment(a: &Segment, b: &Segment) -> SegmentPair {
         (onto_a(on_b(t)), t)
     });
 
-    let mut best = SegmentPair {
-        s: 0.0,
-        t: 0.0,
-        scaled_distance_squared: f64::INFINITY,
-        scale,
-    };
+    let (mut best_s, mut best_t, mut best_d2) = (0.0, 0.0, f64::INFINITY);
     for (s, t) in edges.into_iter().chain(line) {
         let d2 = gap2(s, t);
-        if d2 < best.scaled_distance_squared {
-            best.s = s;
-            best.t = t;
-            best.scaled_distance_squared = d2;
+        if d2 < best_d2 {
+            (best_s, best_t, best_d2) = (s, t, d2);
         }
     }
-    best
+    (
+        best_s,
+        best_t,
+        ScaledSquare {
+            value: best_d2,
+            scale,
+        },
+    )
 }
 
-fn closest_point_segment(p: &Point3<f64>, seg: &Segment) -> PointOnSegment {
+/// Returns the parameter `t` of the point on `seg` closest to `p`, and its squared distance.
+fn closest_point_segment(p: &Point3<f64>, seg: &Segment) -> (f64, ScaledSquare) {
     let scale = UnitScale::for_points(&[p, &seg.start, &seg.end]);
     let origin = scale.down(&seg.start);
     let to_p = scale.down(p) - origin;
     let d = scale.down(&seg.end) - origin;
     let t = clamped_projection(to_p.dot(&d), d.norm_squared());
-    PointOnSegment {
-        t,
-        scaled_distance_squared: (to_p - d * t).norm_squared(),
-        scale,
-    }
+    let value = (to_p - d * t).norm_squared();
+    (t, ScaledSquare { value, scale })
 }
 
 /// Interpolates between two vectors so that both ends are reproduced exactly.

@@ -187,7 +187,8 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
         };
         solid.validate().map_err(|defect| {
             // Point at the face the defect names, when it names one.
-            let face = defect_face(&defect).and_then(|f| Some((f, l.faces.get(f.checked_sub(1)?)?)));
+            let face =
+                defect_face(&defect).and_then(|f| Some((f, l.faces.get(f.checked_sub(1)?)?)));
             match face {
                 Some((f, vertices)) => bad(
                     &[
@@ -199,7 +200,11 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                     format!("{vertices:?}"),
                     format!("link '{}': {defect}", l.name),
                 ),
-                None => bad(&at("faces"), format!("link '{}'", l.name), defect.to_string()),
+                None => bad(
+                    &at("faces"),
+                    format!("link '{}'", l.name),
+                    defect.to_string(),
+                ),
             }
         })?;
         links.push(LinkSolid {

@@ -557,7 +557,10 @@ mod tests {
         };
         let t = ViewTransform::new(&c, &Viewport::new(100.0, 100.0, 1.0)).unwrap();
         let (a, b) = t
-            .clip_near(Vector3::new(0.0, 0.0, 100.0), Vector3::new(0.0, 0.0, -100.0))
+            .clip_near(
+                Vector3::new(0.0, 0.0, 100.0),
+                Vector3::new(0.0, 0.0, -100.0),
+            )
             .unwrap();
         assert_eq!(a.z, 100.0);
         assert_eq!(b.z, Camera::NEAR_MM);

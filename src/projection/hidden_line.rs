@@ -243,9 +243,16 @@ pub fn depth_tested_polyline_strokes(
         if let [a, b] = w
             && let Some(seg) = screen_segment(&t, vp, &t.view_coords(a), &t.view_coords(b))
         {
-            walk(&t, depth, &seg, |_| false, &mut visible, |from, to| {
-                out.push(Stroke { from, to, style });
-            });
+            walk(
+                &t,
+                depth,
+                &seg,
+                |_| false,
+                &mut visible,
+                |from, to| {
+                    out.push(Stroke { from, to, style });
+                },
+            );
         }
     }
     out
@@ -383,7 +390,8 @@ impl HiddenLineRenderer {
             let v0 = s.view.len();
             s.vertex_start.push(v0);
             s.face_start.push(s.front.len());
-            s.view.extend(mesh.vertices.iter().map(|p| t.view_coords(p)));
+            s.view
+                .extend(mesh.vertices.iter().map(|p| t.view_coords(p)));
             for fi in 0..mesh.faces.len() {
                 let front = rasterize_face(&t, &mut self.buffer, s, mesh, v0, mi, fi);
                 s.front.push(front);
@@ -534,12 +542,12 @@ fn is_front_facing(pts: &[(Point2<f64>, f64)]) -> bool {
 fn is_convex(pts: &[(Point2<f64>, f64)]) -> bool {
     let n = pts.len();
     let tolerance = -1e-9 * extent_sq(pts);
-    (0..n).all(|i| {
-        match (pts.get(i), pts.get((i + 1) % n), pts.get((i + 2) % n)) {
+    (0..n).all(
+        |i| match (pts.get(i), pts.get((i + 1) % n), pts.get((i + 2) % n)) {
             (Some(a), Some(b), Some(c)) => cross(a.0, b.0, c.0) >= tolerance,
             _ => false,
-        }
-    })
+        },
+    )
 }
 
 /// Triangulates a counter-clockwise simple polygon by ear clipping (O(n³), n is small).
@@ -720,7 +728,14 @@ mod tests {
 
     #[test]
     fn ear_clipping_an_l_shape_covers_its_area() {
-        let l = pts(&[(0.0, 0.0), (4.0, 0.0), (4.0, 1.0), (1.0, 1.0), (1.0, 4.0), (0.0, 4.0)]);
+        let l = pts(&[
+            (0.0, 0.0),
+            (4.0, 0.0),
+            (4.0, 1.0),
+            (1.0, 1.0),
+            (1.0, 4.0),
+            (0.0, 4.0),
+        ]);
         assert!(!is_convex(&l));
         let mut ears = Vec::new();
         let mut area = 0.0;
@@ -736,8 +751,16 @@ mod tests {
     #[test]
     fn clockwise_and_edge_on_faces_are_back() {
         assert!(is_front_facing(&pts(&[(0.0, 0.0), (1.0, 0.0), (0.0, 1.0)])));
-        assert!(!is_front_facing(&pts(&[(0.0, 0.0), (0.0, 1.0), (1.0, 0.0)])));
-        assert!(!is_front_facing(&pts(&[(0.0, 0.0), (1.0, 0.0), (2.0, 0.0)])));
+        assert!(!is_front_facing(&pts(&[
+            (0.0, 0.0),
+            (0.0, 1.0),
+            (1.0, 0.0)
+        ])));
+        assert!(!is_front_facing(&pts(&[
+            (0.0, 0.0),
+            (1.0, 0.0),
+            (2.0, 0.0)
+        ])));
         assert!(!is_front_facing(&[]));
     }
 

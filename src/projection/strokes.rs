@@ -217,13 +217,21 @@ mod tests {
         let (s0, s1) =
             clip_to_rect(Point2::new(-10.0, 5.0), Point2::new(30.0, 5.0), 20.0, 10.0).unwrap();
         assert!((s0 - 0.25).abs() < 1e-12 && (s1 - 0.75).abs() < 1e-12);
-        assert!(clip_to_rect(Point2::new(-5.0, -5.0), Point2::new(-1.0, 30.0), 20.0, 10.0).is_none());
+        assert!(
+            clip_to_rect(Point2::new(-5.0, -5.0), Point2::new(-1.0, 30.0), 20.0, 10.0).is_none()
+        );
     }
 
     #[test]
     fn edges_skip_bad_faces_and_repeat_nothing() {
         let v = [Point3::origin(); 4];
-        let faces = vec![vec![0, 1, 2], vec![2, 1, 0], vec![0, 9, 1], vec![3, 3], vec![]];
+        let faces = vec![
+            vec![0, 1, 2],
+            vec![2, 1, 0],
+            vec![0, 9, 1],
+            vec![3, 3],
+            vec![],
+        ];
         let mesh = Mesh::new(&v, &faces, 0);
         let mut edges = Vec::new();
         unique_edges(&mesh, |_| true, &mut edges);

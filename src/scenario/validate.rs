@@ -250,7 +250,10 @@ impl Validator<'_> {
         };
         // The keys a kind does not use, with their values as given (for the message).
         let unused = |keys: &[(&'static str, Option<String>)]| -> Result<(), InputError> {
-            match keys.iter().find_map(|(key, value)| value.as_ref().map(|v| (key, v))) {
+            match keys
+                .iter()
+                .find_map(|(key, value)| value.as_ref().map(|v| (key, v)))
+            {
                 Some((key, value)) => Err(self.bad(
                     &at(key),
                     value,

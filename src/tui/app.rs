@@ -253,11 +253,9 @@ impl App {
     /// The one place the state changes.
     pub fn update(&mut self, action: Action) {
         if self.show_help && !matches!(action, Action::Tick) {
-            // Any key closes the help; quitting from it needs a second press.
+            // Any key closes the help and does nothing else, so a stray key cannot act unseen.
             self.show_help = false;
-            if matches!(action, Action::Quit | Action::ToggleHelp) {
-                return;
-            }
+            return;
         }
         let horizon = self.horizon();
         match action {
