@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Smoke test of the terminal app as a person uses it: start it in tmux, press keys, read the
+# screen, resize, quit. Usage: tests/tmux_smoke.sh PATH_TO_WORKCELL_BINARY
+# Exits 0 and says "skipped" where tmux is missing.
+set -u
+bin=${1:?usage: tmux_smoke.sh PATH_TO_WORKCELL}
+if ! command -v tmux >/dev/null 2>&1; then
+  echo "tmux_smoke: skipped (tmux not installed)"
+  exit 0
+fi
+session="workcell-smoke-$$"
+socket="workcell-smoke-$$"
+t() { tmux -L "$socket" "$@"; }
+cleanup() { t kill-server >/dev/null 2>&1 || true; }
+trap cleanup EXIT
+fail() { echo "tmux_smoke: FAIL: $1"; echo "--- screen ---"; t capture-pane -p -t "$session" 2>/dev/null | head -60; exit 1; }
+screen() { t capture-pane -p -t "$session"; }
+# Waits up to 10 s for the screen to contain a text.
+wait_for() {
+  for _ in $(seq 1 100); do
+    if screen | grep -qF -- "$1"; then return 0; fi
+    sleep 0.1
+  done
+  fail "screen never showed '$1'"
+}
+
+t new-session -d -s "$session" -x 160 -y 50 "$bin; echo \"exit status \$?\"; sleep 5" || fail "cannot start tmux"
+wait_for "paper simulation 1 (literal reading)"
+wait_for "t = 0 of 50"
+wait_for "COLLIDES"
+
+# Step forward five samples and back one.
+for _ in 1 2 3 4 5; do t send-keys -t "$session" '.'; done
+t send-keys -t "$session" ','
+wait_for "t = 4 of 50"
+
+# Apply the found delay: Fig. 4.2.
+t send-keys -t "$session" 't'
+wait_for "delay applied (Fig. 4.2)"
+wait_for "of 52 (T 50 + d 2)"
+
+# Rerun the heuristic search.
+t send-keys -t "$session" 'r'
+wait_for "heuristic search: delay 3 in 5 checks"
+
+# Help overlay, then any key closes it.
+t send-keys -t "$session" '?'
+wait_for "any key closes this help"
+t send-keys -t "$session" 'x'
+for _ in $(seq 1 50); do screen | grep -qF "any key closes this help" || break; sleep 0.1; done
+screen | grep -qF "any key closes this help" && fail "help did not close"
+
+# Play for a moment: the sample advances.
+t send-keys -t "$session" ' '
+wait_for "playing"
+sleep 0.6
+t send-keys -t "$session" ' '
+wait_for "paused"
+
+# Too small, then big again.
+t resize-window -t "$session" -x 50 -y 12
+wait_for "terminal too small"
+t resize-window -t "$session" -x 140 -y 45
+wait_for "joint angles"
+
+# Margin up: the status line says so, the margin pane shows it.
+t send-keys -t "$session" '+'
+wait_for "margin 110 mm"
+
+t send-keys -t "$session" 'q'
+wait_for "exit status 0"
+echo "tmux_smoke: ok"
