@@ -120,6 +120,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
             report::sweep(&scenario, from, to, step, report::Format::pick(json, csv))?
         }
+        Some(Command::New { file }) => new_scenario(&file)?,
         Some(Command::Check { file, json }) => {
             report::check(&load_scenario(file.as_deref())?, json)
         }
@@ -136,6 +137,15 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     out.write_all(text.as_bytes())?;
     out.flush()?;
     Ok(())
+}
+
+/// `workcell new FILE`: the template, written atomically, never over an existing file.
+fn new_scenario(file: &Path) -> Result<String, CliError> {
+    if file.exists() {
+        return Err(CliError::Flag(format!("{}: already exists; choose another name or edit it with `workcell {}`", file.display(), file.display())));
+    }
+    crate::edit::write_atomically(file, crate::edit::template::TEMPLATE_TOML).map_err(|e| CliError::Flag(e.to_string()))?;
+    Ok(format!("wrote {} (a new scenario from the template); open it with `workcell {}`\n", file.display(), file.display()))
 }
 
 /// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.

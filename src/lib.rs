@@ -20,6 +20,7 @@
 
 pub mod cli;
 pub mod collision;
+pub mod edit;
 pub mod error;
 pub mod geometry;
 pub mod model;

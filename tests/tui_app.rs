@@ -181,10 +181,8 @@ fn random_key_sequences_never_panic() {
         state ^= state >> 7;
         state ^= state << 17;
         let key = keys[(state % keys.len() as u64) as usize];
-        if let Some(action) = action_for(key) {
-            if action != Action::Quit {
-                app.update(action);
-            }
+        if let Some(action) = action_for(key).filter(|a| *a != Action::Quit) {
+            app.update(action);
         }
         app.update(Action::Tick);
         if step % 25 == 0 {

@@ -63,6 +63,11 @@ pub enum Command {
         #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
         marker: MarkerKind,
     },
+    /// Write a new scenario from the built-in template (refuses to overwrite a file).
+    New {
+        /// Where to write it.
+        file: PathBuf,
+    },
     /// Print one frame of the simulator as text (screenshots for docs, checks in scripts).
     Render {
         /// Scenario file (default: the built-in scenario).
