@@ -150,6 +150,9 @@ fn new_scenario(file: &Path) -> Result<String, CliError> {
 
 /// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.
 fn open_terminal(file: Option<&Path>, marker: crate::tui::MarkerKind) -> Result<(), CliError> {
-    let scenario = load_scenario(file)?;
-    crate::tui::run(scenario, marker).map_err(|e| CliError::Terminal(e.to_string()))
+    let editor = match file {
+        Some(path) => crate::edit::Editor::open(path)?,
+        None => crate::edit::Editor::builtin()?,
+    };
+    crate::tui::run(editor, marker).map_err(|e| CliError::Terminal(e.to_string()))
 }

@@ -4,13 +4,14 @@
 //! - [`action`]: the [`Action`] messages.
 //! - [`keymap`]: the pure key map and the help table.
 //! - [`ui`]: `impl Widget for &App` and the layout.
-//! - [`view3d`], [`panes`], [`timeline`]: the parts of the screen.
+//! - [`view3d`], [`panes`], [`timeline`], [`form`]: the parts of the screen.
 //! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
 //!
 //! Only this module names ratatui or crossterm.
 
 pub mod action;
 pub mod app;
+pub mod form;
 pub mod keymap;
 pub mod panes;
 pub mod text_render;
@@ -25,15 +26,15 @@ use crossterm::event::{self, Event, KeyEventKind};
 pub use action::{Action, SearchKind};
 pub use app::{App, MarkerKind, PlayState};
 
-use crate::scenario::Scenario;
+use crate::edit::Editor;
 
 /// Runs the app until the user quits. The terminal is restored on every exit path; ratatui's
 /// panic hook restores it after a panic too.
 ///
 /// # Errors
 /// Terminal I/O failures.
-pub fn run(scenario: Scenario, marker: MarkerKind) -> std::io::Result<()> {
-    let mut app = App::new(scenario);
+pub fn run(editor: Editor, marker: MarkerKind) -> std::io::Result<()> {
+    let mut app = App::with_editor(editor);
     app.marker = marker;
     let result = ratatui::try_init().and_then(|mut terminal| event_loop(&mut terminal, &mut app));
     ratatui::restore();
@@ -59,7 +60,7 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io
         if event::poll(timeout)? {
             match event::read()? {
                 Event::Key(key) if key.kind == KeyEventKind::Press => {
-                    if let Some(action) = keymap::action_for(key) {
+                    if let Some(action) = keymap::action_for(app.key_context(), key) {
                         app.update(action);
                     }
                 }

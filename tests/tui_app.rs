@@ -5,12 +5,17 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 use workcell::projection::{Camera, ViewPreset};
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
-use workcell::tui::keymap::{BINDINGS, action_for};
+use workcell::edit::Editor;
+use workcell::tui::keymap::{BINDINGS, EDIT_BINDINGS, KeyContext, action_for};
 use workcell::tui::text_render::{buffer_to_text, render_buffer};
 use workcell::tui::{Action, App, PlayState, SearchKind};
 
 fn default_app() -> App {
-    App::new(default_scenario().unwrap())
+    App::with_editor(Editor::builtin().unwrap())
+}
+
+fn view(key: KeyEvent) -> Option<Action> {
+    action_for(KeyContext::View, key)
 }
 
 fn paper(name: &str) -> Scenario {
@@ -24,10 +29,11 @@ fn press(code: KeyCode) -> KeyEvent {
 /// The parts of the state a key can change, for before/after comparisons.
 fn fingerprint(app: &App) -> String {
     format!(
-        "{:?} {:?} {:?}",
+        "{:?} {:?} {:?} {:?}",
         (app.sample, app.delay_applied, app.found, app.play, app.speed_index, app.looping),
         (app.camera, app.hidden_lines, app.show_volumes, app.show_help, &app.message, app.should_quit),
-        (app.scenario.margin_mm, app.scenario.delayed_robot),
+        (app.scenario.margin_mm, app.scenario.delayed_robot, &app.mode, app.selected, app.dirty(), app.scenario.robots.len()),
+        app.editor.as_ref().map(Editor::text),
     )
 }
 
@@ -59,21 +65,50 @@ fn key_map_table() {
         (press(KeyCode::Char('Q')), None),
     ];
     for (key, expected) in cases {
-        assert_eq!(action_for(*key), *expected, "{key:?}");
+        assert_eq!(view(*key), *expected, "{key:?}");
     }
+    let edit_cases: &[(KeyEvent, Option<Action>)] = &[
+        (press(KeyCode::Down), Some(Action::FieldDown)),
+        (press(KeyCode::Char('k')), Some(Action::FieldUp)),
+        (press(KeyCode::Left), Some(Action::Step { up: false, large: false })),
+        (press(KeyCode::PageUp), Some(Action::Step { up: true, large: true })),
+        (press(KeyCode::Enter), Some(Action::StartTyping)),
+        (press(KeyCode::Char('u')), Some(Action::Undo)),
+        (KeyEvent::new(KeyCode::Char('r'), KeyModifiers::CONTROL), Some(Action::Redo)),
+        (press(KeyCode::Esc), Some(Action::Cancel)),
+    ];
+    for (key, expected) in edit_cases {
+        assert_eq!(action_for(KeyContext::Edit, *key), *expected, "{key:?}");
+    }
+    assert_eq!(action_for(KeyContext::Typing, press(KeyCode::Char('q'))), Some(Action::TypeChar('q')), "q is text while typing");
+    assert_eq!(action_for(KeyContext::Question, press(KeyCode::Char('y'))), Some(Action::Answer('y')));
+    assert_eq!(action_for(KeyContext::Question, press(KeyCode::Char('x'))), None);
 }
 
 #[test]
 fn every_key_in_the_help_overlay_changes_the_state() {
-    for binding in BINDINGS {
-        let action = action_for(binding.example).unwrap_or_else(|| panic!("help lists '{}' but it maps to nothing", binding.keys));
+    let prepared = |edit: bool| {
         let mut app = default_app();
         app.sample = 20;
         app.camera.orbit(33.0, 7.0);
         app.camera.zoom_by(1.7);
-        let before = fingerprint(&app);
-        app.update(action);
-        assert_ne!(fingerprint(&app), before, "'{}' ({}) did nothing", binding.keys, binding.description);
+        if edit {
+            app.update(Action::EnterEdit);
+            app.selected = 10;
+        }
+        // One change, so undo has something to undo.
+        app.update(Action::AdjustMargin(10.0));
+        app
+    };
+    for (edit, bindings, context) in [(false, BINDINGS, KeyContext::View), (true, EDIT_BINDINGS, KeyContext::Edit)] {
+        for binding in bindings {
+            let action = action_for(context, binding.example)
+                .unwrap_or_else(|| panic!("help lists '{}' but it maps to nothing", binding.keys));
+            let mut app = prepared(edit);
+            let before = fingerprint(&app);
+            app.update(action);
+            assert_ne!(fingerprint(&app), before, "'{}' ({}) did nothing", binding.keys, binding.description);
+        }
     }
 }
 
@@ -173,7 +208,13 @@ fn help_closes_on_any_key_without_acting() {
 #[test]
 fn random_key_sequences_never_panic() {
     // A fixed pseudo-random walk over every key the map knows, at several sizes.
-    let keys: Vec<KeyEvent> = BINDINGS.iter().map(|b| b.example).chain([press(KeyCode::Right), press(KeyCode::End), press(KeyCode::Char('Z'))]).collect();
+    let keys: Vec<KeyEvent> = BINDINGS
+        .iter()
+        .chain(EDIT_BINDINGS)
+        .map(|b| b.example)
+        .chain([press(KeyCode::Right), press(KeyCode::End), press(KeyCode::Char('Z')), press(KeyCode::Char('7')), press(KeyCode::Backspace)])
+        .filter(|k| !matches!(k.code, KeyCode::Char('s' | 'S')) && k.modifiers.is_empty())
+        .collect();
     let mut app = default_app();
     let mut state: u64 = 0x9e37_79b9_7f4a_7c15;
     for step in 0..400 {
@@ -181,7 +222,7 @@ fn random_key_sequences_never_panic() {
         state ^= state >> 7;
         state ^= state << 17;
         let key = keys[(state % keys.len() as u64) as usize];
-        if let Some(action) = action_for(key).filter(|a| *a != Action::Quit) {
+        if let Some(action) = action_for(app.key_context(), key).filter(|a| *a != Action::Quit) {
             app.update(action);
         }
         app.update(Action::Tick);
@@ -255,8 +296,8 @@ mod snapshots {
     #[test]
     fn help_overlay_lists_every_key() {
         let app = app_for(default_scenario().unwrap(), &RenderOptions { help_overlay: true, ..options() });
-        let screen = text(&app, 120, 40);
-        for b in BINDINGS {
+        let screen = text(&app, 140, 45);
+        for b in BINDINGS.iter().chain(EDIT_BINDINGS) {
             assert!(screen.contains(b.description), "help is missing '{}'", b.description);
         }
         insta::assert_snapshot!(screen);

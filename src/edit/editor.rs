@@ -414,6 +414,11 @@ impl Editor {
                 base_array.push(v);
             }
             copy.insert("base_mm", Item::Value(Value::Array(base_array)));
+            // The copy's tables keep the original's document positions; move them past every
+            // existing table so the copy is written after the last robot, not inside it.
+            let last = robots.iter().filter_map(|t| max_position(t)).max().unwrap_or(0);
+            let by = last + 1 - copy.position().unwrap_or(0);
+            shift_positions(&mut copy, by);
             robots.push(copy);
             Ok(())
         })?;
@@ -490,6 +495,25 @@ impl Editor {
         }
         self.saved_fields = self.fields();
         Ok(path.to_path_buf())
+    }
+}
+
+/// The largest document position of a table and its sub-tables.
+fn max_position(table: &toml_edit::Table) -> Option<isize> {
+    let own = table.position();
+    let nested = table.iter().filter_map(|(_, item)| item.as_table().and_then(max_position)).max();
+    own.max(nested)
+}
+
+/// Moves a table and its sub-tables by `by` document positions.
+fn shift_positions(table: &mut toml_edit::Table, by: isize) {
+    if let Some(p) = table.position() {
+        table.set_position(Some(p + by));
+    }
+    for (_, item) in table.iter_mut() {
+        if let Some(t) = item.as_table_mut() {
+            shift_positions(t, by);
+        }
     }
 }
 

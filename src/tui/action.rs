@@ -77,4 +77,43 @@ pub enum Action {
     AdjustMargin(f64),
     /// Show or hide the key list.
     ToggleHelp,
+    /// Open the edit form.
+    EnterEdit,
+    /// Select the previous field.
+    FieldUp,
+    /// Select the next field.
+    FieldDown,
+    /// Step the selected field up or down, by its small or large step.
+    Step {
+        /// Up (true) or down.
+        up: bool,
+        /// The large step.
+        large: bool,
+    },
+    /// Start typing a value for the selected field.
+    StartTyping,
+    /// A typed character.
+    TypeChar(char),
+    /// Delete the last typed character.
+    Backspace,
+    /// Enter: accept the typed value or the prompt.
+    Confirm,
+    /// Esc: cancel typing or a prompt, or leave the edit form.
+    Cancel,
+    /// Undo the last change.
+    Undo,
+    /// Redo the last undone change.
+    Redo,
+    /// Add a robot (a copy of the selected one).
+    AddRobot,
+    /// Remove the selected robot.
+    RemoveRobot,
+    /// Save to the scenario's file (asks for a path when it has none).
+    Save,
+    /// Save to a new path.
+    SaveAs,
+    /// Start a new scenario from the template.
+    NewScenario,
+    /// An answer to a yes/no or save/discard prompt.
+    Answer(char),
 }

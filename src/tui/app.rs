@@ -3,7 +3,10 @@
 use std::cell::RefCell;
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
+use std::path::PathBuf;
+
 use crate::collision::Tracks;
+use crate::edit::{EditError, Editor, FieldId, SaveError};
 use crate::plan::Plan;
 use crate::projection::{Camera, HiddenLineRenderer, ProjectionKind};
 use crate::scenario::Scenario;
@@ -97,11 +100,64 @@ pub fn plan_cost(scenario: &Scenario) -> usize {
     horizon.saturating_mul(scenario.max_delay + 1).saturating_mul(pairs).saturating_mul(n)
 }
 
+/// What the user is doing.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Mode {
+    /// Watching the simulation.
+    View,
+    /// The edit form is open.
+    Edit,
+    /// Typing text.
+    Typing {
+        /// What the text is for.
+        purpose: Typing,
+        /// The text so far.
+        buffer: String,
+    },
+    /// Waiting for an answer.
+    Question(Question),
+}
+
+/// What typed text is for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Typing {
+    /// A new value for a field.
+    Field(FieldId),
+    /// A path to save to.
+    SavePath,
+}
+
+/// A question the app is waiting on.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum Question {
+    /// Overwrite a file that changed on disk (own file) or already exists (save as).
+    Overwrite {
+        /// None for the scenario's own file.
+        path: Option<PathBuf>,
+        /// Why it asks.
+        reason: String,
+    },
+    /// Quit with unsaved changes?
+    QuitUnsaved,
+    /// Discard unsaved changes for a new scenario?
+    NewUnsaved,
+}
+
 /// The app's whole state.
 #[derive(Debug)]
 pub struct App {
-    /// The scenario being simulated.
+    /// The scenario being simulated (the editor's, when there is one).
     pub scenario: Scenario,
+    /// The editable document, when the scenario came from text.
+    pub editor: Option<Editor>,
+    /// What the user is doing.
+    pub mode: Mode,
+    /// Where typing and questions return to: the edit form or the view.
+    pub form_open: bool,
+    /// The selected form field.
+    pub selected: usize,
+    /// Quit once the pending save succeeds.
+    pub quit_after_save: bool,
     /// The current plan; None while one is computed in the background.
     pub planned: Option<Planned>,
     /// A plan being computed off the UI thread.
@@ -142,6 +198,11 @@ impl App {
     pub fn new(scenario: Scenario) -> Self {
         let mut app = Self {
             scenario,
+            editor: None,
+            mode: Mode::View,
+            form_open: false,
+            selected: 0,
+            quit_after_save: false,
             planned: None,
             pending: None,
             sample: 0,
@@ -161,6 +222,37 @@ impl App {
         };
         app.replan();
         app
+    }
+
+    /// An app on an editable scenario.
+    #[must_use]
+    pub fn with_editor(editor: Editor) -> Self {
+        let mut app = Self::new(editor.scenario().clone());
+        app.editor = Some(editor);
+        app
+    }
+
+    /// Whether there are unsaved changes.
+    #[must_use]
+    pub fn dirty(&self) -> bool {
+        self.editor.as_ref().is_some_and(Editor::dirty)
+    }
+
+    /// Which keys apply now.
+    #[must_use]
+    pub fn key_context(&self) -> crate::tui::keymap::KeyContext {
+        use crate::tui::keymap::KeyContext;
+        match self.mode {
+            Mode::View => KeyContext::View,
+            Mode::Edit => KeyContext::Edit,
+            Mode::Typing { .. } => KeyContext::Typing,
+            Mode::Question(_) => KeyContext::Question,
+        }
+    }
+
+    /// The mode typing and questions return to.
+    fn base_mode(&self) -> Mode {
+        if self.form_open { Mode::Edit } else { Mode::View }
     }
 
     /// Whether a plan is being computed.
@@ -257,9 +349,18 @@ impl App {
             self.show_help = false;
             return;
         }
+        if self.update_editing(action) {
+            return;
+        }
         let horizon = self.horizon();
         match action {
-            Action::Quit => self.should_quit = true,
+            Action::Quit => {
+                if self.dirty() {
+                    self.mode = Mode::Question(Question::QuitUnsaved);
+                } else {
+                    self.should_quit = true;
+                }
+            }
             Action::Tick => {
                 if self.play == PlayState::Playing {
                     if self.sample < horizon {
@@ -310,20 +411,287 @@ impl App {
             Action::ToggleDelay => self.toggle_delay(),
             Action::NextDelayedRobot => {
                 let n = self.scenario.robots.len().max(1);
-                self.scenario.delayed_robot = (self.scenario.delayed_robot + 1) % n;
+                let next = (self.scenario.delayed_robot + 1) % n;
                 self.delay_applied = false;
-                self.replan();
+                if self.editor.is_some() {
+                    self.edit(|e| e.set_text(FieldId::DelayedRobot, &(next + 1).to_string()));
+                } else {
+                    self.scenario.delayed_robot = next;
+                    self.replan();
+                }
                 self.message = Some(format!("delaying {} now", self.robot_name(self.scenario.delayed_robot)));
             }
             Action::AdjustMargin(step) => {
                 let margin = (self.scenario.margin_mm + step).max(0.0);
                 if (margin - self.scenario.margin_mm).abs() > f64::EPSILON {
-                    self.scenario.margin_mm = margin;
-                    self.replan();
-                    self.message = Some(format!("margin {margin} mm"));
+                    if self.editor.is_some() {
+                        self.edit(|e| e.set_text(FieldId::Margin, &crate::programme::format_number(margin)));
+                    } else {
+                        self.scenario.margin_mm = margin;
+                        self.replan();
+                    }
+                    self.message = Some(format!("margin {} mm", crate::programme::format_number(self.scenario.margin_mm)));
                 }
             }
             Action::ToggleHelp => self.show_help = true,
+            // Editing actions are handled by `update_editing`; outside their modes they do nothing.
+            _ => {}
+        }
+    }
+
+    /// Runs an edit; on success the scenario follows the editor and is replanned, on refusal the
+    /// message says why and nothing changes.
+    fn edit(&mut self, change: impl FnOnce(&mut Editor) -> Result<(), EditError>) -> bool {
+        let Some(editor) = self.editor.as_mut() else {
+            self.message = Some("this scenario is read-only here".to_string());
+            return false;
+        };
+        match change(editor) {
+            Ok(()) => {
+                self.sync_from_editor();
+                true
+            }
+            Err(e) => {
+                self.message = Some(e.to_string());
+                false
+            }
+        }
+    }
+
+    /// Takes the editor's scenario and replans if it changed.
+    fn sync_from_editor(&mut self) {
+        let Some(editor) = &self.editor else { return };
+        let n = editor.fields().len();
+        let changed = *editor.scenario() != self.scenario;
+        if changed {
+            self.scenario = editor.scenario().clone();
+        }
+        self.selected = self.selected.min(n.saturating_sub(1));
+        if changed {
+            self.replan();
+        }
+    }
+
+    /// The selected field's id.
+    #[must_use]
+    pub fn selected_field(&self) -> Option<FieldId> {
+        self.editor.as_ref().and_then(|e| e.fields().get(self.selected).map(|f| f.id))
+    }
+
+    fn selected_robot(&self) -> usize {
+        self.editor
+            .as_ref()
+            .and_then(|e| e.fields().get(self.selected).and_then(|f| f.robot))
+            .unwrap_or(self.scenario.robots.len().saturating_sub(1))
+    }
+
+    /// Handles the editing actions; returns whether the action was consumed.
+    fn update_editing(&mut self, action: Action) -> bool {
+        match (&self.mode, action) {
+            (Mode::Typing { .. }, Action::TypeChar(c)) => {
+                if let Mode::Typing { buffer, .. } = &mut self.mode {
+                    if buffer.chars().count() < 4096 {
+                        buffer.push(c);
+                    }
+                }
+            }
+            (Mode::Typing { .. }, Action::Backspace) => {
+                if let Mode::Typing { buffer, .. } = &mut self.mode {
+                    buffer.pop();
+                }
+            }
+            (Mode::Typing { .. }, Action::Cancel) => {
+                self.mode = self.base_mode();
+                self.quit_after_save = false;
+                self.message = Some("cancelled".to_string());
+            }
+            (Mode::Typing { purpose, buffer }, Action::Confirm) => {
+                let (purpose, buffer) = (*purpose, buffer.clone());
+                match purpose {
+                    Typing::Field(id) => {
+                        if self.edit(|e| e.set_text(id, &buffer)) {
+                            self.mode = self.base_mode();
+                            self.message = Some("changed".to_string());
+                        }
+                        // A refused value keeps the typed text so it can be corrected.
+                    }
+                    Typing::SavePath => {
+                        self.mode = self.base_mode();
+                        if buffer.trim().is_empty() {
+                            self.message = Some("no path given; not saved".to_string());
+                        } else {
+                            self.save_as(PathBuf::from(buffer.trim()), false);
+                        }
+                    }
+                }
+            }
+            (Mode::Typing { .. }, Action::Quit) => self.update_quit_request(),
+            (Mode::Typing { .. }, _) => {}
+            (Mode::Question(q), Action::Answer(c)) => {
+                let q = q.clone();
+                self.mode = self.base_mode();
+                match (q, c) {
+                    (Question::Overwrite { path: None, .. }, 'y') => self.save_own(true),
+                    (Question::Overwrite { path: Some(p), .. }, 'y') => self.save_as(p, true),
+                    (Question::QuitUnsaved, 's' | 'y') => {
+                        self.quit_after_save = true;
+                        self.save_own(false);
+                    }
+                    (Question::QuitUnsaved, 'd') => self.should_quit = true,
+                    (Question::NewUnsaved, 'y' | 'd') => self.new_scenario(),
+                    _ => {
+                        self.quit_after_save = false;
+                        self.message = Some("cancelled".to_string());
+                    }
+                }
+            }
+            (Mode::Question(_), Action::Cancel) => {
+                self.mode = self.base_mode();
+                self.quit_after_save = false;
+                self.message = Some("cancelled".to_string());
+            }
+            (Mode::Question(_), Action::Quit) => self.update_quit_request(),
+            (Mode::Question(_), _) => {}
+            (_, Action::EnterEdit) => {
+                if self.editor.is_some() {
+                    self.mode = Mode::Edit;
+                    self.form_open = true;
+                } else {
+                    self.message = Some("this scenario is read-only here".to_string());
+                }
+            }
+            (Mode::Edit, Action::Cancel) => {
+                self.mode = Mode::View;
+                self.form_open = false;
+            }
+            (Mode::Edit, Action::FieldUp) => self.selected = self.selected.saturating_sub(1),
+            (Mode::Edit, Action::FieldDown) => {
+                let n = self.editor.as_ref().map_or(0, |e| e.fields().len());
+                self.selected = (self.selected + 1).min(n.saturating_sub(1));
+            }
+            (Mode::Edit, Action::Step { up, large }) => {
+                if let Some(id) = self.selected_field() {
+                    self.edit(|e| e.step(id, up, large));
+                }
+            }
+            (Mode::Edit, Action::StartTyping) => {
+                if let Some(field) = self.editor.as_ref().and_then(|e| e.fields().get(self.selected).cloned()) {
+                    self.mode = Mode::Typing { purpose: Typing::Field(field.id), buffer: field.value };
+                }
+            }
+            (Mode::Edit, Action::AddRobot) => {
+                let r = self.selected_robot();
+                if self.edit(|e| e.add_robot(r).map(|_| ())) {
+                    self.message = Some(format!("added {}", self.robot_name(self.scenario.robots.len() - 1)));
+                }
+            }
+            (Mode::Edit, Action::RemoveRobot) => {
+                let r = self.selected_robot();
+                let name = self.robot_name(r);
+                if self.edit(|e| e.remove_robot(r)) {
+                    self.message = Some(format!("removed {name}"));
+                }
+            }
+            (_, Action::Undo) => {
+                if self.editor.as_mut().is_some_and(Editor::undo) {
+                    self.sync_from_editor();
+                    self.message = Some("undone".to_string());
+                } else {
+                    self.message = Some("nothing to undo".to_string());
+                }
+            }
+            (_, Action::Redo) => {
+                if self.editor.as_mut().is_some_and(Editor::redo) {
+                    self.sync_from_editor();
+                    self.message = Some("redone".to_string());
+                } else {
+                    self.message = Some("nothing to redo".to_string());
+                }
+            }
+            (_, Action::Save) => self.save_own(false),
+            (_, Action::SaveAs) => self.ask_save_path(),
+            (_, Action::NewScenario) => {
+                if self.dirty() {
+                    self.mode = Mode::Question(Question::NewUnsaved);
+                } else {
+                    self.new_scenario();
+                }
+            }
+            _ => return false,
+        }
+        true
+    }
+
+    fn update_quit_request(&mut self) {
+        // Ctrl-C while typing or asked: the same unsaved-changes question as a plain quit.
+        if self.dirty() {
+            self.mode = Mode::Question(Question::QuitUnsaved);
+        } else {
+            self.should_quit = true;
+        }
+    }
+
+    fn ask_save_path(&mut self) {
+        if self.editor.is_none() {
+            self.message = Some("this scenario is read-only here".to_string());
+            return;
+        }
+        let suggestion = self
+            .editor
+            .as_ref()
+            .and_then(|e| e.path().map(|p| p.display().to_string()))
+            .unwrap_or_else(|| "scenario.toml".to_string());
+        self.mode = Mode::Typing { purpose: Typing::SavePath, buffer: suggestion };
+    }
+
+    fn save_own(&mut self, force: bool) {
+        let Some(editor) = self.editor.as_mut() else {
+            self.message = Some("this scenario is read-only here".to_string());
+            return;
+        };
+        let result = editor.save(force);
+        self.after_save(result, None);
+    }
+
+    fn save_as(&mut self, path: PathBuf, force: bool) {
+        let Some(editor) = self.editor.as_mut() else { return };
+        let result = editor.save_as(&path, force);
+        self.after_save(result, Some(path));
+    }
+
+    fn after_save(&mut self, result: Result<PathBuf, SaveError>, target: Option<PathBuf>) {
+        match result {
+            Ok(path) => {
+                self.message = Some(format!("saved {}", path.display()));
+                if let Some(editor) = &self.editor {
+                    self.scenario.source = editor.scenario().source.clone();
+                }
+                if self.quit_after_save {
+                    self.should_quit = true;
+                }
+            }
+            Err(SaveError::NoPath) => self.ask_save_path(),
+            Err(e @ (SaveError::ChangedOnDisk { .. } | SaveError::Exists { .. })) => {
+                self.mode = Mode::Question(Question::Overwrite { path: target, reason: e.to_string() });
+            }
+            Err(e) => {
+                self.quit_after_save = false;
+                self.message = Some(e.to_string());
+            }
+        }
+    }
+
+    fn new_scenario(&mut self) {
+        match Editor::from_template() {
+            Ok(editor) => {
+                self.editor = Some(editor);
+                self.delay_applied = false;
+                self.sample = 0;
+                self.selected = 0;
+                self.sync_from_editor();
+                self.message = Some("new scenario from the template; save it with ^S".to_string());
+            }
+            Err(e) => self.message = Some(e.to_string()),
         }
     }
 

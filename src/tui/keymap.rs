@@ -20,6 +20,23 @@ const fn key(code: KeyCode) -> KeyEvent {
     KeyEvent::new(code, KeyModifiers::NONE)
 }
 
+const fn ctrl(c: char) -> KeyEvent {
+    KeyEvent::new(KeyCode::Char(c), KeyModifiers::CONTROL)
+}
+
+/// Which set of keys applies: the app's mode, as far as keys care.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum KeyContext {
+    /// Watching the simulation.
+    View,
+    /// The edit form.
+    Edit,
+    /// Typing a value or a path.
+    Typing,
+    /// A yes/no or save/discard question.
+    Question,
+}
+
 /// Every binding, in help order.
 pub const BINDINGS: &[Binding] = &[
     Binding { keys: "space", example: key(KeyCode::Char(' ')), description: "play / pause" },
@@ -46,8 +63,25 @@ pub const BINDINGS: &[Binding] = &[
     Binding { keys: "t", example: key(KeyCode::Char('t')), description: "apply / remove the found delay" },
     Binding { keys: "n", example: key(KeyCode::Char('n')), description: "delay the next robot instead" },
     Binding { keys: "+ -", example: key(KeyCode::Char('+')), description: "margin up / down 10 mm" },
+    Binding { keys: "E", example: key(KeyCode::Char('E')), description: "edit the scenario (Esc leaves)" },
+    Binding { keys: "u ^R", example: key(KeyCode::Char('u')), description: "undo / redo a change" },
+    Binding { keys: "^S S", example: ctrl('s'), description: "save / save as" },
+    Binding { keys: "N", example: key(KeyCode::Char('N')), description: "new scenario from the template" },
     Binding { keys: "?", example: key(KeyCode::Char('?')), description: "this help" },
-    Binding { keys: "q Esc ^C", example: key(KeyCode::Char('q')), description: "quit (Esc closes help)" },
+    Binding { keys: "q Esc ^C", example: key(KeyCode::Char('q')), description: "quit (asks if there are unsaved changes)" },
+];
+
+/// The edit form's bindings, in help order.
+pub const EDIT_BINDINGS: &[Binding] = &[
+    Binding { keys: "↑ ↓ k j", example: key(KeyCode::Down), description: "select a field" },
+    Binding { keys: "← → - +", example: key(KeyCode::Right), description: "small step (1°, 10 mm, 1 sample)" },
+    Binding { keys: "H L PgDn PgUp", example: key(KeyCode::Char('L')), description: "large step (10°, 100 mm, 10 samples)" },
+    Binding { keys: "Enter", example: key(KeyCode::Enter), description: "type a value (Enter accepts, Esc cancels)" },
+    Binding { keys: "A D", example: key(KeyCode::Char('A')), description: "add a copy of this robot / remove it" },
+    Binding { keys: "u ^R", example: key(KeyCode::Char('u')), description: "undo / redo" },
+    Binding { keys: "s S", example: key(KeyCode::Char('s')), description: "save / save as" },
+    Binding { keys: "N", example: key(KeyCode::Char('N')), description: "new scenario from the template" },
+    Binding { keys: "Esc", example: key(KeyCode::Esc), description: "leave the edit form" },
 ];
 
 /// Degrees per orbit key press.
@@ -59,15 +93,63 @@ pub const PAN_STEP: f64 = 0.1;
 /// Margin change per key press, mm.
 pub const MARGIN_STEP_MM: f64 = 10.0;
 
-/// The action for a key press, if any.
+/// The action for a key press in a context, if any.
 #[must_use]
-pub fn action_for(key: KeyEvent) -> Option<Action> {
+pub fn action_for(context: KeyContext, key: KeyEvent) -> Option<Action> {
     if key.modifiers.contains(KeyModifiers::CONTROL) {
-        return match key.code {
-            KeyCode::Char('c') => Some(Action::Quit),
+        return match (context, key.code) {
+            (_, KeyCode::Char('c')) => Some(Action::Quit),
+            (KeyContext::View | KeyContext::Edit, KeyCode::Char('r')) => Some(Action::Redo),
+            (KeyContext::View | KeyContext::Edit, KeyCode::Char('s')) => Some(Action::Save),
             _ => None,
         };
     }
+    match context {
+        KeyContext::View => view_action(key),
+        KeyContext::Edit => edit_action(key),
+        KeyContext::Typing => match key.code {
+            KeyCode::Char(c) => Some(Action::TypeChar(c)),
+            KeyCode::Backspace => Some(Action::Backspace),
+            KeyCode::Enter => Some(Action::Confirm),
+            KeyCode::Esc => Some(Action::Cancel),
+            _ => None,
+        },
+        KeyContext::Question => match key.code {
+            KeyCode::Char(c @ ('y' | 'n' | 's' | 'd')) => Some(Action::Answer(c)),
+            KeyCode::Esc => Some(Action::Cancel),
+            _ => None,
+        },
+    }
+}
+
+fn edit_action(key: KeyEvent) -> Option<Action> {
+    let action = match key.code {
+        KeyCode::Up | KeyCode::Char('k') => Action::FieldUp,
+        KeyCode::Down | KeyCode::Char('j') => Action::FieldDown,
+        KeyCode::Left | KeyCode::Char('h' | '-') => Action::Step { up: false, large: false },
+        KeyCode::Right | KeyCode::Char('l' | '+' | '=') => Action::Step { up: true, large: false },
+        KeyCode::PageDown | KeyCode::Char('H' | '<') => Action::Step { up: false, large: true },
+        KeyCode::PageUp | KeyCode::Char('L' | '>') => Action::Step { up: true, large: true },
+        KeyCode::Enter => Action::StartTyping,
+        KeyCode::Char('A') => Action::AddRobot,
+        KeyCode::Char('D') => Action::RemoveRobot,
+        KeyCode::Char('u') => Action::Undo,
+        KeyCode::Char('U') => Action::Redo,
+        KeyCode::Char('s') => Action::Save,
+        KeyCode::Char('S') => Action::SaveAs,
+        KeyCode::Char('N') => Action::NewScenario,
+        KeyCode::Esc => Action::Cancel,
+        KeyCode::Char('q') => Action::Quit,
+        KeyCode::Char('?') => Action::ToggleHelp,
+        KeyCode::Char(' ') => Action::TogglePlay,
+        KeyCode::Char('.') => Action::StepForward,
+        KeyCode::Char(',') => Action::StepBack,
+        _ => return None,
+    };
+    Some(action)
+}
+
+fn view_action(key: KeyEvent) -> Option<Action> {
     let action = match key.code {
         KeyCode::Char('q') | KeyCode::Esc => Action::Quit,
         KeyCode::Char(' ') => Action::TogglePlay,
@@ -105,6 +187,10 @@ pub fn action_for(key: KeyEvent) -> Option<Action> {
         KeyCode::Char('+' | '=') => Action::AdjustMargin(MARGIN_STEP_MM),
         KeyCode::Char('-' | '_') => Action::AdjustMargin(-MARGIN_STEP_MM),
         KeyCode::Char('?') => Action::ToggleHelp,
+        KeyCode::Char('E') => Action::EnterEdit,
+        KeyCode::Char('u') => Action::Undo,
+        KeyCode::Char('S') => Action::SaveAs,
+        KeyCode::Char('N') => Action::NewScenario,
         _ => return None,
     };
     Some(action)

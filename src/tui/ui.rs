@@ -6,9 +6,9 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
-use crate::tui::app::{App, PlayState};
-use crate::tui::keymap::BINDINGS;
-use crate::tui::{panes, timeline, view3d};
+use crate::tui::app::{App, Mode, PlayState, Question, Typing};
+use crate::tui::keymap::{BINDINGS, EDIT_BINDINGS};
+use crate::tui::{form, panes, timeline, view3d};
 
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
@@ -34,9 +34,14 @@ impl Widget for &App {
         let side_width = if area.width >= 140 { 58 } else { 46 };
         let [view, side] = Layout::horizontal([Constraint::Min(30), Constraint::Length(side_width)]).areas(main);
         view3d::render(self, view, buf);
-        panes::render(self, side, buf);
+        if self.form_open {
+            form::render(self, side, buf);
+        } else {
+            panes::render(self, side, buf);
+        }
         timeline::render(self, strip, buf);
         render_status(self, status, buf);
+        render_prompt(self, area, buf);
         if self.show_help {
             render_help(area, buf);
         }
@@ -65,10 +70,14 @@ fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
         PlayState::Paused => format!("⏸ paused ({}/s)", app.speed()),
     };
     let figure = if app.delay_applied { "delay applied (Fig. 4.2)" } else { "as programmed (Fig. 4.1)" };
-    let mut spans = vec![
+    let mut spans = Vec::new();
+    if app.dirty() {
+        spans.push(Span::styled(" ● unsaved ", Style::default().fg(Color::Black).bg(Color::Yellow)));
+    }
+    spans.extend([
         Span::styled(format!(" t = {} of {} ", app.sample, t + delay), Style::default().add_modifier(Modifier::BOLD)),
         Span::raw(format!("(T {t} + d {delay}) │ {figure} │ {play}")),
-    ];
+    ]);
     if app.looping {
         spans.push(Span::raw(" loop"));
     }
@@ -87,9 +96,56 @@ fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     Paragraph::new(Line::from(spans)).style(Style::default().bg(Color::Black)).render(area, buf);
 }
 
+/// The prompt box for a question or a path being typed.
+fn render_prompt(app: &App, area: Rect, buf: &mut Buffer) {
+    let (title, lines): (&str, Vec<Line>) = match &app.mode {
+        Mode::Typing { purpose: Typing::SavePath, buffer } => (
+            " save as ",
+            vec![
+                Line::from(" path to save to (Enter saves, Esc cancels):"),
+                Line::from(vec![Span::raw(format!(" {buffer}")), Span::styled("█", Style::default().fg(Color::Cyan))]),
+            ],
+        ),
+        Mode::Question(Question::Overwrite { reason, .. }) => {
+            (" overwrite? ", vec![Line::from(format!(" {reason}")), Line::from(" y overwrite · n or Esc keep the file")])
+        }
+        Mode::Question(Question::QuitUnsaved) => (
+            " unsaved changes ",
+            vec![Line::from(" the scenario has unsaved changes."), Line::from(" s save and quit · d discard and quit · Esc stay")],
+        ),
+        Mode::Question(Question::NewUnsaved) => (
+            " unsaved changes ",
+            vec![Line::from(" start a new scenario and discard the unsaved changes?"), Line::from(" y discard · n or Esc keep them")],
+        ),
+        _ => return,
+    };
+    let width = 70.min(area.width);
+    let height = 4.min(area.height);
+    let rect = Rect { x: area.x + (area.width - width) / 2, y: area.y + (area.height - height) / 2, width, height };
+    Clear.render(rect, buf);
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .block(Block::bordered().title(title).border_style(Style::default().fg(Color::Yellow)))
+        .render(rect, buf);
+}
+
 fn render_help(area: Rect, buf: &mut Buffer) {
-    let height = u16::try_from(BINDINGS.len() + 4).unwrap_or(u16::MAX).min(area.height);
-    let width = 62.min(area.width);
+    let line = |b: &crate::tui::keymap::Binding| {
+        Line::from(vec![
+            Span::styled(format!(" {:<14}", b.keys), Style::default().fg(Color::Yellow).add_modifier(Modifier::BOLD)),
+            Span::raw(b.description),
+        ])
+    };
+    let view: Vec<Line> = BINDINGS.iter().map(line).collect();
+    let mut edit: Vec<Line> = vec![Line::from(Span::styled(" in the edit form (E):", Style::default().add_modifier(Modifier::BOLD)))];
+    edit.extend(EDIT_BINDINGS.iter().map(line));
+    edit.push(Line::from(""));
+    edit.push(Line::from(Span::styled(" any key closes this help", Style::default().fg(Color::DarkGray))));
+    // Two columns where they fit, so the whole list shows on a 40-row terminal.
+    let two_columns = area.width >= 124;
+    let (width, rows) = if two_columns { (124, view.len().max(edit.len())) } else { (66, view.len() + edit.len()) };
+    let height = u16::try_from(rows + 2).unwrap_or(u16::MAX).min(area.height);
+    let width = width.min(area.width);
     let rect = Rect {
         x: area.x + (area.width - width) / 2,
         y: area.y + (area.height - height) / 2,
@@ -97,16 +153,16 @@ fn render_help(area: Rect, buf: &mut Buffer) {
         height,
     };
     Clear.render(rect, buf);
-    let mut lines: Vec<Line> = BINDINGS
-        .iter()
-        .map(|b| {
-            Line::from(vec![
-                Span::styled(format!(" {:<10}", b.keys), Style::default().fg(Color::Yellow).add_modifier(Modifier::BOLD)),
-                Span::raw(b.description),
-            ])
-        })
-        .collect();
-    lines.push(Line::from(""));
-    lines.push(Line::from(Span::styled(" any key closes this help", Style::default().fg(Color::DarkGray))));
-    Paragraph::new(lines).block(Block::bordered().title(" keys ")).render(rect, buf);
+    let block = Block::bordered().title(" keys ");
+    let inner = block.inner(rect);
+    block.render(rect, buf);
+    if two_columns {
+        let [left, right] = Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)]).areas(inner);
+        Paragraph::new(view).render(left, buf);
+        Paragraph::new(edit).render(right, buf);
+    } else {
+        let mut all = view;
+        all.extend(edit);
+        Paragraph::new(all).render(inner, buf);
+    }
 }

@@ -1,0 +1,417 @@
+//! Editing a scenario through `App::update`, and saving it without ever losing the user's work.
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::{Path, PathBuf};
+
+use workcell::edit::{Editor, FieldId};
+use workcell::scenario::Scenario;
+use workcell::tui::app::{Mode, Question, Typing};
+use workcell::tui::text_render::{buffer_to_text, render_buffer};
+use workcell::tui::{Action, App};
+
+/// A fresh folder under the target directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("editing-{name}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        Self(dir)
+    }
+    fn copy_in(&self, from: &str) -> PathBuf {
+        let src = Path::new(env!("CARGO_MANIFEST_DIR")).join(from);
+        let dst = self.0.join(src.file_name().unwrap());
+        std::fs::copy(&src, &dst).unwrap();
+        dst
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::process::Command::new("chattr").arg("-i").arg(&self.0).output();
+        let _ = set_mode(&self.0, 0o755);
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+#[cfg(unix)]
+fn set_mode(p: &Path, mode: u32) -> std::io::Result<()> {
+    use std::os::unix::fs::PermissionsExt;
+    std::fs::set_permissions(p, std::fs::Permissions::from_mode(mode))
+}
+
+fn app_on(path: &Path) -> App {
+    App::with_editor(Editor::open(path).unwrap())
+}
+
+fn select(app: &mut App, id: FieldId) {
+    let fields = app.editor.as_ref().unwrap().fields();
+    app.selected = fields.iter().position(|f| f.id == id).unwrap_or_else(|| panic!("no field {id:?}"));
+}
+
+/// Types `text` into the selected field and presses Enter.
+fn type_value(app: &mut App, text: &str) {
+    app.update(Action::StartTyping);
+    for _ in 0..64 {
+        app.update(Action::Backspace);
+    }
+    for c in text.chars() {
+        app.update(Action::TypeChar(c));
+    }
+    app.update(Action::Confirm);
+}
+
+fn text_of(app: &App) -> String {
+    app.editor.as_ref().unwrap().text()
+}
+
+#[test]
+fn round_trip_edit_save_reload_equals_the_edited_scenario() {
+    let dir = TempDir::new("round-trip");
+    let path = dir.copy_in("configs/paper/table1.toml");
+    let mut app = app_on(&path);
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::Margin);
+    app.update(Action::Step { up: true, large: false });
+    select(&mut app, FieldId::Base(1, 1));
+    app.update(Action::Step { up: true, large: true });
+    select(&mut app, FieldId::To(0, 2));
+    type_value(&mut app, "100");
+    select(&mut app, FieldId::RobotName(1));
+    type_value(&mut app, "right arm");
+    assert!(app.dirty());
+    assert_eq!(app.scenario.margin_mm, 110.0);
+    assert_eq!(app.scenario.robots[1].base_mm.y, 850.0);
+    app.update(Action::Save);
+    assert!(!app.dirty(), "{:?}", app.message);
+    let reloaded = Scenario::load(&path).unwrap();
+    assert_eq!(reloaded, app.scenario);
+    assert_eq!(reloaded.robots[1].name, "right arm");
+    assert_eq!(reloaded.robots[0].motion.end_deg()[2], 100.0);
+}
+
+#[test]
+fn every_comment_survives_an_edit_and_a_save() {
+    let dir = TempDir::new("comments");
+    let path = dir.copy_in("tests/editing/commented.toml");
+    let original = std::fs::read_to_string(&path).unwrap();
+    let mut app = app_on(&path);
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::Samples);
+    app.update(Action::Step { up: true, large: true });
+    select(&mut app, FieldId::Base(0, 1));
+    app.update(Action::Step { up: false, large: false });
+    select(&mut app, FieldId::From(0, 0));
+    type_value(&mut app, "80");
+    app.update(Action::Save);
+    let saved = std::fs::read_to_string(&path).unwrap();
+    for line in original.lines() {
+        if let Some(i) = line.find('#') {
+            assert!(saved.contains(&line[i..]), "comment lost: {}\n--- saved ---\n{saved}", &line[i..]);
+        }
+    }
+    assert!(saved.contains("samples = 30              # T"), "{saved}");
+    assert!(saved.contains("base_mm = [0.0, -810.0, 0.0]   # where it stands"), "{saved}");
+    assert!(saved.contains("from_deg = [80.0, -90.0, 90.0"), "{saved}");
+    // Untouched lines are byte for byte the same, in the same order.
+    let changed: Vec<(&str, &str)> = original.lines().zip(saved.lines()).filter(|(a, b)| a != b).collect();
+    assert_eq!(changed.len(), 3, "{changed:#?}");
+}
+
+#[test]
+fn refused_input_leaves_the_state_unchanged() {
+    let dir = TempDir::new("refused");
+    let path = dir.copy_in("configs/paper/table1.toml");
+    let mut app = app_on(&path);
+    app.update(Action::EnterEdit);
+    let before = text_of(&app);
+    let cases: &[(FieldId, &str, &str)] = &[
+        (FieldId::Margin, "abc", "is not a number"),
+        (FieldId::Margin, "NaN", "finite"),
+        (FieldId::Margin, "inf", "finite"),
+        (FieldId::Margin, "-5", "out of range"),
+        (FieldId::Samples, "0", "out of range"),
+        (FieldId::Samples, "2.5", "whole number"),
+        (FieldId::DelayedRobot, "3", "out of range"),
+        (FieldId::RobotModel(0), "no-such-model", "unknown model"),
+        (FieldId::RobotModel(0), "missing/arm.toml", "does not exist"),
+        (FieldId::RobotName(1), "robot 1", "duplicate robot name"),
+        (FieldId::MotionKind(0), "samples nowhere.csv", "does not exist"),
+        (FieldId::MotionKind(0), "spline", "'cubic', 'polynomial' or 'samples FILE'"),
+    ];
+    for (id, text, expected) in cases {
+        select(&mut app, *id);
+        type_value(&mut app, text);
+        let message = app.message.clone().unwrap_or_default();
+        assert!(message.contains(expected), "{id:?} = '{text}': message was '{message}'");
+        assert!(matches!(app.mode, Mode::Typing { .. }), "the typed text stays so it can be corrected");
+        app.update(Action::Cancel);
+        assert_eq!(text_of(&app), before, "{id:?} = '{text}' changed the document");
+        assert!(!app.dirty());
+    }
+    assert_eq!(app.editor.as_ref().unwrap().history(), (0, 0));
+}
+
+#[test]
+fn undo_and_redo_restore_the_exact_earlier_states_over_150_steps() {
+    let mut app = App::with_editor(Editor::builtin().unwrap());
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::Base(1, 0));
+    let mut states = vec![(text_of(&app), app.scenario.clone())];
+    for i in 0..150 {
+        app.update(Action::Step { up: i % 3 != 0, large: false });
+        states.push((text_of(&app), app.scenario.clone()));
+    }
+    assert_eq!(app.editor.as_ref().unwrap().history().0, 150);
+    for (text, scenario) in states.iter().rev().skip(1) {
+        app.update(Action::Undo);
+        assert_eq!(&text_of(&app), text);
+        assert_eq!(&app.scenario, scenario);
+    }
+    app.update(Action::Undo);
+    assert_eq!(app.message.as_deref(), Some("nothing to undo"));
+    for (text, scenario) in states.iter().skip(1) {
+        app.update(Action::Redo);
+        assert_eq!(&text_of(&app), text);
+        assert_eq!(&app.scenario, scenario);
+    }
+}
+
+#[test]
+fn a_failed_write_keeps_the_original_and_the_edits() {
+    let dir = TempDir::new("read-only");
+    let path = dir.copy_in("configs/paper/table1.toml");
+    let original = std::fs::read(&path).unwrap();
+    let mut app = app_on(&path);
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::Margin);
+    app.update(Action::Step { up: true, large: true });
+    let edited = text_of(&app);
+
+    // A read-only folder. Root ignores permission bits, so there the folder is also made
+    // immutable; where neither holds, the test says so instead of passing silently.
+    set_mode(&dir.0, 0o555).unwrap();
+    let probe = dir.0.join("probe");
+    if std::fs::write(&probe, b"x").is_ok() {
+        let _ = std::fs::remove_file(&probe);
+        let ok = std::process::Command::new("chattr").arg("+i").arg(&dir.0).status().is_ok_and(|s| s.success());
+        if !ok || std::fs::write(&probe, b"x").is_ok() {
+            let _ = std::fs::remove_file(&probe);
+            eprintln!("a_failed_write_keeps_the_original_and_the_edits: cannot make a read-only folder here");
+            return;
+        }
+    }
+    app.update(Action::Save);
+    let message = app.message.clone().unwrap_or_default();
+    assert!(message.contains("could not save") && message.contains("edits are kept"), "{message}");
+    assert_eq!(std::fs::read(&path).unwrap(), original, "the original is intact");
+    assert_eq!(text_of(&app), edited, "the edits are still in memory");
+    assert!(app.dirty());
+    let leftovers: Vec<_> = std::fs::read_dir(&dir.0).unwrap().filter_map(Result::ok).map(|e| e.file_name()).collect();
+    assert_eq!(leftovers.len(), 1, "no temporary file is left behind: {leftovers:?}");
+}
+
+#[test]
+fn writing_onto_a_folder_fails_cleanly() {
+    let dir = TempDir::new("onto-folder");
+    let target = dir.0.join("a-folder");
+    std::fs::create_dir_all(target.join("inside")).unwrap();
+    let err = workcell::edit::write_atomically(&target, "x").unwrap_err();
+    assert!(err.to_string().contains("could not save"), "{err}");
+    assert!(target.join("inside").is_dir());
+    assert_eq!(std::fs::read_dir(&dir.0).unwrap().count(), 1, "temporary file removed");
+}
+
+#[test]
+fn a_file_changed_on_disk_is_not_overwritten_without_asking() {
+    let dir = TempDir::new("changed");
+    let path = dir.copy_in("configs/paper/table1.toml");
+    let mut app = app_on(&path);
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::Margin);
+    app.update(Action::Step { up: true, large: false });
+    let theirs = std::fs::read_to_string(&path).unwrap().replace("margin_mm = 100.0", "margin_mm = 42.0");
+    std::fs::write(&path, &theirs).unwrap();
+    app.update(Action::Save);
+    assert!(matches!(&app.mode, Mode::Question(Question::Overwrite { .. })), "{:?}", app.mode);
+    app.update(Action::Answer('n'));
+    assert_eq!(std::fs::read_to_string(&path).unwrap(), theirs, "kept the other change");
+    assert!(app.dirty());
+    app.update(Action::Save);
+    app.update(Action::Answer('y'));
+    assert_eq!(Scenario::load(&path).unwrap().margin_mm, 110.0);
+    assert!(!app.dirty());
+}
+
+#[test]
+fn quitting_with_unsaved_changes_asks_first() {
+    let dir = TempDir::new("quit");
+    let path = dir.copy_in("configs/paper/table1.toml");
+    let mut app = app_on(&path);
+    app.update(Action::AdjustMargin(10.0));
+    app.update(Action::Quit);
+    assert_eq!(app.mode, Mode::Question(Question::QuitUnsaved));
+    assert!(!app.should_quit);
+    app.update(Action::Cancel);
+    assert!(!app.should_quit && app.dirty());
+    app.update(Action::Quit);
+    app.update(Action::Answer('s'));
+    assert!(app.should_quit, "saved, then quit");
+    assert_eq!(Scenario::load(&path).unwrap().margin_mm, 110.0);
+
+    let mut app = app_on(&path);
+    app.update(Action::AdjustMargin(10.0));
+    app.update(Action::Quit);
+    app.update(Action::Answer('d'));
+    assert!(app.should_quit);
+    assert_eq!(Scenario::load(&path).unwrap().margin_mm, 110.0, "discarded");
+}
+
+#[test]
+fn the_builtin_scenario_asks_for_a_path_and_refuses_to_overwrite_silently() {
+    let dir = TempDir::new("save-as");
+    let mut app = App::with_editor(Editor::builtin().unwrap());
+    app.update(Action::AdjustMargin(-10.0));
+    app.update(Action::Save);
+    assert!(matches!(app.mode, Mode::Typing { purpose: Typing::SavePath, .. }));
+    for _ in 0..64 {
+        app.update(Action::Backspace);
+    }
+    let target = dir.0.join("mine.toml");
+    for c in target.display().to_string().chars() {
+        app.update(Action::TypeChar(c));
+    }
+    app.update(Action::Confirm);
+    assert!(!app.dirty(), "{:?}", app.message);
+    assert_eq!(Scenario::load(&target).unwrap(), app.scenario);
+    // Save as onto an existing other file asks first.
+    let other = dir.0.join("other.toml");
+    std::fs::write(&other, "keep me").unwrap();
+    app.update(Action::SaveAs);
+    for _ in 0..256 {
+        app.update(Action::Backspace);
+    }
+    for c in other.display().to_string().chars() {
+        app.update(Action::TypeChar(c));
+    }
+    app.update(Action::Confirm);
+    assert!(matches!(app.mode, Mode::Question(Question::Overwrite { .. })));
+    app.update(Action::Answer('n'));
+    assert_eq!(std::fs::read_to_string(&other).unwrap(), "keep me");
+}
+
+#[test]
+fn robots_are_added_as_copies_and_never_removed_below_two() {
+    let mut app = App::with_editor(Editor::builtin().unwrap());
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::Yaw(1));
+    app.update(Action::AddRobot);
+    assert_eq!(app.scenario.robots.len(), 3, "{:?}", app.message);
+    let (a, b) = (&app.scenario.robots[1], &app.scenario.robots[2]);
+    assert_eq!(b.name, "robot 3");
+    assert_eq!(b.motion, a.motion);
+    assert_eq!(b.base_mm.y - a.base_mm.y, 1500.0);
+    assert!(app.planned.as_ref().is_some(), "replanned");
+    select(&mut app, FieldId::RobotName(2));
+    app.update(Action::RemoveRobot);
+    assert_eq!(app.scenario.robots.len(), 2);
+    app.update(Action::RemoveRobot);
+    assert_eq!(app.scenario.robots.len(), 2);
+    assert!(app.message.as_deref().unwrap_or("").contains("at least two robots"));
+}
+
+#[test]
+fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
+    let dir = TempDir::new("kind");
+    let path = dir.copy_in("configs/paper/table1.toml");
+    let mut app = app_on(&path);
+    let before = app.scenario.robots[0].motion.clone();
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::MotionKind(0));
+    app.update(Action::Step { up: true, large: false });
+    let after = &app.scenario.robots[0].motion;
+    assert_eq!(after.kind_name(), "polynomial");
+    for s in 0..=50 {
+        for j in 0..6 {
+            assert!((after.pose_deg(s)[j] - before.pose_deg(s)[j]).abs() < 1e-9);
+        }
+    }
+    app.update(Action::Step { up: true, large: false });
+    assert_eq!(app.scenario.robots[0].motion, before);
+}
+
+#[test]
+fn a_new_scenario_from_the_template_asks_before_discarding() {
+    let mut app = App::with_editor(Editor::builtin().unwrap());
+    app.update(Action::AdjustMargin(10.0));
+    app.update(Action::NewScenario);
+    assert_eq!(app.mode, Mode::Question(Question::NewUnsaved));
+    app.update(Action::Answer('n'));
+    assert_eq!(app.scenario.margin_mm, 110.0);
+    app.update(Action::NewScenario);
+    app.update(Action::Answer('y'));
+    assert_eq!(app.scenario.name, "new work cell");
+    assert!(app.editor.as_ref().unwrap().path().is_none());
+}
+
+#[test]
+fn workcell_new_writes_the_template_and_refuses_to_overwrite() {
+    let dir = TempDir::new("new");
+    let target = dir.0.join("cell.toml");
+    let bin = env!("CARGO_BIN_EXE_workcell");
+    let out = std::process::Command::new(bin).arg("new").arg(&target).output().unwrap();
+    assert!(out.status.success());
+    assert_eq!(Scenario::load(&target).unwrap().name, "new work cell");
+    std::fs::write(&target, "mine").unwrap();
+    let out = std::process::Command::new(bin).arg("new").arg(&target).output().unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("already exists"));
+    assert_eq!(std::fs::read_to_string(&target).unwrap(), "mine");
+}
+
+mod snapshots {
+    use super::*;
+
+    fn screen(app: &App) -> String {
+        buffer_to_text(&render_buffer(app, 120, 40))
+    }
+
+    #[test]
+    fn edit_form_with_a_changed_margin() {
+        let mut app = App::with_editor(Editor::builtin().unwrap());
+        app.update(Action::EnterEdit);
+        select(&mut app, FieldId::Margin);
+        app.update(Action::Step { up: true, large: true });
+        let s = screen(&app);
+        assert!(s.contains("● unsaved"));
+        insta::assert_snapshot!(s);
+    }
+
+    #[test]
+    fn refused_value_says_why() {
+        let mut app = App::with_editor(Editor::builtin().unwrap());
+        app.update(Action::EnterEdit);
+        select(&mut app, FieldId::Margin);
+        type_value(&mut app, "-5");
+        let s = screen(&app);
+        assert!(s.contains("out of range"));
+        insta::assert_snapshot!(s);
+    }
+
+    #[test]
+    fn save_prompt_for_the_builtin_scenario() {
+        let mut app = App::with_editor(Editor::builtin().unwrap());
+        app.update(Action::AdjustMargin(10.0));
+        app.update(Action::Save);
+        insta::assert_snapshot!(screen(&app));
+    }
+
+    #[test]
+    fn unsaved_changes_quit_prompt() {
+        let mut app = App::with_editor(Editor::builtin().unwrap());
+        app.update(Action::AdjustMargin(10.0));
+        app.update(Action::Quit);
+        insta::assert_snapshot!(screen(&app));
+    }
+}
