@@ -68,5 +68,32 @@ t send-keys -t "$session" '+'
 wait_for "margin 110 mm"
 
 t send-keys -t "$session" 'q'
+wait_for "unsaved changes"
+t send-keys -t "$session" 'd'
+wait_for "exit status 0"
+t kill-session -t "$session" 2>/dev/null || true
+
+# An edit-and-save session on a copy of a scenario file.
+dir=$(mktemp -d)
+trap 'cleanup; rm -rf "$dir"' EXIT
+here=$(cd "$(dirname "$0")/.." && pwd)
+cp "$here/configs/paper/table1.toml" "$dir/cell.toml"
+t new-session -d -s "$session" -x 160 -y 50 "$bin $dir/cell.toml; echo \"exit status \$?\"; sleep 5" || fail "cannot start tmux"
+wait_for "paper table 1"
+t send-keys -t "$session" 'E'
+wait_for "edit: $dir/cell.toml"
+t send-keys -t "$session" 'j' 'j'
+t send-keys -t "$session" 'l'
+wait_for "● unsaved"
+t send-keys -t "$session" 'Enter'
+wait_for "new value:"
+t send-keys -t "$session" 'BSpace' 'BSpace' 'BSpace' 'BSpace' 'BSpace' 'x' 'Enter'
+wait_for "'x' is not a number"
+t send-keys -t "$session" 'Escape'
+t send-keys -t "$session" 's'
+wait_for "saved $dir/cell.toml"
+grep -q '^margin_mm = 110.0' "$dir/cell.toml" || fail "the saved file does not hold the new margin"
+grep -q '^# The paper' "$dir/cell.toml" || fail "the saved file lost its header comment"
+t send-keys -t "$session" 'Escape' 'q'
 wait_for "exit status 0"
 echo "tmux_smoke: ok"
