@@ -85,9 +85,9 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     let text = match cli.command {
         None => return open_terminal(cli.file.as_deref(), cli.marker),
         Some(Command::Run { file, marker }) => return open_terminal(file.as_deref(), marker),
-        Some(Command::Render { file, sample, delay, size, view, marker, wireframe, volumes, help_overlay, ansi, overrides }) => {
+        Some(Command::Render { file, sample, delay, size, view, marker, wireframe, volumes, help_overlay, show, ansi, overrides }) => {
             let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
-            let options = render::RenderOptions { sample, delay, size, view, marker, wireframe, volumes, help_overlay, ansi };
+            let options = render::RenderOptions { sample, delay, size, view, marker, wireframe, volumes, help_overlay, show, ansi };
             render::render(scenario, &options)
         }
         Some(Command::Plan {

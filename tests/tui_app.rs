@@ -249,6 +249,7 @@ mod snapshots {
             wireframe: false,
             volumes: false,
             help_overlay: false,
+            show: workcell::tui::app::MainView::Scene,
             ansi: false,
         }
     }
@@ -329,6 +330,14 @@ mod snapshots {
         app.update(Action::ToggleProjection);
         assert_eq!(app.camera.azimuth_deg, Camera::preset(ViewPreset::Phi30).azimuth_deg + 20.0);
         insta::assert_snapshot!(text(&app, 120, 40));
+    }
+
+    #[test]
+    fn sweep_chart_of_simulation_1_with_the_plus_45_reading() {
+        let app = app_for(paper("sim1-theta2-plus45.toml"), &RenderOptions { show: workcell::tui::app::MainView::Sweep, ..options() });
+        let screen = text(&app, 120, 40);
+        assert!(screen.contains("collision-free without delay from 1800 mm"), "{screen}");
+        insta::assert_snapshot!(screen);
     }
 
     #[test]

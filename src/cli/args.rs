@@ -96,6 +96,9 @@ pub enum Command {
         /// Show the help overlay.
         #[arg(long)]
         help_overlay: bool,
+        /// What the main area shows: the 3-D scene, or the sweep chart.
+        #[arg(long, value_enum, default_value_t = crate::tui::app::MainView::Scene)]
+        show: crate::tui::app::MainView,
         /// Keep colours, as ANSI escape codes.
         #[arg(long)]
         ansi: bool,

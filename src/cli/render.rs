@@ -2,7 +2,7 @@
 
 use crate::projection::{Camera, ViewPreset};
 use crate::scenario::Scenario;
-use crate::tui::app::{Found, MarkerKind};
+use crate::tui::app::{Found, MainView, MarkerKind};
 use crate::tui::text_render::{buffer_to_ansi, buffer_to_text, render_buffer};
 use crate::tui::{App, SearchKind};
 
@@ -25,6 +25,8 @@ pub struct RenderOptions {
     pub volumes: bool,
     /// Show the help overlay.
     pub help_overlay: bool,
+    /// The main area's view.
+    pub show: MainView,
     /// ANSI colours.
     pub ansi: bool,
 }
@@ -45,6 +47,9 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
         app.delay_applied = true;
     }
     app.sample = o.sample.min(app.horizon());
+    if o.show != MainView::Scene {
+        app.update(crate::tui::Action::ToggleSweepView);
+    }
     app
 }
 

@@ -100,6 +100,18 @@ pub fn plan_cost(scenario: &Scenario) -> usize {
     horizon.saturating_mul(scenario.max_delay + 1).saturating_mul(pairs).saturating_mul(n)
 }
 
+/// What the main area shows.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum MainView {
+    /// The 3-D view of the cell.
+    Scene,
+    /// Delay against base distance.
+    Sweep,
+}
+
+/// Base distances the sweep chart covers, mm: the paper's Fig. 4.3 range.
+pub const SWEEP_RANGE_MM: (f64, f64, f64) = (1000.0, 2200.0, 100.0);
+
 /// What the user is doing.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub enum Mode {
@@ -156,6 +168,10 @@ pub struct App {
     pub form_open: bool,
     /// The selected form field.
     pub selected: usize,
+    /// What the main area shows.
+    pub main_view: MainView,
+    /// The sweep for the chart, computed when the chart is shown (None until then).
+    pub sweep: Option<Result<Vec<crate::sweep::SweepRow>, String>>,
     /// Quit once the pending save succeeds.
     pub quit_after_save: bool,
     /// The current plan; None while one is computed in the background.
@@ -202,6 +218,8 @@ impl App {
             mode: Mode::View,
             form_open: false,
             selected: 0,
+            main_view: MainView::Scene,
+            sweep: None,
             quit_after_save: false,
             planned: None,
             pending: None,
@@ -311,8 +329,21 @@ impl App {
         }
     }
 
+    /// Computes the sweep chart's rows for the current scenario.
+    fn compute_sweep(&mut self) {
+        let (from, to, step) = SWEEP_RANGE_MM;
+        let result = crate::sweep::distances(from, to, step)
+            .and_then(|d| crate::sweep::sweep(&self.scenario, &d))
+            .map_err(|e| e.to_string());
+        self.sweep = Some(result);
+    }
+
     /// Installs a finished plan; the found delay becomes the exact minimum.
     fn install(&mut self, planned: Planned) {
+        self.sweep = None;
+        if self.main_view == MainView::Sweep {
+            self.compute_sweep();
+        }
         let exact = &planned.plan.exact;
         self.found = Some(Found {
             kind: SearchKind::Exact,
@@ -434,6 +465,16 @@ impl App {
                 }
             }
             Action::ToggleHelp => self.show_help = true,
+            Action::ToggleSweepView => {
+                if self.main_view == MainView::Sweep {
+                    self.main_view = MainView::Scene;
+                } else {
+                    self.main_view = MainView::Sweep;
+                    if self.sweep.is_none() {
+                        self.compute_sweep();
+                    }
+                }
+            }
             // Editing actions are handled by `update_editing`; outside their modes they do nothing.
             _ => {}
         }

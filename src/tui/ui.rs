@@ -6,9 +6,9 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
-use crate::tui::app::{App, Mode, PlayState, Question, Typing};
+use crate::tui::app::{App, MainView, Mode, PlayState, Question, Typing};
 use crate::tui::keymap::{BINDINGS, EDIT_BINDINGS};
-use crate::tui::{form, panes, timeline, view3d};
+use crate::tui::{form, panes, sweep_view, timeline, view3d};
 
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
@@ -33,7 +33,10 @@ impl Widget for &App {
             Layout::vertical([Constraint::Min(10), Constraint::Length(5), Constraint::Length(1)]).areas(area);
         let side_width = if area.width >= 140 { 58 } else { 46 };
         let [view, side] = Layout::horizontal([Constraint::Min(30), Constraint::Length(side_width)]).areas(main);
-        view3d::render(self, view, buf);
+        match self.main_view {
+            MainView::Scene => view3d::render(self, view, buf),
+            MainView::Sweep => sweep_view::render(self, view, buf),
+        }
         if self.form_open {
             form::render(self, side, buf);
         } else {
