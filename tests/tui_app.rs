@@ -33,7 +33,7 @@ fn fingerprint(app: &App) -> String {
         (app.sample, app.delay_applied, app.found, app.play, app.speed_index, app.looping),
         (app.camera, app.hidden_lines, app.show_volumes, app.show_help, &app.message, app.should_quit),
         (app.scenario.margin_mm, app.scenario.delayed_robot, &app.mode, app.selected, app.dirty(), app.scenario.robots.len()),
-        app.editor.as_ref().map(Editor::text),
+        (app.editor.as_ref().map(Editor::text), app.main_view),
     )
 }
 
@@ -43,7 +43,8 @@ fn key_map_table() {
         (press(KeyCode::Char('q')), Some(Action::Quit)),
         (press(KeyCode::Esc), Some(Action::Quit)),
         (KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), Some(Action::Quit)),
-        (press(KeyCode::Char('c')), None),
+        (press(KeyCode::Char('c')), Some(Action::ToggleSweepView)),
+        (press(KeyCode::Char('y')), None),
         (press(KeyCode::Char(' ')), Some(Action::TogglePlay)),
         (press(KeyCode::Right), Some(Action::StepForward)),
         (press(KeyCode::Char('.')), Some(Action::StepForward)),
