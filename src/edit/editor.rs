@@ -416,7 +416,7 @@ impl Editor {
             copy.insert("base_mm", Item::Value(Value::Array(base_array)));
             // The copy's tables keep the original's document positions; move them past every
             // existing table so the copy is written after the last robot, not inside it.
-            let last = robots.iter().filter_map(|t| max_position(t)).max().unwrap_or(0);
+            let last = robots.iter().filter_map(max_position).max().unwrap_or(0);
             let by = last + 1 - copy.position().unwrap_or(0);
             shift_positions(&mut copy, by);
             robots.push(copy);

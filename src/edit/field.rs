@@ -1,6 +1,5 @@
 //! Every editable field of a scenario, with its unit, steps and place in the file.
 
-use crate::model::JOINTS;
 use crate::motion::Motion;
 use crate::scenario::Scenario;
 
@@ -139,11 +138,11 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
         out.push(row(FieldId::MotionKind(r), format!("{p}motion"), robot.motion.kind_name().into(), FieldKind::Choice));
         match &robot.motion {
             Motion::Cubic { from_deg, to_deg, .. } => {
-                for j in 0..JOINTS {
-                    out.push(row(FieldId::From(r, j), format!("{p}from θ{}", j + 1), num(from_deg[j]), ANGLE));
+                for (j, v) in from_deg.iter().enumerate() {
+                    out.push(row(FieldId::From(r, j), format!("{p}from θ{}", j + 1), num(*v), ANGLE));
                 }
-                for j in 0..JOINTS {
-                    out.push(row(FieldId::To(r, j), format!("{p}to θ{}", j + 1), num(to_deg[j]), ANGLE));
+                for (j, v) in to_deg.iter().enumerate() {
+                    out.push(row(FieldId::To(r, j), format!("{p}to θ{}", j + 1), num(*v), ANGLE));
                 }
             }
             Motion::Polynomial { coefficients, .. } => {

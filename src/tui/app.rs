@@ -392,17 +392,16 @@ impl App {
                     self.should_quit = true;
                 }
             }
-            Action::Tick => {
-                if self.play == PlayState::Playing {
-                    if self.sample < horizon {
-                        self.sample += 1;
-                    } else if self.looping {
-                        self.sample = 0;
-                    } else {
-                        self.play = PlayState::Paused;
-                    }
+            Action::Tick if self.play == PlayState::Playing => {
+                if self.sample < horizon {
+                    self.sample += 1;
+                } else if self.looping {
+                    self.sample = 0;
+                } else {
+                    self.play = PlayState::Paused;
                 }
             }
+            Action::Tick => {}
             Action::TogglePlay => {
                 self.play = match self.play {
                     PlayState::Playing => PlayState::Paused,
@@ -530,10 +529,10 @@ impl App {
     fn update_editing(&mut self, action: Action) -> bool {
         match (&self.mode, action) {
             (Mode::Typing { .. }, Action::TypeChar(c)) => {
-                if let Mode::Typing { buffer, .. } = &mut self.mode {
-                    if buffer.chars().count() < 4096 {
-                        buffer.push(c);
-                    }
+                if let Mode::Typing { buffer, .. } = &mut self.mode
+                    && buffer.chars().count() < 4096
+                {
+                    buffer.push(c);
                 }
             }
             (Mode::Typing { .. }, Action::Backspace) => {

@@ -1,0 +1,489 @@
+//! The `workcell` binary's headless commands: plan, distances, sweep, check and programme.
+//!
+//! Expected numbers are PAPER.md §5's; the JSON keys are those the README documents.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::{Value, json};
+
+fn config(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs/paper")
+        .join(name)
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_workcell"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+/// Runs a command that must succeed and returns its stdout.
+fn stdout(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(
+        out.status.success(),
+        "workcell {args:?} failed: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(out.stderr.is_empty(), "workcell {args:?} wrote to stderr");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+fn json_of(args: &[&str]) -> Value {
+    let text = stdout(args);
+    serde_json::from_str(&text).unwrap_or_else(|e| panic!("not JSON ({e}): {text}"))
+}
+
+/// Runs a command that must fail with status 2 and one line on stderr; returns that line.
+fn fails_with_2(args: &[&str]) -> String {
+    let out = run(args);
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "workcell {args:?}: {stderr}");
+    assert!(out.stdout.is_empty(), "workcell {args:?} printed to stdout");
+    assert_eq!(stderr.lines().count(), 1, "one line on stderr: {stderr:?}");
+    assert!(stderr.starts_with("error: "), "{stderr}");
+    stderr
+}
+
+fn path(name: &str) -> String {
+    config(name).to_str().unwrap().to_string()
+}
+
+// ---------------------------------------------------------------------------------------------
+// plan
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn plan_json_of_table1_bases_1700() {
+    let v = json_of(&["plan", &path("table1-bases-1700.toml"), "--json"]);
+    assert_eq!(
+        v["scenario"],
+        "paper table 1 (bases 1700 mm apart, assumed)"
+    );
+    assert_eq!(v["samples"], 50);
+    assert_eq!(v["margin_mm"], 100.0);
+    assert_eq!(v["delayed_robot"], 2, "1-based");
+    assert_eq!(v["max_delay"], 150);
+    assert_eq!(v["collision_free_at_zero_delay"], false);
+    let clearance = v["min_clearance_mm"].as_f64().unwrap();
+    assert!(clearance < 0.0, "it collides as programmed: {clearance}");
+    assert_eq!(v["blind"], json!({ "delay": 17, "checks": 17 }));
+    assert_eq!(v["heuristic"]["delay"], 17);
+    assert_eq!(v["heuristic"]["checks"], 5);
+    assert_eq!(
+        v["heuristic"]["trace"],
+        json!([
+            [25, false],
+            [13, true],
+            [19, false],
+            [16, true],
+            [17, false]
+        ])
+    );
+    assert_eq!(
+        v["exact"],
+        json!({ "delay": 17, "free_delays": [[17, 150]] })
+    );
+    let others = v["other_robots"].as_array().unwrap();
+    assert_eq!(others.len(), 1);
+    assert_eq!(others[0]["delayed_robot"], 1);
+    assert_eq!(others[0]["delay"], 17);
+    assert_eq!(v["no_delay_reason"], Value::Null);
+    assert_eq!(v["heuristic_reliable"], true);
+    // θ1 = ±180 is outside the ±160 range: warned about, not refused.
+    assert!(!v["warnings"].as_array().unwrap().is_empty());
+}
+
+#[test]
+fn plan_json_min_clearance_agrees_with_distances() {
+    // The plan's minimum clearance at zero delay is the smallest per-sample clearance.
+    let file = path("table1-bases-1700.toml");
+    let plan = json_of(&["plan", &file, "--json"]);
+    let distances = json_of(&["distances", &file, "--json"]);
+    let min = distances["samples"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s["clearance_mm"].as_f64().unwrap())
+        .fold(f64::INFINITY, f64::min);
+    let reported = plan["min_clearance_mm"].as_f64().unwrap();
+    assert!((min - reported).abs() < 1e-5, "{min} vs {reported}");
+    let worst = &plan["worst_at_zero_delay"];
+    let k = usize::try_from(worst["k"].as_u64().unwrap()).unwrap();
+    let at_k = distances["samples"][k]["clearance_mm"].as_f64().unwrap();
+    assert!((at_k - reported).abs() < 1e-5);
+}
+
+#[test]
+fn plan_delayed_robot_flag_switches_the_robot() {
+    // Table 2, literal reading: 15 with robot 2 delayed, 10 with robot 1 (PAPER.md §5).
+    let file = path("table2.toml");
+    let default = json_of(&["plan", &file, "--json"]);
+    assert_eq!(default["delayed_robot"], 2);
+    assert_eq!(default["exact"]["delay"], 15);
+    assert_eq!(default["blind"]["delay"], 15);
+    assert_eq!(default["other_robots"][0]["delayed_robot"], 1);
+    assert_eq!(default["other_robots"][0]["delay"], 10);
+    for flag in ["1", "robot 1"] {
+        let one = json_of(&["plan", &file, "--json", "--delayed-robot", flag]);
+        assert_eq!(one["delayed_robot"], 1, "--delayed-robot {flag}");
+        assert_eq!(one["exact"]["delay"], 10);
+        assert_eq!(one["blind"], json!({ "delay": 10, "checks": 10 }));
+        assert_eq!(one["other_robots"][0]["delayed_robot"], 2);
+        assert_eq!(one["other_robots"][0]["delay"], 15);
+    }
+    let bad = fails_with_2(&["plan", &file, "--delayed-robot", "3"]);
+    assert!(bad.contains("--delayed-robot '3'"), "{bad}");
+    fails_with_2(&["plan", &file, "--delayed-robot", "robot 9"]);
+}
+
+#[test]
+fn plan_margin_flag_changes_the_delay_monotonically() {
+    // A smaller margin only removes collisions, so the minimal delay cannot grow; a margin of
+    // 10 m makes every sample collide, so no delay works.
+    let file = path("table1-bases-1700.toml");
+    let delay = |margin: &str| {
+        let v = json_of(&["plan", &file, "--json", "--margin-mm", margin]);
+        assert_eq!(v["margin_mm"], margin.parse::<f64>().unwrap());
+        assert_eq!(v["blind"]["delay"], v["exact"]["delay"]);
+        v["exact"]["delay"].as_u64()
+    };
+    let zero = delay("0").unwrap();
+    let fifty = delay("50").unwrap();
+    let hundred = delay("100").unwrap();
+    let one_fifty = delay("150").unwrap();
+    assert_eq!(hundred, 17);
+    assert!(zero <= fifty && fifty <= hundred && hundred <= one_fifty);
+    assert!(
+        zero < one_fifty,
+        "margin must matter: {zero} vs {one_fifty}"
+    );
+    let huge = json_of(&["plan", &file, "--json", "--margin-mm", "10000"]);
+    assert_eq!(huge["exact"]["delay"], Value::Null);
+    assert_eq!(huge["blind"]["delay"], Value::Null);
+    assert!(huge["no_delay_reason"].is_string());
+}
+
+#[test]
+fn plan_max_delay_flag_limits_blind_and_exact() {
+    let v = json_of(&[
+        "plan",
+        &path("table1-bases-1700.toml"),
+        "--json",
+        "--max-delay",
+        "10",
+    ]);
+    assert_eq!(v["max_delay"], 10);
+    assert_eq!(v["blind"], json!({ "delay": null, "checks": 10 }));
+    assert_eq!(v["exact"], json!({ "delay": null, "free_delays": [] }));
+    let reason = v["no_delay_reason"].as_str().unwrap();
+    assert!(reason.contains("up to 10"), "{reason}");
+    assert_eq!(v["other_robots"][0]["delay"], Value::Null);
+    // 17 is exactly the first free delay: a max_delay of 17 finds it.
+    let v = json_of(&[
+        "plan",
+        &path("table1-bases-1700.toml"),
+        "--json",
+        "--max-delay",
+        "17",
+    ]);
+    assert_eq!(
+        v["exact"],
+        json!({ "delay": 17, "free_delays": [[17, 17]] })
+    );
+}
+
+#[test]
+fn bad_margin_flags_exit_2() {
+    let file = path("sim1.toml");
+    let line = fails_with_2(&["plan", &file, "--margin-mm", "-5"]);
+    assert!(line.contains("--margin-mm '-5'"), "{line}");
+    assert!(line.contains(">= 0"), "{line}");
+    fails_with_2(&["plan", &file, "--margin-mm", "NaN"]);
+    fails_with_2(&["plan", &file, "--margin-mm", "inf"]);
+    fails_with_2(&["distances", &file, "--margin-mm", "-0.5"]);
+    fails_with_2(&["sweep", &file, "--margin-mm", "-1"]);
+    fails_with_2(&["programme", &file, "--margin-mm", "-1"]);
+}
+
+#[test]
+fn plan_with_no_delay_says_so_and_never_offers_0() {
+    // Simulation 1, literal reading, robot 1 delayed: robot 2's end pose lies on robot 1's path.
+    let file = path("sim1.toml");
+    let text = stdout(&["plan", &file, "--delayed-robot", "1"]);
+    assert!(
+        text.lines()
+            .any(|l| l.to_lowercase().contains("no delay works")),
+        "a plain 'no delay works' line: {text}"
+    );
+    for line in text.lines() {
+        let lower = line.to_lowercase();
+        if let Some(at) = lower.find("delay 0") {
+            let next = lower[at + "delay 0".len()..].chars().next();
+            assert!(
+                next.is_some_and(|c| c.is_ascii_digit()),
+                "a delay of 0 is offered as an answer: {line}"
+            );
+        }
+    }
+    let v = json_of(&["plan", &file, "--delayed-robot", "1", "--json"]);
+    assert_eq!(v["blind"]["delay"], Value::Null);
+    assert_eq!(v["heuristic"]["delay"], Value::Null);
+    assert_eq!(v["exact"]["delay"], Value::Null);
+    assert!(
+        v["no_delay_reason"]
+            .as_str()
+            .unwrap()
+            .contains("end pose lies on")
+    );
+    // Delaying robot 2 instead works.
+    assert_eq!(v["other_robots"][0]["delay"], 2);
+    // And the programme is not rewritten with a delay of 0.
+    let p = json_of(&["programme", &file, "--delayed-robot", "1", "--json"]);
+    assert_eq!(p["delay"], Value::Null);
+    assert!(p["no_delay_reason"].is_string());
+    let text = stdout(&["programme", &file, "--delayed-robot", "1"]);
+    assert!(text.to_lowercase().contains("no delay works"), "{text}");
+}
+
+#[test]
+fn plan_without_a_file_uses_the_built_in_sim1() {
+    let v = json_of(&["plan", "--json"]);
+    assert_eq!(v["scenario"], "paper simulation 1 (literal reading)");
+    assert_eq!(v["exact"]["delay"], 2);
+    assert_eq!(v["blind"]["delay"], 2);
+    assert_eq!(v["heuristic"]["delay"], 3);
+    assert_eq!(v["heuristic_reliable"], false);
+    assert!(v["heuristic_warning"].is_string());
+}
+
+#[test]
+fn plan_text_reports_the_three_searches() {
+    let text = stdout(&["plan", &path("sim1-theta2-plus45.toml")]);
+    assert!(
+        text.contains("blind search:     delay 11 (11 checks)"),
+        "{text}"
+    );
+    assert!(
+        text.contains("heuristic search: delay 11 (5 checks)"),
+        "{text}"
+    );
+    assert!(text.contains("exact search:     delay 11"), "{text}");
+    assert!(text.contains("COLLIDES"), "{text}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// distances
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn distances_json_with_the_papers_delay_is_collision_free() {
+    let v = json_of(&[
+        "distances",
+        &path("sim1-theta2-plus45.toml"),
+        "--delay",
+        "11",
+        "--json",
+    ]);
+    assert_eq!(v["delay"], 11);
+    assert_eq!(v["delayed_robot"], 2);
+    let samples = v["samples"].as_array().unwrap();
+    // Global samples k = 0..=T+d (Table 4: "11 ≤ t ≤ 61").
+    assert_eq!(samples.len(), 50 + 11 + 1);
+    for (i, s) in samples.iter().enumerate() {
+        assert_eq!(s["k"], i);
+        let clearance = s["clearance_mm"].as_f64().unwrap();
+        assert!(clearance >= 0.0, "sample {i} collides: {clearance}");
+        let pairs = s["pairs"].as_array().unwrap();
+        assert_eq!(pairs.len(), 4, "2 volumes × 2 volumes");
+        let mut min = f64::INFINITY;
+        for p in pairs {
+            let d = p["distance_mm"].as_f64().unwrap();
+            let t = p["threshold_mm"].as_f64().unwrap();
+            // r1 + r2 + margin: 134.87·2 + 100, 134.87 + 58 + 100, 58·2 + 100.
+            assert!(
+                [369.74, 292.87, 216.0].iter().any(|x| (x - t).abs() < 1e-6),
+                "threshold {t}"
+            );
+            assert!(d >= t, "sample {i}: {d} < {t}");
+            assert_eq!(p["collided"], false);
+            min = min.min(d - t);
+        }
+        assert!((min - clearance).abs() < 1e-5, "sample {i}");
+    }
+}
+
+#[test]
+fn distances_without_the_delay_collide_somewhere() {
+    let v = json_of(&["distances", &path("sim1-theta2-plus45.toml"), "--json"]);
+    let samples = v["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), 51);
+    assert!(
+        samples
+            .iter()
+            .any(|s| s["clearance_mm"].as_f64().unwrap() < 0.0)
+    );
+}
+
+#[test]
+fn distances_csv_has_a_header_and_four_rows_per_sample() {
+    for (delay, samples) in [(11_usize, 50_usize), (0, 50), (30, 50)] {
+        let text = stdout(&[
+            "distances",
+            &path("sim1-theta2-plus45.toml"),
+            "--delay",
+            &delay.to_string(),
+            "--csv",
+        ]);
+        let mut lines = text.lines();
+        assert_eq!(
+            lines.next(),
+            Some("k,a,b,distance_mm,threshold_mm,clearance_mm,collided")
+        );
+        let rows: Vec<&str> = lines.collect();
+        assert_eq!(rows.len(), (samples + delay + 1) * 4, "delay {delay}");
+        for (i, row) in rows.iter().enumerate() {
+            let fields: Vec<&str> = row.split(',').collect();
+            assert_eq!(fields.len(), 7, "{row}");
+            assert_eq!(fields[0].parse::<usize>().unwrap(), i / 4, "{row}");
+            let d: f64 = fields[3].parse().unwrap();
+            let t: f64 = fields[4].parse().unwrap();
+            let c: f64 = fields[5].parse().unwrap();
+            assert!((d - t - c).abs() < 1e-5, "{row}");
+            assert_eq!(fields[6] == "true", d < t, "{row}");
+        }
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// sweep
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn sweep_csv_of_sim1() {
+    let text = stdout(&["sweep", &path("sim1.toml"), "--csv"]);
+    let want = "base_distance_mm,delay\n\
+                1000,\n1100,\n1200,\n1300,8\n1400,5\n1500,2\n\
+                1600,0\n1700,0\n1800,0\n1900,0\n2000,0\n2100,0\n2200,0\n";
+    assert_eq!(text, want);
+}
+
+#[test]
+fn sweep_json_of_sim1_theta2_plus45() {
+    let v = json_of(&[
+        "sweep",
+        &path("sim1-theta2-plus45.toml"),
+        "--from",
+        "1000",
+        "--to",
+        "2200",
+        "--step",
+        "100",
+        "--json",
+    ]);
+    assert_eq!(v["collision_free_from_mm"], 1800.0);
+    let rows: Vec<(f64, Option<u64>)> = v["rows"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| (r["base_distance_mm"].as_f64().unwrap(), r["delay"].as_u64()))
+        .collect();
+    let delays: Vec<Option<u64>> = rows.iter().map(|r| r.1).collect();
+    assert_eq!(
+        delays,
+        vec![
+            None,
+            None,
+            None,
+            None,
+            Some(16),
+            Some(11),
+            Some(7),
+            Some(3),
+            Some(0),
+            Some(0),
+            Some(0),
+            Some(0),
+            Some(0)
+        ]
+    );
+    assert_eq!(rows.first().unwrap().0, 1000.0);
+    assert_eq!(rows.last().unwrap().0, 2200.0);
+}
+
+#[test]
+fn sweep_json_of_sim1_is_free_from_1600() {
+    let v = json_of(&["sweep", &path("sim1.toml"), "--json"]);
+    assert_eq!(v["collision_free_from_mm"], 1600.0);
+}
+
+#[test]
+fn sweep_rejects_bad_ranges() {
+    let file = path("sim1.toml");
+    fails_with_2(&["sweep", &file, "--step", "0"]);
+    fails_with_2(&["sweep", &file, "--from", "2000", "--to", "1000"]);
+    fails_with_2(&["sweep", &file, "--from", "-100"]);
+}
+
+// ---------------------------------------------------------------------------------------------
+// check and programme
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn check_warns_about_theta1_180_on_table1() {
+    let text = stdout(&["check", &path("table1.toml")]);
+    assert!(text.contains("valid (2 robots, T = 50 samples)"), "{text}");
+    assert!(
+        text.contains("warning: robot 1: θ1 = 180 at sample 0 is outside its range -160..160"),
+        "{text}"
+    );
+    assert!(text.contains("warning: robot 2: θ1 = "), "{text}");
+    let v = json_of(&["check", &path("table1.toml"), "--json"]);
+    assert_eq!(v["valid"], true);
+    assert_eq!(v["warnings"].as_array().unwrap().len(), 2);
+    // Simulation 1 stays inside the joint ranges.
+    let v = json_of(&["check", &path("sim1.toml"), "--json"]);
+    assert_eq!(v["warnings"], json!([]));
+}
+
+#[test]
+fn programme_of_sim1_theta2_plus45_is_table_4() {
+    let text = stdout(&["programme", &path("sim1-theta2-plus45.toml")]);
+    assert!(text.contains("robot 1 (0 ≤ t ≤ 50)"), "{text}");
+    assert!(text.contains("robot 2 (11 ≤ t ≤ 61)"), "{text}");
+    assert!(
+        text.contains("θ1(t) = 0.00168(t-11)³ - 0.126(t-11)² + 30"),
+        "{text}"
+    );
+    assert!(text.contains("θ1(t) = 0.00168t³ - 0.126t² + 135"), "{text}");
+    let v = json_of(&["programme", &path("sim1-theta2-plus45.toml"), "--json"]);
+    assert_eq!(v["delay"], 11);
+    assert_eq!(v["robots"][1]["from"], 11);
+    assert_eq!(v["robots"][1]["to"], 61);
+    assert_eq!(v["robots"][0]["from"], 0);
+    assert_eq!(v["robots"][0]["to"], 50);
+    // An explicit delay overrides the search.
+    let text = stdout(&[
+        "programme",
+        &path("sim1-theta2-plus45.toml"),
+        "--delay",
+        "5",
+    ]);
+    assert!(text.contains("robot 2 (5 ≤ t ≤ 55)"), "{text}");
+    assert!(text.contains("(t-5)³"), "{text}");
+}
+
+#[test]
+fn invalid_scenarios_exit_2_from_every_command() {
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/invalid/negative-margin.toml");
+    let file = file.to_str().unwrap();
+    for command in ["plan", "distances", "sweep", "check", "programme"] {
+        let line = fails_with_2(&[command, file]);
+        assert!(line.contains("'margin_mm' = -5"), "{command}: {line}");
+    }
+}
