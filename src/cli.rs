@@ -62,6 +62,19 @@ pub fn load_scenario(file: Option<&Path>) -> Result<Scenario, InputError> {
     }
 }
 
+/// Applies the flags, then lets the planner pick the waiting robot where the file leaves it open.
+///
+/// # Errors
+/// Bad flag values.
+pub fn prepare(scenario: Scenario, overrides: &Overrides) -> Result<Scenario, CliError> {
+    let mut scenario = overrides.apply(scenario)?;
+    if scenario.choose_waiting_robot {
+        let tracks = crate::collision::Tracks::new(&scenario);
+        crate::wait::choose_waiting_robot(&mut scenario, &tracks);
+    }
+    Ok(scenario)
+}
+
 /// Parses the process arguments and runs the command.
 #[must_use]
 pub fn main() -> ExitCode {
@@ -85,9 +98,33 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     let text = match cli.command {
         None => return open_terminal(cli.file.as_deref(), cli.marker),
         Some(Command::Run { file, marker }) => return open_terminal(file.as_deref(), marker),
-        Some(Command::Render { file, sample, delay, size, view, marker, wireframe, volumes, help_overlay, show, ansi, overrides }) => {
-            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
-            let options = render::RenderOptions { sample, delay, size, view, marker, wireframe, volumes, help_overlay, show, ansi };
+        Some(Command::Render {
+            file,
+            sample,
+            delay,
+            size,
+            view,
+            marker,
+            wireframe,
+            volumes,
+            help_overlay,
+            show,
+            ansi,
+            overrides,
+        }) => {
+            let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
+            let options = render::RenderOptions {
+                sample,
+                delay,
+                size,
+                view,
+                marker,
+                wireframe,
+                volumes,
+                help_overlay,
+                show,
+                ansi,
+            };
             render::render(scenario, &options)
         }
         Some(Command::Plan {
@@ -95,7 +132,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             overrides,
             json,
         }) => {
-            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             report::plan(&scenario, json)
         }
         Some(Command::Distances {
@@ -105,7 +142,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             json,
             csv,
         }) => {
-            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             report::distances(&scenario, delay, report::Format::pick(json, csv))
         }
         Some(Command::Sweep {
@@ -117,7 +154,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             json,
             csv,
         }) => {
-            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             report::sweep(&scenario, from, to, step, report::Format::pick(json, csv))?
         }
         Some(Command::New { file }) => new_scenario(&file)?,
@@ -130,7 +167,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             overrides,
             json,
         }) => {
-            let scenario = overrides.apply(load_scenario(file.as_deref())?)?;
+            let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             report::programme(&scenario, delay, json)
         }
     };
@@ -142,10 +179,19 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
 /// `workcell new FILE`: the template, written atomically, never over an existing file.
 fn new_scenario(file: &Path) -> Result<String, CliError> {
     if file.exists() {
-        return Err(CliError::Flag(format!("{}: already exists; choose another name or edit it with `workcell {}`", file.display(), file.display())));
+        return Err(CliError::Flag(format!(
+            "{}: already exists; choose another name or edit it with `workcell {}`",
+            file.display(),
+            file.display()
+        )));
     }
-    crate::edit::write_atomically(file, crate::edit::template::TEMPLATE_TOML).map_err(|e| CliError::Flag(e.to_string()))?;
-    Ok(format!("wrote {} (a new scenario from the template); open it with `workcell {}`\n", file.display(), file.display()))
+    crate::edit::write_atomically(file, crate::edit::template::TEMPLATE_TOML)
+        .map_err(|e| CliError::Flag(e.to_string()))?;
+    Ok(format!(
+        "wrote {} (a new scenario from the template); open it with `workcell {}`\n",
+        file.display(),
+        file.display()
+    ))
 }
 
 /// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.

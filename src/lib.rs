@@ -10,6 +10,9 @@
 //! - [`collision`]: volumes of every robot at every sample, and pair tests.
 //! - [`search`]: blind, heuristic and exact start-delay searches.
 //! - [`plan`]: everything the searches say about one scenario.
+//! - [`schedule`]: prioritized start delays for three or more robots, over every priority order.
+//! - [`certify`]: safety between samples: bounds on motion within a sampling period.
+//! - [`wait`]: which robot should wait, when the scenario leaves it open.
 //! - [`programme`]: the rewritten schedule (the paper's Table 4).
 //! - [`sweep`]: delay against base distance (the paper's Fig. 4.3).
 //! - [`projection`]: cameras, and wireframe solids to 2-D strokes with hidden-line removal.
@@ -18,6 +21,7 @@
 //! - [`cli`]: the command-line front end.
 //! - [`tui`]: the terminal simulator (the only module that names ratatui or crossterm).
 
+pub mod certify;
 pub mod cli;
 pub mod collision;
 pub mod edit;
@@ -30,6 +34,8 @@ pub mod programme;
 pub mod projection;
 pub mod scenario;
 pub mod scene;
+pub mod schedule;
 pub mod search;
 pub mod sweep;
 pub mod tui;
+pub mod wait;

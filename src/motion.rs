@@ -74,6 +74,87 @@ impl Motion {
         }
     }
 
+    /// The pose at real local time `t` (samples), clamped to `[0, T]`.
+    ///
+    /// Cubic and polynomial motions are evaluated at `t` itself; `samples` motions are
+    /// linearly interpolated between rows, which is the least a controller does between two
+    /// set points. At whole `t` it equals [`Motion::pose_deg`] bit for bit, so checks between
+    /// samples agree with the checks at samples. A NaN `t` reads as 0.
+    #[must_use]
+    pub fn pose_at_time(&self, t: f64) -> PoseDeg {
+        let duration = to_f64(self.duration());
+        let t = if t.is_nan() {
+            0.0
+        } else {
+            t.clamp(0.0, duration)
+        };
+        match self {
+            Self::Cubic {
+                from_deg,
+                to_deg,
+                samples,
+            } => {
+                // The same expression as `pose_deg`, so whole times give identical bits.
+                let u = if *samples == 0 {
+                    1.0
+                } else {
+                    t / to_f64(*samples)
+                };
+                let blend = u * u * (3.0 - 2.0 * u);
+                std::array::from_fn(|j| from_deg[j] + (to_deg[j] - from_deg[j]) * blend)
+            }
+            Self::Polynomial { coefficients, .. } => {
+                coefficients.map(|[c0, c1, c2, c3]| c0 + t * (c1 + t * (c2 + t * c3)))
+            }
+            Self::Samples { rows, .. } => {
+                let below = t.floor();
+                let frac = t - below;
+                let i = float_to_index(below);
+                let lower = rows.get(i).copied().unwrap_or([0.0; JOINTS]);
+                match rows.get(i + 1) {
+                    Some(upper) if frac > 0.0 => {
+                        std::array::from_fn(|j| lower[j] + (upper[j] - lower[j]) * frac)
+                    }
+                    _ => lower,
+                }
+            }
+        }
+    }
+
+    /// The largest joint speed |dθ/dt| of `joint` over local time `[s, s + 1]`, degrees per sample.
+    ///
+    /// Cubic and polynomial motions: the derivative c1 + 2c2·t + 3c3·t² is a quadratic, so its
+    /// largest magnitude on the interval is at an end or at its vertex t = −c2/(3c3). `samples`
+    /// motions move linearly between rows, at |θ[s+1] − θ[s]|. Zero once the motion has ended
+    /// (`s ≥ T`), where the robot holds its end pose, and for a joint index out of range.
+    #[must_use]
+    pub fn max_speed_deg(&self, joint: usize, s: usize) -> f64 {
+        if s >= self.duration() || joint >= JOINTS {
+            return 0.0;
+        }
+        match self {
+            Self::Cubic { .. } | Self::Polynomial { .. } => {
+                let Some(c) = self.coefficients().and_then(|c| c.get(joint).copied()) else {
+                    return 0.0;
+                };
+                let speed = |t: f64| (c[1] + t * (2.0 * c[2] + t * 3.0 * c[3])).abs();
+                let (lo, hi) = (to_f64(s), to_f64(s + 1));
+                let mut best = speed(lo).max(speed(hi));
+                if c[3] != 0.0 {
+                    let vertex = -c[2] / (3.0 * c[3]);
+                    if vertex > lo && vertex < hi {
+                        best = best.max(speed(vertex));
+                    }
+                }
+                best
+            }
+            Self::Samples { rows, .. } => match (rows.get(s), rows.get(s + 1)) {
+                (Some(a), Some(b)) => (b[joint] - a[joint]).abs(),
+                _ => 0.0,
+            },
+        }
+    }
+
     /// The start pose.
     #[must_use]
     pub fn start_deg(&self) -> PoseDeg {
@@ -129,6 +210,13 @@ impl Motion {
 #[must_use]
 pub fn to_f64(n: usize) -> f64 {
     n as f64
+}
+
+/// A non-negative whole float (a floored, clamped time) as an index; out-of-range values saturate.
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+fn float_to_index(x: f64) -> usize {
+    // `as` saturates and maps NaN to 0, which is what a clamped time needs.
+    x as usize
 }
 
 #[cfg(test)]

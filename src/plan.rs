@@ -125,8 +125,16 @@ fn judge_heuristic(
     }
     if let Some(h) = h.delay.filter(|&d| d > max_delay) {
         // The paper's steps have no max_delay, so the halving can land past it.
-        let truth = exact.delay.map_or_else(|| format!("no delay up to max_delay {max_delay} is free"), |d| format!("the minimum is {d}"));
-        return (false, Some(format!("heuristic answered {h}, beyond max_delay {max_delay} where the exact search does not look; {truth}")));
+        let truth = exact.delay.map_or_else(
+            || format!("no delay up to max_delay {max_delay} is free"),
+            |d| format!("the minimum is {d}"),
+        );
+        return (
+            false,
+            Some(format!(
+                "heuristic answered {h}, beyond max_delay {max_delay} where the exact search does not look; {truth}"
+            )),
+        );
     }
     let shape = match exact.free_delays.as_slice() {
         [] => format!("no delay up to max_delay {max_delay} is free"),

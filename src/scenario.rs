@@ -75,6 +75,11 @@ pub struct Scenario {
     pub margin_mm: f64,
     /// 0-based index of the robot whose start is delayed.
     pub delayed_robot: usize,
+    /// The file left the choice to the planner (`delayed_robot` absent or `"auto"`): the robot
+    /// whose minimal delay is smaller waits (see [`crate::wait::choose_waiting_robot`]).
+    pub choose_waiting_robot: bool,
+    /// Extra evenly spaced instants checked inside each sampling period (0: samples only).
+    pub substeps: usize,
     /// Largest delay the searches try, in samples.
     pub max_delay: usize,
     /// The robots, at least two.

@@ -10,8 +10,8 @@ use nalgebra::{Point2, Point3, Vector3};
 use crate::collision::{PairDistance, Tracks};
 use crate::geometry::Volume;
 use crate::projection::{
-    Camera, HiddenLineRenderer, Mesh, Stroke, Viewport, depth_tested_polyline_strokes, polyline_strokes,
-    wireframe_strokes,
+    Camera, HiddenLineRenderer, Mesh, Stroke, Viewport, depth_tested_polyline_strokes,
+    polyline_strokes, wireframe_strokes,
 };
 use crate::scenario::Scenario;
 
@@ -122,8 +122,17 @@ impl WorldSolids {
                     continue;
                 };
                 let world_from_frame = world_from_base * base_from_frame;
-                let vertices = link.solid.vertices.iter().map(|v| world_from_frame * v).collect();
-                solids.push(WorldSolid { robot: r, vertices, faces: link.solid.faces.clone() });
+                let vertices = link
+                    .solid
+                    .vertices
+                    .iter()
+                    .map(|v| world_from_frame * v)
+                    .collect();
+                solids.push(WorldSolid {
+                    robot: r,
+                    vertices,
+                    faces: link.solid.faces.clone(),
+                });
             }
         }
         Self { solids }
@@ -146,10 +155,17 @@ impl WorldSolids {
 }
 
 /// Points around a circle of `radius` about `centre` in the plane spanned by `u` and `v`.
-fn circle(centre: &Point3<f64>, u: &Vector3<f64>, v: &Vector3<f64>, radius: f64, steps: usize) -> Vec<Point3<f64>> {
+fn circle(
+    centre: &Point3<f64>,
+    u: &Vector3<f64>,
+    v: &Vector3<f64>,
+    radius: f64,
+    steps: usize,
+) -> Vec<Point3<f64>> {
     (0..=steps)
         .map(|i| {
-            let t = std::f64::consts::TAU * crate::motion::to_f64(i) / crate::motion::to_f64(steps.max(1));
+            let t = std::f64::consts::TAU * crate::motion::to_f64(i)
+                / crate::motion::to_f64(steps.max(1));
             centre + (u * t.cos() + v * t.sin()) * radius
         })
         .collect()
@@ -163,7 +179,10 @@ fn volume_outline(volume: &Volume, camera: &Camera) -> Vec<Vec<Point3<f64>>> {
         Volume::Sphere(s) => vec![circle(&s.centre, &right, &up, s.radius, 32)],
         Volume::Capsule(c) => {
             let (a, b) = (c.axis.start, c.axis.end);
-            let mut out = vec![circle(&a, &right, &up, c.radius, 32), circle(&b, &right, &up, c.radius, 32)];
+            let mut out = vec![
+                circle(&a, &right, &up, c.radius, 32),
+                circle(&b, &right, &up, c.radius, 32),
+            ];
             let along = b - a;
             let view = camera.view_direction();
             let in_plane = along - view * along.dot(&view);
@@ -228,12 +247,20 @@ pub fn frame_strokes(
     };
     let mut x = lo.x;
     while x <= hi.x + 1e-6 {
-        line(&mut frame, &[Point3::new(x, lo.y, floor), Point3::new(x, hi.y, floor)], grid_style);
+        line(
+            &mut frame,
+            &[Point3::new(x, lo.y, floor), Point3::new(x, hi.y, floor)],
+            grid_style,
+        );
         x += GRID_STEP_MM;
     }
     let mut y = lo.y;
     while y <= hi.y + 1e-6 {
-        line(&mut frame, &[Point3::new(lo.x, y, floor), Point3::new(hi.x, y, floor)], grid_style);
+        line(
+            &mut frame,
+            &[Point3::new(lo.x, y, floor), Point3::new(hi.x, y, floor)],
+            grid_style,
+        );
         y += GRID_STEP_MM;
     }
     for (r, robot) in scenario.robots.iter().enumerate() {
@@ -242,11 +269,19 @@ pub fn frame_strokes(
         let ring = circle(&c, &Vector3::x(), &Vector3::y(), 220.0, 24);
         line(&mut frame, &ring, style);
         if let Some(p) = camera.project(&(c + Vector3::new(240.0, 0.0, 0.0)), vp) {
-            frame.labels.push(Label { at: Point2::new(p.x, p.y), text: robot.name.clone(), kind: StrokeKind::BaseMarker(r) });
+            frame.labels.push(Label {
+                at: Point2::new(p.x, p.y),
+                text: robot.name.clone(),
+                kind: StrokeKind::BaseMarker(r),
+            });
         }
     }
     let origin = Point3::new(0.0, 0.0, floor);
-    for (kind, dir) in [(StrokeKind::AxisX, Vector3::x()), (StrokeKind::AxisY, Vector3::y()), (StrokeKind::AxisZ, Vector3::z())] {
+    for (kind, dir) in [
+        (StrokeKind::AxisX, Vector3::x()),
+        (StrokeKind::AxisY, Vector3::y()),
+        (StrokeKind::AxisZ, Vector3::z()),
+    ] {
         let style = frame.style(kind);
         line(&mut frame, &[origin, origin + dir * AXIS_LENGTH_MM], style);
     }
@@ -266,15 +301,31 @@ pub fn frame_strokes(
             if !hit && !options.show_volumes {
                 continue;
             }
-            let style = frame.style(if hit { StrokeKind::CollidingVolume } else { StrokeKind::Volume(r) });
+            let style = frame.style(if hit {
+                StrokeKind::CollidingVolume
+            } else {
+                StrokeKind::Volume(r)
+            });
             for outline in volume_outline(volume, camera) {
-                frame.strokes.extend(polyline_strokes(&outline, style, camera, vp));
+                frame
+                    .strokes
+                    .extend(polyline_strokes(&outline, style, camera, vp));
             }
         }
     }
-    if let Some(worst) = pairs.iter().min_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm())) {
-        let style = frame.style(StrokeKind::ClosestPair { colliding: worst.collided() });
-        frame.strokes.extend(polyline_strokes(&[worst.closest.on_first, worst.closest.on_second], style, camera, vp));
+    if let Some(worst) = pairs
+        .iter()
+        .min_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()))
+    {
+        let style = frame.style(StrokeKind::ClosestPair {
+            colliding: worst.collided(),
+        });
+        frame.strokes.extend(polyline_strokes(
+            &[worst.closest.on_first, worst.closest.on_second],
+            style,
+            camera,
+            vp,
+        ));
     }
     frame
 }
@@ -288,7 +339,10 @@ pub const AXIS_LENGTH_MM: f64 = 400.0;
 fn grid_extent(bounds: &CellBounds) -> (Point2<f64>, Point2<f64>) {
     let down = |v: f64| (v / GRID_STEP_MM).floor() * GRID_STEP_MM;
     let up = |v: f64| (v / GRID_STEP_MM).ceil() * GRID_STEP_MM;
-    (Point2::new(down(bounds.min.x), down(bounds.min.y)), Point2::new(up(bounds.max.x), up(bounds.max.y)))
+    (
+        Point2::new(down(bounds.min.x), down(bounds.min.y)),
+        Point2::new(up(bounds.max.x), up(bounds.max.y)),
+    )
 }
 
 /// An axis-aligned box around everything a scenario ever shows.
@@ -354,11 +408,17 @@ pub fn cell_bounds(scenario: &Scenario, tracks: &Tracks) -> CellBounds {
         }
     }
     if !(min.x.is_finite() && max.x.is_finite()) {
-        return CellBounds { min: Point3::new(-1000.0, -1000.0, -700.0), max: Point3::new(1000.0, 1000.0, 1000.0) };
+        return CellBounds {
+            min: Point3::new(-1000.0, -1000.0, -700.0),
+            max: Point3::new(1000.0, 1000.0, 1000.0),
+        };
     }
     // The floor grid spans the footprint snapped outwards; the view fits the grid too.
     let (lo, hi) = grid_extent(&CellBounds { min, max });
-    CellBounds { min: Point3::new(lo.x, lo.y, min.z), max: Point3::new(hi.x, hi.y, max.z) }
+    CellBounds {
+        min: Point3::new(lo.x, lo.y, min.z),
+        max: Point3::new(hi.x, hi.y, max.z),
+    }
 }
 
 /// The camera as drawn: centred on the cell and scaled so the cell fills the viewport at zoom 1.
@@ -385,7 +445,12 @@ pub fn fitted_camera(camera: &Camera, vp: &Viewport, bounds: &CellBounds) -> Cam
     let fit = fit_x.min(fit_y);
     let mut out = *camera;
     out.target = bounds.centre();
-    out.zoom = camera.zoom * if fit.is_finite() && fit > 0.0 { fit } else { 1.0 };
+    out.zoom = camera.zoom
+        * if fit.is_finite() && fit > 0.0 {
+            fit
+        } else {
+            1.0
+        };
     out
 }
 

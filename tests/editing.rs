@@ -14,7 +14,8 @@ struct TempDir(PathBuf);
 
 impl TempDir {
     fn new(name: &str) -> Self {
-        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("editing-{name}-{}", std::process::id()));
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("editing-{name}-{}", std::process::id()));
         let _ = std::fs::remove_dir_all(&dir);
         std::fs::create_dir_all(&dir).unwrap();
         Self(dir)
@@ -29,7 +30,10 @@ impl TempDir {
 
 impl Drop for TempDir {
     fn drop(&mut self) {
-        let _ = std::process::Command::new("chattr").arg("-i").arg(&self.0).output();
+        let _ = std::process::Command::new("chattr")
+            .arg("-i")
+            .arg(&self.0)
+            .output();
         let _ = set_mode(&self.0, 0o755);
         let _ = std::fs::remove_dir_all(&self.0);
     }
@@ -47,7 +51,10 @@ fn app_on(path: &Path) -> App {
 
 fn select(app: &mut App, id: FieldId) {
     let fields = app.editor.as_ref().unwrap().fields();
-    app.selected = fields.iter().position(|f| f.id == id).unwrap_or_else(|| panic!("no field {id:?}"));
+    app.selected = fields
+        .iter()
+        .position(|f| f.id == id)
+        .unwrap_or_else(|| panic!("no field {id:?}"));
 }
 
 /// Types `text` into the selected field and presses Enter.
@@ -73,9 +80,15 @@ fn round_trip_edit_save_reload_equals_the_edited_scenario() {
     let mut app = app_on(&path);
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::Margin);
-    app.update(Action::Step { up: true, large: false });
+    app.update(Action::Step {
+        up: true,
+        large: false,
+    });
     select(&mut app, FieldId::Base(1, 1));
-    app.update(Action::Step { up: true, large: true });
+    app.update(Action::Step {
+        up: true,
+        large: true,
+    });
     select(&mut app, FieldId::To(0, 2));
     type_value(&mut app, "100");
     select(&mut app, FieldId::RobotName(1));
@@ -99,23 +112,40 @@ fn every_comment_survives_an_edit_and_a_save() {
     let mut app = app_on(&path);
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::Samples);
-    app.update(Action::Step { up: true, large: true });
+    app.update(Action::Step {
+        up: true,
+        large: true,
+    });
     select(&mut app, FieldId::Base(0, 1));
-    app.update(Action::Step { up: false, large: false });
+    app.update(Action::Step {
+        up: false,
+        large: false,
+    });
     select(&mut app, FieldId::From(0, 0));
     type_value(&mut app, "80");
     app.update(Action::Save);
     let saved = std::fs::read_to_string(&path).unwrap();
     for line in original.lines() {
         if let Some(i) = line.find('#') {
-            assert!(saved.contains(&line[i..]), "comment lost: {}\n--- saved ---\n{saved}", &line[i..]);
+            assert!(
+                saved.contains(&line[i..]),
+                "comment lost: {}\n--- saved ---\n{saved}",
+                &line[i..]
+            );
         }
     }
     assert!(saved.contains("samples = 30              # T"), "{saved}");
-    assert!(saved.contains("base_mm = [0.0, -810.0, 0.0]   # where it stands"), "{saved}");
+    assert!(
+        saved.contains("base_mm = [0.0, -810.0, 0.0]   # where it stands"),
+        "{saved}"
+    );
     assert!(saved.contains("from_deg = [80.0, -90.0, 90.0"), "{saved}");
     // Untouched lines are byte for byte the same, in the same order.
-    let changed: Vec<(&str, &str)> = original.lines().zip(saved.lines()).filter(|(a, b)| a != b).collect();
+    let changed: Vec<(&str, &str)> = original
+        .lines()
+        .zip(saved.lines())
+        .filter(|(a, b)| a != b)
+        .collect();
     assert_eq!(changed.len(), 3, "{changed:#?}");
 }
 
@@ -137,17 +167,35 @@ fn refused_input_leaves_the_state_unchanged() {
         (FieldId::RobotModel(0), "no-such-model", "unknown model"),
         (FieldId::RobotModel(0), "missing/arm.toml", "does not exist"),
         (FieldId::RobotName(1), "robot 1", "duplicate robot name"),
-        (FieldId::MotionKind(0), "samples nowhere.csv", "does not exist"),
-        (FieldId::MotionKind(0), "spline", "'cubic', 'polynomial' or 'samples FILE'"),
+        (
+            FieldId::MotionKind(0),
+            "samples nowhere.csv",
+            "does not exist",
+        ),
+        (
+            FieldId::MotionKind(0),
+            "spline",
+            "'cubic', 'polynomial' or 'samples FILE'",
+        ),
     ];
     for (id, text, expected) in cases {
         select(&mut app, *id);
         type_value(&mut app, text);
         let message = app.message.clone().unwrap_or_default();
-        assert!(message.contains(expected), "{id:?} = '{text}': message was '{message}'");
-        assert!(matches!(app.mode, Mode::Typing { .. }), "the typed text stays so it can be corrected");
+        assert!(
+            message.contains(expected),
+            "{id:?} = '{text}': message was '{message}'"
+        );
+        assert!(
+            matches!(app.mode, Mode::Typing { .. }),
+            "the typed text stays so it can be corrected"
+        );
         app.update(Action::Cancel);
-        assert_eq!(text_of(&app), before, "{id:?} = '{text}' changed the document");
+        assert_eq!(
+            text_of(&app),
+            before,
+            "{id:?} = '{text}' changed the document"
+        );
         assert!(!app.dirty());
     }
     assert_eq!(app.editor.as_ref().unwrap().history(), (0, 0));
@@ -160,7 +208,10 @@ fn undo_and_redo_restore_the_exact_earlier_states_over_150_steps() {
     select(&mut app, FieldId::Base(1, 0));
     let mut states = vec![(text_of(&app), app.scenario.clone())];
     for i in 0..150 {
-        app.update(Action::Step { up: i % 3 != 0, large: false });
+        app.update(Action::Step {
+            up: i % 3 != 0,
+            large: false,
+        });
         states.push((text_of(&app), app.scenario.clone()));
     }
     assert_eq!(app.editor.as_ref().unwrap().history().0, 150);
@@ -186,7 +237,10 @@ fn a_failed_write_keeps_the_original_and_the_edits() {
     let mut app = app_on(&path);
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::Margin);
-    app.update(Action::Step { up: true, large: true });
+    app.update(Action::Step {
+        up: true,
+        large: true,
+    });
     let edited = text_of(&app);
 
     // A read-only folder. Root ignores permission bits, so there the folder is also made
@@ -195,21 +249,42 @@ fn a_failed_write_keeps_the_original_and_the_edits() {
     let probe = dir.0.join("probe");
     if std::fs::write(&probe, b"x").is_ok() {
         let _ = std::fs::remove_file(&probe);
-        let ok = std::process::Command::new("chattr").arg("+i").arg(&dir.0).status().is_ok_and(|s| s.success());
+        let ok = std::process::Command::new("chattr")
+            .arg("+i")
+            .arg(&dir.0)
+            .status()
+            .is_ok_and(|s| s.success());
         if !ok || std::fs::write(&probe, b"x").is_ok() {
             let _ = std::fs::remove_file(&probe);
-            eprintln!("a_failed_write_keeps_the_original_and_the_edits: cannot make a read-only folder here");
+            eprintln!(
+                "a_failed_write_keeps_the_original_and_the_edits: cannot make a read-only folder here"
+            );
             return;
         }
     }
     app.update(Action::Save);
     let message = app.message.clone().unwrap_or_default();
-    assert!(message.contains("could not save") && message.contains("edits are kept"), "{message}");
-    assert_eq!(std::fs::read(&path).unwrap(), original, "the original is intact");
+    assert!(
+        message.contains("could not save") && message.contains("edits are kept"),
+        "{message}"
+    );
+    assert_eq!(
+        std::fs::read(&path).unwrap(),
+        original,
+        "the original is intact"
+    );
     assert_eq!(text_of(&app), edited, "the edits are still in memory");
     assert!(app.dirty());
-    let leftovers: Vec<_> = std::fs::read_dir(&dir.0).unwrap().filter_map(Result::ok).map(|e| e.file_name()).collect();
-    assert_eq!(leftovers.len(), 1, "no temporary file is left behind: {leftovers:?}");
+    let leftovers: Vec<_> = std::fs::read_dir(&dir.0)
+        .unwrap()
+        .filter_map(Result::ok)
+        .map(|e| e.file_name())
+        .collect();
+    assert_eq!(
+        leftovers.len(),
+        1,
+        "no temporary file is left behind: {leftovers:?}"
+    );
 }
 
 #[test]
@@ -220,7 +295,11 @@ fn writing_onto_a_folder_fails_cleanly() {
     let err = workcell::edit::write_atomically(&target, "x").unwrap_err();
     assert!(err.to_string().contains("could not save"), "{err}");
     assert!(target.join("inside").is_dir());
-    assert_eq!(std::fs::read_dir(&dir.0).unwrap().count(), 1, "temporary file removed");
+    assert_eq!(
+        std::fs::read_dir(&dir.0).unwrap().count(),
+        1,
+        "temporary file removed"
+    );
 }
 
 #[test]
@@ -230,13 +309,26 @@ fn a_file_changed_on_disk_is_not_overwritten_without_asking() {
     let mut app = app_on(&path);
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::Margin);
-    app.update(Action::Step { up: true, large: false });
-    let theirs = std::fs::read_to_string(&path).unwrap().replace("margin_mm = 100.0", "margin_mm = 42.0");
+    app.update(Action::Step {
+        up: true,
+        large: false,
+    });
+    let theirs = std::fs::read_to_string(&path)
+        .unwrap()
+        .replace("margin_mm = 100.0", "margin_mm = 42.0");
     std::fs::write(&path, &theirs).unwrap();
     app.update(Action::Save);
-    assert!(matches!(&app.mode, Mode::Question(Question::Overwrite { .. })), "{:?}", app.mode);
+    assert!(
+        matches!(&app.mode, Mode::Question(Question::Overwrite { .. })),
+        "{:?}",
+        app.mode
+    );
     app.update(Action::Answer('n'));
-    assert_eq!(std::fs::read_to_string(&path).unwrap(), theirs, "kept the other change");
+    assert_eq!(
+        std::fs::read_to_string(&path).unwrap(),
+        theirs,
+        "kept the other change"
+    );
     assert!(app.dirty());
     app.update(Action::Save);
     app.update(Action::Answer('y'));
@@ -274,7 +366,13 @@ fn the_builtin_scenario_asks_for_a_path_and_refuses_to_overwrite_silently() {
     let mut app = App::with_editor(Editor::builtin().unwrap());
     app.update(Action::AdjustMargin(-10.0));
     app.update(Action::Save);
-    assert!(matches!(app.mode, Mode::Typing { purpose: Typing::SavePath, .. }));
+    assert!(matches!(
+        app.mode,
+        Mode::Typing {
+            purpose: Typing::SavePath,
+            ..
+        }
+    ));
     for _ in 0..64 {
         app.update(Action::Backspace);
     }
@@ -296,7 +394,10 @@ fn the_builtin_scenario_asks_for_a_path_and_refuses_to_overwrite_silently() {
         app.update(Action::TypeChar(c));
     }
     app.update(Action::Confirm);
-    assert!(matches!(app.mode, Mode::Question(Question::Overwrite { .. })));
+    assert!(matches!(
+        app.mode,
+        Mode::Question(Question::Overwrite { .. })
+    ));
     app.update(Action::Answer('n'));
     assert_eq!(std::fs::read_to_string(&other).unwrap(), "keep me");
 }
@@ -318,7 +419,12 @@ fn robots_are_added_as_copies_and_never_removed_below_two() {
     assert_eq!(app.scenario.robots.len(), 2);
     app.update(Action::RemoveRobot);
     assert_eq!(app.scenario.robots.len(), 2);
-    assert!(app.message.as_deref().unwrap_or("").contains("at least two robots"));
+    assert!(
+        app.message
+            .as_deref()
+            .unwrap_or("")
+            .contains("at least two robots")
+    );
 }
 
 #[test]
@@ -329,7 +435,10 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
     let before = app.scenario.robots[0].motion.clone();
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::MotionKind(0));
-    app.update(Action::Step { up: true, large: false });
+    app.update(Action::Step {
+        up: true,
+        large: false,
+    });
     let after = &app.scenario.robots[0].motion;
     assert_eq!(after.kind_name(), "polynomial");
     for s in 0..=50 {
@@ -337,7 +446,10 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
             assert!((after.pose_deg(s)[j] - before.pose_deg(s)[j]).abs() < 1e-9);
         }
     }
-    app.update(Action::Step { up: true, large: false });
+    app.update(Action::Step {
+        up: true,
+        large: false,
+    });
     assert_eq!(app.scenario.robots[0].motion, before);
 }
 
@@ -360,11 +472,19 @@ fn workcell_new_writes_the_template_and_refuses_to_overwrite() {
     let dir = TempDir::new("new");
     let target = dir.0.join("cell.toml");
     let bin = env!("CARGO_BIN_EXE_workcell");
-    let out = std::process::Command::new(bin).arg("new").arg(&target).output().unwrap();
+    let out = std::process::Command::new(bin)
+        .arg("new")
+        .arg(&target)
+        .output()
+        .unwrap();
     assert!(out.status.success());
     assert_eq!(Scenario::load(&target).unwrap().name, "new work cell");
     std::fs::write(&target, "mine").unwrap();
-    let out = std::process::Command::new(bin).arg("new").arg(&target).output().unwrap();
+    let out = std::process::Command::new(bin)
+        .arg("new")
+        .arg(&target)
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("already exists"));
     assert_eq!(std::fs::read_to_string(&target).unwrap(), "mine");
@@ -382,7 +502,10 @@ mod snapshots {
         let mut app = App::with_editor(Editor::builtin().unwrap());
         app.update(Action::EnterEdit);
         select(&mut app, FieldId::Margin);
-        app.update(Action::Step { up: true, large: true });
+        app.update(Action::Step {
+            up: true,
+            large: true,
+        });
         let s = screen(&app);
         assert!(s.contains("● unsaved"));
         insta::assert_snapshot!(s);

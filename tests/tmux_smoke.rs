@@ -10,6 +10,13 @@ fn the_app_starts_reacts_to_keys_resizes_and_quits_in_tmux() {
         .output()
         .expect("bash runs");
     let stdout = String::from_utf8_lossy(&out.stdout);
-    assert!(out.status.success(), "{stdout}\n{}", String::from_utf8_lossy(&out.stderr));
-    assert!(stdout.contains("tmux_smoke: ok") || stdout.contains("skipped"), "{stdout}");
+    assert!(
+        out.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    assert!(
+        stdout.contains("tmux_smoke: ok") || stdout.contains("skipped"),
+        "{stdout}"
+    );
 }

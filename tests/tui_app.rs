@@ -2,10 +2,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use workcell::edit::Editor;
 use workcell::projection::{Camera, ViewPreset};
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
-use workcell::edit::Editor;
 use workcell::tui::keymap::{BINDINGS, EDIT_BINDINGS, KeyContext, action_for};
 use workcell::tui::text_render::{buffer_to_text, render_buffer};
 use workcell::tui::{Action, App, PlayState, SearchKind};
@@ -19,7 +19,12 @@ fn view(key: KeyEvent) -> Option<Action> {
 }
 
 fn paper(name: &str) -> Scenario {
-    Scenario::load(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper").join(name)).unwrap()
+    Scenario::load(
+        &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("configs/paper")
+            .join(name),
+    )
+    .unwrap()
 }
 
 fn press(code: KeyCode) -> KeyEvent {
@@ -30,9 +35,30 @@ fn press(code: KeyCode) -> KeyEvent {
 fn fingerprint(app: &App) -> String {
     format!(
         "{:?} {:?} {:?} {:?}",
-        (app.sample, app.delay_applied, app.found, app.play, app.speed_index, app.looping),
-        (app.camera, app.hidden_lines, app.show_volumes, app.show_help, &app.message, app.should_quit),
-        (app.scenario.margin_mm, app.scenario.delayed_robot, &app.mode, app.selected, app.dirty(), app.scenario.robots.len()),
+        (
+            app.sample,
+            app.delay_applied,
+            app.found,
+            app.play,
+            app.speed_index,
+            app.looping
+        ),
+        (
+            app.camera,
+            app.hidden_lines,
+            app.show_volumes,
+            app.show_help,
+            &app.message,
+            app.should_quit
+        ),
+        (
+            app.scenario.margin_mm,
+            app.scenario.delayed_robot,
+            &app.mode,
+            app.selected,
+            app.dirty(),
+            app.scenario.robots.len()
+        ),
         (app.editor.as_ref().map(Editor::text), app.main_view),
     )
 }
@@ -42,7 +68,10 @@ fn key_map_table() {
     let cases: &[(KeyEvent, Option<Action>)] = &[
         (press(KeyCode::Char('q')), Some(Action::Quit)),
         (press(KeyCode::Esc), Some(Action::Quit)),
-        (KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL), Some(Action::Quit)),
+        (
+            KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL),
+            Some(Action::Quit),
+        ),
         (press(KeyCode::Char('c')), Some(Action::ToggleSweepView)),
         (press(KeyCode::Char('y')), None),
         (press(KeyCode::Char(' ')), Some(Action::TogglePlay)),
@@ -55,11 +84,26 @@ fn key_map_table() {
         (press(KeyCode::Char('j')), Some(Action::Orbit(0.0, -10.0))),
         (press(KeyCode::Char('Z')), Some(Action::Zoom(0.8))),
         (press(KeyCode::Char('d')), Some(Action::Pan(0.1, 0.0))),
-        (press(KeyCode::Char('3')), Some(Action::View(ViewPreset::Top))),
-        (press(KeyCode::Char('5')), Some(Action::View(ViewPreset::Phi60))),
-        (press(KeyCode::Char('r')), Some(Action::RunSearch(SearchKind::Heuristic))),
-        (press(KeyCode::Char('b')), Some(Action::RunSearch(SearchKind::Blind))),
-        (press(KeyCode::Char('e')), Some(Action::RunSearch(SearchKind::Exact))),
+        (
+            press(KeyCode::Char('3')),
+            Some(Action::View(ViewPreset::Top)),
+        ),
+        (
+            press(KeyCode::Char('5')),
+            Some(Action::View(ViewPreset::Phi60)),
+        ),
+        (
+            press(KeyCode::Char('r')),
+            Some(Action::RunSearch(SearchKind::Heuristic)),
+        ),
+        (
+            press(KeyCode::Char('b')),
+            Some(Action::RunSearch(SearchKind::Blind)),
+        ),
+        (
+            press(KeyCode::Char('e')),
+            Some(Action::RunSearch(SearchKind::Exact)),
+        ),
         (press(KeyCode::Char('-')), Some(Action::AdjustMargin(-10.0))),
         (press(KeyCode::Char('?')), Some(Action::ToggleHelp)),
         (press(KeyCode::F(5)), None),
@@ -71,19 +115,44 @@ fn key_map_table() {
     let edit_cases: &[(KeyEvent, Option<Action>)] = &[
         (press(KeyCode::Down), Some(Action::FieldDown)),
         (press(KeyCode::Char('k')), Some(Action::FieldUp)),
-        (press(KeyCode::Left), Some(Action::Step { up: false, large: false })),
-        (press(KeyCode::PageUp), Some(Action::Step { up: true, large: true })),
+        (
+            press(KeyCode::Left),
+            Some(Action::Step {
+                up: false,
+                large: false,
+            }),
+        ),
+        (
+            press(KeyCode::PageUp),
+            Some(Action::Step {
+                up: true,
+                large: true,
+            }),
+        ),
         (press(KeyCode::Enter), Some(Action::StartTyping)),
         (press(KeyCode::Char('u')), Some(Action::Undo)),
-        (KeyEvent::new(KeyCode::Char('r'), KeyModifiers::CONTROL), Some(Action::Redo)),
+        (
+            KeyEvent::new(KeyCode::Char('r'), KeyModifiers::CONTROL),
+            Some(Action::Redo),
+        ),
         (press(KeyCode::Esc), Some(Action::Cancel)),
     ];
     for (key, expected) in edit_cases {
         assert_eq!(action_for(KeyContext::Edit, *key), *expected, "{key:?}");
     }
-    assert_eq!(action_for(KeyContext::Typing, press(KeyCode::Char('q'))), Some(Action::TypeChar('q')), "q is text while typing");
-    assert_eq!(action_for(KeyContext::Question, press(KeyCode::Char('y'))), Some(Action::Answer('y')));
-    assert_eq!(action_for(KeyContext::Question, press(KeyCode::Char('x'))), None);
+    assert_eq!(
+        action_for(KeyContext::Typing, press(KeyCode::Char('q'))),
+        Some(Action::TypeChar('q')),
+        "q is text while typing"
+    );
+    assert_eq!(
+        action_for(KeyContext::Question, press(KeyCode::Char('y'))),
+        Some(Action::Answer('y'))
+    );
+    assert_eq!(
+        action_for(KeyContext::Question, press(KeyCode::Char('x'))),
+        None
+    );
 }
 
 #[test]
@@ -101,14 +170,23 @@ fn every_key_in_the_help_overlay_changes_the_state() {
         app.update(Action::AdjustMargin(10.0));
         app
     };
-    for (edit, bindings, context) in [(false, BINDINGS, KeyContext::View), (true, EDIT_BINDINGS, KeyContext::Edit)] {
+    for (edit, bindings, context) in [
+        (false, BINDINGS, KeyContext::View),
+        (true, EDIT_BINDINGS, KeyContext::Edit),
+    ] {
         for binding in bindings {
             let action = action_for(context, binding.example)
                 .unwrap_or_else(|| panic!("help lists '{}' but it maps to nothing", binding.keys));
             let mut app = prepared(edit);
             let before = fingerprint(&app);
             app.update(action);
-            assert_ne!(fingerprint(&app), before, "'{}' ({}) did nothing", binding.keys, binding.description);
+            assert_ne!(
+                fingerprint(&app),
+                before,
+                "'{}' ({}) did nothing",
+                binding.keys,
+                binding.description
+            );
         }
     }
 }
@@ -130,7 +208,11 @@ fn playback_steps_loops_and_stops() {
     app.update(Action::ToggleLoop);
     app.update(Action::JumpEnd);
     app.update(Action::Tick);
-    assert_eq!((app.sample, app.play), (50, PlayState::Paused), "without loop it stops at the end");
+    assert_eq!(
+        (app.sample, app.play),
+        (50, PlayState::Paused),
+        "without loop it stops at the end"
+    );
     for _ in 0..3 {
         app.update(Action::SpeedUp);
     }
@@ -150,12 +232,19 @@ fn applying_the_delay_switches_between_fig_4_1_and_fig_4_2() {
     assert_eq!(app.delays(), vec![0, 0]);
     app.update(Action::ToggleDelay);
     assert!(app.delay_applied);
-    assert_eq!(app.delays(), vec![0, 2], "the exact minimum of the literal simulation 1");
+    assert_eq!(
+        app.delays(),
+        vec![0, 2],
+        "the exact minimum of the literal simulation 1"
+    );
     assert_eq!(app.horizon(), 52);
     app.update(Action::JumpEnd);
     app.update(Action::ToggleDelay);
     assert_eq!(app.delays(), vec![0, 0]);
-    assert_eq!(app.sample, 50, "the cursor is clamped to the shorter horizon");
+    assert_eq!(
+        app.sample, 50,
+        "the cursor is clamped to the shorter horizon"
+    );
 }
 
 #[test]
@@ -163,10 +252,16 @@ fn rerunning_the_heuristic_finds_its_own_answer_and_counts_checks() {
     let mut app = default_app();
     app.update(Action::RunSearch(SearchKind::Heuristic));
     let found = app.found.unwrap();
-    assert_eq!((found.kind, found.delay, found.checks), (SearchKind::Heuristic, Some(3), 5));
+    assert_eq!(
+        (found.kind, found.delay, found.checks),
+        (SearchKind::Heuristic, Some(3), 5)
+    );
     app.update(Action::RunSearch(SearchKind::Blind));
     let found = app.found.unwrap();
-    assert_eq!((found.kind, found.delay, found.checks), (SearchKind::Blind, Some(2), 2));
+    assert_eq!(
+        (found.kind, found.delay, found.checks),
+        (SearchKind::Blind, Some(2), 2)
+    );
 }
 
 #[test]
@@ -176,7 +271,12 @@ fn choosing_the_other_robot_replans_and_says_no_delay_works() {
     assert_eq!(app.scenario.delayed_robot, 0);
     let plan = &app.planned.as_ref().unwrap().plan;
     assert_eq!(plan.exact.delay, None);
-    assert!(plan.no_delay_reason.as_deref().unwrap().contains("end pose lies on"));
+    assert!(
+        plan.no_delay_reason
+            .as_deref()
+            .unwrap()
+            .contains("end pose lies on")
+    );
     app.update(Action::ToggleDelay);
     assert!(!app.delay_applied, "nothing to apply");
 }
@@ -201,7 +301,10 @@ fn help_closes_on_any_key_without_acting() {
     assert!(app.show_help);
     app.update(Action::Quit);
     assert!(!app.show_help);
-    assert!(!app.should_quit, "the key that closes help does not also quit");
+    assert!(
+        !app.should_quit,
+        "the key that closes help does not also quit"
+    );
     app.update(Action::Quit);
     assert!(app.should_quit);
 }
@@ -213,7 +316,13 @@ fn random_key_sequences_never_panic() {
         .iter()
         .chain(EDIT_BINDINGS)
         .map(|b| b.example)
-        .chain([press(KeyCode::Right), press(KeyCode::End), press(KeyCode::Char('Z')), press(KeyCode::Char('7')), press(KeyCode::Backspace)])
+        .chain([
+            press(KeyCode::Right),
+            press(KeyCode::End),
+            press(KeyCode::Char('Z')),
+            press(KeyCode::Char('7')),
+            press(KeyCode::Backspace),
+        ])
         .filter(|k| !matches!(k.code, KeyCode::Char('s' | 'S')) && k.modifiers.is_empty())
         .collect();
     let mut app = default_app();
@@ -266,29 +375,65 @@ mod snapshots {
 
     #[test]
     fn arms_collide_at_sample_36_forearms_highlighted_in_red() {
-        let app = app_for(default_scenario().unwrap(), &RenderOptions { sample: 36, ..options() });
+        let app = app_for(
+            default_scenario().unwrap(),
+            &RenderOptions {
+                sample: 36,
+                ..options()
+            },
+        );
         // Buffer's Debug output carries the colours, so the warning colour is checked too.
         insta::assert_debug_snapshot!(render_buffer(&app, 100, 32));
     }
 
     #[test]
     fn delay_2_applied_at_sample_36_is_clear() {
-        let app = app_for(default_scenario().unwrap(), &RenderOptions { sample: 36, delay: Some(2), ..options() });
+        let app = app_for(
+            default_scenario().unwrap(),
+            &RenderOptions {
+                sample: 36,
+                delay: Some(2),
+                ..options()
+            },
+        );
         insta::assert_snapshot!(text(&app, 120, 40));
     }
 
     #[test]
     fn camera_presets() {
         for view in ViewPreset::ALL {
-            let app = app_for(default_scenario().unwrap(), &RenderOptions { sample: 25, view: Some(view), ..options() });
-            insta::assert_snapshot!(format!("camera_preset_{}_at_sample_25", view.name()), text(&app, 120, 40));
+            let app = app_for(
+                default_scenario().unwrap(),
+                &RenderOptions {
+                    sample: 25,
+                    view: Some(view),
+                    ..options()
+                },
+            );
+            insta::assert_snapshot!(
+                format!("camera_preset_{}_at_sample_25", view.name()),
+                text(&app, 120, 40)
+            );
         }
     }
 
     #[test]
     fn hidden_line_mode_against_plain_wireframe() {
-        let hidden = app_for(default_scenario().unwrap(), &RenderOptions { sample: 25, ..options() });
-        let plain = app_for(default_scenario().unwrap(), &RenderOptions { sample: 25, wireframe: true, ..options() });
+        let hidden = app_for(
+            default_scenario().unwrap(),
+            &RenderOptions {
+                sample: 25,
+                ..options()
+            },
+        );
+        let plain = app_for(
+            default_scenario().unwrap(),
+            &RenderOptions {
+                sample: 25,
+                wireframe: true,
+                ..options()
+            },
+        );
         let (hidden, plain) = (text(&hidden, 120, 40), text(&plain, 120, 40));
         assert_ne!(hidden, plain);
         insta::assert_snapshot!("hidden_line_mode_at_sample_25", hidden);
@@ -297,10 +442,20 @@ mod snapshots {
 
     #[test]
     fn help_overlay_lists_every_key() {
-        let app = app_for(default_scenario().unwrap(), &RenderOptions { help_overlay: true, ..options() });
+        let app = app_for(
+            default_scenario().unwrap(),
+            &RenderOptions {
+                help_overlay: true,
+                ..options()
+            },
+        );
         let screen = text(&app, 140, 45);
         for b in BINDINGS.iter().chain(EDIT_BINDINGS) {
-            assert!(screen.contains(b.description), "help is missing '{}'", b.description);
+            assert!(
+                screen.contains(b.description),
+                "help is missing '{}'",
+                b.description
+            );
         }
         insta::assert_snapshot!(screen);
     }
@@ -329,15 +484,27 @@ mod snapshots {
         app.update(Action::Orbit(20.0, 0.0));
         app.update(Action::Zoom(1.5));
         app.update(Action::ToggleProjection);
-        assert_eq!(app.camera.azimuth_deg, Camera::preset(ViewPreset::Phi30).azimuth_deg + 20.0);
+        assert_eq!(
+            app.camera.azimuth_deg,
+            Camera::preset(ViewPreset::Phi30).azimuth_deg + 20.0
+        );
         insta::assert_snapshot!(text(&app, 120, 40));
     }
 
     #[test]
     fn sweep_chart_of_simulation_1_with_the_plus_45_reading() {
-        let app = app_for(paper("sim1-theta2-plus45.toml"), &RenderOptions { show: workcell::tui::app::MainView::Sweep, ..options() });
+        let app = app_for(
+            paper("sim1-theta2-plus45.toml"),
+            &RenderOptions {
+                show: workcell::tui::app::MainView::Sweep,
+                ..options()
+            },
+        );
         let screen = text(&app, 120, 40);
-        assert!(screen.contains("collision-free without delay from 1800 mm"), "{screen}");
+        assert!(
+            screen.contains("collision-free without delay from 1800 mm"),
+            "{screen}"
+        );
         insta::assert_snapshot!(screen);
     }
 

@@ -179,7 +179,8 @@ pub enum Command {
 /// Flags that override the scenario's own planning settings.
 #[derive(Debug, Clone, Default, Args)]
 pub struct Overrides {
-    /// Robot whose start is delayed: a 1-based number or a robot name.
+    /// Robot whose start is delayed: a 1-based number or a robot name (default: the scenario's
+    /// choice, or the robot with the shorter wait when it leaves that open).
     #[arg(long, value_name = "N")]
     pub delayed_robot: Option<String>,
     /// Margin added to the radii, mm.
@@ -204,6 +205,7 @@ impl Overrides {
                     scenario.robots.len()
                 ))
             })?;
+            scenario.choose_waiting_robot = false;
         }
         if let Some(m) = self.margin_mm {
             if !m.is_finite() || m < 0.0 {

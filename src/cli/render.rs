@@ -40,10 +40,17 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
     app.show_volumes = o.volumes;
     app.show_help = o.help_overlay;
     if let Some(view) = o.view {
-        app.camera = Camera { zoom: 1.0, ..Camera::preset(view) };
+        app.camera = Camera {
+            zoom: 1.0,
+            ..Camera::preset(view)
+        };
     }
     if let Some(d) = o.delay {
-        app.found = Some(Found { kind: SearchKind::Given, delay: Some(d), checks: 0 });
+        app.found = Some(Found {
+            kind: SearchKind::Given,
+            delay: Some(d),
+            checks: 0,
+        });
         app.delay_applied = true;
     }
     app.sample = o.sample.min(app.horizon());
@@ -58,5 +65,9 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
 pub fn render(scenario: Scenario, o: &RenderOptions) -> String {
     let app = app_for(scenario, o);
     let buf = render_buffer(&app, o.size.0, o.size.1);
-    if o.ansi { buffer_to_ansi(&buf) } else { buffer_to_text(&buf) }
+    if o.ansi {
+        buffer_to_ansi(&buf)
+    } else {
+        buffer_to_text(&buf)
+    }
 }

@@ -79,6 +79,7 @@ pub fn plan_json(s: &Scenario, p: &Plan) -> Value {
         "samples": s.samples,
         "margin_mm": s.margin_mm,
         "delayed_robot": p.delayed_robot + 1,
+        "delayed_robot_chosen_by": if s.choose_waiting_robot { "planner: the shorter wait" } else { "scenario" },
         "max_delay": p.max_delay,
         "collision_free_at_zero_delay": p.collision_free_at_zero_delay,
         "min_clearance_mm": mm(p.min_clearance_mm),
@@ -122,11 +123,16 @@ pub fn plan(s: &Scenario, json: bool) -> String {
     let _ = writeln!(o, "scenario: {}", s.name);
     let _ = writeln!(
         o,
-        "T = {} samples, margin {} mm, delayed robot: {} ({}), max delay {}",
+        "T = {} samples, margin {} mm, delayed robot: {} ({}{}), max delay {}",
         s.samples,
         format_number(s.margin_mm),
         robot_name(s, p.delayed_robot),
         p.delayed_robot + 1,
+        if s.choose_waiting_robot {
+            ", chosen for the shorter wait"
+        } else {
+            ""
+        },
         p.max_delay
     );
     match p.worst_at_zero {

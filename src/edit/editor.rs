@@ -25,7 +25,12 @@ pub enum EditError {
     NotAValue { text: String, expected: String },
     /// The value is outside the field's range.
     #[error("{value} is out of range for {field}: {min} to {max}")]
-    OutOfRange { field: String, value: String, min: String, max: String },
+    OutOfRange {
+        field: String,
+        value: String,
+        min: String,
+        max: String,
+    },
     /// The changed scenario does not validate.
     #[error("refused: {0}")]
     Invalid(String),
@@ -87,11 +92,13 @@ impl Editor {
         let label = path.clone().unwrap_or_else(|| PathBuf::from(UNSAVED_LABEL));
         let mut scenario = parse_scenario(&label, text)?;
         scenario.source.clone_from(&path);
-        let doc: DocumentMut = text.parse().map_err(|e: toml_edit::TomlError| InputError::Syntax {
-            file: label.clone(),
-            location: None,
-            message: e.to_string(),
-        })?;
+        let doc: DocumentMut =
+            text.parse()
+                .map_err(|e: toml_edit::TomlError| InputError::Syntax {
+                    file: label.clone(),
+                    location: None,
+                    message: e.to_string(),
+                })?;
         let saved_fields = fields(&scenario);
         Ok(Self {
             doc,
@@ -138,7 +145,10 @@ impl Editor {
     /// Whether a field differs from the last loaded or saved version.
     #[must_use]
     pub fn changed(&self, field: &Field) -> bool {
-        self.saved_fields.iter().find(|f| f.id == field.id).is_none_or(|f| f.value != field.value)
+        self.saved_fields
+            .iter()
+            .find(|f| f.id == field.id)
+            .is_none_or(|f| f.value != field.value)
     }
 
     /// Steps available to undo and redo.
@@ -148,7 +158,9 @@ impl Editor {
     }
 
     fn label(&self) -> PathBuf {
-        self.path.clone().unwrap_or_else(|| PathBuf::from(UNSAVED_LABEL))
+        self.path
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(UNSAVED_LABEL))
     }
 
     fn parse(&self, text: &str) -> Result<Scenario, InputError> {
@@ -158,7 +170,10 @@ impl Editor {
     }
 
     /// Applies a change to the document, keeps it only if the result validates.
-    fn apply(&mut self, change: impl FnOnce(&mut DocumentMut) -> Result<(), EditError>) -> Result<(), EditError> {
+    fn apply(
+        &mut self,
+        change: impl FnOnce(&mut DocumentMut) -> Result<(), EditError>,
+    ) -> Result<(), EditError> {
         let before = self.text();
         let mut doc = self.doc.clone();
         change(&mut doc)?;
@@ -166,7 +181,9 @@ impl Editor {
         if after == before {
             return Ok(());
         }
-        let scenario = self.parse(&after).map_err(|e| EditError::Invalid(e.to_string()))?;
+        let scenario = self
+            .parse(&after)
+            .map_err(|e| EditError::Invalid(e.to_string()))?;
         self.doc = doc;
         self.scenario = scenario;
         self.undo.push(before);
@@ -188,15 +205,27 @@ impl Editor {
     }
 
     fn travel(&mut self, back: bool) -> bool {
-        let popped = if back { self.undo.pop() } else { self.redo.pop() };
+        let popped = if back {
+            self.undo.pop()
+        } else {
+            self.redo.pop()
+        };
         let Some(text) = popped else { return false };
         let (Ok(doc), Ok(scenario)) = (text.parse::<DocumentMut>(), self.parse(&text)) else {
             // A referenced file changed since; keep the step so nothing is lost.
-            if back { self.undo.push(text) } else { self.redo.push(text) }
+            if back {
+                self.undo.push(text)
+            } else {
+                self.redo.push(text)
+            }
             return false;
         };
         let current = self.doc.to_string();
-        if back { self.redo.push(current) } else { self.undo.push(current) }
+        if back {
+            self.redo.push(current)
+        } else {
+            self.undo.push(current)
+        }
         self.doc = doc;
         self.scenario = scenario;
         true
@@ -213,28 +242,46 @@ impl Editor {
         match field.kind {
             FieldKind::Text => {
                 if text.is_empty() {
-                    return Err(EditError::NotAValue { text: text.into(), expected: "a non-empty text".into() });
+                    return Err(EditError::NotAValue {
+                        text: text.into(),
+                        expected: "a non-empty text".into(),
+                    });
                 }
                 self.write(id, Value::from(text))
             }
             FieldKind::Integer { min, max, .. } => {
-                let v: i64 = text
-                    .parse()
-                    .map_err(|_| EditError::NotAValue { text: text.into(), expected: "a whole number".into() })?;
+                let v: i64 = text.parse().map_err(|_| EditError::NotAValue {
+                    text: text.into(),
+                    expected: "a whole number".into(),
+                })?;
                 if v < min || v > max {
-                    return Err(EditError::OutOfRange { field: field.label, value: v.to_string(), min: min.to_string(), max: max.to_string() });
+                    return Err(EditError::OutOfRange {
+                        field: field.label,
+                        value: v.to_string(),
+                        min: min.to_string(),
+                        max: max.to_string(),
+                    });
                 }
                 self.write(id, Value::from(v))
             }
             FieldKind::Number { min, max, .. } => {
-                let v: f64 = text
-                    .parse()
-                    .map_err(|_| EditError::NotAValue { text: text.into(), expected: "a number".into() })?;
+                let v: f64 = text.parse().map_err(|_| EditError::NotAValue {
+                    text: text.into(),
+                    expected: "a number".into(),
+                })?;
                 if !v.is_finite() {
-                    return Err(EditError::NotAValue { text: text.into(), expected: "a finite number".into() });
+                    return Err(EditError::NotAValue {
+                        text: text.into(),
+                        expected: "a finite number".into(),
+                    });
                 }
                 if v < min || v > max {
-                    return Err(EditError::OutOfRange { field: field.label, value: text.into(), min: fmt(min), max: fmt(max) });
+                    return Err(EditError::OutOfRange {
+                        field: field.label,
+                        value: text.into(),
+                        min: fmt(min),
+                        max: fmt(max),
+                    });
                 }
                 self.write(id, Value::from(v))
             }
@@ -249,14 +296,32 @@ impl Editor {
     pub fn step(&mut self, id: FieldId, up: bool, large: bool) -> Result<(), EditError> {
         let field = self.field(id)?;
         match field.kind {
-            FieldKind::Text => Err(EditError::Unsupported(format!("{} is text; press Enter to type it", field.label))),
-            FieldKind::Integer { step, large: big, min, max } => {
+            FieldKind::Text => Err(EditError::Unsupported(format!(
+                "{} is text; press Enter to type it",
+                field.label
+            ))),
+            FieldKind::Integer {
+                step,
+                large: big,
+                min,
+                max,
+            } => {
                 let current: i64 = field.value.parse().unwrap_or(min);
                 let delta = if large { big } else { step };
-                let next = if up { current.saturating_add(delta) } else { current.saturating_sub(delta) }.clamp(min, max);
+                let next = if up {
+                    current.saturating_add(delta)
+                } else {
+                    current.saturating_sub(delta)
+                }
+                .clamp(min, max);
                 self.set_text(id, &next.to_string())
             }
-            FieldKind::Number { step, large: big, min, max } => {
+            FieldKind::Number {
+                step,
+                large: big,
+                min,
+                max,
+            } => {
                 let current: f64 = field.value.parse().unwrap_or(0.0);
                 let delta = if large { big } else { step };
                 let next = if up { current + delta } else { current - delta };
@@ -278,7 +343,9 @@ impl Editor {
         self.fields()
             .into_iter()
             .find(|f| f.id == id)
-            .ok_or_else(|| EditError::Unsupported(format!("{id:?} is not a field of this scenario")))
+            .ok_or_else(|| {
+                EditError::Unsupported(format!("{id:?} is not a field of this scenario"))
+            })
     }
 
     /// Writes one value into the document at the field's place.
@@ -293,8 +360,12 @@ impl Editor {
                 FieldId::RobotName(r) => robot_key(doc, r, "name")?,
                 FieldId::RobotModel(r) => robot_key(doc, r, "model")?,
                 FieldId::Yaw(r) => robot_key(doc, r, "base_yaw_deg")?,
-                FieldId::Base(r, axis) => return set_in_array(robot_key(doc, r, "base_mm")?, axis, value),
-                FieldId::From(r, j) => return set_in_array(motion_key(doc, r, "from_deg")?, j, value),
+                FieldId::Base(r, axis) => {
+                    return set_in_array(robot_key(doc, r, "base_mm")?, axis, value);
+                }
+                FieldId::From(r, j) => {
+                    return set_in_array(motion_key(doc, r, "from_deg")?, j, value);
+                }
                 FieldId::To(r, j) => return set_in_array(motion_key(doc, r, "to_deg")?, j, value),
                 FieldId::Coefficient(r, j, k) => {
                     let rows = motion_key(doc, r, "coefficients")?;
@@ -302,11 +373,15 @@ impl Editor {
                         .as_array_mut()
                         .and_then(|a| a.get_mut(j))
                         .and_then(Value::as_array_mut)
-                        .ok_or_else(|| EditError::Unsupported("coefficients are not rows of numbers".into()))?;
+                        .ok_or_else(|| {
+                            EditError::Unsupported("coefficients are not rows of numbers".into())
+                        })?;
                     return set_value_in(row, k, value);
                 }
                 FieldId::Csv(r) => motion_key(doc, r, "csv")?,
-                FieldId::MotionKind(_) => return Err(EditError::Unsupported("use set_motion_kind".into())),
+                FieldId::MotionKind(_) => {
+                    return Err(EditError::Unsupported("use set_motion_kind".into()));
+                }
             };
             set_item(slot, value);
             Ok(())
@@ -322,7 +397,10 @@ impl Editor {
             return Err(EditError::Unsupported("not a motion kind field".into()));
         };
         let Some(robot) = self.scenario.robots.get(r) else {
-            return Err(EditError::Unsupported(format!("there is no robot {}", r + 1)));
+            return Err(EditError::Unsupported(format!(
+                "there is no robot {}",
+                r + 1
+            )));
         };
         let motion = robot.motion.clone();
         let mut words = text.split_whitespace();
@@ -366,7 +444,10 @@ impl Editor {
                 "samples" => {
                     let path = rest.join(" ");
                     if path.is_empty() {
-                        return Err(EditError::NotAValue { text: kind.into(), expected: "'samples FILE' with the CSV's path".into() });
+                        return Err(EditError::NotAValue {
+                            text: kind.into(),
+                            expected: "'samples FILE' with the CSV's path".into(),
+                        });
                     }
                     motion_table.insert("csv", Item::Value(Value::from(path)));
                 }
@@ -392,7 +473,12 @@ impl Editor {
     /// # Errors
     /// A robot that does not exist, or a file whose robots are not `[[robot]]` tables.
     pub fn add_robot(&mut self, r: usize) -> Result<usize, EditError> {
-        let names: Vec<String> = self.scenario.robots.iter().map(|x| x.name.clone()).collect();
+        let names: Vec<String> = self
+            .scenario
+            .robots
+            .iter()
+            .map(|x| x.name.clone())
+            .collect();
         let mut n = names.len() + 1;
         while names.contains(&format!("robot {n}")) {
             n += 1;
@@ -400,7 +486,10 @@ impl Editor {
         let new_name = format!("robot {n}");
         let base = self.scenario.robots.get(r).map(|x| x.base_mm);
         let Some(base) = base else {
-            return Err(EditError::Unsupported(format!("there is no robot {}", r + 1)));
+            return Err(EditError::Unsupported(format!(
+                "there is no robot {}",
+                r + 1
+            )));
         };
         self.apply(|doc| {
             let robots = robots(doc)?;
@@ -432,10 +521,15 @@ impl Editor {
     pub fn remove_robot(&mut self, r: usize) -> Result<(), EditError> {
         let n = self.scenario.robots.len();
         if n <= 2 {
-            return Err(EditError::Invalid("a scenario needs at least two robots".into()));
+            return Err(EditError::Invalid(
+                "a scenario needs at least two robots".into(),
+            ));
         }
         if r >= n {
-            return Err(EditError::Unsupported(format!("there is no robot {}", r + 1)));
+            return Err(EditError::Unsupported(format!(
+                "there is no robot {}",
+                r + 1
+            )));
         }
         let delayed = self.scenario.delayed_robot;
         let removed_name = self.scenario.robots[r].name.clone();
@@ -443,7 +537,13 @@ impl Editor {
             robots(doc)?.remove(r);
             // Keep delayed_robot pointing at the same robot, or at a valid one.
             if let Some(item) = doc.get_mut("delayed_robot") {
-                let new = if delayed == r { (n - 2).min(r) } else if delayed > r { delayed - 1 } else { delayed };
+                let new = if delayed == r {
+                    (n - 2).min(r)
+                } else if delayed > r {
+                    delayed - 1
+                } else {
+                    delayed
+                };
                 let by_name = item.as_str().is_some_and(|s| s == removed_name);
                 if item.as_integer().is_some() || by_name {
                     set_item(item, Value::from(i64::try_from(new + 1).unwrap_or(1)));
@@ -477,7 +577,9 @@ impl Editor {
     /// [`SaveError::Exists`] for an existing file (unless `force`), [`SaveError::Io`] on failure.
     pub fn save_as(&mut self, path: &Path, force: bool) -> Result<PathBuf, SaveError> {
         if !force && path.exists() && Some(path) != self.path.as_deref() {
-            return Err(SaveError::Exists { file: path.to_path_buf() });
+            return Err(SaveError::Exists {
+                file: path.to_path_buf(),
+            });
         }
         self.write_to(path)
     }
@@ -501,7 +603,10 @@ impl Editor {
 /// The largest document position of a table and its sub-tables.
 fn max_position(table: &toml_edit::Table) -> Option<isize> {
     let own = table.position();
-    let nested = table.iter().filter_map(|(_, item)| item.as_table().and_then(max_position)).max();
+    let nested = table
+        .iter()
+        .filter_map(|(_, item)| item.as_table().and_then(max_position))
+        .max();
     own.max(nested)
 }
 
@@ -542,7 +647,10 @@ fn set_item(item: &mut Item, value: Value) {
 
 fn set_value_in(array: &mut Array, index: usize, value: Value) -> Result<(), EditError> {
     let Some(slot) = array.get_mut(index) else {
-        return Err(EditError::Unsupported(format!("the array has no element {}", index + 1)));
+        return Err(EditError::Unsupported(format!(
+            "the array has no element {}",
+            index + 1
+        )));
     };
     let mut value = value;
     *value.decor_mut() = slot.decor().clone();
@@ -569,7 +677,9 @@ fn top<'a>(doc: &'a mut DocumentMut, key: &str) -> &'a mut Item {
 fn robots(doc: &mut DocumentMut) -> Result<&mut toml_edit::ArrayOfTables, EditError> {
     doc.get_mut("robot")
         .and_then(Item::as_array_of_tables_mut)
-        .ok_or_else(|| EditError::Unsupported("robots must be written as [[robot]] tables to edit them".into()))
+        .ok_or_else(|| {
+            EditError::Unsupported("robots must be written as [[robot]] tables to edit them".into())
+        })
 }
 
 fn robot_key<'a>(doc: &'a mut DocumentMut, r: usize, key: &str) -> Result<&'a mut Item, EditError> {
@@ -579,7 +689,9 @@ fn robot_key<'a>(doc: &'a mut DocumentMut, r: usize, key: &str) -> Result<&'a mu
     if !table.contains_key(key) {
         table.insert(key, Item::Value(Value::from(0.0)));
     }
-    table.get_mut(key).ok_or_else(|| EditError::Unsupported(format!("no key {key}")))
+    table
+        .get_mut(key)
+        .ok_or_else(|| EditError::Unsupported(format!("no key {key}")))
 }
 
 fn motion_table(doc: &mut DocumentMut, r: usize) -> Result<&mut dyn TableLike, EditError> {
@@ -587,10 +699,16 @@ fn motion_table(doc: &mut DocumentMut, r: usize) -> Result<&mut dyn TableLike, E
         .get_mut(r)
         .and_then(|t| t.get_mut("motion"))
         .and_then(Item::as_table_like_mut)
-        .ok_or_else(|| EditError::Unsupported(format!("robot {} has no [robot.motion] table", r + 1)))
+        .ok_or_else(|| {
+            EditError::Unsupported(format!("robot {} has no [robot.motion] table", r + 1))
+        })
 }
 
-fn motion_key<'a>(doc: &'a mut DocumentMut, r: usize, key: &str) -> Result<&'a mut Item, EditError> {
+fn motion_key<'a>(
+    doc: &'a mut DocumentMut,
+    r: usize,
+    key: &str,
+) -> Result<&'a mut Item, EditError> {
     motion_table(doc, r)?
         .get_mut(key)
         .ok_or_else(|| EditError::Unsupported(format!("robot {}'s motion has no '{key}'", r + 1)))

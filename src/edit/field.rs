@@ -82,9 +82,20 @@ pub struct Field {
     pub robot: Option<usize>,
 }
 
-const ANGLE: FieldKind = FieldKind::Number { step: 1.0, large: 10.0, min: -720.0, max: 720.0 };
-const POSITION: FieldKind = FieldKind::Number { step: 10.0, large: 100.0, min: -100_000.0, max: 100_000.0 };
-const COEFFICIENT_STEPS: [(f64, f64); 4] = [(1.0, 10.0), (0.1, 1.0), (0.001, 0.01), (0.000_01, 0.000_1)];
+const ANGLE: FieldKind = FieldKind::Number {
+    step: 1.0,
+    large: 10.0,
+    min: -720.0,
+    max: 720.0,
+};
+const POSITION: FieldKind = FieldKind::Number {
+    step: 10.0,
+    large: 100.0,
+    min: -100_000.0,
+    max: 100_000.0,
+};
+const COEFFICIENT_STEPS: [(f64, f64); 4] =
+    [(1.0, 10.0), (0.1, 1.0), (0.001, 0.01), (0.000_01, 0.000_1)];
 
 /// Formats a value for the form.
 fn num(x: f64) -> String {
@@ -96,53 +107,122 @@ fn num(x: f64) -> String {
 pub fn fields(s: &Scenario) -> Vec<Field> {
     let n = i64::try_from(s.robots.len()).unwrap_or(i64::MAX);
     let mut out = vec![
-        Field { id: FieldId::Name, label: "name".into(), value: s.name.clone(), kind: FieldKind::Text, robot: None },
+        Field {
+            id: FieldId::Name,
+            label: "name".into(),
+            value: s.name.clone(),
+            kind: FieldKind::Text,
+            robot: None,
+        },
         Field {
             id: FieldId::Samples,
             label: "samples T".into(),
             value: s.samples.to_string(),
-            kind: FieldKind::Integer { step: 1, large: 10, min: 1, max: 1_000_000 },
+            kind: FieldKind::Integer {
+                step: 1,
+                large: 10,
+                min: 1,
+                max: 1_000_000,
+            },
             robot: None,
         },
         Field {
             id: FieldId::Margin,
             label: "margin mm".into(),
             value: num(s.margin_mm),
-            kind: FieldKind::Number { step: 10.0, large: 100.0, min: 0.0, max: 100_000.0 },
+            kind: FieldKind::Number {
+                step: 10.0,
+                large: 100.0,
+                min: 0.0,
+                max: 100_000.0,
+            },
             robot: None,
         },
         Field {
             id: FieldId::DelayedRobot,
             label: "delayed robot".into(),
             value: (s.delayed_robot + 1).to_string(),
-            kind: FieldKind::Integer { step: 1, large: 1, min: 1, max: n },
+            kind: FieldKind::Integer {
+                step: 1,
+                large: 1,
+                min: 1,
+                max: n,
+            },
             robot: None,
         },
         Field {
             id: FieldId::MaxDelay,
             label: "max delay".into(),
             value: s.max_delay.to_string(),
-            kind: FieldKind::Integer { step: 1, large: 10, min: 0, max: 10_000_000 },
+            kind: FieldKind::Integer {
+                step: 1,
+                large: 10,
+                min: 0,
+                max: 10_000_000,
+            },
             robot: None,
         },
     ];
     for (r, robot) in s.robots.iter().enumerate() {
         let p = format!("R{} ", r + 1);
-        let row = |id, label: String, value: String, kind| Field { id, label, value, kind, robot: Some(r) };
-        out.push(row(FieldId::RobotName(r), format!("{p}name"), robot.name.clone(), FieldKind::Text));
-        out.push(row(FieldId::RobotModel(r), format!("{p}model"), robot.model_ref.clone(), FieldKind::Text));
+        let row = |id, label: String, value: String, kind| Field {
+            id,
+            label,
+            value,
+            kind,
+            robot: Some(r),
+        };
+        out.push(row(
+            FieldId::RobotName(r),
+            format!("{p}name"),
+            robot.name.clone(),
+            FieldKind::Text,
+        ));
+        out.push(row(
+            FieldId::RobotModel(r),
+            format!("{p}model"),
+            robot.model_ref.clone(),
+            FieldKind::Text,
+        ));
         for (axis, name) in ["x", "y", "z"].iter().enumerate() {
-            out.push(row(FieldId::Base(r, axis), format!("{p}base {name} mm"), num(robot.base_mm[axis]), POSITION));
+            out.push(row(
+                FieldId::Base(r, axis),
+                format!("{p}base {name} mm"),
+                num(robot.base_mm[axis]),
+                POSITION,
+            ));
         }
-        out.push(row(FieldId::Yaw(r), format!("{p}yaw deg"), num(robot.base_yaw_deg), ANGLE));
-        out.push(row(FieldId::MotionKind(r), format!("{p}motion"), robot.motion.kind_name().into(), FieldKind::Choice));
+        out.push(row(
+            FieldId::Yaw(r),
+            format!("{p}yaw deg"),
+            num(robot.base_yaw_deg),
+            ANGLE,
+        ));
+        out.push(row(
+            FieldId::MotionKind(r),
+            format!("{p}motion"),
+            robot.motion.kind_name().into(),
+            FieldKind::Choice,
+        ));
         match &robot.motion {
-            Motion::Cubic { from_deg, to_deg, .. } => {
+            Motion::Cubic {
+                from_deg, to_deg, ..
+            } => {
                 for (j, v) in from_deg.iter().enumerate() {
-                    out.push(row(FieldId::From(r, j), format!("{p}from θ{}", j + 1), num(*v), ANGLE));
+                    out.push(row(
+                        FieldId::From(r, j),
+                        format!("{p}from θ{}", j + 1),
+                        num(*v),
+                        ANGLE,
+                    ));
                 }
                 for (j, v) in to_deg.iter().enumerate() {
-                    out.push(row(FieldId::To(r, j), format!("{p}to θ{}", j + 1), num(*v), ANGLE));
+                    out.push(row(
+                        FieldId::To(r, j),
+                        format!("{p}to θ{}", j + 1),
+                        num(*v),
+                        ANGLE,
+                    ));
                 }
             }
             Motion::Polynomial { coefficients, .. } => {
@@ -153,13 +233,23 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
                             FieldId::Coefficient(r, j, k),
                             format!("{p}θ{} c{k}", j + 1),
                             num(*value),
-                            FieldKind::Number { step, large, min: -1.0e9, max: 1.0e9 },
+                            FieldKind::Number {
+                                step,
+                                large,
+                                min: -1.0e9,
+                                max: 1.0e9,
+                            },
                         ));
                     }
                 }
             }
             Motion::Samples { csv, .. } => {
-                out.push(row(FieldId::Csv(r), format!("{p}csv"), csv.display().to_string(), FieldKind::Text));
+                out.push(row(
+                    FieldId::Csv(r),
+                    format!("{p}csv"),
+                    csv.display().to_string(),
+                    FieldKind::Text,
+                ));
             }
         }
     }

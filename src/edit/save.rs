@@ -31,15 +31,27 @@ static COUNTER: AtomicU64 = AtomicU64::new(0);
 /// # Errors
 /// [`SaveError::Io`] with the reason, after removing the temporary file.
 pub fn write_atomically(file: &Path, text: &str) -> Result<(), SaveError> {
-    let io = |e: std::io::Error| SaveError::Io { file: file.to_path_buf(), reason: e.to_string() };
+    let io = |e: std::io::Error| SaveError::Io {
+        file: file.to_path_buf(),
+        reason: e.to_string(),
+    };
     let dir = match file.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
         _ => PathBuf::from("."),
     };
-    let name = file.file_name().map_or_else(|| "scenario".into(), |n| n.to_string_lossy().into_owned());
-    let tmp = dir.join(format!(".{name}.tmp-{}-{}", std::process::id(), COUNTER.fetch_add(1, Ordering::Relaxed)));
+    let name = file
+        .file_name()
+        .map_or_else(|| "scenario".into(), |n| n.to_string_lossy().into_owned());
+    let tmp = dir.join(format!(
+        ".{name}.tmp-{}-{}",
+        std::process::id(),
+        COUNTER.fetch_add(1, Ordering::Relaxed)
+    ));
     let result = (|| {
-        let mut f = std::fs::OpenOptions::new().write(true).create_new(true).open(&tmp)?;
+        let mut f = std::fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)?;
         f.write_all(text.as_bytes())?;
         f.sync_all()?;
         drop(f);

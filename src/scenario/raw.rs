@@ -11,6 +11,7 @@ pub struct RawScenario {
     pub margin_mm: f64,
     pub delayed_robot: Option<RawRobotRef>,
     pub max_delay: Option<i64>,
+    pub substeps: Option<i64>,
     pub robot: Vec<RawRobot>,
 }
 

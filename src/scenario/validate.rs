@@ -102,8 +102,15 @@ impl Validator<'_> {
             }
             robots.push(self.robot(i, r, samples)?);
         }
+        let auto = |name: &str| name == "auto" && !robots.iter().any(|r: &Robot| r.name == "auto");
+        let choose_waiting_robot = match &raw.delayed_robot {
+            None => true,
+            Some(RawRobotRef::Name(name)) => auto(name),
+            Some(RawRobotRef::Index(_)) => false,
+        };
         let delayed_robot = match &raw.delayed_robot {
             None => robots.len() - 1,
+            Some(RawRobotRef::Name(name)) if auto(name) => robots.len() - 1,
             Some(RawRobotRef::Index(n)) => usize::try_from(*n)
                 .ok()
                 .filter(|&n| (1..=robots.len()).contains(&n))
@@ -130,11 +137,19 @@ impl Validator<'_> {
                     )
                 })?,
         };
+        let substeps = match raw.substeps {
+            None => 0,
+            Some(n) => usize::try_from(n).ok().filter(|&n| n <= 100).ok_or_else(|| {
+                self.bad(&[KeySeg::Key("substeps")], n, "must be a whole number of extra instants per sampling period, from 0 to 100")
+            })?,
+        };
         Ok(Scenario {
             name: raw.name,
             samples,
             margin_mm: raw.margin_mm,
             delayed_robot,
+            choose_waiting_robot,
+            substeps,
             max_delay,
             robots,
             source: Some(self.file.to_path_buf()),

@@ -79,25 +79,43 @@ impl Planned {
     #[must_use]
     pub fn new(scenario: &Scenario) -> Self {
         let tracks = Tracks::new(scenario);
-        let plan = Plan::with_tracks(scenario, &tracks);
-        let bounds = cell_bounds(scenario, &tracks);
-        Self { tracks, plan, bounds }
+        let mut scenario = scenario.clone();
+        crate::wait::choose_waiting_robot(&mut scenario, &tracks);
+        let plan = Plan::with_tracks(&scenario, &tracks);
+        let bounds = cell_bounds(&scenario, &tracks);
+        Self {
+            tracks,
+            plan,
+            bounds,
+        }
     }
 }
 
 /// The camera a new app starts with: the default 3/4 view at zoom 1 (the whole cell).
 #[must_use]
 pub fn start_camera() -> Camera {
-    Camera { zoom: 1.0, ..Camera::default() }
+    Camera {
+        zoom: 1.0,
+        ..Camera::default()
+    }
 }
 
 /// Rough count of pair distance evaluations a full plan costs.
 #[must_use]
 pub fn plan_cost(scenario: &Scenario) -> usize {
     let n = scenario.robots.len();
-    let pairs: usize = scenario.robots.iter().map(|r| r.model.volumes.len()).sum::<usize>().pow(2) / 2;
+    let pairs: usize = scenario
+        .robots
+        .iter()
+        .map(|r| r.model.volumes.len())
+        .sum::<usize>()
+        .pow(2)
+        / 2;
     let horizon = scenario.longest_motion() + scenario.max_delay;
-    horizon.saturating_mul(scenario.max_delay + 1).saturating_mul(pairs).saturating_mul(n)
+    horizon
+        .saturating_mul(scenario.max_delay + 1)
+        .saturating_mul(pairs)
+        .saturating_mul(n)
 }
 
 /// What the main area shows.
@@ -270,7 +288,11 @@ impl App {
 
     /// The mode typing and questions return to.
     fn base_mode(&self) -> Mode {
-        if self.form_open { Mode::Edit } else { Mode::View }
+        if self.form_open {
+            Mode::Edit
+        } else {
+            Mode::View
+        }
     }
 
     /// Whether a plan is being computed.
@@ -295,15 +317,19 @@ impl App {
     /// The delay in use now.
     #[must_use]
     pub fn delay_in_use(&self) -> usize {
-        self.delays().get(self.scenario.delayed_robot).copied().unwrap_or(0)
+        self.delays()
+            .get(self.scenario.delayed_robot)
+            .copied()
+            .unwrap_or(0)
     }
 
     /// The last global sample.
     #[must_use]
     pub fn horizon(&self) -> usize {
-        self.planned
-            .as_ref()
-            .map_or_else(|| self.scenario.longest_motion(), |p| p.tracks.horizon(&self.delays()))
+        self.planned.as_ref().map_or_else(
+            || self.scenario.longest_motion(),
+            |p| p.tracks.horizon(&self.delays()),
+        )
     }
 
     /// Playback speed, samples per second.
@@ -341,6 +367,8 @@ impl App {
     /// Installs a finished plan; the found delay becomes the exact minimum.
     fn install(&mut self, planned: Planned) {
         self.sweep = None;
+        // Where the scenario leaves the choice open, the plan picked the waiting robot.
+        self.scenario.delayed_robot = planned.plan.delayed_robot;
         if self.main_view == MainView::Sweep {
             self.compute_sweep();
         }
@@ -356,7 +384,9 @@ impl App {
 
     /// Picks up a background plan if it has finished. Returns whether the state changed.
     pub fn poll_planner(&mut self) -> bool {
-        let Some(rx) = &self.pending else { return false };
+        let Some(rx) = &self.pending else {
+            return false;
+        };
         match rx.try_recv() {
             Ok(planned) => {
                 self.pending = None;
@@ -449,18 +479,26 @@ impl App {
                     self.scenario.delayed_robot = next;
                     self.replan();
                 }
-                self.message = Some(format!("delaying {} now", self.robot_name(self.scenario.delayed_robot)));
+                self.message = Some(format!(
+                    "delaying {} now",
+                    self.robot_name(self.scenario.delayed_robot)
+                ));
             }
             Action::AdjustMargin(step) => {
                 let margin = (self.scenario.margin_mm + step).max(0.0);
                 if (margin - self.scenario.margin_mm).abs() > f64::EPSILON {
                     if self.editor.is_some() {
-                        self.edit(|e| e.set_text(FieldId::Margin, &crate::programme::format_number(margin)));
+                        self.edit(|e| {
+                            e.set_text(FieldId::Margin, &crate::programme::format_number(margin))
+                        });
                     } else {
                         self.scenario.margin_mm = margin;
                         self.replan();
                     }
-                    self.message = Some(format!("margin {} mm", crate::programme::format_number(self.scenario.margin_mm)));
+                    self.message = Some(format!(
+                        "margin {} mm",
+                        crate::programme::format_number(self.scenario.margin_mm)
+                    ));
                 }
             }
             Action::ToggleHelp => self.show_help = true,
@@ -502,7 +540,12 @@ impl App {
     fn sync_from_editor(&mut self) {
         let Some(editor) = &self.editor else { return };
         let n = editor.fields().len();
-        let changed = *editor.scenario() != self.scenario;
+        let mut incoming = editor.scenario().clone();
+        if incoming.choose_waiting_robot {
+            // The planner's choice of waiting robot is not an edit.
+            incoming.delayed_robot = self.scenario.delayed_robot;
+        }
+        let changed = incoming != self.scenario;
         if changed {
             self.scenario = editor.scenario().clone();
         }
@@ -515,7 +558,9 @@ impl App {
     /// The selected field's id.
     #[must_use]
     pub fn selected_field(&self) -> Option<FieldId> {
-        self.editor.as_ref().and_then(|e| e.fields().get(self.selected).map(|f| f.id))
+        self.editor
+            .as_ref()
+            .and_then(|e| e.fields().get(self.selected).map(|f| f.id))
     }
 
     fn selected_robot(&self) -> usize {
@@ -615,14 +660,24 @@ impl App {
                 }
             }
             (Mode::Edit, Action::StartTyping) => {
-                if let Some(field) = self.editor.as_ref().and_then(|e| e.fields().get(self.selected).cloned()) {
-                    self.mode = Mode::Typing { purpose: Typing::Field(field.id), buffer: field.value };
+                if let Some(field) = self
+                    .editor
+                    .as_ref()
+                    .and_then(|e| e.fields().get(self.selected).cloned())
+                {
+                    self.mode = Mode::Typing {
+                        purpose: Typing::Field(field.id),
+                        buffer: field.value,
+                    };
                 }
             }
             (Mode::Edit, Action::AddRobot) => {
                 let r = self.selected_robot();
                 if self.edit(|e| e.add_robot(r).map(|_| ())) {
-                    self.message = Some(format!("added {}", self.robot_name(self.scenario.robots.len() - 1)));
+                    self.message = Some(format!(
+                        "added {}",
+                        self.robot_name(self.scenario.robots.len() - 1)
+                    ));
                 }
             }
             (Mode::Edit, Action::RemoveRobot) => {
@@ -681,7 +736,10 @@ impl App {
             .as_ref()
             .and_then(|e| e.path().map(|p| p.display().to_string()))
             .unwrap_or_else(|| "scenario.toml".to_string());
-        self.mode = Mode::Typing { purpose: Typing::SavePath, buffer: suggestion };
+        self.mode = Mode::Typing {
+            purpose: Typing::SavePath,
+            buffer: suggestion,
+        };
     }
 
     fn save_own(&mut self, force: bool) {
@@ -694,7 +752,9 @@ impl App {
     }
 
     fn save_as(&mut self, path: PathBuf, force: bool) {
-        let Some(editor) = self.editor.as_mut() else { return };
+        let Some(editor) = self.editor.as_mut() else {
+            return;
+        };
         let result = editor.save_as(&path, force);
         self.after_save(result, Some(path));
     }
@@ -712,7 +772,10 @@ impl App {
             }
             Err(SaveError::NoPath) => self.ask_save_path(),
             Err(e @ (SaveError::ChangedOnDisk { .. } | SaveError::Exists { .. })) => {
-                self.mode = Mode::Question(Question::Overwrite { path: target, reason: e.to_string() });
+                self.mode = Mode::Question(Question::Overwrite {
+                    path: target,
+                    reason: e.to_string(),
+                });
             }
             Err(e) => {
                 self.quit_after_save = false;
@@ -736,7 +799,10 @@ impl App {
     }
 
     fn robot_name(&self, r: usize) -> String {
-        self.scenario.robots.get(r).map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
+        self.scenario
+            .robots
+            .get(r)
+            .map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
     }
 
     fn run_search(&mut self, kind: SearchKind) {
@@ -744,24 +810,47 @@ impl App {
             self.message = Some("still planning; try again in a moment".to_string());
             return;
         };
-        let problem = DelayProblem { tracks: &planned.tracks, delayed_robot: self.scenario.delayed_robot };
+        let problem = DelayProblem {
+            tracks: &planned.tracks,
+            delayed_robot: self.scenario.delayed_robot,
+        };
         let found = match kind {
             SearchKind::Heuristic => {
                 let h = heuristic_search(&problem, self.scenario.samples);
-                Found { kind, delay: h.delay, checks: h.checks }
+                Found {
+                    kind,
+                    delay: h.delay,
+                    checks: h.checks,
+                }
             }
             SearchKind::Blind => {
                 let b = blind_search(&problem, self.scenario.max_delay);
-                Found { kind, delay: b.delay, checks: b.checks }
+                Found {
+                    kind,
+                    delay: b.delay,
+                    checks: b.checks,
+                }
             }
             SearchKind::Exact | SearchKind::Given => {
                 let e = exact_search(&problem, self.scenario.max_delay);
-                Found { kind: SearchKind::Exact, delay: e.delay, checks: self.scenario.max_delay + 1 }
+                Found {
+                    kind: SearchKind::Exact,
+                    delay: e.delay,
+                    checks: self.scenario.max_delay + 1,
+                }
             }
         };
         self.message = Some(match found.delay {
-            Some(d) => format!("{} search: delay {d} in {} checks", found.kind.name(), found.checks),
-            None => format!("{} search: no delay found in {} checks", found.kind.name(), found.checks),
+            Some(d) => format!(
+                "{} search: delay {d} in {} checks",
+                found.kind.name(),
+                found.checks
+            ),
+            None => format!(
+                "{} search: no delay found in {} checks",
+                found.kind.name(),
+                found.checks
+            ),
         });
         self.found = Some(found);
         self.sample = self.sample.min(self.horizon());
@@ -772,7 +861,10 @@ impl App {
             Some(Found { delay: Some(_), .. }) => {
                 self.delay_applied = !self.delay_applied;
                 self.message = Some(if self.delay_applied {
-                    format!("delay {} applied: the avoiding motion (Fig. 4.2)", self.delay_in_use())
+                    format!(
+                        "delay {} applied: the avoiding motion (Fig. 4.2)",
+                        self.delay_in_use()
+                    )
                 } else {
                     "delay removed: the plan as programmed (Fig. 4.1)".to_string()
                 });

@@ -12,13 +12,19 @@ use crate::tui::ui::robot_color;
 /// Draws the form into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let Some(editor) = &app.editor else {
-        Paragraph::new("read-only scenario").block(Block::bordered().title(" edit ")).render(area, buf);
+        Paragraph::new("read-only scenario")
+            .block(Block::bordered().title(" edit "))
+            .render(area, buf);
         return;
     };
-    let file = editor.path().map_or_else(|| "no file yet".to_string(), |p| p.display().to_string());
+    let file = editor
+        .path()
+        .map_or_else(|| "no file yet".to_string(), |p| p.display().to_string());
     let (undo, redo) = editor.history();
     let title = format!(" edit: {file}{} ", if editor.dirty() { " ●" } else { "" });
-    let block = Block::bordered().title(title).title_bottom(format!(" undo {undo} · redo {redo} "));
+    let block = Block::bordered()
+        .title(title)
+        .title_bottom(format!(" undo {undo} · redo {redo} "));
     let inner = block.inner(area);
     block.render(area, buf);
     let fields = editor.fields();
@@ -27,13 +33,22 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         return;
     }
     // Keep the selection in view, a third of the way down where possible.
-    let first = app.selected.saturating_sub(rows / 3).min(fields.len().saturating_sub(rows));
+    let first = app
+        .selected
+        .saturating_sub(rows / 3)
+        .min(fields.len().saturating_sub(rows));
     let label_width = 15;
     let mut lines = Vec::with_capacity(rows + 2);
     for (i, field) in fields.iter().enumerate().skip(first).take(rows) {
         let changed = editor.changed(field);
-        let mark = if changed { Span::styled("*", Style::default().fg(Color::Yellow)) } else { Span::raw(" ") };
-        let label_style = field.robot.map_or(Style::default(), |r| Style::default().fg(robot_color(r)));
+        let mark = if changed {
+            Span::styled("*", Style::default().fg(Color::Yellow))
+        } else {
+            Span::raw(" ")
+        };
+        let label_style = field
+            .robot
+            .map_or(Style::default(), |r| Style::default().fg(robot_color(r)));
         let mut value_style = Style::default();
         if changed {
             value_style = value_style.fg(Color::Yellow);
@@ -53,14 +68,23 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     }
     lines.push(Line::from(""));
     lines.push(match &app.mode {
-        Mode::Typing { purpose: Typing::Field(_), buffer } => Line::from(vec![
+        Mode::Typing {
+            purpose: Typing::Field(_),
+            buffer,
+        } => Line::from(vec![
             Span::styled(" new value: ", Style::default().fg(Color::Cyan)),
             Span::raw(buffer.clone()),
             Span::styled("█", Style::default().fg(Color::Cyan)),
         ]),
-        _ => Line::from(Span::styled(" Enter type · ←→ step · u undo · s save · Esc leave", Style::default().fg(Color::DarkGray))),
+        _ => Line::from(Span::styled(
+            " Enter type · ←→ step · u undo · s save · Esc leave",
+            Style::default().fg(Color::DarkGray),
+        )),
     });
     // Refusals and results are said here, next to the field, as well as in the status line.
-    lines.push(Line::from(Span::styled(format!(" {}", app.message.as_deref().unwrap_or("")), Style::default().fg(Color::Yellow))));
+    lines.push(Line::from(Span::styled(
+        format!(" {}", app.message.as_deref().unwrap_or("")),
+        Style::default().fg(Color::Yellow),
+    )));
     Paragraph::new(lines).render(inner, buf);
 }

@@ -39,50 +39,210 @@ pub enum KeyContext {
 
 /// Every binding, in help order.
 pub const BINDINGS: &[Binding] = &[
-    Binding { keys: "space", example: key(KeyCode::Char(' ')), description: "play / pause" },
-    Binding { keys: ". →", example: key(KeyCode::Char('.')), description: "one sample forward" },
-    Binding { keys: ", ←", example: key(KeyCode::Char(',')), description: "one sample back" },
-    Binding { keys: "g Home", example: key(KeyCode::Char('g')), description: "jump to start" },
-    Binding { keys: "G End", example: key(KeyCode::Char('G')), description: "jump to end" },
-    Binding { keys: "]", example: key(KeyCode::Char(']')), description: "play faster" },
-    Binding { keys: "[", example: key(KeyCode::Char('[')), description: "play slower" },
-    Binding { keys: "L", example: key(KeyCode::Char('L')), description: "loop on / off" },
-    Binding { keys: "h l", example: key(KeyCode::Char('h')), description: "orbit left / right" },
-    Binding { keys: "k j", example: key(KeyCode::Char('k')), description: "raise / lower the view (φ)" },
-    Binding { keys: "z Z", example: key(KeyCode::Char('z')), description: "zoom in / out" },
-    Binding { keys: "w a s d", example: key(KeyCode::Char('w')), description: "pan" },
-    Binding { keys: "0", example: key(KeyCode::Char('0')), description: "reset the camera" },
-    Binding { keys: "o", example: key(KeyCode::Char('o')), description: "orthographic / perspective" },
-    Binding { keys: "1 2 3", example: key(KeyCode::Char('1')), description: "front, side, top view" },
-    Binding { keys: "4 5", example: key(KeyCode::Char('4')), description: "the paper's φ = 30° and φ = 60° views" },
-    Binding { keys: "x", example: key(KeyCode::Char('x')), description: "hidden-line removal on / off" },
-    Binding { keys: "v", example: key(KeyCode::Char('v')), description: "show all collision volumes" },
-    Binding { keys: "r", example: key(KeyCode::Char('r')), description: "rerun the heuristic search" },
-    Binding { keys: "b", example: key(KeyCode::Char('b')), description: "rerun the blind search" },
-    Binding { keys: "e", example: key(KeyCode::Char('e')), description: "rerun the exact search" },
-    Binding { keys: "t", example: key(KeyCode::Char('t')), description: "apply / remove the found delay" },
-    Binding { keys: "n", example: key(KeyCode::Char('n')), description: "delay the next robot instead" },
-    Binding { keys: "+ -", example: key(KeyCode::Char('+')), description: "margin up / down 10 mm" },
-    Binding { keys: "c", example: key(KeyCode::Char('c')), description: "chart: delay against base distance (Fig. 4.3)" },
-    Binding { keys: "E", example: key(KeyCode::Char('E')), description: "edit the scenario (Esc leaves)" },
-    Binding { keys: "u ^R", example: key(KeyCode::Char('u')), description: "undo / redo a change" },
-    Binding { keys: "^S S", example: ctrl('s'), description: "save / save as" },
-    Binding { keys: "N", example: key(KeyCode::Char('N')), description: "new scenario from the template" },
-    Binding { keys: "?", example: key(KeyCode::Char('?')), description: "this help" },
-    Binding { keys: "q Esc ^C", example: key(KeyCode::Char('q')), description: "quit (asks if there are unsaved changes)" },
+    Binding {
+        keys: "space",
+        example: key(KeyCode::Char(' ')),
+        description: "play / pause",
+    },
+    Binding {
+        keys: ". →",
+        example: key(KeyCode::Char('.')),
+        description: "one sample forward",
+    },
+    Binding {
+        keys: ", ←",
+        example: key(KeyCode::Char(',')),
+        description: "one sample back",
+    },
+    Binding {
+        keys: "g Home",
+        example: key(KeyCode::Char('g')),
+        description: "jump to start",
+    },
+    Binding {
+        keys: "G End",
+        example: key(KeyCode::Char('G')),
+        description: "jump to end",
+    },
+    Binding {
+        keys: "]",
+        example: key(KeyCode::Char(']')),
+        description: "play faster",
+    },
+    Binding {
+        keys: "[",
+        example: key(KeyCode::Char('[')),
+        description: "play slower",
+    },
+    Binding {
+        keys: "L",
+        example: key(KeyCode::Char('L')),
+        description: "loop on / off",
+    },
+    Binding {
+        keys: "h l",
+        example: key(KeyCode::Char('h')),
+        description: "orbit left / right",
+    },
+    Binding {
+        keys: "k j",
+        example: key(KeyCode::Char('k')),
+        description: "raise / lower the view (φ)",
+    },
+    Binding {
+        keys: "z Z",
+        example: key(KeyCode::Char('z')),
+        description: "zoom in / out",
+    },
+    Binding {
+        keys: "w a s d",
+        example: key(KeyCode::Char('w')),
+        description: "pan",
+    },
+    Binding {
+        keys: "0",
+        example: key(KeyCode::Char('0')),
+        description: "reset the camera",
+    },
+    Binding {
+        keys: "o",
+        example: key(KeyCode::Char('o')),
+        description: "orthographic / perspective",
+    },
+    Binding {
+        keys: "1 2 3",
+        example: key(KeyCode::Char('1')),
+        description: "front, side, top view",
+    },
+    Binding {
+        keys: "4 5",
+        example: key(KeyCode::Char('4')),
+        description: "the paper's φ = 30° and φ = 60° views",
+    },
+    Binding {
+        keys: "x",
+        example: key(KeyCode::Char('x')),
+        description: "hidden-line removal on / off",
+    },
+    Binding {
+        keys: "v",
+        example: key(KeyCode::Char('v')),
+        description: "show all collision volumes",
+    },
+    Binding {
+        keys: "r",
+        example: key(KeyCode::Char('r')),
+        description: "rerun the heuristic search",
+    },
+    Binding {
+        keys: "b",
+        example: key(KeyCode::Char('b')),
+        description: "rerun the blind search",
+    },
+    Binding {
+        keys: "e",
+        example: key(KeyCode::Char('e')),
+        description: "rerun the exact search",
+    },
+    Binding {
+        keys: "t",
+        example: key(KeyCode::Char('t')),
+        description: "apply / remove the found delay",
+    },
+    Binding {
+        keys: "n",
+        example: key(KeyCode::Char('n')),
+        description: "delay the next robot instead",
+    },
+    Binding {
+        keys: "+ -",
+        example: key(KeyCode::Char('+')),
+        description: "margin up / down 10 mm",
+    },
+    Binding {
+        keys: "c",
+        example: key(KeyCode::Char('c')),
+        description: "chart: delay against base distance (Fig. 4.3)",
+    },
+    Binding {
+        keys: "E",
+        example: key(KeyCode::Char('E')),
+        description: "edit the scenario (Esc leaves)",
+    },
+    Binding {
+        keys: "u ^R",
+        example: key(KeyCode::Char('u')),
+        description: "undo / redo a change",
+    },
+    Binding {
+        keys: "^S S",
+        example: ctrl('s'),
+        description: "save / save as",
+    },
+    Binding {
+        keys: "N",
+        example: key(KeyCode::Char('N')),
+        description: "new scenario from the template",
+    },
+    Binding {
+        keys: "?",
+        example: key(KeyCode::Char('?')),
+        description: "this help",
+    },
+    Binding {
+        keys: "q Esc ^C",
+        example: key(KeyCode::Char('q')),
+        description: "quit (asks if there are unsaved changes)",
+    },
 ];
 
 /// The edit form's bindings, in help order.
 pub const EDIT_BINDINGS: &[Binding] = &[
-    Binding { keys: "↑ ↓ k j", example: key(KeyCode::Down), description: "select a field" },
-    Binding { keys: "← → - +", example: key(KeyCode::Right), description: "small step (1°, 10 mm, 1 sample)" },
-    Binding { keys: "H L PgDn PgUp", example: key(KeyCode::Char('L')), description: "large step (10°, 100 mm, 10 samples)" },
-    Binding { keys: "Enter", example: key(KeyCode::Enter), description: "type a value (Enter accepts, Esc cancels)" },
-    Binding { keys: "A D", example: key(KeyCode::Char('A')), description: "add a copy of this robot / remove it" },
-    Binding { keys: "u ^R", example: key(KeyCode::Char('u')), description: "undo / redo" },
-    Binding { keys: "s S", example: key(KeyCode::Char('s')), description: "save / save as" },
-    Binding { keys: "N", example: key(KeyCode::Char('N')), description: "new scenario from the template" },
-    Binding { keys: "Esc", example: key(KeyCode::Esc), description: "leave the edit form" },
+    Binding {
+        keys: "↑ ↓ k j",
+        example: key(KeyCode::Down),
+        description: "select a field",
+    },
+    Binding {
+        keys: "← → - +",
+        example: key(KeyCode::Right),
+        description: "small step (1°, 10 mm, 1 sample)",
+    },
+    Binding {
+        keys: "H L PgDn PgUp",
+        example: key(KeyCode::Char('L')),
+        description: "large step (10°, 100 mm, 10 samples)",
+    },
+    Binding {
+        keys: "Enter",
+        example: key(KeyCode::Enter),
+        description: "type a value (Enter accepts, Esc cancels)",
+    },
+    Binding {
+        keys: "A D",
+        example: key(KeyCode::Char('A')),
+        description: "add a copy of this robot / remove it",
+    },
+    Binding {
+        keys: "u ^R",
+        example: key(KeyCode::Char('u')),
+        description: "undo / redo",
+    },
+    Binding {
+        keys: "s S",
+        example: key(KeyCode::Char('s')),
+        description: "save / save as",
+    },
+    Binding {
+        keys: "N",
+        example: key(KeyCode::Char('N')),
+        description: "new scenario from the template",
+    },
+    Binding {
+        keys: "Esc",
+        example: key(KeyCode::Esc),
+        description: "leave the edit form",
+    },
 ];
 
 /// Degrees per orbit key press.
@@ -127,10 +287,22 @@ fn edit_action(key: KeyEvent) -> Option<Action> {
     let action = match key.code {
         KeyCode::Up | KeyCode::Char('k') => Action::FieldUp,
         KeyCode::Down | KeyCode::Char('j') => Action::FieldDown,
-        KeyCode::Left | KeyCode::Char('h' | '-') => Action::Step { up: false, large: false },
-        KeyCode::Right | KeyCode::Char('l' | '+' | '=') => Action::Step { up: true, large: false },
-        KeyCode::PageDown | KeyCode::Char('H' | '<') => Action::Step { up: false, large: true },
-        KeyCode::PageUp | KeyCode::Char('L' | '>') => Action::Step { up: true, large: true },
+        KeyCode::Left | KeyCode::Char('h' | '-') => Action::Step {
+            up: false,
+            large: false,
+        },
+        KeyCode::Right | KeyCode::Char('l' | '+' | '=') => Action::Step {
+            up: true,
+            large: false,
+        },
+        KeyCode::PageDown | KeyCode::Char('H' | '<') => Action::Step {
+            up: false,
+            large: true,
+        },
+        KeyCode::PageUp | KeyCode::Char('L' | '>') => Action::Step {
+            up: true,
+            large: true,
+        },
         KeyCode::Enter => Action::StartTyping,
         KeyCode::Char('A') => Action::AddRobot,
         KeyCode::Char('D') => Action::RemoveRobot,

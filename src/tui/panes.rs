@@ -42,7 +42,10 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
 }
 
 fn short_robot(app: &App, r: usize) -> String {
-    app.scenario.robots.get(r).map_or_else(|| format!("R{}", r + 1), |x| x.name.clone())
+    app.scenario
+        .robots
+        .get(r)
+        .map_or_else(|| format!("R{}", r + 1), |x| x.name.clone())
 }
 
 fn render_joints(app: &App, area: Rect, buf: &mut Buffer) {
@@ -52,25 +55,45 @@ fn render_joints(app: &App, area: Rect, buf: &mut Buffer) {
     let mut header = vec![Span::styled(" θ  ", DIM)];
     for (r, robot) in app.scenario.robots.iter().enumerate() {
         let name: String = robot.name.chars().take(col.saturating_sub(1)).collect();
-        header.push(Span::styled(format!("{name:<col$}"), Style::default().fg(robot_color(r)).add_modifier(Modifier::BOLD)));
+        header.push(Span::styled(
+            format!("{name:<col$}"),
+            Style::default()
+                .fg(robot_color(r))
+                .add_modifier(Modifier::BOLD),
+        ));
     }
     let mut lines = vec![Line::from(header)];
     for j in 0..crate::model::JOINTS {
         let mut spans = vec![Span::styled(format!(" θ{} ", j + 1), DIM)];
         for (r, robot) in app.scenario.robots.iter().enumerate() {
-            let now = app.scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), app.sample)[j];
+            let now = app
+                .scenario
+                .pose_at(r, delays.get(r).copied().unwrap_or(0), app.sample)[j];
             let start = robot.motion.start_deg()[j];
             let end = robot.motion.end_deg()[j];
-            let in_range = robot.model.joints.get(j).is_none_or(|joint| joint.in_range(now));
-            let text = format!("{now:>7.1} {:>4}→{:<4}", format_number(start.round()), format_number(end.round()));
+            let in_range = robot
+                .model
+                .joints
+                .get(j)
+                .is_none_or(|joint| joint.in_range(now));
+            let text = format!(
+                "{now:>7.1} {:>4}→{:<4}",
+                format_number(start.round()),
+                format_number(end.round())
+            );
             let text: String = text.chars().take(col).collect();
             let style = if in_range { Style::default() } else { WARN };
             spans.push(Span::styled(format!("{text:<col$}"), style));
         }
         lines.push(Line::from(spans));
     }
-    lines.push(Line::from(Span::styled(" now, start→end, degrees; red = out of range", DIM)));
-    Paragraph::new(lines).block(Block::bordered().title(" joint angles ")).render(area, buf);
+    lines.push(Line::from(Span::styled(
+        " now, start→end, degrees; red = out of range",
+        DIM,
+    )));
+    Paragraph::new(lines)
+        .block(Block::bordered().title(" joint angles "))
+        .render(area, buf);
 }
 
 fn render_margin(app: &App, area: Rect, buf: &mut Buffer) {
@@ -95,12 +118,17 @@ fn render_margin(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let lines = vec![
         Line::from(vec![
-            Span::styled(format!(" margin {} mm", format_number(margin)), Style::default().add_modifier(Modifier::BOLD)),
+            Span::styled(
+                format!(" margin {} mm", format_number(margin)),
+                Style::default().add_modifier(Modifier::BOLD),
+            ),
             Span::styled("  (+/- to change)", DIM),
         ]),
         Line::from(format!(" thresholds: {}", thresholds.join(", "))),
     ];
-    Paragraph::new(lines).block(Block::bordered().title(" margin ")).render(area, buf);
+    Paragraph::new(lines)
+        .block(Block::bordered().title(" margin "))
+        .render(area, buf);
 }
 
 fn volume_short(app: &App, id: VolumeId) -> String {
@@ -109,7 +137,10 @@ fn volume_short(app: &App, id: VolumeId) -> String {
         .robots
         .get(id.robot)
         .and_then(|r| r.model.volumes.get(id.volume))
-        .map_or_else(|| format!("v{}", id.volume + 1), |v| v.name.replace("links ", "L"));
+        .map_or_else(
+            || format!("v{}", id.volume + 1),
+            |v| v.name.replace("links ", "L"),
+        );
     format!("{}:{vol}", id.robot + 1)
 }
 
@@ -121,7 +152,10 @@ fn render_distances(app: &App, area: Rect, buf: &mut Buffer) {
     };
     let mut pairs: Vec<PairDistance> = planned.tracks.pairs_at(&app.delays(), app.sample);
     pairs.sort_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
-    let mut lines = vec![Line::from(Span::styled(" pair           dist   thr  clear", DIM))];
+    let mut lines = vec![Line::from(Span::styled(
+        " pair           dist   thr  clear",
+        DIM,
+    ))];
     for p in &pairs {
         let label = format!("{}↔{}", volume_short(app, p.a), volume_short(app, p.b));
         let label: String = label.chars().take(13).collect();
@@ -131,7 +165,12 @@ fn render_distances(app: &App, area: Rect, buf: &mut Buffer) {
             Span::styled(" SAFE", Style::default().fg(Color::Green))
         };
         lines.push(Line::from(vec![
-            Span::raw(format!(" {label:<13}{:>6.0}{:>6.0}{:>7.0}", p.distance_mm, p.threshold_mm, p.clearance_mm())),
+            Span::raw(format!(
+                " {label:<13}{:>6.0}{:>6.0}{:>7.0}",
+                p.distance_mm,
+                p.threshold_mm,
+                p.clearance_mm()
+            )),
             state,
         ]));
     }
@@ -144,63 +183,132 @@ fn delay_text(d: Option<usize>) -> String {
 
 fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
     let delayed = app.scenario.delayed_robot;
-    let block = Block::bordered().title(format!(" search: delaying {} ", short_robot(app, delayed)));
+    let block =
+        Block::bordered().title(format!(" search: delaying {} ", short_robot(app, delayed)));
     let Some(planned) = &app.planned else {
-        Paragraph::new(Span::styled("planning…", Style::default().fg(Color::Yellow))).block(block).render(area, buf);
+        Paragraph::new(Span::styled(
+            "planning…",
+            Style::default().fg(Color::Yellow),
+        ))
+        .block(block)
+        .render(area, buf);
         return;
     };
     let plan = &planned.plan;
     let mut lines = Vec::new();
     lines.push(if plan.collision_free_at_zero_delay {
-        Line::from(Span::styled(" as programmed: collision-free", Style::default().fg(Color::Green)))
+        Line::from(Span::styled(
+            " as programmed: collision-free",
+            Style::default().fg(Color::Green),
+        ))
     } else {
-        Line::from(Span::styled(format!(" as programmed: COLLIDES (min clearance {:.0} mm)", plan.min_clearance_mm), WARN))
+        Line::from(Span::styled(
+            format!(
+                " as programmed: COLLIDES (min clearance {:.0} mm)",
+                plan.min_clearance_mm
+            ),
+            WARN,
+        ))
     });
-    lines.push(Line::from(format!(" blind     delay {:>4}  {:>3} checks", delay_text(plan.blind.delay), plan.blind.checks)));
-    let mark = if plan.heuristic_reliable { Span::raw("") } else { Span::styled("  ≠ exact!", WARN) };
+    lines.push(Line::from(format!(
+        " blind     delay {:>4}  {:>3} checks",
+        delay_text(plan.blind.delay),
+        plan.blind.checks
+    )));
+    let mark = if plan.heuristic_reliable {
+        Span::raw("")
+    } else {
+        Span::styled("  ≠ exact!", WARN)
+    };
     lines.push(Line::from(vec![
-        Span::raw(format!(" heuristic delay {:>4}  {:>3} checks", delay_text(plan.heuristic.delay), plan.heuristic.checks)),
+        Span::raw(format!(
+            " heuristic delay {:>4}  {:>3} checks",
+            delay_text(plan.heuristic.delay),
+            plan.heuristic.checks
+        )),
         mark,
     ]));
-    let trace: Vec<String> =
-        plan.heuristic.trace.iter().map(|&(d, c)| format!("{d}{}", if c { "✗" } else { "✓" })).collect();
+    let trace: Vec<String> = plan
+        .heuristic
+        .trace
+        .iter()
+        .map(|&(d, c)| format!("{d}{}", if c { "✗" } else { "✓" }))
+        .collect();
     if !trace.is_empty() {
-        lines.push(Line::from(Span::styled(format!("   trace {}", trace.join(" ")), DIM)));
+        lines.push(Line::from(Span::styled(
+            format!("   trace {}", trace.join(" ")),
+            DIM,
+        )));
     }
     let free: Vec<String> = plan
         .exact
         .free_delays
         .iter()
-        .map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}..{b}") })
+        .map(|&(a, b)| {
+            if a == b {
+                a.to_string()
+            } else {
+                format!("{a}..{b}")
+            }
+        })
         .collect();
     lines.push(Line::from(format!(
         " exact     delay {:>4}  free {}",
         delay_text(plan.exact.delay),
-        if free.is_empty() { "none".to_string() } else { free.join(", ") }
+        if free.is_empty() {
+            "none".to_string()
+        } else {
+            free.join(", ")
+        }
     )));
     for alt in &plan.other_robots {
         lines.push(Line::from(Span::styled(
-            format!(" delaying {} instead: {}", short_robot(app, alt.delayed_robot), delay_text(alt.delay)),
+            format!(
+                " delaying {} instead: {}",
+                short_robot(app, alt.delayed_robot),
+                delay_text(alt.delay)
+            ),
             DIM,
         )));
     }
     if let Some(found) = app.found {
-        let applied = if app.delay_applied { "applied" } else { "not applied (t)" };
+        let applied = if app.delay_applied {
+            "applied"
+        } else {
+            "not applied (t)"
+        };
         lines.push(Line::from(Span::styled(
-            format!(" found by {}: {} — {applied}", found.kind.name(), delay_text(found.delay)),
+            format!(
+                " found by {}: {} — {applied}",
+                found.kind.name(),
+                delay_text(found.delay)
+            ),
             Style::default().add_modifier(Modifier::BOLD),
         )));
     }
     if let Some(reason) = &plan.no_delay_reason {
-        lines.push(Line::from(Span::styled(format!(" NO DELAY WORKS: {reason}"), Style::default().fg(COLLISION_COLOR))));
+        lines.push(Line::from(Span::styled(
+            format!(" NO DELAY WORKS: {reason}"),
+            Style::default().fg(COLLISION_COLOR),
+        )));
     }
-    Paragraph::new(lines).wrap(Wrap { trim: false }).block(block).render(area, buf);
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .block(block)
+        .render(area, buf);
 }
 
 fn render_warnings(app: &App, area: Rect, buf: &mut Buffer) {
     let mut lines = Vec::new();
-    if let Some(w) = app.planned.as_ref().and_then(|p| p.plan.heuristic_warning.as_ref()) {
-        lines.push(Line::from(Span::styled(format!(" {w}"), Style::default().fg(Color::Yellow))));
+    if let Some(w) = app
+        .planned
+        .as_ref()
+        .and_then(|p| p.plan.heuristic_warning.as_ref())
+    {
+        lines.push(Line::from(Span::styled(
+            format!(" {w}"),
+            Style::default().fg(Color::Yellow),
+        )));
     }
     for w in app.scenario.range_warnings() {
         lines.push(Line::from(format!(" {}", w.describe(&app.scenario))));
@@ -208,5 +316,8 @@ fn render_warnings(app: &App, area: Rect, buf: &mut Buffer) {
     if lines.is_empty() {
         lines.push(Line::from(Span::styled(" none", DIM)));
     }
-    Paragraph::new(lines).wrap(Wrap { trim: false }).block(Block::bordered().title(" warnings ")).render(area, buf);
+    Paragraph::new(lines)
+        .wrap(Wrap { trim: false })
+        .block(Block::bordered().title(" warnings "))
+        .render(area, buf);
 }

@@ -14,27 +14,47 @@ use crate::tui::app::App;
 
 /// Draws the chart into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
-    let block = Block::bordered().title(" delay against base distance (Fig. 4.3) │ c: back to the 3-D view ");
+    let block = Block::bordered()
+        .title(" delay against base distance (Fig. 4.3) │ c: back to the 3-D view ");
     let rows = match &app.sweep {
         None => {
-            Paragraph::new("computing the sweep…").block(block).render(area, buf);
+            Paragraph::new("computing the sweep…")
+                .block(block)
+                .render(area, buf);
             return;
         }
         Some(Err(reason)) => {
-            Paragraph::new(format!("no sweep: {reason}")).wrap(Wrap { trim: true }).block(block).render(area, buf);
+            Paragraph::new(format!("no sweep: {reason}"))
+                .wrap(Wrap { trim: true })
+                .block(block)
+                .render(area, buf);
             return;
         }
         Some(Ok(rows)) => rows,
     };
-    let found: Vec<(f64, f64)> = rows.iter().filter_map(|r| r.delay.map(|d| (r.base_distance_mm, to_f64(d)))).collect();
+    let found: Vec<(f64, f64)> = rows
+        .iter()
+        .filter_map(|r| r.delay.map(|d| (r.base_distance_mm, to_f64(d))))
+        .collect();
     let top = found.iter().map(|p| p.1).fold(1.0_f64, f64::max).ceil() + 2.0;
     // Distances where no delay works sit on the top edge, in red.
-    let none: Vec<(f64, f64)> = rows.iter().filter(|r| r.delay.is_none()).map(|r| (r.base_distance_mm, top)).collect();
+    let none: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.delay.is_none())
+        .map(|r| (r.base_distance_mm, top))
+        .collect();
     let (x_min, x_max) = rows
         .iter()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| (lo.min(r.base_distance_mm), hi.max(r.base_distance_mm)));
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), r| {
+            (lo.min(r.base_distance_mm), hi.max(r.base_distance_mm))
+        });
     let free_from = collision_free_from_mm(rows);
-    let current = app.scenario.robots.get(1).zip(app.scenario.robots.first()).map(|(b, a)| (b.base_mm - a.base_mm).norm());
+    let current = app
+        .scenario
+        .robots
+        .get(1)
+        .zip(app.scenario.robots.first())
+        .map(|(b, a)| (b.base_mm - a.base_mm).norm());
     let mut datasets = vec![
         Dataset::default()
             .name("minimal delay")
@@ -49,7 +69,9 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             .style(Style::default().fg(Color::Red))
             .data(&none),
     ];
-    let here: Vec<(f64, f64)> = current.map(|d| vec![(d, 0.0), (d, top)]).unwrap_or_default();
+    let here: Vec<(f64, f64)> = current
+        .map(|d| vec![(d, 0.0), (d, top)])
+        .unwrap_or_default();
     if !here.is_empty() {
         datasets.push(
             Dataset::default()
@@ -64,12 +86,31 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         Some(d) => format!("collision-free without delay from {} mm", format_number(d)),
         None => "collisions remain at the largest distance".to_string(),
     };
-    let x_labels: Vec<Line> = [x_min, (x_min + x_max) / 2.0, x_max].iter().map(|v| Line::from(format_number(v.round()))).collect();
-    let y_labels: Vec<Line> = [0.0, top / 2.0, top].iter().map(|v| Line::from(format_number(v.round()))).collect();
+    let x_labels: Vec<Line> = [x_min, (x_min + x_max) / 2.0, x_max]
+        .iter()
+        .map(|v| Line::from(format_number(v.round())))
+        .collect();
+    let y_labels: Vec<Line> = [0.0, top / 2.0, top]
+        .iter()
+        .map(|v| Line::from(format_number(v.round())))
+        .collect();
     let mut chart = Chart::new(datasets)
-        .block(block.title_bottom(Span::styled(format!(" {title} "), Style::default().fg(Color::Green))))
-        .x_axis(Axis::default().title("base distance mm").bounds([x_min, x_max.max(x_min + 1.0)]).labels(x_labels))
-        .y_axis(Axis::default().title("delay").bounds([0.0, top]).labels(y_labels));
+        .block(block.title_bottom(Span::styled(
+            format!(" {title} "),
+            Style::default().fg(Color::Green),
+        )))
+        .x_axis(
+            Axis::default()
+                .title("base distance mm")
+                .bounds([x_min, x_max.max(x_min + 1.0)])
+                .labels(x_labels),
+        )
+        .y_axis(
+            Axis::default()
+                .title("delay")
+                .bounds([0.0, top])
+                .labels(y_labels),
+        );
     chart = chart.legend_position(Some(ratatui::widgets::LegendPosition::TopRight));
     chart.render(area, buf);
 }

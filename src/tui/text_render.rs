@@ -70,7 +70,9 @@ pub fn buffer_to_ansi(buf: &Buffer) -> String {
     for y in area.top()..area.bottom() {
         let mut current = String::new();
         for x in area.left()..area.right() {
-            let Some(cell) = buf.cell((x, y)) else { continue };
+            let Some(cell) = buf.cell((x, y)) else {
+                continue;
+            };
             let mut codes = Vec::new();
             codes.extend(sgr_color(cell.fg, true));
             codes.extend(sgr_color(cell.bg, false));

@@ -14,7 +14,9 @@ const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇",
 /// Draws the strip into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let Some(planned) = &app.planned else {
-        Block::bordered().title(" clearance over time: planning… ").render(area, buf);
+        Block::bordered()
+            .title(" clearance over time: planning… ")
+            .render(area, buf);
         return;
     };
     let delays = app.delays();
@@ -32,7 +34,16 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     if collisions.is_empty() {
         title.push_str("; no collision ");
     } else {
-        let list: Vec<String> = collisions.iter().map(|&(a, b)| if a == b { a.to_string() } else { format!("{a}..{b}") }).collect();
+        let list: Vec<String> = collisions
+            .iter()
+            .map(|&(a, b)| {
+                if a == b {
+                    a.to_string()
+                } else {
+                    format!("{a}..{b}")
+                }
+            })
+            .collect();
         title.push_str(&format!("; collides at t = {} ", list.join(", ")));
     }
     let block = Block::bordered().title(title);
@@ -43,19 +54,34 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         return;
     }
     let n = clearance.len();
-    let top = clearance.iter().copied().fold(f64::NEG_INFINITY, f64::max).max(1.0);
-    let bottom = clearance.iter().copied().fold(f64::INFINITY, f64::min).min(0.0);
+    let top = clearance
+        .iter()
+        .copied()
+        .fold(f64::NEG_INFINITY, f64::max)
+        .max(1.0);
+    let bottom = clearance
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min)
+        .min(0.0);
     let span = (top - bottom).max(1.0);
     let bar_rows = usize::from(inner.height - 1);
     let cursor_col = app.sample.min(n - 1) * width / n;
     for col in 0..width {
         let from = col * n / width;
         let to = ((col + 1) * n / width).max(from + 1).min(n);
-        let Some(value) = clearance.get(from..to).map(|s| s.iter().copied().fold(f64::INFINITY, f64::min)) else {
+        let Some(value) = clearance
+            .get(from..to)
+            .map(|s| s.iter().copied().fold(f64::INFINITY, f64::min))
+        else {
             continue;
         };
         let collided = value < 0.0;
-        let color = if collided { COLLISION_COLOR } else { Color::Green };
+        let color = if collided {
+            COLLISION_COLOR
+        } else {
+            Color::Green
+        };
         // Eighths of a cell, from the bottom row up.
         let eighths = (((value - bottom) / span) * crate::motion::to_f64(bar_rows * 8)).round();
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
@@ -66,17 +92,21 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             eighths -= level;
             let y = inner.y + u16::try_from(row).unwrap_or(0);
             if let Some(cell) = buf.cell_mut((x, y)) {
-                cell.set_symbol(LEVELS[level]).set_style(Style::default().fg(color));
+                cell.set_symbol(LEVELS[level])
+                    .set_style(Style::default().fg(color));
             }
         }
         let y = inner.y + inner.height - 1;
         if let Some(cell) = buf.cell_mut((x, y)) {
             if col == cursor_col {
-                cell.set_symbol("▲").set_style(Style::default().fg(Color::White));
+                cell.set_symbol("▲")
+                    .set_style(Style::default().fg(Color::White));
             } else if collided {
-                cell.set_symbol("━").set_style(Style::default().fg(COLLISION_COLOR));
+                cell.set_symbol("━")
+                    .set_style(Style::default().fg(COLLISION_COLOR));
             } else {
-                cell.set_symbol("─").set_style(Style::default().fg(Color::DarkGray));
+                cell.set_symbol("─")
+                    .set_style(Style::default().fg(Color::DarkGray));
             }
         }
     }

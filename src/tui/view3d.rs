@@ -23,7 +23,9 @@ pub fn stroke_color(kind: StrokeKind) -> Color {
         StrokeKind::AxisX => Color::LightRed,
         StrokeKind::AxisY => Color::LightGreen,
         StrokeKind::AxisZ => Color::LightBlue,
-        StrokeKind::CollidingVolume | StrokeKind::ClosestPair { colliding: true } => COLLISION_COLOR,
+        StrokeKind::CollidingVolume | StrokeKind::ClosestPair { colliding: true } => {
+            COLLISION_COLOR
+        }
         StrokeKind::ClosestPair { colliding: false } => Color::White,
     }
 }
@@ -41,7 +43,11 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let title = format!(
         " {} │ {} ",
         app.scenario.name,
-        if app.delay_applied { "avoiding motion" } else { "as programmed" }
+        if app.delay_applied {
+            "avoiding motion"
+        } else {
+            "as programmed"
+        }
     );
     let block = Block::bordered().title(title);
     let inner = block.inner(area);
@@ -52,11 +58,24 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     };
     let (dx, dy) = app.marker.dots_per_cell();
     let vp = Viewport::from_cells(inner.width, inner.height, dx, dy);
-    let options = SceneOptions { hidden_lines: app.hidden_lines, show_volumes: app.show_volumes, bounds: planned.bounds };
+    let options = SceneOptions {
+        hidden_lines: app.hidden_lines,
+        show_volumes: app.show_volumes,
+        bounds: planned.bounds,
+    };
     let camera = fitted_camera(&app.camera, &vp, &planned.bounds);
     let frame = {
         let mut renderer = app.renderer.borrow_mut();
-        frame_strokes(&app.scenario, &planned.tracks, &app.delays(), app.sample, &camera, &vp, options, &mut renderer)
+        frame_strokes(
+            &app.scenario,
+            &planned.tracks,
+            &app.delays(),
+            app.sample,
+            &camera,
+            &vp,
+            options,
+            &mut renderer,
+        )
     };
     // Canvas points map by (resolution − 1) / width, so bounds of one dot less keep dots aligned.
     let x_max = (vp.width_dots - 1.0).max(1.0);
@@ -68,11 +87,28 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .paint(|ctx| {
             for stroke in &frame.strokes {
                 let color = frame.kind_of(stroke).map_or(Color::White, stroke_color);
-                ctx.draw(&CanvasLine::new(stroke.from.x, stroke.from.y, stroke.to.x, stroke.to.y, color));
+                ctx.draw(&CanvasLine::new(
+                    stroke.from.x,
+                    stroke.from.y,
+                    stroke.to.x,
+                    stroke.to.y,
+                    color,
+                ));
             }
             for label in &frame.labels {
-                if label.at.x >= 0.0 && label.at.x <= x_max && label.at.y >= 0.0 && label.at.y <= y_max {
-                    ctx.print(label.at.x, label.at.y, Span::styled(label.text.clone(), Style::default().fg(stroke_color(label.kind))));
+                if label.at.x >= 0.0
+                    && label.at.x <= x_max
+                    && label.at.y >= 0.0
+                    && label.at.y <= y_max
+                {
+                    ctx.print(
+                        label.at.x,
+                        label.at.y,
+                        Span::styled(
+                            label.text.clone(),
+                            Style::default().fg(stroke_color(label.kind)),
+                        ),
+                    );
                 }
             }
         })

@@ -1,0 +1,456 @@
+//! Safety between samples (issue 5, item 5): a plan checked only at samples may still collide
+//! in between. This bounds how far each collision volume can move within one sampling period
+//! and certifies a plan clear for all real times, or says it is only clear at samples.
+//!
+//! # How far a volume can move in one sample
+//! A volume attached to DH frame `f` has a core (a capsule's axis segment or a sphere's centre)
+//! made of points `p` fixed in frame `f`. Joint `j` (1-based) turns about the axis `z_{j−1}`
+//! through the origin `o_{j−1}` of frame `j − 1`, so by the chain rule for a serial arm
+//! (Craig, *Introduction to Robotics*, 3rd ed., §5.6)
+//!
+//! ```text
+//! dp/dt = Σ_{j ≤ f} θ̇_j · z_{j−1} × (p − o_{j−1}),   |dp/dt| ≤ Σ_{j ≤ f} |θ̇_j| · ρ_j(p),
+//! ```
+//!
+//! where `ρ_j(p)` is the distance from `p` to joint `j`'s axis. The base transform is rigid and
+//! constant, so it adds nothing. Write `P_j` for the projection perpendicular to `z_{j−1}`, so
+//! `ρ_j(p) = |P_j (p − o_{j−1})|`. Split `p − o_{j−1}` along the chain:
+//!
+//! ```text
+//! p − o_{j−1} = (o_j − o_{j−1}) + Σ_{m = j+1}^{f} (o_m − o_{m−1}) + (p − o_f).
+//! ```
+//!
+//! With `A_m = Rz(θ_m)·Tz(d_m)·Tx(a_m)·Rx(α_m)`, `o_m − o_{m−1}` is `Rz(θ_m)·(a_m, 0, d_m)` in
+//! frame `m − 1`: its length is `√(a_m² + d_m²)`, and for `m = j` its part perpendicular to
+//! `z_{j−1}` is `a_m·(cos θ_m, sin θ_m, 0)`, of length `|a_j|` (the offset `d_j` runs along the
+//! axis itself). `|p − o_f|` is the norm of `p`'s coordinates in frame `f`. A projection never
+//! lengthens a vector, so by the triangle inequality, for every configuration,
+//!
+//! ```text
+//! ρ_j(p) ≤ L_{j,v} = |a_j| + Σ_{m = j+1}^{f} √(a_m² + d_m²) + max_{p ∈ core} |p|_f,
+//! ```
+//!
+//! and the maximum of `|p|_f` over a segment is at one of its ends (the norm is convex). If
+//! `ω_j` bounds `|θ̇_j|` (radians per sample) on the interval `[k, k + 1]`, every core point
+//! moves at most `δ_v = Σ_{j ≤ f} ω_j · L_{j,v}` per sample there, and at most `δ_v·(t − k)` by
+//! time `t`. `ω_j` comes from [`Motion::max_speed_deg`](crate::motion::Motion::max_speed_deg):
+//! exact for cubic and polynomial motions, linear between rows for `samples` motions, and zero
+//! while a robot waits for its start or rests at its end.
+//!
+//! # From motion to clearance
+//! Let `c(t) = dist(core_a(t), core_b(t)) − (r_a + r_b + margin)` for two volumes of different
+//! robots. For any material points `p` of `a`'s core and `q` of `b`'s,
+//! `|p(t) − q(t)| ≥ |p(k) − q(k)| − δ_a(t − k) − δ_b(t − k)`, and taking the infimum over `p, q`
+//! gives `c(t) ≥ c(k) − δ·(t − k)` with `δ = δ_a + δ_b`. The same argument backwards from
+//! `k + 1` gives `c(t) ≥ c(k+1) − δ·(k + 1 − t)`. So, with `τ = t − k ∈ [0, 1]`,
+//!
+//! ```text
+//! c(k + τ) ≥ β(τ) = max(c(k) − δτ, c(k+1) − δ(1 − τ)).
+//! ```
+//!
+//! `β` is the upper envelope of a falling and a rising line; its minimum is where they cross,
+//! `τ* = (c(k) − c(k+1) + δ) / 2δ`, with value `(c(k) + c(k+1) − δ) / 2`. The same Lipschitz
+//! bound gives `|c(k) − c(k+1)| ≤ δ`, so `τ*` lies in `[0, 1]` (it is clamped there anyway,
+//! against rounding), and
+//!
+//! ```text
+//! min_{[k, k+1]} c ≥ (c(k) + c(k+1) − δ) / 2 = min(c(k), c(k+1)) − δ/2 + |c(k) − c(k+1)|/2,
+//! ```
+//!
+//! which is never below the simpler `min(c(k), c(k+1)) − δ/2`, and strictly above it whenever
+//! the two ends differ: the midpoint form is the tighter valid bound, so it is the one used.
+//! A plan is **certified clear** when this bound is above zero for every volume pair over every
+//! interval; if it only has no collision at the samples themselves it is **clear at samples**.
+
+use crate::collision::{PairDistance, Tracks, VolumeId};
+use crate::geometry::Volume;
+use crate::model::{JOINTS, RobotModel};
+use crate::motion::to_f64;
+use crate::scenario::Scenario;
+
+/// The verdict on one plan (given delays), between samples as well as at them.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Certification {
+    /// No collision at any real time: every pair's bound stays above zero on every interval.
+    pub certified_clear: bool,
+    /// No collision at any sample (what the searches check).
+    pub clear_at_samples: bool,
+    /// The smallest lower bound on any pair's clearance over any interval, mm (the smallest
+    /// clearance at a sample when the plan has no interval; +∞ with fewer than two robots).
+    pub worst_bound_mm: f64,
+    /// Where that bound is: the interval's first global sample `k` (the interval is
+    /// `[k, k + 1]`) and the pair, lower robot first.
+    pub worst: Option<(usize, VolumeId, VolumeId)>,
+    /// The smallest clearance at any sample, mm.
+    pub min_clearance_at_samples_mm: f64,
+    /// Per robot, the farthest any point of its volumes' cores can move in one sample, mm.
+    pub max_step_mm: Vec<f64>,
+}
+
+impl Certification {
+    /// One sentence for the user: which verdict holds, and where it is tightest.
+    #[must_use]
+    pub fn describe(&self, scenario: &Scenario) -> String {
+        let place = self.worst.map_or_else(String::new, |(k, a, b)| {
+            format!(
+                " between samples {k} and {} ({} vs {})",
+                k + 1,
+                volume_name(scenario, a),
+                volume_name(scenario, b)
+            )
+        });
+        if self.certified_clear {
+            format!(
+                "certified clear: the clearance stays above {:.1} mm at every instant{place}",
+                self.worst_bound_mm
+            )
+        } else if self.clear_at_samples {
+            format!(
+                "clear at samples only: between samples the bound drops to {:.1} mm{place}",
+                self.worst_bound_mm
+            )
+        } else {
+            format!(
+                "collides at samples (clearance {:.1} mm)",
+                self.min_clearance_at_samples_mm
+            )
+        }
+    }
+}
+
+/// The clearance bound for one volume pair over one sampling interval `[k, k + 1]`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct IntervalBound {
+    /// The interval's first global sample.
+    pub k: usize,
+    /// The first volume (lower robot index).
+    pub a: VolumeId,
+    /// The second volume.
+    pub b: VolumeId,
+    /// Clearance (distance − threshold) at `k`, mm.
+    pub clearance_start_mm: f64,
+    /// Clearance at `k + 1`, mm.
+    pub clearance_end_mm: f64,
+    /// `δ = δ_a + δ_b`: how far the two cores can approach each other in this interval, mm.
+    pub step_mm: f64,
+    /// The lower bound on the clearance over the whole interval, mm.
+    pub bound_mm: f64,
+}
+
+impl IntervalBound {
+    /// The pointwise lower bound `β(τ)` on the clearance at `k + τ`, `τ` clamped to `[0, 1]`.
+    #[must_use]
+    pub fn at(&self, tau: f64) -> f64 {
+        let tau = if tau.is_nan() {
+            0.0
+        } else {
+            tau.clamp(0.0, 1.0)
+        };
+        (self.clearance_start_mm - self.step_mm * tau)
+            .max(self.clearance_end_mm - self.step_mm * (1.0 - tau))
+    }
+}
+
+/// The minimum over `τ ∈ [0, 1]` of `max(c0 − δτ, c1 − δ(1 − τ))` (module docs): it is
+/// `(c0 + c1 − δ)/2` whenever `|c0 − c1| ≤ δ`, and `min(c0, c1)` when nothing moves.
+#[must_use]
+pub fn interval_min_bound(c0: f64, c1: f64, step: f64) -> f64 {
+    if step <= 0.0 || step.is_nan() {
+        return c0.min(c1);
+    }
+    // Clamped against rounding: the Lipschitz bound itself keeps τ* inside [0, 1].
+    let tau = ((c0 - c1 + step) / (2.0 * step)).clamp(0.0, 1.0);
+    (c0 - step * tau).max(c1 - step * (1.0 - tau))
+}
+
+/// `L_{j,v}` for each volume of `model`: a bound on the distance from joint `j`'s axis to any
+/// point of the volume's core, mm, zero for joints that do not move it (module docs).
+#[must_use]
+pub fn lever_arms(model: &RobotModel) -> Vec<[f64; JOINTS]> {
+    model
+        .volumes
+        .iter()
+        .map(|v| {
+            let core = match &v.shape {
+                Volume::Capsule(c) => c.axis.start.coords.norm().max(c.axis.end.coords.norm()),
+                Volume::Sphere(s) => s.centre.coords.norm(),
+            };
+            let frame = v.frame.min(JOINTS);
+            let mut out = [0.0; JOINTS];
+            for (j, slot) in out.iter_mut().enumerate().take(frame) {
+                let own = model.joints.get(j).map_or(0.0, |joint| joint.a_mm.abs());
+                let beyond: f64 = model
+                    .joints
+                    .iter()
+                    .take(frame)
+                    .skip(j + 1)
+                    .map(|m| m.a_mm.hypot(m.d_mm))
+                    .sum();
+                *slot = own + beyond + core;
+            }
+            out
+        })
+        .collect()
+}
+
+/// Per robot, per global interval `[k, k + 1]` (`k = 0..horizon`), per volume: how far any
+/// point of the volume's core can move in that interval, mm.
+#[must_use]
+pub fn step_bounds(scenario: &Scenario, delays: &[usize]) -> Vec<Vec<Vec<f64>>> {
+    let horizon = scenario_horizon(scenario, delays);
+    scenario
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(r, robot)| {
+            let delay = delays.get(r).copied().unwrap_or(0);
+            let duration = robot.motion.duration();
+            let levers = lever_arms(&robot.model);
+            (0..horizon)
+                .map(|k| {
+                    // Local interval [k − d, k − d + 1]; outside 0..T the robot holds a pose.
+                    let moving = k >= delay && k - delay < duration;
+                    let omega: [f64; JOINTS] = std::array::from_fn(|j| {
+                        if moving {
+                            robot.motion.max_speed_deg(j, k - delay).to_radians()
+                        } else {
+                            0.0
+                        }
+                    });
+                    levers
+                        .iter()
+                        .map(|l| l.iter().zip(&omega).map(|(l, w)| l * w).sum())
+                        .collect()
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// The clearance bound of every volume pair of different robots over every interval.
+///
+/// `tracks` must belong to `scenario`; `delays` is indexed by robot (missing entries are 0).
+#[must_use]
+pub fn interval_bounds(
+    scenario: &Scenario,
+    tracks: &Tracks,
+    delays: &[usize],
+) -> Vec<IntervalBound> {
+    let steps = step_bounds(scenario, delays);
+    let horizon = tracks_horizon(tracks, delays);
+    let mut out = Vec::new();
+    let mut previous = sample_pairs(tracks, delays, 0);
+    for k in 0..horizon {
+        let next = sample_pairs(tracks, delays, k + 1);
+        for (p0, p1) in previous.iter().zip(&next) {
+            let step_of = |id: VolumeId| {
+                steps
+                    .get(id.robot)
+                    .and_then(|s| s.get(k))
+                    .and_then(|s| s.get(id.volume))
+                    .copied()
+                    .unwrap_or(0.0)
+            };
+            let step_mm = step_of(p0.a) + step_of(p0.b);
+            let (c0, c1) = (p0.clearance_mm(), p1.clearance_mm());
+            out.push(IntervalBound {
+                k,
+                a: p0.a,
+                b: p0.b,
+                clearance_start_mm: c0,
+                clearance_end_mm: c1,
+                step_mm,
+                bound_mm: interval_min_bound(c0, c1, step_mm),
+            });
+        }
+        previous = next;
+    }
+    out
+}
+
+/// Certifies the plan with `delays` (indexed by robot) clear between samples, or not.
+#[must_use]
+pub fn certify(scenario: &Scenario, tracks: &Tracks, delays: &[usize]) -> Certification {
+    let horizon = tracks_horizon(tracks, delays);
+    let mut min_at_samples = f64::INFINITY;
+    let mut worst_sample: Option<(usize, VolumeId, VolumeId)> = None;
+    for k in 0..=horizon {
+        for p in sample_pairs(tracks, delays, k) {
+            if p.clearance_mm() < min_at_samples {
+                min_at_samples = p.clearance_mm();
+                worst_sample = Some((k, p.a, p.b));
+            }
+        }
+    }
+    let clear_at_samples = (0..=horizon).all(|k| {
+        sample_pairs(tracks, delays, k)
+            .iter()
+            .all(|p| !p.collided())
+    });
+    let mut worst_bound_mm = f64::INFINITY;
+    let mut worst = None;
+    for b in interval_bounds(scenario, tracks, delays) {
+        if b.bound_mm < worst_bound_mm || worst.is_none() {
+            worst_bound_mm = b.bound_mm;
+            worst = Some((b.k, b.a, b.b));
+        }
+    }
+    if horizon == 0 {
+        // A plan without motion has only its one sample to judge.
+        worst_bound_mm = min_at_samples;
+        worst = worst_sample;
+    }
+    let max_step_mm = step_bounds(scenario, delays)
+        .iter()
+        .map(|per_k| per_k.iter().flatten().copied().fold(0.0, f64::max))
+        .collect();
+    Certification {
+        certified_clear: clear_at_samples && worst_bound_mm > 0.0,
+        clear_at_samples,
+        worst_bound_mm,
+        worst,
+        min_clearance_at_samples_mm: min_at_samples,
+        max_step_mm,
+    }
+}
+
+/// Every volume pair of different robots at real global time `t`, from continuous poses
+/// ([`Motion::pose_at_time`](crate::motion::Motion::pose_at_time)) and forward kinematics.
+#[must_use]
+pub fn pairs_at_time(scenario: &Scenario, delays: &[usize], t: f64) -> Vec<PairDistance> {
+    let volumes: Vec<Vec<Volume>> = scenario
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(r, robot)| {
+            let local = t - to_f64(delays.get(r).copied().unwrap_or(0));
+            robot
+                .model
+                .world_volumes(&robot.world_from_base(), &robot.motion.pose_at_time(local))
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (ra, va) in volumes.iter().enumerate() {
+        for (rb, vb) in volumes.iter().enumerate().skip(ra + 1) {
+            for (i, a) in va.iter().enumerate() {
+                for (j, b) in vb.iter().enumerate() {
+                    out.push(PairDistance::measure(
+                        VolumeId {
+                            robot: ra,
+                            volume: i,
+                        },
+                        a,
+                        VolumeId {
+                            robot: rb,
+                            volume: j,
+                        },
+                        b,
+                        scenario.margin_mm,
+                    ));
+                }
+            }
+        }
+    }
+    out
+}
+
+/// Checks `n` evenly spaced instants inside each sampling period, `k + i/(n + 1)` for
+/// `i = 1..=n`, and returns the first instant with a collision and its worst pair.
+///
+/// The samples themselves are left to the collision tracks; `n = 0` checks nothing.
+#[must_use]
+pub fn check_substeps(
+    scenario: &Scenario,
+    delays: &[usize],
+    n: usize,
+) -> Option<(f64, PairDistance)> {
+    let horizon = scenario_horizon(scenario, delays);
+    let parts = to_f64(n + 1);
+    (0..horizon).find_map(|k| {
+        (1..=n).find_map(|i| {
+            let t = to_f64(k) + to_f64(i) / parts;
+            pairs_at_time(scenario, delays, t)
+                .into_iter()
+                .filter(PairDistance::collided)
+                .min_by(|p, q| p.clearance_mm().total_cmp(&q.clearance_mm()))
+                .map(|p| (t, p))
+        })
+    })
+}
+
+/// The last global sample with motion, from the scenario's motions.
+fn scenario_horizon(scenario: &Scenario, delays: &[usize]) -> usize {
+    scenario
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(r, robot)| robot.motion.duration() + delays.get(r).copied().unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
+/// The same, from the tracks (they agree when the tracks belong to the scenario).
+fn tracks_horizon(tracks: &Tracks, delays: &[usize]) -> usize {
+    (0..tracks.robots())
+        .map(|r| tracks.duration(r) + delays.get(r).copied().unwrap_or(0))
+        .max()
+        .unwrap_or(0)
+}
+
+/// Every volume pair of different robots at global sample `k`, in a fixed order.
+fn sample_pairs(tracks: &Tracks, delays: &[usize], k: usize) -> Vec<PairDistance> {
+    let n = tracks.robots();
+    let mut out = Vec::new();
+    for ra in 0..n {
+        for rb in ra + 1..n {
+            let sa = tracks.local_sample(ra, delays.get(ra).copied().unwrap_or(0), k);
+            let sb = tracks.local_sample(rb, delays.get(rb).copied().unwrap_or(0), k);
+            out.extend(tracks.pairs_between(ra, sa, rb, sb));
+        }
+    }
+    out
+}
+
+/// "robot 1 links 3-4".
+fn volume_name(scenario: &Scenario, id: VolumeId) -> String {
+    scenario.robots.get(id.robot).map_or_else(
+        || format!("robot {} volume {}", id.robot + 1, id.volume + 1),
+        |r| {
+            let v = r
+                .model
+                .volumes
+                .get(id.volume)
+                .map_or_else(|| format!("volume {}", id.volume + 1), |v| v.name.clone());
+            format!("{} {v}", r.name)
+        },
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn midpoint_bound_is_the_crossing_of_the_two_lines() {
+        assert!((interval_min_bound(10.0, 6.0, 8.0) - 4.0).abs() < 1e-12);
+        assert!((interval_min_bound(3.0, 3.0, 0.0) - 3.0).abs() < 1e-12);
+        // Never below min − δ/2.
+        assert!(interval_min_bound(10.0, 6.0, 8.0) >= 6.0 - 4.0);
+    }
+
+    #[test]
+    fn puma_lever_arms_follow_the_dh_table() {
+        let Some(Ok(model)) = crate::model::builtin::builtin_model("puma560") else {
+            return;
+        };
+        let levers = lever_arms(&model);
+        // Capsule on frame 3: joint 3 has |a3| = 20.32, plus the far axis end at 473.
+        assert!((levers[0][2] - (20.32 + 473.0)).abs() < 1e-9);
+        // Joint 2 adds √(a3² + d3²) = 20.32 to its own |a2| = 431.8.
+        assert!((levers[0][1] - (431.8 + 20.32 + 473.0)).abs() < 1e-9);
+        assert_eq!(levers[0][3], 0.0);
+        // Sphere on frame 5, centre 58 from the wrist: joint 4 turns it at most 58 from its axis.
+        assert!((levers[1][3] - 58.0).abs() < 1e-9);
+        assert_eq!(levers[1][5], 0.0);
+    }
+}
