@@ -150,12 +150,23 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             from,
             to,
             step,
+            margin_from,
+            margin_to,
+            margin_step,
             overrides,
             json,
             csv,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            report::sweep(&scenario, from, to, step, report::Format::pick(json, csv))?
+            match (margin_from, margin_to, margin_step) {
+                (Some(m0), Some(m1), Some(dm)) => report::sweep_with_margin(
+                    &scenario,
+                    (from, to, step),
+                    (m0, m1, dm),
+                    report::Format::pick(json, true),
+                )?,
+                _ => report::sweep(&scenario, from, to, step, report::Format::pick(json, csv))?,
+            }
         }
         Some(Command::New { file }) => new_scenario(&file)?,
         Some(Command::Check { file, json }) => {

@@ -487,3 +487,59 @@ fn invalid_scenarios_exit_2_from_every_command() {
         assert!(line.contains("'margin_mm' = -5"), "{command}: {line}");
     }
 }
+
+#[test]
+fn sweep_over_base_distance_and_margin_agrees_with_the_one_dimensional_sweep() {
+    let sim1 = path("sim1.toml");
+    let grid = stdout(&[
+        "sweep",
+        &sim1,
+        "--from",
+        "1000",
+        "--to",
+        "2200",
+        "--step",
+        "100",
+        "--margin-from",
+        "50",
+        "--margin-to",
+        "150",
+        "--margin-step",
+        "50",
+    ]);
+    let mut lines = grid.lines();
+    assert_eq!(lines.next(), Some("base_distance_mm,margin_mm,delay"));
+    let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
+    assert_eq!(rows.len(), 13 * 3);
+    let at_100: Vec<&str> = rows
+        .iter()
+        .filter(|r| r[1] == "100")
+        .map(|r| r[2])
+        .collect();
+    assert_eq!(
+        at_100,
+        ["", "", "", "8", "5", "2", "0", "0", "0", "0", "0", "0", "0"],
+        "PAPER.md's literal sweep"
+    );
+    // A larger margin never needs a smaller delay.
+    for d in 0..13 {
+        let delay = |m: &str| {
+            rows.iter()
+                .filter(|r| r[1] == m)
+                .nth(d)
+                .map(|r| r[2].parse::<i64>().unwrap_or(i64::MAX))
+        };
+        assert!(delay("50") <= delay("100") && delay("100") <= delay("150"));
+    }
+    let msg = fails_with_2(&[
+        "sweep",
+        &sim1,
+        "--margin-from",
+        "50",
+        "--margin-to",
+        "10",
+        "--margin-step",
+        "10",
+    ]);
+    assert!(msg.contains("margin"), "{msg}");
+}

@@ -144,6 +144,15 @@ pub enum Command {
         /// Step, mm.
         #[arg(long, default_value_t = 100.0, allow_negative_numbers = true)]
         step: f64,
+        /// Also sweep the margin: smallest margin, mm (with --margin-to and --margin-step; CSV).
+        #[arg(long, requires_all = ["margin_to", "margin_step"], allow_negative_numbers = true)]
+        margin_from: Option<f64>,
+        /// Largest margin, mm.
+        #[arg(long, requires_all = ["margin_from", "margin_step"], allow_negative_numbers = true)]
+        margin_to: Option<f64>,
+        /// Margin step, mm.
+        #[arg(long, requires_all = ["margin_from", "margin_to"], allow_negative_numbers = true)]
+        margin_step: Option<f64>,
         #[command(flatten)]
         overrides: Overrides,
         /// Print one JSON document.

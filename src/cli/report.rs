@@ -370,6 +370,60 @@ pub fn sweep(
     })
 }
 
+/// `workcell sweep --margin-from … --margin-to … --margin-step …`: base distance × margin.
+///
+/// # Errors
+/// A bad range or a scenario without exactly two robots.
+pub fn sweep_with_margin(
+    s: &Scenario,
+    (from, to, step): (f64, f64, f64),
+    (m_from, m_to, m_step): (f64, f64, f64),
+    format: Format,
+) -> Result<String, CliError> {
+    let distances = sweep::distances(from, to, step).map_err(|e| CliError::Flag(e.to_string()))?;
+    let margins = sweep::distances(m_from, m_to, m_step).map_err(|e| {
+        CliError::Flag(format!(
+            "margin {}",
+            e.to_string().replace("--", "--margin-")
+        ))
+    })?;
+    let mut grid = Vec::with_capacity(margins.len());
+    for &margin in &margins {
+        let mut at = s.clone();
+        at.margin_mm = margin;
+        let rows = sweep::sweep(&at, &distances)
+            .map_err(|e| CliError::Flag(format!("{}: {e}", s.name)))?;
+        grid.push((margin, rows));
+    }
+    Ok(match format {
+        Format::Json => pretty(&json!({
+            "scenario": s.name,
+            "delayed_robot": s.delayed_robot + 1,
+            "rows": grid.iter().flat_map(|(m, rows)| rows.iter().map(move |r| json!({
+                "base_distance_mm": r.base_distance_mm, "margin_mm": m, "delay": r.delay,
+            }))).collect::<Vec<_>>(),
+            "collision_free_from_mm": grid.iter().map(|(m, rows)| json!({
+                "margin_mm": m, "from_mm": sweep::collision_free_from_mm(rows),
+            })).collect::<Vec<_>>(),
+        })),
+        _ => {
+            let mut o = String::from("base_distance_mm,margin_mm,delay\n");
+            for (m, rows) in &grid {
+                for r in rows {
+                    let _ = writeln!(
+                        o,
+                        "{},{},{}",
+                        format_number(r.base_distance_mm),
+                        format_number(*m),
+                        r.delay.map_or_else(String::new, |d| d.to_string())
+                    );
+                }
+            }
+            o
+        }
+    })
+}
+
 /// `workcell check`.
 #[must_use]
 pub fn check(s: &Scenario, json: bool) -> String {
