@@ -4,11 +4,13 @@ use std::fmt::Write as _;
 
 use serde_json::{Value, json};
 
+use crate::certify::{Certification, certify};
 use crate::cli::CliError;
 use crate::collision::{PairDistance, Tracks, VolumeId};
 use crate::plan::Plan;
 use crate::programme::{format_number, programme_text, schedule};
 use crate::scenario::Scenario;
+use crate::schedule::{OrderResult, Schedule, best_order};
 use crate::sweep;
 
 /// Output format of commands that offer several.
@@ -73,7 +75,7 @@ fn mm(x: f64) -> Value {
 
 /// The plan as a JSON value (keys documented in the README).
 #[must_use]
-pub fn plan_json(s: &Scenario, p: &Plan) -> Value {
+pub fn plan_json(s: &Scenario, p: &Plan, extras: &PlanExtras) -> Value {
     json!({
         "scenario": s.name,
         "samples": s.samples,
@@ -109,6 +111,82 @@ pub fn plan_json(s: &Scenario, p: &Plan) -> Value {
             "delay": o.delay,
         })).collect::<Vec<_>>(),
         "warnings": s.range_warnings().iter().map(|w| w.describe(s)).collect::<Vec<_>>(),
+        "certified_clear": extras.at_delay.as_ref().is_some_and(|c| c.certified_clear),
+        "certification": {
+            "at_zero_delay": certification_json(s, &extras.at_zero),
+            "at_minimal_delay": extras.at_delay.as_ref().map(|c| certification_json(s, c)),
+            "with_schedule": extras.at_schedule.as_ref().map(|c| certification_json(s, c)),
+        },
+        "schedule": extras.schedule.as_ref().map(|sch| schedule_json(s, sch)),
+    })
+}
+
+/// What `plan` reports beyond the searches: safety between samples and the N-robot schedule.
+#[derive(Debug, Clone)]
+pub struct PlanExtras {
+    /// Certification of the plan as programmed.
+    pub at_zero: Certification,
+    /// Certification with the exact minimal delay applied, when there is one.
+    pub at_delay: Option<Certification>,
+    /// Prioritized schedule, for three or more robots.
+    pub schedule: Option<Schedule>,
+    /// Certification with the best schedule's delays applied.
+    pub at_schedule: Option<Certification>,
+}
+
+impl PlanExtras {
+    /// Computes them.
+    #[must_use]
+    pub fn new(s: &Scenario, p: &Plan) -> Self {
+        let tracks = Tracks::new(s);
+        let zero = vec![0; s.robots.len()];
+        let at_delay = p.exact.delay.map(|d| {
+            let mut delays = zero.clone();
+            if let Some(slot) = delays.get_mut(p.delayed_robot) {
+                *slot = d;
+            }
+            certify(s, &tracks, &delays)
+        });
+        let schedule = (s.robots.len() >= 3).then(|| best_order(s, &tracks));
+        let at_schedule = schedule
+            .as_ref()
+            .and_then(|sch| sch.best.as_ref())
+            .and_then(OrderResult::full_delays)
+            .map(|delays| certify(s, &tracks, &delays));
+        Self {
+            at_zero: certify(s, &tracks, &zero),
+            at_delay,
+            schedule,
+            at_schedule,
+        }
+    }
+}
+
+fn certification_json(s: &Scenario, c: &Certification) -> Value {
+    json!({
+        "certified_clear": c.certified_clear,
+        "clear_at_samples": c.clear_at_samples,
+        "worst_bound_mm": mm(c.worst_bound_mm),
+        "max_step_mm": c.max_step_mm.iter().map(|&x| mm(x)).collect::<Vec<_>>(),
+        "verdict": c.describe(s),
+    })
+}
+
+fn schedule_json(s: &Scenario, sch: &Schedule) -> Value {
+    let order = |o: &OrderResult| {
+        json!({
+            "order": o.order.iter().map(|r| r + 1).collect::<Vec<_>>(),
+            "delays": o.delays,
+            "makespan": o.makespan,
+            "blocked": o.blocked,
+        })
+    };
+    json!({
+        "best": sch.best.as_ref().map(order),
+        "best_text": sch.best.as_ref().map(|b| b.describe(s)),
+        "exhaustive": sch.exhaustive,
+        "note": sch.note,
+        "orders": sch.orders.iter().map(order).collect::<Vec<_>>(),
     })
 }
 
@@ -116,8 +194,9 @@ pub fn plan_json(s: &Scenario, p: &Plan) -> Value {
 #[must_use]
 pub fn plan(s: &Scenario, json: bool) -> String {
     let p = Plan::new(s);
+    let extras = PlanExtras::new(s, &p);
     if json {
-        return pretty(&plan_json(s, &p));
+        return pretty(&plan_json(s, &p, &extras));
     }
     let mut o = String::new();
     let _ = writeln!(o, "scenario: {}", s.name);
@@ -212,6 +291,33 @@ pub fn plan(s: &Scenario, json: bool) -> String {
     }
     if let Some(reason) = &p.no_delay_reason {
         let _ = writeln!(o, "NO DELAY WORKS: {reason}");
+    }
+    let _ = writeln!(
+        o,
+        "between samples, as programmed: {}",
+        extras.at_zero.describe(s)
+    );
+    if let (Some(c), Some(d)) = (&extras.at_delay, p.exact.delay) {
+        let _ = writeln!(o, "between samples, with delay {d}: {}", c.describe(s));
+    }
+    if let Some(sch) = &extras.schedule {
+        match &sch.best {
+            Some(best) => {
+                let _ = writeln!(o, "prioritized schedule, best order: {}", best.describe(s));
+            }
+            None => {
+                let _ = writeln!(o, "prioritized schedule: no priority order works");
+            }
+        }
+        for other in sch.orders.iter().filter(|x| Some(*x) != sch.best.as_ref()) {
+            let _ = writeln!(o, "  order {}", other.describe(s));
+        }
+        if let Some(note) = &sch.note {
+            let _ = writeln!(o, "  {note}");
+        }
+        if let Some(c) = &extras.at_schedule {
+            let _ = writeln!(o, "between samples, with the schedule: {}", c.describe(s));
+        }
     }
     for w in s.range_warnings() {
         let _ = writeln!(o, "warning: {}", w.describe(s));
