@@ -5,8 +5,9 @@
 //! # How far a volume can move in one sample
 //! A volume attached to DH frame `f` has a core (a capsule's axis segment or a sphere's centre)
 //! made of points `p` fixed in frame `f`. Joint `j` (1-based) turns about the axis `z_{j−1}`
-//! through the origin `o_{j−1}` of frame `j − 1`, so by the chain rule for a serial arm
-//! (Craig, *Introduction to Robotics*, 3rd ed., §5.6)
+//! through the origin `o_{j−1}` of frame `j − 1`, so by the chain rule for a serial arm (the
+//! revolute columns of the geometric Jacobian, Siciliano et al., *Robotics: Modelling, Planning
+//! and Control*, 2009, §3.1)
 //!
 //! ```text
 //! dp/dt = Σ_{j ≤ f} θ̇_j · z_{j−1} × (p − o_{j−1}),   |dp/dt| ≤ Σ_{j ≤ f} |θ̇_j| · ρ_j(p),
@@ -101,12 +102,14 @@ impl Certification {
         });
         if self.certified_clear {
             format!(
-                "certified clear: the clearance stays above {:.1} mm at every instant{place}",
+                "certified clear: no collision at any instant; the clearance bound is tightest \
+                 at {:.1} mm{place}",
                 self.worst_bound_mm
             )
         } else if self.clear_at_samples {
             format!(
-                "clear at samples only: between samples the bound drops to {:.1} mm{place}",
+                "clear at samples only: the bound on the clearance drops to {:.1} mm{place}, \
+                 so a collision between samples is not ruled out",
                 self.worst_bound_mm
             )
         } else {

@@ -149,17 +149,14 @@ pub fn best_order(scenario: &Scenario, tracks: &Tracks) -> Schedule {
         let order: Vec<usize> = (0..n).collect();
         vec![schedule_with(scenario, &mut cache, &order)]
     };
-    let mut best: Option<&OrderResult> = None;
-    for candidate in &orders {
+    let mut best: Option<(usize, usize, usize)> = None;
+    for (i, candidate) in orders.iter().enumerate() {
         let (Some(makespan), Some(sum)) = (candidate.makespan, candidate.delay_sum()) else {
             continue;
         };
         // Orders arrive in lexicographic order, so a strict improvement keeps the earliest tie.
-        let better = best.is_none_or(|b| {
-            (makespan, sum) < (b.makespan.unwrap_or(usize::MAX), b.delay_sum().unwrap_or(0))
-        });
-        if better {
-            best = Some(candidate);
+        if best.is_none_or(|(m, s, _)| (makespan, sum) < (m, s)) {
+            best = Some((makespan, sum, i));
         }
     }
     if best.is_none() {
@@ -169,8 +166,8 @@ pub fn best_order(scenario: &Scenario, tracks: &Tracks) -> Schedule {
         ));
     }
     Schedule {
-        best: best.cloned(),
-        orders: orders.clone(),
+        best: best.and_then(|(_, _, i)| orders.get(i).cloned()),
+        orders,
         exhaustive,
         note: (!notes.is_empty()).then(|| notes.join("; ")),
     }
@@ -457,6 +454,41 @@ impl<'a> PairCache<'a> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::scenario::parse_scenario;
+
+    /// The cached, offset-class answer equals a plain walk over every global sample.
+    #[test]
+    fn pair_cache_matches_a_direct_walk_at_every_pair_of_delays() {
+        let text = include_str!("../configs/three-arms.toml");
+        let Ok(s) = parse_scenario(std::path::Path::new("three-arms.toml"), text) else {
+            panic!("configs/three-arms.toml does not parse");
+        };
+        let tracks = Tracks::new(&s);
+        let mut cache = PairCache::new(&tracks);
+        let mut collided = 0;
+        for r in 0..3 {
+            for q in 0..3 {
+                for d in (0..=110).step_by(3) {
+                    for dq in (0..=110).step_by(5) {
+                        let end = (d + tracks.duration(r)).max(dq + tracks.duration(q));
+                        let direct = r != q
+                            && (0..=end).any(|k| {
+                                tracks.robots_collide(
+                                    r,
+                                    tracks.local_sample(r, d, k),
+                                    q,
+                                    tracks.local_sample(q, dq, k),
+                                )
+                            });
+                        assert_eq!(cache.collide(r, d, q, dq), direct, "{r}@{d} vs {q}@{dq}");
+                        collided += usize::from(direct);
+                    }
+                }
+            }
+        }
+        // Both answers occur, so the comparison means something.
+        assert!(collided > 100 && collided < 6 * 37 * 23 - 100, "{collided}");
+    }
 
     #[test]
     fn permutations_are_lexicographic_and_complete() {

@@ -509,6 +509,27 @@ mod snapshots {
     }
 
     #[test]
+    fn three_arms_with_the_prioritized_schedule_applied_at_sample_40() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/three-arms.toml");
+        let mut app = App::new(Scenario::load(&path).unwrap());
+        app.update(Action::ToggleDelay);
+        assert_eq!(app.delays(), vec![5, 0, 11], "the best order 2 > 1 > 3");
+        app.sample = 40;
+        let screen = text(&app, 140, 45);
+        assert!(screen.contains("schedule 2>1>3: delays 5/0/11 · makespan 61 (applied)"), "{screen}");
+        assert!(screen.contains("(delays 5/0/11)"));
+        insta::assert_snapshot!(screen);
+    }
+
+    #[test]
+    fn heuristic_warning_on_the_literal_simulation_1() {
+        let screen = text(&default_app(), 140, 45);
+        assert!(screen.contains("heuristic answered 3 but the minimum is 2"), "{screen}");
+        assert!(screen.contains("≠ exact!"));
+        insta::assert_snapshot!(screen);
+    }
+
+    #[test]
     fn table_1_with_bases_1700_apart_shows_the_heuristic_trace() {
         let app = App::new(paper("table1-bases-1700.toml"));
         let screen = text(&app, 140, 45);

@@ -14,6 +14,9 @@ use crate::scene::{CellBounds, cell_bounds};
 use crate::search::{DelayProblem, blind_search, exact_search, heuristic_search};
 use crate::tui::action::{Action, SearchKind};
 
+/// A memo of one certification: the delays, the verdict and the plan it belongs to.
+type CertificationCache = RefCell<Option<(Vec<usize>, (crate::certify::Certification, Plan))>>;
+
 /// Playback speeds, samples per second.
 pub const SPEEDS: &[u32] = &[1, 2, 5, 10, 20, 50, 100];
 
@@ -72,6 +75,8 @@ pub struct Planned {
     pub plan: Plan,
     /// The box the view is fitted to.
     pub bounds: CellBounds,
+    /// The prioritized schedule over every order, for three or more robots.
+    pub schedule: Option<crate::schedule::Schedule>,
 }
 
 impl Planned {
@@ -83,10 +88,13 @@ impl Planned {
         crate::wait::choose_waiting_robot(&mut scenario, &tracks);
         let plan = Plan::with_tracks(&scenario, &tracks);
         let bounds = cell_bounds(&scenario, &tracks);
+        let schedule =
+            (scenario.robots.len() >= 3).then(|| crate::schedule::best_order(&scenario, &tracks));
         Self {
             tracks,
             plan,
             bounds,
+            schedule,
         }
     }
 }
@@ -224,6 +232,8 @@ pub struct App {
     pub should_quit: bool,
     /// Buffers for hidden-line removal, reused between frames (not state: output never depends on them).
     pub(crate) renderer: RefCell<HiddenLineRenderer>,
+    /// The last certification and the delays and plan it was computed for.
+    certification_cache: CertificationCache,
 }
 
 impl App {
@@ -255,6 +265,7 @@ impl App {
             message: None,
             should_quit: false,
             renderer: RefCell::new(HiddenLineRenderer::new()),
+            certification_cache: RefCell::new(None),
         };
         app.replan();
         app
@@ -301,9 +312,41 @@ impl App {
         self.pending.is_some()
     }
 
+    /// The best prioritized schedule's delays, for three or more robots, when there is one.
+    #[must_use]
+    pub fn schedule_delays(&self) -> Option<Vec<usize>> {
+        self.planned
+            .as_ref()
+            .and_then(|p| p.schedule.as_ref())
+            .and_then(|s| s.best.as_ref())
+            .and_then(crate::schedule::OrderResult::full_delays)
+    }
+
+    /// The certification of the delays in use now (cached; recomputed when they change).
+    #[must_use]
+    pub fn certification(&self) -> Option<crate::certify::Certification> {
+        let planned = self.planned.as_ref()?;
+        let delays = self.delays();
+        let mut cache = self.certification_cache.borrow_mut();
+        if let Some((d, c)) = cache.as_ref()
+            && *d == delays
+            && planned.plan == c.1
+        {
+            return Some(c.0.clone());
+        }
+        let c = crate::certify::certify(&self.scenario, &planned.tracks, &delays);
+        *cache = Some((delays, (c.clone(), planned.plan.clone())));
+        Some(c)
+    }
+
     /// The per-robot delays in use now.
     #[must_use]
     pub fn delays(&self) -> Vec<usize> {
+        if self.delay_applied
+            && let Some(delays) = self.schedule_delays()
+        {
+            return delays;
+        }
         let mut delays = vec![0; self.scenario.robots.len()];
         if self.delay_applied
             && let Some(Found { delay: Some(d), .. }) = self.found
@@ -857,6 +900,16 @@ impl App {
     }
 
     fn toggle_delay(&mut self) {
+        if self.schedule_delays().is_some() {
+            self.delay_applied = !self.delay_applied;
+            self.message = Some(if self.delay_applied {
+                "the prioritized schedule's delays are applied".to_string()
+            } else {
+                "delays removed: the plan as programmed".to_string()
+            });
+            self.sample = self.sample.min(self.horizon());
+            return;
+        }
         match self.found {
             Some(Found { delay: Some(_), .. }) => {
                 self.delay_applied = !self.delay_applied;

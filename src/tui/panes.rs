@@ -30,8 +30,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         Constraint::Length(joints_h),
         Constraint::Length(margin_h),
         Constraint::Length(distances_h),
-        Constraint::Min(9),
-        Constraint::Min(3),
+        Constraint::Min(12),
+        Constraint::Length(5),
     ])
     .areas(area);
     render_joints(app, joints, buf);
@@ -286,11 +286,68 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
             Style::default().add_modifier(Modifier::BOLD),
         )));
     }
+    if let Some(c) = app.certification() {
+        let (text, style) = if c.certified_clear {
+            (
+                format!(
+                    " between samples: CERTIFIED clear (≥ {:.0} mm)",
+                    c.worst_bound_mm
+                ),
+                Style::default().fg(Color::Green),
+            )
+        } else if c.clear_at_samples {
+            (
+                format!(
+                    " between samples: clear at samples only (bound {:.0} mm)",
+                    c.worst_bound_mm
+                ),
+                Style::default().fg(Color::Yellow),
+            )
+        } else {
+            (" between samples: collides at samples".to_string(), DIM)
+        };
+        lines.push(Line::from(Span::styled(text, style)));
+    }
     if let Some(reason) = &plan.no_delay_reason {
-        lines.push(Line::from(Span::styled(
-            format!(" NO DELAY WORKS: {reason}"),
-            Style::default().fg(COLLISION_COLOR),
-        )));
+        // Right under the verdict, so a short pane still says it.
+        lines.insert(
+            1,
+            Line::from(Span::styled(
+                format!(" NO DELAY WORKS: {reason}"),
+                Style::default().fg(COLLISION_COLOR),
+            )),
+        );
+    }
+    // For three or more robots the schedule is the answer: it goes right under the verdict.
+    if let Some(schedule) = &planned.schedule {
+        match &schedule.best {
+            Some(best) => {
+                let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
+                let delays: Vec<String> = best.delays.iter().map(|d| delay_text(*d)).collect();
+                lines.insert(
+                    1,
+                    Line::from(Span::styled(
+                        format!(
+                            " schedule {}: delays {} · makespan {}{}",
+                            order.join(">"),
+                            delays.join("/"),
+                            best.makespan
+                                .map_or_else(|| "?".to_string(), |m| m.to_string()),
+                            if app.delay_applied {
+                                " (applied)"
+                            } else {
+                                " (t applies)"
+                            }
+                        ),
+                        Style::default().fg(Color::Cyan),
+                    )),
+                );
+            }
+            None => lines.insert(
+                1,
+                Line::from(Span::styled(" schedule: no priority order works", WARN)),
+            ),
+        }
     }
     Paragraph::new(lines)
         .wrap(Wrap { trim: false })

@@ -107,12 +107,19 @@ fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
             Style::default().fg(Color::Black).bg(Color::Yellow),
         ));
     }
+    let delays = app.delays();
+    let timing = if delays.iter().filter(|d| **d > 0).count() > 1 {
+        let list: Vec<String> = delays.iter().map(ToString::to_string).collect();
+        format!("(delays {})", list.join("/"))
+    } else {
+        format!("(T {t} + d {delay})")
+    };
     spans.extend([
         Span::styled(
-            format!(" t = {} of {} ", app.sample, t + delay),
+            format!(" t = {} of {} ", app.sample, app.horizon()),
             Style::default().add_modifier(Modifier::BOLD),
         ),
-        Span::raw(format!("(T {t} + d {delay}) │ {figure} │ {play}")),
+        Span::raw(format!("{timing} │ {figure} │ {play}")),
     ]);
     if app.looping {
         spans.push(Span::raw(" loop"));
