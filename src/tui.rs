@@ -4,7 +4,7 @@
 //! - [`action`]: the [`Action`] messages.
 //! - [`keymap`]: the pure key map and the help table.
 //! - [`ui`]: `impl Widget for &App` and the layout.
-//! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`]: the parts of the screen.
+//! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`]: the parts of the screen.
 //! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
 //!
 //! Only this module names ratatui or crossterm.
@@ -13,6 +13,7 @@ pub mod action;
 pub mod app;
 pub mod form;
 pub mod keymap;
+pub mod map_view;
 pub mod panes;
 pub mod sweep_view;
 pub mod text_render;

@@ -57,6 +57,15 @@ sleep 0.6
 t send-keys -t "$session" ' '
 wait_for "paused"
 
+# The collision map and the sweep chart, and back.
+t send-keys -t "$session" 'm'
+wait_for "collision map: robot 1 samples"
+t send-keys -t "$session" 'c'
+wait_for "delay against base distance (Fig. 4.3)"
+wait_for "collision-free without delay from 1600 mm"
+t send-keys -t "$session" 'c'
+wait_for "as programmed"
+
 # Too small, then big again.
 t resize-window -t "$session" -x 50 -y 12
 wait_for "terminal too small"

@@ -516,15 +516,42 @@ mod snapshots {
         assert_eq!(app.delays(), vec![5, 0, 11], "the best order 2 > 1 > 3");
         app.sample = 40;
         let screen = text(&app, 140, 45);
-        assert!(screen.contains("schedule 2>1>3: delays 5/0/11 · makespan 61 (applied)"), "{screen}");
+        assert!(
+            screen.contains("schedule 2>1>3: delays 5/0/11 · makespan 61 (applied)"),
+            "{screen}"
+        );
         assert!(screen.contains("(delays 5/0/11)"));
         insta::assert_snapshot!(screen);
     }
 
     #[test]
+    fn collision_map_of_the_plus_45_reading_with_delay_11_and_its_colours() {
+        let app = app_for(
+            paper("sim1-theta2-plus45.toml"),
+            &RenderOptions {
+                show: workcell::tui::app::MainView::Map,
+                delay: Some(11),
+                sample: 30,
+                ..options()
+            },
+        );
+        let buf = render_buffer(&app, 100, 32);
+        let screen = buffer_to_text(&buf);
+        assert!(
+            screen.contains("collision map: robot 1 samples"),
+            "{screen}"
+        );
+        // Buffer's Debug output carries the heat colours, the path and the cursor.
+        insta::assert_debug_snapshot!(buf);
+    }
+
+    #[test]
     fn heuristic_warning_on_the_literal_simulation_1() {
         let screen = text(&default_app(), 140, 45);
-        assert!(screen.contains("heuristic answered 3 but the minimum is 2"), "{screen}");
+        assert!(
+            screen.contains("heuristic answered 3 but the minimum is 2"),
+            "{screen}"
+        );
         assert!(screen.contains("≠ exact!"));
         insta::assert_snapshot!(screen);
     }

@@ -54,8 +54,10 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
         app.delay_applied = true;
     }
     app.sample = o.sample.min(app.horizon());
-    if o.show != MainView::Scene {
-        app.update(crate::tui::Action::ToggleSweepView);
+    match o.show {
+        MainView::Scene => {}
+        MainView::Sweep => app.update(crate::tui::Action::ToggleSweepView),
+        MainView::Map => app.update(crate::tui::Action::ToggleMapView),
     }
     app
 }

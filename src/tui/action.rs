@@ -77,6 +77,8 @@ pub enum Action {
     AdjustMargin(f64),
     /// Show or hide the key list.
     ToggleHelp,
+    /// Show the collision map instead of the 3-D view, or go back.
+    ToggleMapView,
     /// Show the sweep chart (delay against base distance) instead of the 3-D view, or go back.
     ToggleSweepView,
     /// Open the edit form.

@@ -133,6 +133,8 @@ pub enum MainView {
     Scene,
     /// Delay against base distance.
     Sweep,
+    /// The collision map of the delayed robot against its partner.
+    Map,
 }
 
 /// Base distances the sweep chart covers, mm: the paper's Fig. 4.3 range.
@@ -545,6 +547,13 @@ impl App {
                 }
             }
             Action::ToggleHelp => self.show_help = true,
+            Action::ToggleMapView => {
+                self.main_view = if self.main_view == MainView::Map {
+                    MainView::Scene
+                } else {
+                    MainView::Map
+                };
+            }
             Action::ToggleSweepView => {
                 if self.main_view == MainView::Sweep {
                     self.main_view = MainView::Scene;

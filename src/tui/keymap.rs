@@ -160,6 +160,11 @@ pub const BINDINGS: &[Binding] = &[
         description: "margin up / down 10 mm",
     },
     Binding {
+        keys: "m",
+        example: key(KeyCode::Char('m')),
+        description: "collision map: every delay at once",
+    },
+    Binding {
         keys: "c",
         example: key(KeyCode::Char('c')),
         description: "chart: delay against base distance (Fig. 4.3)",
@@ -362,6 +367,7 @@ fn view_action(key: KeyEvent) -> Option<Action> {
         KeyCode::Char('?') => Action::ToggleHelp,
         KeyCode::Char('E') => Action::EnterEdit,
         KeyCode::Char('c') => Action::ToggleSweepView,
+        KeyCode::Char('m') => Action::ToggleMapView,
         KeyCode::Char('u') => Action::Undo,
         KeyCode::Char('S') => Action::SaveAs,
         KeyCode::Char('N') => Action::NewScenario,

@@ -8,7 +8,7 @@ use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
 
 use crate::tui::app::{App, MainView, Mode, PlayState, Question, Typing};
 use crate::tui::keymap::{BINDINGS, EDIT_BINDINGS};
-use crate::tui::{form, panes, sweep_view, timeline, view3d};
+use crate::tui::{form, map_view, panes, sweep_view, timeline, view3d};
 
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
@@ -48,6 +48,7 @@ impl Widget for &App {
         match self.main_view {
             MainView::Scene => view3d::render(self, view, buf),
             MainView::Sweep => sweep_view::render(self, view, buf),
+            MainView::Map => map_view::render(self, view, buf),
         }
         if self.form_open {
             form::render(self, side, buf);
