@@ -543,3 +543,32 @@ fn sweep_over_base_distance_and_margin_agrees_with_the_one_dimensional_sweep() {
     ]);
     assert!(msg.contains("margin"), "{msg}");
 }
+
+#[test]
+fn plan_reports_the_smallest_delay_certified_between_samples() {
+    use workcell::certify::certify;
+    use workcell::collision::Tracks;
+    for name in [
+        "sim1.toml",
+        "sim1-theta2-plus45.toml",
+        "table1-bases-1700.toml",
+    ] {
+        let v = json_of(&["plan", &path(name), "--json"]);
+        let exact = v["exact"]["delay"].as_u64().unwrap() as usize;
+        let certified = v["certified_delay"].as_u64().unwrap() as usize;
+        assert!(certified >= exact, "{name}");
+        assert_eq!(v["certified_clear"], json!(certified == exact), "{name}");
+        // Independently: the certified delay certifies, and no free delay below it does.
+        let s = workcell::scenario::Scenario::load(&config(name)).unwrap();
+        let tracks = Tracks::new(&s);
+        let at = |d: usize| {
+            let mut delays = vec![0; s.robots.len()];
+            delays[s.delayed_robot] = d;
+            certify(&s, &tracks, &delays)
+        };
+        assert!(at(certified).certified_clear, "{name}");
+        for d in exact..certified {
+            assert!(!at(d).certified_clear, "{name}: {d} is certified too");
+        }
+    }
+}

@@ -112,6 +112,7 @@ pub fn plan_json(s: &Scenario, p: &Plan, extras: &PlanExtras) -> Value {
         })).collect::<Vec<_>>(),
         "warnings": s.range_warnings().iter().map(|w| w.describe(s)).collect::<Vec<_>>(),
         "certified_clear": extras.at_delay.as_ref().is_some_and(|c| c.certified_clear),
+        "certified_delay": extras.certified_delay,
         "certification": {
             "at_zero_delay": certification_json(s, &extras.at_zero),
             "at_minimal_delay": extras.at_delay.as_ref().map(|c| certification_json(s, c)),
@@ -132,6 +133,8 @@ pub struct PlanExtras {
     pub schedule: Option<Schedule>,
     /// Certification with the best schedule's delays applied.
     pub at_schedule: Option<Certification>,
+    /// The smallest free delay that is also certified clear between samples.
+    pub certified_delay: Option<usize>,
 }
 
 impl PlanExtras {
@@ -153,11 +156,24 @@ impl PlanExtras {
             .and_then(|sch| sch.best.as_ref())
             .and_then(OrderResult::full_delays)
             .map(|delays| certify(s, &tracks, &delays));
+        let certified_delay = p
+            .exact
+            .free_delays
+            .iter()
+            .flat_map(|&(lo, hi)| lo..=hi)
+            .find(|&d| {
+                let mut delays = zero.clone();
+                if let Some(slot) = delays.get_mut(p.delayed_robot) {
+                    *slot = d;
+                }
+                certify(s, &tracks, &delays).certified_clear
+            });
         Self {
             at_zero: certify(s, &tracks, &zero),
             at_delay,
             schedule,
             at_schedule,
+            certified_delay,
         }
     }
 }
@@ -299,6 +315,16 @@ pub fn plan(s: &Scenario, json: bool) -> String {
     );
     if let (Some(c), Some(d)) = (&extras.at_delay, p.exact.delay) {
         let _ = writeln!(o, "between samples, with delay {d}: {}", c.describe(s));
+        if !c.certified_clear {
+            let _ = match extras.certified_delay {
+                Some(cd) => writeln!(o, "smallest delay certified clear between samples: {cd}"),
+                None => writeln!(
+                    o,
+                    "no free delay up to {} is certified clear between samples",
+                    p.max_delay
+                ),
+            };
+        }
     }
     if let Some(sch) = &extras.schedule {
         match &sch.best {
