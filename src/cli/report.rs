@@ -602,9 +602,25 @@ pub fn programme(s: &Scenario, delay: Option<usize>, json: bool) -> String {
     if let Some(d) = delays.get_mut(s.delayed_robot) {
         *d = delay;
     }
+    // With three or more robots and no delay given, the prioritized schedule is the programme.
+    let mut note = note;
+    let mut from_schedule = false;
+    if s.robots.len() >= 3 && note.is_some() {
+        let tracks = Tracks::new(s);
+        if let Some(full) = best_order(s, &tracks)
+            .best
+            .as_ref()
+            .and_then(OrderResult::full_delays)
+        {
+            delays = full;
+            note = None;
+            from_schedule = true;
+        }
+    }
     if json {
         return pretty(&json!({
             "scenario": s.name,
+            "from_schedule": from_schedule,
             "delayed_robot": s.delayed_robot + 1,
             "delay": if note.is_some() { Value::Null } else { json!(delay) },
             "no_delay_reason": note,
@@ -623,6 +639,12 @@ pub fn programme(s: &Scenario, delay: Option<usize>, json: bool) -> String {
         let _ = writeln!(
             o,
             "NO DELAY WORKS, so the programme is shown unchanged: {reason}\n"
+        );
+    }
+    if from_schedule {
+        let _ = writeln!(
+            o,
+            "delays from the best prioritized schedule (see `workcell plan`)\n"
         );
     }
     o.push_str(&programme_text(s, &delays));
