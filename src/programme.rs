@@ -55,6 +55,22 @@ pub fn format_number(x: f64) -> String {
     }
 }
 
+/// Closed intervals as text, `2, 5..9` style, with `range` between the ends (`..` or `..=`).
+#[must_use]
+pub fn format_intervals(intervals: &[(usize, usize)], range: &str) -> String {
+    let parts: Vec<String> = intervals
+        .iter()
+        .map(|&(a, b)| {
+            if a == b {
+                a.to_string()
+            } else {
+                format!("{a}{range}{b}")
+            }
+        })
+        .collect();
+    parts.join(", ")
+}
+
 /// `c3(t−d)³ + c2(t−d)² + c1(t−d) + c0` in the paper's style, zero terms left out.
 #[must_use]
 pub fn format_polynomial(c: &[f64; 4], delay: usize) -> String {

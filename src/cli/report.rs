@@ -8,7 +8,7 @@ use crate::certify::{Certification, certify};
 use crate::cli::CliError;
 use crate::collision::{PairDistance, Tracks, VolumeId};
 use crate::plan::Plan;
-use crate::programme::{format_number, programme_text, schedule};
+use crate::programme::{format_intervals, format_number, programme_text, schedule};
 use crate::scenario::Scenario;
 use crate::schedule::{OrderResult, Schedule, best_order};
 use crate::sweep;
@@ -272,18 +272,7 @@ pub fn plan(s: &Scenario, json: bool) -> String {
             format!(": {}", trace.join(", "))
         }
     );
-    let free: Vec<String> = p
-        .exact
-        .free_delays
-        .iter()
-        .map(|&(a, b)| {
-            if a == b {
-                a.to_string()
-            } else {
-                format!("{a}..={b}")
-            }
-        })
-        .collect();
+    let free = format_intervals(&p.exact.free_delays, "..=");
     let _ = writeln!(
         o,
         "exact search:     delay {}; free delays {}",
@@ -291,7 +280,7 @@ pub fn plan(s: &Scenario, json: bool) -> String {
         if free.is_empty() {
             "none".to_string()
         } else {
-            free.join(", ")
+            free
         }
     );
     if let Some(w) = &p.heuristic_warning {

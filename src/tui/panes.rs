@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
 use crate::collision::{PairDistance, VolumeId};
 use crate::geometry::Volume;
-use crate::programme::format_number;
+use crate::programme::{format_intervals, format_number};
 use crate::tui::app::App;
 use crate::tui::ui::{COLLISION_COLOR, robot_color};
 
@@ -240,25 +240,14 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
             DIM,
         )));
     }
-    let free: Vec<String> = plan
-        .exact
-        .free_delays
-        .iter()
-        .map(|&(a, b)| {
-            if a == b {
-                a.to_string()
-            } else {
-                format!("{a}..{b}")
-            }
-        })
-        .collect();
+    let free = format_intervals(&plan.exact.free_delays, "..");
     lines.push(Line::from(format!(
         " exact     delay {:>4}  free {}",
         delay_text(plan.exact.delay),
         if free.is_empty() {
             "none".to_string()
         } else {
-            free.join(", ")
+            free
         }
     )));
     for alt in &plan.other_robots {

@@ -5,6 +5,7 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::widgets::{Block, Widget};
 
+use crate::programme::format_intervals;
 use crate::search::exact::intervals;
 use crate::tui::app::App;
 use crate::tui::ui::COLLISION_COLOR;
@@ -34,17 +35,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     if collisions.is_empty() {
         title.push_str("; no collision ");
     } else {
-        let list: Vec<String> = collisions
-            .iter()
-            .map(|&(a, b)| {
-                if a == b {
-                    a.to_string()
-                } else {
-                    format!("{a}..{b}")
-                }
-            })
-            .collect();
-        title.push_str(&format!("; collides at t = {} ", list.join(", ")));
+        let list = format_intervals(&collisions, "..");
+        title.push_str(&format!("; collides at t = {} ", list));
     }
     let block = Block::bordered().title(title);
     let inner = block.inner(area);
