@@ -3,10 +3,12 @@
 //! - [`args`]: the clap definitions.
 //! - [`report`]: text and JSON for `plan`, `distances`, `sweep`, `check` and `programme`.
 //! - [`render`]: `workcell render`, one frame as text.
+//! - [`map`]: `workcell map`, the collision map of two robots as CSV, JSON or PGM.
 //!
 //! Exit status: 0 on success, 2 for bad input (file, key or flag), 1 when output fails.
 
 pub mod args;
+pub mod map;
 pub mod render;
 pub mod report;
 
@@ -171,6 +173,24 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
         Some(Command::New { file }) => new_scenario(&file)?,
         Some(Command::Check { file, json }) => {
             report::check(&load_scenario(file.as_deref())?, json)
+        }
+        Some(Command::Map {
+            file,
+            robots,
+            overrides,
+            csv: _,
+            json,
+            pgm,
+        }) => {
+            let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
+            let bytes = map::map(
+                &scenario,
+                robots.as_deref(),
+                map::MapFormat::pick(json, pgm),
+            )?;
+            out.write_all(&bytes)?;
+            out.flush()?;
+            return Ok(());
         }
         Some(Command::Programme {
             file,

@@ -1,12 +1,20 @@
 //! Collision detection between robots (paper §3.2).
 //!
 //! - [`track`]: every robot's collision volumes in the world at every one of its samples,
-//!   computed once; delays only change which sample is read.
+//!   computed once; delays only change which sample is read. Also the scalar reference checks.
+//! - `soa`: the same volumes as structure-of-arrays, with per-sample reciprocals, for SIMD.
+//! - `kernel`: the SIMD cell kernel (squared distances, exact decisions with an f64 re-check).
+//! - `bounds`: hierarchical bounds over blocks of samples (representative core, deviation).
+//! - `path`: one robot pair along one delay's global samples: first collision, minimum.
 //! - [`PairDistance`]: one volume pair's distance, threshold, clearance and closest points.
 //!
 //! A pair collides when the distance between the core shapes (capsule axes, sphere centres)
 //! is strictly below `r_a + r_b + margin`.
 
+pub(crate) mod bounds;
+pub(crate) mod kernel;
+pub(crate) mod path;
+pub(crate) mod soa;
 pub mod track;
 
 use crate::geometry::{ClosestPoints, Volume, axis_distance};

@@ -8,6 +8,7 @@
 //! - [`scenario`]: scenario files, validated.
 //! - [`geometry`]: segments, capsules, spheres and exact distances.
 //! - [`collision`]: volumes of every robot at every sample, and pair tests.
+//! - [`collision_map`]: the clearance of every (sample of A, sample of B) cell; answers every delay.
 //! - [`search`]: blind, heuristic and exact start-delay searches.
 //! - [`plan`]: everything the searches say about one scenario.
 //! - [`schedule`]: prioritized start delays for three or more robots, over every priority order.
@@ -24,6 +25,7 @@
 pub mod certify;
 pub mod cli;
 pub mod collision;
+pub mod collision_map;
 pub mod edit;
 pub mod error;
 pub mod geometry;

@@ -1,5 +1,6 @@
 //! Everything the searches say about one scenario: the [`Plan`].
 
+use crate::collision::path::PairPath;
 use crate::collision::{PairDistance, Tracks};
 use crate::scenario::Scenario;
 use crate::search::{
@@ -62,15 +63,7 @@ impl Plan {
             tracks,
             delayed_robot,
         };
-        let zero = vec![0; tracks.robots()];
-        let mut worst_at_zero: Option<(usize, PairDistance)> = None;
-        for k in 0..=tracks.horizon(&zero) {
-            for p in tracks.pairs_at(&zero, k) {
-                if worst_at_zero.is_none_or(|(_, w)| p.clearance_mm() < w.clearance_mm()) {
-                    worst_at_zero = Some((k, p));
-                }
-            }
-        }
+        let worst_at_zero = worst_without_delay(tracks);
         let min_clearance_mm = worst_at_zero.map_or(f64::INFINITY, |(_, p)| p.clearance_mm());
         let blind = blind_search(&problem, max_delay);
         let heuristic = heuristic_search(&problem, scenario.samples);
@@ -112,6 +105,31 @@ impl Plan {
             heuristic_warning,
         }
     }
+}
+
+/// The smallest clearance at delay 0 over every pair and global sample, and where: the first
+/// of equal minima in the order (sample, robot pair, volume pair), as a scan of every sample
+/// would find it. Each pair's minimum comes from a branch-and-bound over its path, which
+/// measures only the chunks whose bounds could beat the best so far.
+fn worst_without_delay(tracks: &Tracks) -> Option<(usize, PairDistance)> {
+    let data = tracks.data();
+    let n = tracks.robots();
+    let mut worst: Option<(usize, PairDistance)> = None;
+    for ra in 0..n {
+        for rb in ra + 1..n {
+            let Some((k, p)) = PairPath::new(data, ra, 0, rb, 0).minimum(data) else {
+                continue;
+            };
+            let better = worst.is_none_or(|(wk, w)| {
+                p.clearance_mm() < w.clearance_mm()
+                    || (p.clearance_mm() == w.clearance_mm() && k < wk)
+            });
+            if better {
+                worst = Some((k, p));
+            }
+        }
+    }
+    worst
 }
 
 /// Compares the heuristic with the exact answer and says why they differ.

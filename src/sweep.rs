@@ -89,13 +89,17 @@ pub fn with_base_distance(scenario: &Scenario, distance_mm: f64) -> Result<Scena
     Ok(out)
 }
 
-/// Re-plans at every distance.
+/// Re-plans at every distance, the distances spread over the cores (rows in input order).
+///
+/// Each distance builds its own tracks and collision map; the blind search then reads the map.
 ///
 /// # Errors
-/// As [`with_base_distance`].
+/// As [`with_base_distance`] (the same error at every distance, so it does not matter which
+/// one reports it).
 pub fn sweep(scenario: &Scenario, distances: &[f64]) -> Result<Vec<SweepRow>, SweepError> {
+    use rayon::prelude::*;
     distances
-        .iter()
+        .par_iter()
         .map(|&d| {
             let moved = with_base_distance(scenario, d)?;
             let tracks = Tracks::new(&moved);

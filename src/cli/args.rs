@@ -170,6 +170,26 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+    /// The collision map of two robots: the clearance of every (sample of A, sample of B) cell.
+    Map {
+        /// Scenario file (default: the built-in scenario).
+        file: Option<PathBuf>,
+        /// Robots A (rows, not delayed) and B (columns, delayed): 1-based numbers or names,
+        /// comma-separated (default: the delayed robot's partner, then the delayed robot).
+        #[arg(long, value_name = "A,B")]
+        robots: Option<String>,
+        #[command(flatten)]
+        overrides: Overrides,
+        /// CSV: a row per sample of A, a column per sample of B, clearance in mm (the default).
+        #[arg(long, conflicts_with_all = ["json", "pgm"])]
+        csv: bool,
+        /// One JSON document: dims, robots, clearance matrix and B's free delays.
+        #[arg(long, conflicts_with = "pgm")]
+        json: bool,
+        /// A binary greyscale PGM (P5) image: collisions black, clearance as grey.
+        #[arg(long)]
+        pgm: bool,
+    },
     /// Print the rewritten schedule with the start delay applied (the paper's Table 4).
     Programme {
         /// Scenario file (default: the built-in scenario).

@@ -16,14 +16,20 @@ pub struct BlindResult {
 /// Runs the blind search up to `max_delay`.
 #[must_use]
 pub fn blind_search(problem: &DelayProblem<'_>, max_delay: usize) -> BlindResult {
-    if problem.is_free(0) {
+    let checker = problem.checker();
+    blind_by(max_delay, |d| checker.is_free(d))
+}
+
+/// The blind search over any freedom predicate.
+pub(crate) fn blind_by(max_delay: usize, mut is_free: impl FnMut(usize) -> bool) -> BlindResult {
+    if is_free(0) {
         return BlindResult {
             delay: Some(0),
             checks: 0,
         };
     }
     for d in 1..=max_delay {
-        if problem.is_free(d) {
+        if is_free(d) {
             return BlindResult {
                 delay: Some(d),
                 checks: d,

@@ -29,10 +29,14 @@ pub fn intervals(free: impl IntoIterator<Item = bool>) -> Vec<(usize, usize)> {
     out
 }
 
-/// Checks every delay from 0 to `max_delay`.
+/// Every free delay from 0 to `max_delay`, read from the collision maps in one pass.
 #[must_use]
 pub fn exact_search(problem: &DelayProblem<'_>, max_delay: usize) -> ExactResult {
-    let free_delays = intervals((0..=max_delay).map(|d| problem.is_free(d)));
+    from_intervals(problem.free_delays(max_delay))
+}
+
+/// The result for these free intervals.
+pub(crate) fn from_intervals(free_delays: Vec<(usize, usize)>) -> ExactResult {
     ExactResult {
         delay: free_delays.first().map(|&(from, _)| from),
         free_delays,

@@ -1,6 +1,7 @@
 //! Why no start delay removes the collisions, in words that name the sample and the pair.
 
-use crate::collision::PairDistance;
+use crate::collision::path::PairPath;
+use crate::collision::{PairDistance, Tracks};
 use crate::scenario::Scenario;
 use crate::search::DelayProblem;
 
@@ -46,7 +47,8 @@ pub enum NoDelayReason {
 pub fn explain_no_delay(problem: &DelayProblem<'_>, max_delay: usize) -> Option<NoDelayReason> {
     let tracks = problem.tracks;
     let delayed = problem.delayed_robot;
-    let (k, pair) = tracks.first_collision(&problem.delays(max_delay))?;
+    let delays = problem.delays(max_delay);
+    let (k, pair) = first_collision(tracks, &delays)?;
     let other = if pair.a.robot == delayed {
         pair.b.robot
     } else {
@@ -71,6 +73,22 @@ pub fn explain_no_delay(problem: &DelayProblem<'_>, max_delay: usize) -> Option<
         });
     }
     Some(NoDelayReason::Other { k, pair })
+}
+
+/// [`Tracks::first_collision`] with each pair's path scanned by the SIMD kernel: the same
+/// global sample (decisions are exact) and the same pair (measured there by the reference).
+fn first_collision(tracks: &Tracks, delays: &[usize]) -> Option<(usize, PairDistance)> {
+    let data = tracks.data();
+    let n = tracks.robots();
+    let k = (0..n)
+        .flat_map(|ra| (ra + 1..n).map(move |rb| (ra, rb)))
+        .filter_map(|(ra, rb)| {
+            let da = delays.get(ra).copied().unwrap_or(0);
+            let db = delays.get(rb).copied().unwrap_or(0);
+            PairPath::new(data, ra, da, rb, db).first_collision(data)
+        })
+        .min()?;
+    tracks.worst_collided_at(delays, k)
 }
 
 impl NoDelayReason {

@@ -30,7 +30,16 @@ pub struct HeuristicResult {
 /// Runs the heuristic search for motion time `samples` (the paper's T).
 #[must_use]
 pub fn heuristic_search(problem: &DelayProblem<'_>, samples: usize) -> HeuristicResult {
-    if problem.is_free(0) {
+    let checker = problem.checker();
+    heuristic_by(samples, |d| checker.is_free(d))
+}
+
+/// The halving search over any freedom predicate.
+pub(crate) fn heuristic_by(
+    samples: usize,
+    mut is_free: impl FnMut(usize) -> bool,
+) -> HeuristicResult {
+    if is_free(0) {
         return HeuristicResult {
             delay: Some(0),
             checks: 0,
@@ -42,7 +51,7 @@ pub fn heuristic_search(problem: &DelayProblem<'_>, samples: usize) -> Heuristic
     let mut best = None;
     let mut trace = Vec::new();
     while tmp >= 1 {
-        let collided = !problem.is_free(td);
+        let collided = !is_free(td);
         trace.push((td, collided));
         tmp /= 2;
         if collided {

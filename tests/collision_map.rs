@@ -1,0 +1,646 @@
+//! The collision map against brute force, and the searches computed from it against the
+//! reference searches (the plain per-delay scalar check of `search::reference`).
+//!
+//! - every cell's `collides` equals `Tracks::robots_collide`, and `clearance` equals the
+//!   minimum of the reference pairs' clearances, bit for bit;
+//! - `free_delays` equals checking each delay directly;
+//! - blind, heuristic and exact searches equal the reference searches, check counts and trace
+//!   included, on every paper scenario with either robot delayed and on random scenarios;
+//! - the plan's worst pair at delay 0 and a path's minimum equal a scan of every sample;
+//! - `workcell map` writes CSV, JSON and PGM and refuses bad `--robots`.
+
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use proptest::prelude::*;
+
+use workcell::collision::{PairDistance, Tracks};
+use workcell::collision_map::{CollisionMap, MapError};
+use workcell::motion::Motion;
+use workcell::plan::Plan;
+use workcell::scenario::{Scenario, parse_scenario};
+use workcell::search::{self, DelayProblem, reference};
+use workcell::sweep::with_base_distance;
+
+fn paper_files() -> Vec<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper");
+    let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|x| x == "toml"))
+        .collect();
+    files.sort();
+    assert!(files.len() >= 6, "{files:?}");
+    files
+}
+
+fn load(path: &Path) -> Scenario {
+    Scenario::load(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()))
+}
+
+/// The reference clearance of a cell: the minimum over the reference pairs.
+fn brute_clearance(tracks: &Tracks, a: usize, i: usize, b: usize, j: usize) -> f64 {
+    let (lo, si, hi, sj) = if a < b { (a, i, b, j) } else { (b, j, a, i) };
+    tracks
+        .pairs_between(lo, si, hi, sj)
+        .map(|p| p.clearance_mm())
+        .fold(f64::INFINITY, f64::min)
+}
+
+fn brute_collides(tracks: &Tracks, a: usize, i: usize, b: usize, j: usize) -> bool {
+    let (lo, si, hi, sj) = if a < b { (a, i, b, j) } else { (b, j, a, i) };
+    tracks.robots_collide(lo, si, hi, sj)
+}
+
+/// Every cell of the map against brute force; returns how many collide.
+fn check_cells(tracks: &Tracks, map: &CollisionMap) -> usize {
+    let (a, b) = map.robots();
+    assert_eq!(map.dims(), (tracks.duration(a) + 1, tracks.duration(b) + 1));
+    let mut colliding = 0;
+    for i in 0..map.rows() {
+        for j in 0..map.cols() {
+            let want = brute_collides(tracks, a, i, b, j);
+            assert_eq!(map.collides(i, j), want, "cell ({i}, {j}) of {a} vs {b}");
+            let c = map.clearance(i, j);
+            assert_eq!(
+                c.to_bits(),
+                brute_clearance(tracks, a, i, b, j).to_bits(),
+                "({i}, {j})"
+            );
+            assert_eq!(c < 0.0, want, "clearance sign at ({i}, {j})");
+            let bounds = map.clearance_bounds(i, j);
+            assert!(
+                bounds.lower_mm <= c && c <= bounds.upper_mm,
+                "({i}, {j}): {c} outside {bounds:?}"
+            );
+            colliding += usize::from(want);
+        }
+    }
+    // The SIMD clearance grid (for drawing) agrees with the reference to far below 1e-3 mm.
+    let rows: Vec<usize> = (0..map.rows()).collect();
+    let cols: Vec<usize> = (0..map.cols()).rev().collect();
+    let grid = map.clearance_grid(&rows, &cols);
+    assert_eq!(grid.len(), rows.len() * cols.len());
+    for (n, g) in grid.iter().enumerate() {
+        let (i, j) = (rows[n / cols.len()], cols[n % cols.len()]);
+        let c = map.clearance(i, j);
+        assert!((g - c).abs() <= 1e-3, "grid ({i}, {j}): {g} against {c}");
+    }
+    colliding
+}
+
+/// Free delays of the map against the per-delay reference check, over `0..=max_delay`.
+fn check_free_delays(tracks: &Tracks, map: &CollisionMap, max_delay: usize) {
+    let (_, b) = map.robots();
+    let problem = DelayProblem {
+        tracks,
+        delayed_robot: b,
+    };
+    let want = search::exact::intervals((0..=max_delay).map(|d| problem.is_free_reference(d)));
+    if tracks.robots() == 2 {
+        assert_eq!(
+            map.free_delays(max_delay),
+            want,
+            "map of {:?}",
+            map.robots()
+        );
+    }
+    assert_eq!(problem.free_delays(max_delay), want);
+    for d in [0, 1, max_delay / 2, max_delay] {
+        assert_eq!(
+            problem.is_free_direct(d),
+            problem.is_free_reference(d),
+            "delay {d}"
+        );
+    }
+}
+
+/// Blind, heuristic and exact from the map against the reference searches.
+fn check_searches(scenario: &Scenario, tracks: &Tracks) {
+    let problem = DelayProblem {
+        tracks,
+        delayed_robot: scenario.delayed_robot,
+    };
+    let max = scenario.max_delay;
+    assert_eq!(
+        search::exact_search(&problem, max),
+        reference::exact_search(&problem, max)
+    );
+    assert_eq!(
+        search::blind_search(&problem, max),
+        reference::blind_search(&problem, max)
+    );
+    assert_eq!(
+        search::heuristic_search(&problem, scenario.samples),
+        reference::heuristic_search(&problem, scenario.samples)
+    );
+    assert_eq!(
+        search::explain_no_delay(&problem, max),
+        reference_explain(&problem, max),
+    );
+}
+
+/// The worst pair at delay 0 by scanning every sample and pair, as the plan did before.
+fn brute_worst(tracks: &Tracks) -> Option<(usize, PairDistance)> {
+    let zero = vec![0; tracks.robots()];
+    let mut worst: Option<(usize, PairDistance)> = None;
+    for k in 0..=tracks.horizon(&zero) {
+        for p in tracks.pairs_at(&zero, k) {
+            if worst.is_none_or(|(_, w)| p.clearance_mm() < w.clearance_mm()) {
+                worst = Some((k, p));
+            }
+        }
+    }
+    worst
+}
+
+/// `explain_no_delay` as it was, on `Tracks::first_collision`.
+fn reference_explain(
+    problem: &DelayProblem<'_>,
+    max_delay: usize,
+) -> Option<search::NoDelayReason> {
+    use search::NoDelayReason as R;
+    let tracks = problem.tracks;
+    let delayed = problem.delayed_robot;
+    let (k, pair) = tracks.first_collision(&problem.delays(max_delay))?;
+    let other = if pair.a.robot == delayed {
+        pair.b.robot
+    } else {
+        pair.a.robot
+    };
+    if pair.a.robot != delayed && pair.b.robot != delayed {
+        return Some(R::OthersCollide { k, pair });
+    }
+    let sample = tracks.local_sample(delayed, max_delay, k);
+    if k >= tracks.duration(other) {
+        return Some(R::EndPoseOnPath {
+            resting: other,
+            sample,
+            pair,
+        });
+    }
+    if k < max_delay {
+        return Some(R::StartPoseOnPath {
+            moving: other,
+            sample: tracks.local_sample(other, 0, k),
+            pair,
+        });
+    }
+    Some(R::Other { k, pair })
+}
+
+/// The minimum along one delay's path by scanning it.
+fn brute_path_minimum(tracks: &Tracks, map: &CollisionMap, d: usize) -> (usize, f64) {
+    let (a, b) = map.robots();
+    let mut best = (0, f64::INFINITY);
+    for (k, (i, j)) in map.path(d).enumerate() {
+        let c = brute_clearance(tracks, a, i, b, j);
+        if c < best.1 {
+            best = (k, c);
+        }
+    }
+    best
+}
+
+/// Everything above for one scenario.
+fn check_scenario(scenario: &Scenario) {
+    let tracks = Tracks::new(scenario);
+    for a in 0..tracks.robots() {
+        for b in 0..tracks.robots() {
+            if a == b {
+                continue;
+            }
+            let map = CollisionMap::new(&tracks, a, b).unwrap();
+            check_cells(&tracks, &map);
+            let horizon = tracks.duration(a) + tracks.duration(b) + 2;
+            check_free_delays(&tracks, &map, scenario.max_delay.max(horizon));
+            for d in [0, 1, scenario.samples / 2, scenario.max_delay] {
+                let want = brute_path_minimum(&tracks, &map, d);
+                let got = map.path_min_clearance(d).unwrap();
+                assert_eq!((got.k, got.pair.clearance_mm()), want, "path of delay {d}");
+                assert_eq!(got.cell, map.path_cell(d, got.k));
+                let first = map.path(d).position(|(i, j)| map.collides(i, j));
+                assert_eq!(map.first_collision(d), first, "delay {d}");
+            }
+        }
+    }
+    for delayed in 0..tracks.robots() {
+        let mut s = scenario.clone();
+        s.delayed_robot = delayed;
+        check_searches(&s, &tracks);
+    }
+    assert_eq!(
+        Plan::with_tracks(scenario, &tracks).worst_at_zero,
+        brute_worst(&tracks)
+    );
+}
+
+#[test]
+fn map_and_searches_equal_brute_force_on_every_paper_scenario() {
+    for file in paper_files() {
+        let scenario = load(&file);
+        check_scenario(&scenario);
+    }
+}
+
+#[test]
+fn tracks_hold_the_models_forward_kinematics_bit_for_bit() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/table2.toml");
+    let mut long = load(&path);
+    // Over 2,000 samples in all, so the tracks run forward kinematics on every core.
+    retime(&mut long, &[1_500, 1_200]);
+    let mut scenarios: Vec<Scenario> = paper_files().iter().map(|f| load(f)).collect();
+    scenarios.push(long);
+    for s in &scenarios {
+        let tracks = Tracks::new(s);
+        for (r, robot) in s.robots.iter().enumerate() {
+            assert_eq!(tracks.duration(r), robot.motion.duration());
+            for sample in (0..=robot.motion.duration()).step_by(7) {
+                let want = robot
+                    .model
+                    .world_volumes(&robot.world_from_base(), &robot.motion.pose_deg(sample));
+                assert_eq!(
+                    tracks.volumes_at(r, sample),
+                    want.as_slice(),
+                    "{} robot {r}",
+                    s.name
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn paper_maps_have_the_papers_delays() {
+    // configs/paper/sim1-theta2-plus45.toml: robot 2 delayed, minimum 11 (PAPER.md §5).
+    let s =
+        load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1-theta2-plus45.toml"));
+    let tracks = Tracks::new(&s);
+    let map = CollisionMap::new(&tracks, 0, 1).unwrap();
+    assert_eq!(map.free_delays(150).first().map(|r| r.0), Some(11));
+    assert!(map.is_free(11) && !map.is_free(10));
+    // The transposed map is robot 1 delayed; the literal sim1 has no delay for robot 1.
+    let literal = load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1.toml"));
+    let tracks = Tracks::new(&literal);
+    let map = CollisionMap::new(&tracks, 1, 0).unwrap();
+    assert_eq!(map.robots(), (1, 0));
+    assert_eq!(map.free_delays(150), vec![]);
+    assert_eq!(map.transposed().free_delays(150), vec![(2, 150)]);
+}
+
+#[test]
+fn bad_robot_indices_are_refused() {
+    let s = workcell::scenario::builtin::default_scenario().unwrap();
+    let tracks = Tracks::new(&s);
+    assert_eq!(
+        CollisionMap::new(&tracks, 0, 2).unwrap_err(),
+        MapError::NoSuchRobot {
+            robot: 3,
+            robots: 2
+        }
+    );
+    assert_eq!(
+        CollisionMap::new(&tracks, 1, 1).unwrap_err(),
+        MapError::SameRobot(2)
+    );
+}
+
+#[test]
+fn map_of_a_long_motion_matches_the_reference_searches() {
+    // T = 400 makes the quadtree decide most cells by bounds, several levels deep.
+    let mut s =
+        load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1-theta2-plus45.toml"));
+    retime(&mut s, &[400, 400]);
+    let tracks = Tracks::new(&s);
+    let map = CollisionMap::new(&tracks, 0, 1).unwrap();
+    let stats = map.stats();
+    assert_eq!(stats.cells, 401 * 401);
+    assert!(
+        stats.free_by_bounds + stats.colliding_by_bounds > stats.cells / 2,
+        "{stats:?}"
+    );
+    let problem = DelayProblem {
+        tracks: &tracks,
+        delayed_robot: 1,
+    };
+    let want = reference::exact_search(&problem, 1_200);
+    assert_eq!(search::exact_search(&problem, 1_200), want);
+    assert_eq!(map.free_delays(1_200), want.free_delays);
+    // Spot-check cells along and beside the boundary of the colliding region.
+    let d = want.delay.unwrap();
+    for (i, j) in map.path(d - 1).chain(map.path(d)).step_by(3) {
+        assert_eq!(
+            map.collides(i, j),
+            brute_collides(&tracks, 0, i, 1, j),
+            "({i}, {j})"
+        );
+    }
+}
+
+/// Every motion replaced by a rest-to-rest cubic over its own number of samples.
+fn retime(s: &mut Scenario, samples: &[usize]) {
+    for (robot, &t) in s.robots.iter_mut().zip(samples) {
+        robot.motion = Motion::Cubic {
+            from_deg: robot.motion.start_deg(),
+            to_deg: robot.motion.end_deg(),
+            samples: t,
+        };
+    }
+    s.samples = samples.iter().copied().max().unwrap_or(1);
+    s.max_delay = 3 * s.samples;
+}
+
+#[test]
+fn robots_with_different_durations_and_touching_volumes() {
+    // Different T per robot exercise the last row and column of the map.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/table1-bases-1700.toml");
+    for durations in [[23, 41], [41, 23], [9, 64], [1, 17], [0, 5]] {
+        let mut s = load(&path);
+        retime(&mut s, &durations);
+        check_scenario(&s);
+    }
+    // A margin that makes the closest pair touch exactly: not a collision (strict <).
+    let s = with_base_distance(&load(&path), 2_200.0).unwrap();
+    let tracks = Tracks::new(&s);
+    let (k, worst) = Plan::with_tracks(&s, &tracks).worst_at_zero.unwrap();
+    let zero = [0, 0];
+    let radius = |id: workcell::collision::VolumeId| {
+        tracks.volumes_at(id.robot, tracks.local_sample(id.robot, 0, k))[id.volume].radius()
+    };
+    let radii = radius(worst.a) + radius(worst.b);
+    let mut margin = worst.distance_mm - radii;
+    for _ in 0..8 {
+        if radii + margin == worst.distance_mm {
+            break;
+        }
+        margin = if radii + margin < worst.distance_mm {
+            margin.next_up()
+        } else {
+            margin.next_down()
+        };
+    }
+    let mut touching = s.clone();
+    touching.margin_mm = margin;
+    let t = Tracks::new(&touching);
+    let pair = t
+        .pairs_at(&zero, k)
+        .into_iter()
+        .find(|p| p.a == worst.a && p.b == worst.b)
+        .unwrap();
+    assert_eq!(
+        pair.distance_mm, pair.threshold_mm,
+        "set-up: the pair touches"
+    );
+    check_scenario(&touching);
+    touching.margin_mm = margin.next_up();
+    check_scenario(&touching);
+}
+
+#[test]
+fn three_robots_intersect_their_maps() {
+    // A third arm beside robot 2 of simulation 1, with its own motion.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1-theta2-plus45.toml");
+    let mut s = load(&path);
+    let mut third = s.robots[1].clone();
+    third.name = "robot 3".into();
+    third.base_mm = nalgebra::Vector3::new(1_300.0, 0.0, 0.0);
+    third.base_yaw_deg = 180.0;
+    s.robots.push(third);
+    retime(&mut s, &[50, 37, 44]);
+    check_scenario(&s);
+    // And with the two undelayed robots colliding with each other: nothing is free.
+    let mut crowded = s.clone();
+    // Robot 3 becomes a copy of robot 1: identical start poses collide.
+    crowded.robots[2] = crowded.robots[0].clone();
+    crowded.robots[2].name = "robot 3".into();
+    crowded.delayed_robot = 1;
+    let tracks = Tracks::new(&crowded);
+    let problem = DelayProblem {
+        tracks: &tracks,
+        delayed_robot: 1,
+    };
+    assert!(!problem.others_clear());
+    assert_eq!(search::exact_search(&problem, 150).free_delays, vec![]);
+    check_scenario(&crowded);
+}
+
+#[test]
+fn absurd_coordinates_fall_back_to_the_reference() {
+    // Bases 1e120 mm out: the fast kernels step aside and every cell is the reference's.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1.toml");
+    let mut s = load(&path);
+    for r in &mut s.robots {
+        r.base_mm.x += 1e120;
+    }
+    retime(&mut s, &[20, 20]);
+    check_scenario(&s);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random scenarios
+// ---------------------------------------------------------------------------------------------
+
+const RANGES: [(f64, f64); 6] = [
+    (-160.0, 160.0),
+    (-225.0, 45.0),
+    (-45.0, 225.0),
+    (-110.0, 170.0),
+    (-100.0, 100.0),
+    (-266.0, 266.0),
+];
+
+fn pose() -> impl Strategy<Value = [f64; 6]> {
+    RANGES.map(|(lo, hi)| lo..=hi)
+}
+
+fn list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+#[derive(Debug, Clone)]
+struct Cell {
+    samples: [usize; 2],
+    margin_mm: f64,
+    distance_mm: f64,
+    yaw_deg: [f64; 2],
+    from: [[f64; 6]; 2],
+    to: [[f64; 6]; 2],
+    delayed_robot: usize,
+}
+
+fn cell() -> impl Strategy<Value = Cell> {
+    (
+        [2_usize..=24, 2_usize..=24],
+        0.0..150.0_f64,
+        500.0..1600.0_f64,
+        [-180.0..180.0_f64, -180.0..180.0_f64],
+        [pose(), pose()],
+        [pose(), pose()],
+        1_usize..=2,
+    )
+        .prop_map(
+            |(samples, margin_mm, distance_mm, yaw_deg, from, to, delayed_robot)| Cell {
+                samples,
+                margin_mm,
+                distance_mm,
+                yaw_deg,
+                from,
+                to,
+                delayed_robot,
+            },
+        )
+}
+
+fn scenario(c: &Cell) -> Scenario {
+    let mut text = format!(
+        "name = \"random\"\nsamples = {}\nmargin_mm = {:?}\ndelayed_robot = {}\n",
+        c.samples[0], c.margin_mm, c.delayed_robot
+    );
+    for r in 0..2 {
+        let base = [0.0, if r == 0 { 0.0 } else { c.distance_mm }, 0.0];
+        text.push_str(&format!(
+            "\n[[robot]]\nname = \"robot {}\"\nmodel = \"puma560\"\nbase_mm = {}\n\
+             base_yaw_deg = {:?}\n[robot.motion]\nkind = \"cubic\"\nfrom_deg = {}\nto_deg = {}\n",
+            r + 1,
+            list(&base),
+            c.yaw_deg[r],
+            list(&c.from[r]),
+            list(&c.to[r]),
+        ));
+    }
+    let mut s = parse_scenario(Path::new("random.toml"), &text).unwrap();
+    retime(&mut s, &c.samples);
+    s
+}
+
+proptest! {
+    // Each case checks every cell and every delay up to 3T against brute force: a few
+    // milliseconds at T ≤ 24 in the dev profile.
+    #![proptest_config(ProptestConfig::with_cases(64))]
+
+    #[test]
+    fn random_maps_equal_brute_force(c in cell()) {
+        check_scenario(&scenario(&c));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// workcell map
+// ---------------------------------------------------------------------------------------------
+
+fn workcell(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_workcell"))
+        .args(args)
+        .output()
+        .unwrap()
+}
+
+fn paper_path(name: &str) -> String {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs/paper")
+        .join(name)
+        .display()
+        .to_string()
+}
+
+#[test]
+fn map_csv_has_one_row_per_sample_of_a_and_the_reference_clearances() {
+    let out = workcell(&["map", &paper_path("sim1.toml"), "--csv"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    let lines: Vec<&str> = text.lines().collect();
+    // A header, then rows i = 0..=50.
+    assert_eq!(lines.len(), 52, "{}", &text[..200.min(text.len())]);
+    assert!(lines[0].starts_with("i\\j,0,1,2"), "{}", lines[0]);
+    let s = load(Path::new(&paper_path("sim1.toml")));
+    let tracks = Tracks::new(&s);
+    for (i, line) in lines.iter().skip(1).enumerate().step_by(7) {
+        let cells: Vec<&str> = line.split(',').collect();
+        assert_eq!(cells.len(), 52);
+        assert_eq!(cells[0], i.to_string());
+        for (j, value) in cells.iter().skip(1).enumerate().step_by(5) {
+            let want = brute_clearance(&tracks, 0, i, 1, j);
+            assert_eq!(*value, format!("{want:.3}"), "({i}, {j})");
+        }
+    }
+}
+
+#[test]
+fn map_json_has_dims_robots_matrix_and_free_delays() {
+    let out = workcell(&["map", &paper_path("table2.toml"), "--json"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let s = load(Path::new(&paper_path("table2.toml")));
+    let delayed = s.delayed_robot;
+    let partner = 1 - delayed;
+    assert_eq!(v["rows"], 51);
+    assert_eq!(v["cols"], 51);
+    assert_eq!(v["robots"]["a"]["index"], partner + 1);
+    assert_eq!(v["robots"]["b"]["index"], delayed + 1);
+    assert_eq!(v["robots"]["b"]["name"], s.robots[delayed].name.as_str());
+    let matrix = v["clearance_mm"].as_array().unwrap();
+    assert_eq!(matrix.len(), 51);
+    assert_eq!(matrix[0].as_array().unwrap().len(), 51);
+    let tracks = Tracks::new(&s);
+    let problem = DelayProblem {
+        tracks: &tracks,
+        delayed_robot: delayed,
+    };
+    let want = reference::exact_search(&problem, s.max_delay).free_delays;
+    let got: Vec<(usize, usize)> = serde_json::from_value(v["free_delays"].clone()).unwrap();
+    assert_eq!(got, want);
+    let c = matrix[20][30].as_f64().unwrap();
+    assert!((c - brute_clearance(&tracks, partner, 20, delayed, 30)).abs() < 1e-9);
+}
+
+#[test]
+fn map_pgm_is_a_binary_greyscale_image_with_black_collisions() {
+    let out = workcell(&["map", &paper_path("sim1.toml"), "--pgm", "--robots", "1,2"]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let bytes = out.stdout;
+    let header = b"P5\n51 51\n255\n";
+    assert!(bytes.starts_with(header), "{:?}", &bytes[..16]);
+    let pixels = &bytes[header.len()..];
+    assert_eq!(pixels.len(), 51 * 51);
+    let s = load(Path::new(&paper_path("sim1.toml")));
+    let tracks = Tracks::new(&s);
+    for i in 0..51 {
+        for j in 0..51 {
+            let collides = brute_collides(&tracks, 0, i, 1, j);
+            let p = pixels[i * 51 + j];
+            assert_eq!(p == 0, collides, "({i}, {j}) = {p}");
+        }
+    }
+}
+
+#[test]
+fn map_with_robots_by_name_and_bad_robots_exit_2() {
+    let file = paper_path("sim1.toml");
+    let ok = workcell(&["map", &file, "--csv", "--robots", "robot 2,robot 1"]);
+    assert!(
+        ok.status.success(),
+        "{}",
+        String::from_utf8_lossy(&ok.stderr)
+    );
+    for bad in ["1,1", "1,3", "0,1", "1", "robot 9,1", "1,2,3"] {
+        let out = workcell(&["map", &file, "--csv", "--robots", bad]);
+        assert_eq!(out.status.code(), Some(2), "--robots {bad}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(err.contains("--robots"), "--robots {bad}: {err}");
+    }
+}
