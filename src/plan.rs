@@ -7,6 +7,7 @@ use crate::search::{
     BlindResult, DelayProblem, ExactResult, HeuristicResult, blind_search, exact_search,
     explain_no_delay, heuristic_search,
 };
+use crate::search::{blind::blind_by, exact::intervals, heuristic::heuristic_by};
 
 /// The result of delaying a robot other than the chosen one.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -65,9 +66,30 @@ impl Plan {
         };
         let worst_at_zero = worst_without_delay(tracks);
         let min_clearance_mm = worst_at_zero.map_or(f64::INFINITY, |(_, p)| p.clearance_mm());
-        let blind = blind_search(&problem, max_delay);
-        let heuristic = heuristic_search(&problem, scenario.samples);
-        let exact = exact_search(&problem, max_delay);
+        let (blind, heuristic, exact) = if scenario.substeps == 0 {
+            (
+                blind_search(&problem, max_delay),
+                heuristic_search(&problem, scenario.samples),
+                exact_search(&problem, max_delay),
+            )
+        } else {
+            // With substeps, a delay is free only if it is also clear at the n instants inside
+            // every sampling period; those are checked only for delays free at the samples.
+            let n = scenario.substeps;
+            let free = |d: usize| {
+                problem.is_free(d)
+                    && crate::certify::check_substeps(scenario, &problem.delays(d), n).is_none()
+            };
+            let free_delays = intervals((0..=max_delay).map(free));
+            (
+                blind_by(max_delay, free),
+                heuristic_by(scenario.samples, free),
+                ExactResult {
+                    delay: free_delays.first().map(|&(from, _)| from),
+                    free_delays,
+                },
+            )
+        };
         let other_robots = (0..tracks.robots())
             .filter(|&r| r != delayed_robot)
             .map(|r| AlternativeDelay {

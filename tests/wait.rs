@@ -55,3 +55,34 @@ fn substeps_are_read_and_bounded() {
     let err = parse_scenario(path, &text).unwrap_err().to_string();
     assert!(err.contains("'substeps' = 101"), "{err}");
 }
+
+#[test]
+fn substeps_also_check_instants_inside_each_sampling_period() {
+    use workcell::certify::check_substeps;
+    use workcell::collision::Tracks;
+    use workcell::plan::Plan;
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1-theta2-plus45.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let plain = parse_scenario(&path, &text).unwrap();
+    let fine = parse_scenario(
+        &path,
+        &text.replace("samples = 50", "samples = 50\nsubsteps = 4"),
+    )
+    .unwrap();
+    assert_eq!(fine.substeps, 4);
+    let (p0, p4) = (Plan::new(&plain), Plan::new(&fine));
+    assert_eq!(p0.exact.delay, Some(11));
+    // Every delay called free with substeps is free at the samples and at the substeps too.
+    let tracks = Tracks::new(&fine);
+    for &(lo, hi) in &p4.exact.free_delays {
+        for d in lo..=hi {
+            let delays = [0, d];
+            assert!(!tracks.collides(&delays), "{d}");
+            assert!(check_substeps(&fine, &delays, 4).is_none(), "{d}");
+        }
+    }
+    assert!(p4.exact.delay >= p0.exact.delay);
+    assert_eq!(p4.blind.delay, p4.exact.delay);
+    // At zero delay the instants between samples collide too, so nothing free is lost or gained there.
+    assert!(check_substeps(&fine, &[0, 0], 4).is_some());
+}

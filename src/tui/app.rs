@@ -21,7 +21,7 @@ type CertificationCache = RefCell<Option<(Vec<usize>, (crate::certify::Certifica
 pub const SPEEDS: &[u32] = &[1, 2, 5, 10, 20, 50, 100];
 
 /// Plans estimated to cost more distance evaluations than this run off the UI thread.
-pub const BACKGROUND_PLAN_COST: usize = 4_000_000;
+pub const BACKGROUND_PLAN_COST: usize = 200_000;
 
 /// Whether the animation runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -108,22 +108,13 @@ pub fn start_camera() -> Camera {
     }
 }
 
-/// Rough count of pair distance evaluations a full plan costs.
+/// A rough size of a plan: samples on the longest delay path times robots.
+///
+/// The collision map answers every delay in O(1) after one pruned build, so a plan costs about
+/// this many cheap steps; a T = 5,000 plan (40,000 here) takes about 4 ms.
 #[must_use]
 pub fn plan_cost(scenario: &Scenario) -> usize {
-    let n = scenario.robots.len();
-    let pairs: usize = scenario
-        .robots
-        .iter()
-        .map(|r| r.model.volumes.len())
-        .sum::<usize>()
-        .pow(2)
-        / 2;
-    let horizon = scenario.longest_motion() + scenario.max_delay;
-    horizon
-        .saturating_mul(scenario.max_delay + 1)
-        .saturating_mul(pairs)
-        .saturating_mul(n)
+    (scenario.longest_motion() + scenario.max_delay).saturating_mul(scenario.robots.len())
 }
 
 /// What the main area shows.
