@@ -53,24 +53,9 @@ impl Motion {
     pub fn pose_deg(&self, s: usize) -> PoseDeg {
         let s = s.min(self.duration());
         match self {
-            Self::Cubic {
-                from_deg,
-                to_deg,
-                samples,
-            } => {
-                let u = if *samples == 0 {
-                    1.0
-                } else {
-                    to_f64(s) / to_f64(*samples)
-                };
-                let blend = u * u * (3.0 - 2.0 * u);
-                std::array::from_fn(|j| from_deg[j] + (to_deg[j] - from_deg[j]) * blend)
-            }
-            Self::Polynomial { coefficients, .. } => {
-                let t = to_f64(s);
-                coefficients.map(|[c0, c1, c2, c3]| c0 + t * (c1 + t * (c2 + t * c3)))
-            }
+            // Rows are read directly; analytic motions share `pose_at_time`'s evaluation.
             Self::Samples { rows, .. } => rows.get(s).copied().unwrap_or([0.0; JOINTS]),
+            Self::Cubic { .. } | Self::Polynomial { .. } => self.pose_at_time(to_f64(s)),
         }
     }
 
@@ -78,8 +63,8 @@ impl Motion {
     ///
     /// Cubic and polynomial motions are evaluated at `t` itself; `samples` motions are
     /// linearly interpolated between rows, which is the least a controller does between two
-    /// set points. At whole `t` it equals [`Motion::pose_deg`] bit for bit, so checks between
-    /// samples agree with the checks at samples. A NaN `t` reads as 0.
+    /// set points. At whole `t` it is what [`Motion::pose_deg`] returns (which calls it), so checks
+    /// between samples agree with the checks at samples. A NaN `t` reads as 0.
     #[must_use]
     pub fn pose_at_time(&self, t: f64) -> PoseDeg {
         let duration = to_f64(self.duration());
@@ -94,7 +79,6 @@ impl Motion {
                 to_deg,
                 samples,
             } => {
-                // The same expression as `pose_deg`, so whole times give identical bits.
                 let u = if *samples == 0 {
                     1.0
                 } else {

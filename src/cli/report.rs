@@ -140,22 +140,21 @@ pub struct PlanExtras {
 impl PlanExtras {
     /// Computes them.
     #[must_use]
-    pub fn new(s: &Scenario, p: &Plan) -> Self {
-        let tracks = Tracks::new(s);
+    pub fn new(s: &Scenario, p: &Plan, tracks: &Tracks) -> Self {
         let zero = vec![0; s.robots.len()];
         let at_delay = p.exact.delay.map(|d| {
             let mut delays = zero.clone();
             if let Some(slot) = delays.get_mut(p.delayed_robot) {
                 *slot = d;
             }
-            certify(s, &tracks, &delays)
+            certify(s, tracks, &delays)
         });
-        let schedule = (s.robots.len() >= 3).then(|| best_order(s, &tracks));
+        let schedule = (s.robots.len() >= 3).then(|| best_order(s, tracks));
         let at_schedule = schedule
             .as_ref()
             .and_then(|sch| sch.best.as_ref())
             .and_then(OrderResult::full_delays)
-            .map(|delays| certify(s, &tracks, &delays));
+            .map(|delays| certify(s, tracks, &delays));
         let certified_delay = p
             .exact
             .free_delays
@@ -166,10 +165,10 @@ impl PlanExtras {
                 if let Some(slot) = delays.get_mut(p.delayed_robot) {
                     *slot = d;
                 }
-                certify(s, &tracks, &delays).certified_clear
+                certify(s, tracks, &delays).certified_clear
             });
         Self {
-            at_zero: certify(s, &tracks, &zero),
+            at_zero: certify(s, tracks, &zero),
             at_delay,
             schedule,
             at_schedule,
@@ -209,8 +208,9 @@ fn schedule_json(s: &Scenario, sch: &Schedule) -> Value {
 /// `workcell plan`.
 #[must_use]
 pub fn plan(s: &Scenario, json: bool) -> String {
-    let p = Plan::new(s);
-    let extras = PlanExtras::new(s, &p);
+    let tracks = Tracks::new(s);
+    let p = Plan::with_tracks(s, &tracks);
+    let extras = PlanExtras::new(s, &p, &tracks);
     if json {
         return pretty(&plan_json(s, &p, &extras));
     }
