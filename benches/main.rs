@@ -120,12 +120,11 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use nalgebra::{Isometry3, Point3, Translation3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
-use wide::f64x4;
 use workcell::collision::Tracks;
 use workcell::collision_map::CollisionMap;
 use workcell::geometry::{
     Capsule, Segment, Sphere, Volume, axis_distance, distance_point_segment,
-    distance_segment_segment, distance_squared_segment_segment,
+    distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
 };
 use workcell::model::builtin::builtin_model;
 use workcell::motion::Motion;
@@ -133,6 +132,7 @@ use workcell::plan::Plan;
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
 use workcell::search::{DelayProblem, blind_search, exact_search, reference};
+use workcell::simd::{Isa, Probe, probe};
 use workcell::sweep::{distances, sweep};
 use workcell::tui::App;
 use workcell::tui::app::Planned;
@@ -246,6 +246,16 @@ fn distance(c: &mut Criterion) {
                 .sum::<f64>()
         });
     });
+    let mut out = Vec::new();
+    for isa in Isa::available() {
+        let id = BenchmarkId::new(format!("segment_segment_batch/{}", isa.name()), PAIRS);
+        group.bench_function(id, |b| {
+            b.iter(|| {
+                distances_segment_segment_into(isa, black_box(&pairs), &mut out);
+                out.iter().sum::<f64>()
+            });
+        });
+    }
     group.bench_function(BenchmarkId::new("squared_segment_segment", PAIRS), |b| {
         b.iter(|| {
             black_box(&pairs)
@@ -359,48 +369,29 @@ fn delay_check(c: &mut Criterion) {
     group.finish();
 }
 
-/// Values for the throughput micro-bench: 4,096 independent positive f64s.
-fn throughput_inputs() -> Vec<f64x4> {
-    (0..1024_u32)
-        .map(|i| {
-            let x = 1.0 + f64::from(i) * 0.731;
-            f64x4::new([x, x + 0.25, x + 0.5, x + 0.75])
-        })
-        .collect()
+/// Values for the throughput probes: 4,096 positive f64s.
+fn throughput_inputs() -> Vec<f64> {
+    (0..4096_u32).map(|i| 1.0 + f64::from(i) * 0.731).collect()
 }
 
 fn throughput(c: &mut Criterion) {
-    let inputs = throughput_inputs();
-    let divisors: Vec<f64x4> = inputs.iter().map(|v| *v + f64x4::splat(3.5)).collect();
-    let mut out = vec![f64x4::ZERO; inputs.len()];
+    let values = throughput_inputs();
     let mut group = c.benchmark_group("throughput");
-    group.throughput(Throughput::Elements(4 * inputs.len() as u64));
-    group.bench_function(BenchmarkId::new("sqrt_f64x4", 4096), |b| {
-        b.iter(|| {
-            for (o, v) in out.iter_mut().zip(black_box(&inputs)) {
-                *o = v.sqrt();
-            }
-            black_box(&out);
-        });
-    });
-    group.bench_function(BenchmarkId::new("div_f64x4", 4096), |b| {
-        b.iter(|| {
-            for ((o, v), w) in out.iter_mut().zip(black_box(&inputs)).zip(&divisors) {
-                *o = *v / *w;
-            }
-            black_box(&out);
-        });
-    });
-    let scalar: Vec<f64> = inputs.iter().flat_map(|v| v.to_array()).collect();
-    let mut out1 = vec![0.0; scalar.len()];
-    group.bench_function(BenchmarkId::new("sqrt_f64", 4096), |b| {
-        b.iter(|| {
-            for (o, v) in out1.iter_mut().zip(black_box(&scalar)) {
-                *o = v.sqrt();
-            }
-            black_box(&out1);
-        });
-    });
+    group.throughput(Throughput::Elements(values.len() as u64));
+    for isa in Isa::available() {
+        for (name, kind) in [
+            ("sqrt", Probe::Sqrt),
+            ("div", Probe::Div),
+            ("cell_4sqrt_1div", Probe::Cell),
+        ] {
+            group.bench_function(
+                BenchmarkId::new(format!("{name}/{}", isa.name()), 4096),
+                |b| {
+                    b.iter(|| probe(isa, kind, black_box(&values)));
+                },
+            );
+        }
+    }
     group.finish();
 }
 
@@ -430,8 +421,20 @@ fn map(c: &mut Criterion) {
             // cell, the work the throughput bound counts.
             let m = CollisionMap::new(&tracks, 0, 1).unwrap();
             let rows: Vec<usize> = (0..=t).collect();
-            group.bench_with_input(BenchmarkId::new("clearance_grid", t), &rows, |b, rows| {
-                b.iter(|| m.clearance_grid(black_box(rows), black_box(rows)));
+            let mut out = Vec::new();
+            for isa in Isa::available() {
+                let id = BenchmarkId::new(format!("clearance_grid/{}", isa.name()), t);
+                group.bench_with_input(id, &rows, |b, rows| {
+                    b.iter(|| {
+                        m.clearance_grid_into(isa, black_box(rows), black_box(rows), &mut out);
+                    });
+                });
+            }
+            // Columns in reverse: not consecutive, so the gathering kernel.
+            let reversed: Vec<usize> = rows.iter().rev().copied().collect();
+            let id = BenchmarkId::new("clearance_grid/gathered", t);
+            group.bench_with_input(id, &rows, |b, rows| {
+                b.iter(|| m.clearance_grid(black_box(rows), black_box(&reversed)));
             });
         }
     }

@@ -12,6 +12,7 @@
 //! is strictly below `r_a + r_b + margin`.
 
 pub(crate) mod bounds;
+pub(crate) mod dense;
 pub(crate) mod kernel;
 pub(crate) mod path;
 pub(crate) mod soa;

@@ -43,11 +43,13 @@ pub(crate) mod delays;
 use std::ops::Range;
 use std::sync::Arc;
 
+use crate::collision::dense::DenseRows;
 use crate::collision::path::PairPath;
 use crate::collision::track::TrackData;
 use crate::collision::{PairDistance, Tracks};
 use crate::collision_map::build::{Kind, MapCore};
 use crate::collision_map::cells::TileIndex;
+use crate::simd::{self, Isa};
 
 pub use build::MapStats;
 
@@ -279,13 +281,87 @@ impl CollisionMap {
 
     /// The clearance of every cell `(rows[r], cols[c])`, row-major, mm: a grid for drawing.
     ///
-    /// Computed by the SIMD kernel, four cells at a time with one square root per volume pair
-    /// (no bounds, no shortcuts): about 25 ns a cell for two PUMA560s on one core. The values
-    /// agree with [`Self::clearance`] to about 1e-6 of the scene's size (under 0.002 mm for a
-    /// PUMA cell; the tests hold them to 1e-3 mm); where coordinates are too large for the fast
-    /// kernel, they are the reference's.
+    /// Computed by a SIMD kernel, four cells at a time with one square root per volume pair
+    /// (no bounds, no shortcuts), compiled for the best instruction set this CPU has. The
+    /// values agree with [`Self::clearance`] to about 1e-6 of the scene's size (under 0.002 mm
+    /// for a PUMA cell; the tests hold them to 1e-3 mm); where coordinates are too large for the
+    /// fast kernels, they are the reference's.
+    ///
+    /// Consecutive columns (`cols[k] = cols[0] + k`) take the dense kernel
+    /// ([`crate::collision`]'s `dense`), about 2 ns a cell for two PUMA560s with AVX2; any other
+    /// column list takes the gathering kernel, about 25 ns a cell.
     #[must_use]
     pub fn clearance_grid(&self, rows: &[usize], cols: &[usize]) -> Vec<f64> {
+        self.clearance_grid_on(Isa::best(), rows, cols)
+    }
+
+    /// [`Self::clearance_grid`] compiled for `isa` (the baseline when this CPU lacks it): for
+    /// comparing instruction sets.
+    #[must_use]
+    pub fn clearance_grid_on(&self, isa: Isa, rows: &[usize], cols: &[usize]) -> Vec<f64> {
+        let mut out = Vec::new();
+        self.clearance_grid_into(isa, rows, cols, &mut out);
+        out
+    }
+
+    /// [`Self::clearance_grid_on`] into `out` (cleared first), so that a caller drawing many
+    /// grids reuses one buffer.
+    pub fn clearance_grid_into(
+        &self,
+        isa: Isa,
+        rows: &[usize],
+        cols: &[usize],
+        out: &mut Vec<f64>,
+    ) {
+        if !self.dense_grid(isa, rows, cols, out) {
+            *out = self.gathered_grid(rows, cols);
+        }
+    }
+
+    /// The dense kernel's grid into `out`, when `cols` is a run of consecutive columns inside
+    /// the map; `false` (and `out` unspecified) otherwise.
+    fn dense_grid(&self, isa: Isa, rows: &[usize], cols: &[usize], out: &mut Vec<f64>) -> bool {
+        self.try_dense_grid(isa, rows, cols, out).is_some()
+    }
+
+    fn try_dense_grid(
+        &self,
+        isa: Isa,
+        rows: &[usize],
+        cols: &[usize],
+        out: &mut Vec<f64>,
+    ) -> Option<()> {
+        let (&first, &last_col) = (cols.first()?, cols.last()?);
+        let consecutive = cols.iter().enumerate().all(|(k, &j)| j == first + k);
+        let last = (self.rows() - 1, self.cols() - 1);
+        let data = &self.data;
+        let (lo, hi) = (self.core.lo, self.core.hi);
+        let rules = data.rules(lo, hi);
+        if !consecutive || last_col > last.1 || !rules.fast {
+            return None;
+        }
+        let (s_lo, s_hi) = (data.soa.get(lo)?, data.soa.get(hi)?);
+        let fixed: Vec<usize> = rows.iter().map(|&i| i.min(last.0)).collect();
+        out.clear();
+        out.resize(rows.len() * cols.len(), 0.0);
+        let done = simd::dispatch_on(
+            isa,
+            DenseRows {
+                rules: &rules,
+                lo: &s_lo.volumes,
+                hi: &s_hi.volumes,
+                fixed: &fixed,
+                first,
+                width: cols.len(),
+                transposed: self.transposed,
+                out,
+            },
+        );
+        done.then_some(())
+    }
+
+    /// The gathering kernel's grid: any rows and columns.
+    fn gathered_grid(&self, rows: &[usize], cols: &[usize]) -> Vec<f64> {
         use crate::collision::kernel::{Fetch, LANES};
         let data = &self.data;
         let (lo, hi) = (self.core.lo, self.core.hi);

@@ -10,10 +10,13 @@
 //! Queries are named `<operation>_<shape1>_<shape2>`, and every shape is a plain value that
 //! [`Segment::transformed`] or [`Volume::transformed`] moves from its link frame into the world.
 
+mod batch;
 mod distance;
+pub(crate) mod lanes;
 mod segment;
 mod shape;
 
+pub use batch::{distances_segment_segment, distances_segment_segment_into};
 pub use distance::{
     ClosestPoints, distance_point_point, distance_point_segment, distance_segment_segment,
     distance_squared_point_segment, distance_squared_segment_segment,

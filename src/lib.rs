@@ -38,6 +38,7 @@ pub mod scenario;
 pub mod scene;
 pub mod schedule;
 pub mod search;
+pub mod simd;
 pub mod sweep;
 pub mod tui;
 pub mod wait;

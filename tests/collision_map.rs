@@ -22,6 +22,7 @@ use workcell::motion::Motion;
 use workcell::plan::Plan;
 use workcell::scenario::{Scenario, parse_scenario};
 use workcell::search::{self, DelayProblem, reference};
+use workcell::simd::Isa;
 use workcell::sweep::with_base_distance;
 
 fn paper_files() -> Vec<PathBuf> {
@@ -87,6 +88,24 @@ fn check_cells(tracks: &Tracks, map: &CollisionMap) -> usize {
         let (i, j) = (rows[n / cols.len()], cols[n % cols.len()]);
         let c = map.clearance(i, j);
         assert!((g - c).abs() <= 1e-3, "grid ({i}, {j}): {g} against {c}");
+    }
+    // The dense kernel (consecutive columns), on every instruction set this CPU has, for the
+    // whole map and for a run that starts off the vector boundary and ends inside a vector.
+    let all_cols: Vec<usize> = (0..map.cols()).collect();
+    let part: Vec<usize> = (map.cols().min(3)..map.cols().saturating_sub(2)).collect();
+    for isa in Isa::available() {
+        for cols in [&all_cols, &part] {
+            let grid = map.clearance_grid_on(isa, &rows, cols);
+            assert_eq!(grid.len(), rows.len() * cols.len());
+            for (n, g) in grid.iter().enumerate() {
+                let (i, j) = (rows[n / cols.len()], cols[n % cols.len()]);
+                let c = map.clearance(i, j);
+                assert!(
+                    (g - c).abs() <= 1e-3,
+                    "{isa:?} dense grid ({i}, {j}): {g} against {c}"
+                );
+            }
+        }
     }
     colliding
 }

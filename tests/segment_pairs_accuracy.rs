@@ -31,7 +31,10 @@ mod segment_pairs;
 use nalgebra::Point3;
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
-use workcell::geometry::{Segment, distance_segment_segment};
+use workcell::geometry::{
+    Segment, distance_segment_segment, distances_segment_segment, distances_segment_segment_into,
+};
+use workcell::simd::Isa;
 
 use segment_pairs::{PAIRS, Pair, segment_pairs};
 
@@ -341,4 +344,109 @@ fn distance_segment_segment_matches_brute_force_reference() {
         all.pair,
         pairs[all.pair]
     );
+}
+
+#[test]
+fn batch_distances_match_brute_force_reference_on_every_instruction_set() {
+    let pairs = segment_pairs();
+    let segments: Vec<(Segment, Segment)> = pairs
+        .iter()
+        .map(|pair| {
+            let [a0, a1, b0, b1] = pair.map(Point3::from);
+            (Segment::new(a0, a1), Segment::new(b0, b1))
+        })
+        .collect();
+    let truth: Vec<f64> = pairs.iter().map(|p| reference(p).0).collect();
+    // Every tail length, so that the scalar tail after the last full vector is covered too.
+    for isa in Isa::available() {
+        let mut out = Vec::new();
+        for len in [PAIRS, PAIRS - 1, PAIRS - 7, 9, 8, 1, 0] {
+            distances_segment_segment_into(isa, &segments[..len], &mut out);
+            assert_eq!(out.len(), len);
+            let mut worst = [Worst::default(); 3];
+            for (i, (&d, pair)) in out.iter().zip(&pairs).enumerate() {
+                worst[class(pair) as usize].see((d - truth[i]).abs(), i);
+            }
+            for (c, w) in worst.iter().enumerate() {
+                assert!(
+                    w.error <= TOLERANCE_MM,
+                    "{isa:?}, {len} pairs, class {c}: off by {:.3e} mm on pair {}: {:?}",
+                    w.error,
+                    w.pair,
+                    pairs[w.pair]
+                );
+            }
+            if len == PAIRS {
+                println!(
+                    "batch ({}) max |error|: zero-length {:.3e}, nearly parallel {:.3e}, \
+                     general {:.3e} mm",
+                    isa.name(),
+                    worst[0].error,
+                    worst[1].error,
+                    worst[2].error
+                );
+            }
+        }
+    }
+    // The default entry point is the same computation on the best instruction set.
+    assert_eq!(distances_segment_segment(&segments), {
+        let mut out = Vec::new();
+        distances_segment_segment_into(Isa::best(), &segments, &mut out);
+        out
+    });
+}
+
+#[test]
+fn batch_distances_fall_back_for_huge_tiny_and_degenerate_coordinates() {
+    // Coordinates outside what a vector lane can promise, mixed with ordinary ones in one
+    // vector: each must equal the scalar query exactly (the lanes fall back to it).
+    let p = |x: f64, y: f64, z: f64| Point3::new(x, y, z);
+    let odd = [
+        (
+            Segment::new(p(1e200, 0.0, 0.0), p(-1e200, 0.0, 0.0)),
+            Segment::new(p(0.0, 1e200, 5.0), p(0.0, -1e200, 5.0)),
+        ),
+        (
+            Segment::new(p(1e-200, 0.0, 0.0), p(-1e-200, 0.0, 0.0)),
+            Segment::new(p(0.0, 1e-200, 3e-200), p(0.0, -1e-200, 3e-200)),
+        ),
+        (
+            Segment::new(p(0.0, 0.0, 0.0), p(0.0, 0.0, 0.0)),
+            Segment::new(p(1.0, 2.0, 2.0), p(1.0, 2.0, 2.0)),
+        ),
+        (
+            Segment::new(p(0.0, 0.0, 0.0), p(100.0, 0.0, 0.0)),
+            Segment::new(p(0.0, 50.0, 0.0), p(100.0, 50.0, 0.0)),
+        ),
+        (
+            Segment::new(p(f64::MAX, 0.0, 0.0), p(f64::MAX, 1.0, 0.0)),
+            Segment::new(p(0.0, 0.0, 0.0), p(1.0, 0.0, 0.0)),
+        ),
+    ];
+    let ordinary = (
+        Segment::new(p(-10.0, 0.0, 0.0), p(10.0, 0.0, 0.0)),
+        Segment::new(p(0.0, -10.0, 7.0), p(0.0, 10.0, 7.0)),
+    );
+    let mut pairs: Vec<(Segment, Segment)> = odd.to_vec();
+    pairs.extend([ordinary; 11]);
+    for isa in Isa::available() {
+        let mut out = Vec::new();
+        distances_segment_segment_into(isa, &pairs, &mut out);
+        for (i, ((a, b), d)) in pairs.iter().zip(&out).enumerate() {
+            let want = distance_segment_segment(a, b).distance;
+            if i < odd.len() {
+                assert_eq!(
+                    d.to_bits(),
+                    want.to_bits(),
+                    "{isa:?} pair {i}: {d} against {want}"
+                );
+            } else {
+                assert!(
+                    (d - want).abs() < 1e-12,
+                    "{isa:?} pair {i}: {d} against {want}"
+                );
+            }
+            assert!(!d.is_nan(), "{isa:?} pair {i} is NaN");
+        }
+    }
 }

@@ -9,6 +9,7 @@
 
 use crate::collision::track::RobotVolumes;
 use crate::geometry::Volume;
+use crate::simd::LANES;
 
 /// Samples per leaf block of the map; arrays are padded to a multiple of it.
 pub(crate) const LEAF: usize = 8;
@@ -28,6 +29,47 @@ pub(crate) struct CapsuleTrack {
     pub inv_len2: Vec<f64>,
     /// `|dir|`.
     pub len: Vec<f64>,
+    /// The same samples eight at a time (samples `8q..8q + 8` in block `q`), for kernels that
+    /// sweep consecutive samples.
+    pub quads: Vec<CapsuleQuad>,
+}
+
+/// Eight consecutive samples of one capsule, lane by lane.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct CapsuleQuad {
+    /// Axis start, x, y, z.
+    pub start: [[f64; LANES]; 3],
+    /// Axis direction `end − start`.
+    pub dir: [[f64; LANES]; 3],
+    /// `|dir|²`.
+    pub len2: [f64; LANES],
+    /// `1 / |dir|²`, or 0.
+    pub inv_len2: [f64; LANES],
+}
+
+/// Eight consecutive samples of one sphere's centre, lane by lane.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct PointQuad {
+    /// Centre, x, y, z.
+    pub centre: [[f64; LANES]; 3],
+}
+
+/// Samples `8q..8q + 8` of `v` (NaN past its end).
+fn quad(v: &[f64], q: usize) -> [f64; LANES] {
+    std::array::from_fn(|l| v.get(LANES * q + l).copied().unwrap_or(f64::NAN))
+}
+
+impl CapsuleTrack {
+    fn fill_quads(&mut self) {
+        self.quads = (0..self.len2.len().div_ceil(LANES))
+            .map(|q| CapsuleQuad {
+                start: [0, 1, 2].map(|k| quad(&self.start[k], q)),
+                dir: [0, 1, 2].map(|k| quad(&self.dir[k], q)),
+                len2: quad(&self.len2, q),
+                inv_len2: quad(&self.inv_len2, q),
+            })
+            .collect();
+    }
 }
 
 /// One sphere volume of one robot at every sample.
@@ -37,6 +79,18 @@ pub(crate) struct SphereTrack {
     pub radius: f64,
     /// Centre, x, y, z.
     pub centre: [Vec<f64>; 3],
+    /// The same samples four at a time.
+    pub quads: Vec<PointQuad>,
+}
+
+impl SphereTrack {
+    fn fill_quads(&mut self) {
+        self.quads = (0..self.centre[0].len().div_ceil(LANES))
+            .map(|q| PointQuad {
+                centre: [0, 1, 2].map(|k| quad(&self.centre[k], q)),
+            })
+            .collect();
+    }
 }
 
 /// One volume of one robot at every sample.
@@ -108,6 +162,7 @@ impl RobotSoa {
                         t.inv_len2.push(if len2 > 0.0 { 1.0 / len2 } else { 0.0 });
                         t.len.push(len2.sqrt());
                     }
+                    t.fill_quads();
                     VolumeTrack::Capsule(t)
                 }
                 Volume::Sphere(first) => {
@@ -125,6 +180,7 @@ impl RobotSoa {
                             extent_mm = extent_mm.max(c[k].abs());
                         }
                     }
+                    t.fill_quads();
                     VolumeTrack::Sphere(t)
                 }
             })

@@ -1,0 +1,416 @@
+//! Dense clearances: every cell of a block of rows of the map, eight cells to a vector, for any
+//! instruction set ([`crate::simd::Lanes`]).
+//!
+//! Where the map's builder only decides cells (squared distances against squared thresholds,
+//! no square root), a clearance needs the real distance of every volume pair: 4 square roots
+//! per cell for two robots of one capsule and one sphere each, and the segment–segment
+//! distance's one division ([`crate::geometry::lanes`]). This kernel is built so that those
+//! square roots and divisions are nearly all the cost:
+//!
+//! - *Eight consecutive samples per vector*, read from the tracks' blocks of eight (no bounds
+//!   check, no gather), with the fixed sample's data in registers.
+//! - *Fused*: for the usual pair (one capsule and one sphere each) all four volume pairs are
+//!   computed in one pass, software-pipelined so that the division and the square roots, which
+//!   share one unit, always have ready work; any other set of volumes goes rule by rule.
+//! - *Fused multiply-adds* and 512-bit registers where the CPU has them, chosen at run time.
+//!
+//! # Error
+//!
+//! For axes at least `1e-6` rad from parallel the error is rounding-level (below 1e-9 mm at
+//! PUMA scale; `tests/collision_map.rs` compares against the f64 reference). Closer to parallel
+//! `s* = 0` is used, which overestimates the distance by at most `min(|da|, |db|)·θ`, below
+//! 1e-3 mm for axes under 1 m. Either way a clearance is within [`Rules::band_mm`] of the
+//! reference's, the same promise as the map's other kernels.
+
+use crate::collision::kernel::{Rule, Rules};
+use crate::collision::soa::{CapsuleQuad, CapsuleTrack, PointQuad, SphereTrack, VolumeTrack};
+use crate::geometry::lanes::{
+    Line, SegL, dot3, point_seg2, seg_seg_from_line, seg_seg_line, seg_seg2, sub3,
+};
+use crate::simd::{LANES, Lanes, Op};
+
+/// Below this `(a·e − b²)/(a·e)` (sin² of the angle between the axes) `s* = 0` is used.
+const PARALLEL_SIN2: f64 = 1e-12;
+
+/// Clearances of a block of cells, row-major: for every `fixed` sample, the cells against the
+/// swept samples `first..first + width`. Row robot `lo`, column robot `hi`; `transposed`
+/// sweeps `lo` against fixed samples of `hi`. Returns `false` (with `out` unspecified) when a
+/// sample or volume is missing.
+pub(crate) struct DenseRows<'a> {
+    /// The pair's rules, in the reference's order (`lo`'s volumes outer).
+    pub rules: &'a Rules,
+    /// The row robot's volume tracks.
+    pub lo: &'a [VolumeTrack],
+    /// The column robot's volume tracks.
+    pub hi: &'a [VolumeTrack],
+    /// The fixed samples, one per output row.
+    pub fixed: &'a [usize],
+    /// The first swept sample of every row.
+    pub first: usize,
+    /// Swept samples per row.
+    pub width: usize,
+    /// Whether `lo` is swept and `hi` fixed.
+    pub transposed: bool,
+    /// `fixed.len() × width` clearances, mm.
+    pub out: &'a mut [f64],
+}
+
+impl Op for DenseRows<'_> {
+    type Output = bool;
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> bool {
+        if self.width == 0 {
+            return true;
+        }
+        // The blocks of eight that hold the swept samples, taken in tiles of `TILE` blocks so
+        // that a tile's swept data (about 22 KB for two PUMA560s) stays in the L1 cache while
+        // every row sweeps it.
+        let end = self.first + self.width;
+        let (q0, q1) = (self.first / LANES, end.div_ceil(LANES));
+        let mut scratch = vec![[0.0; LANES]; TILE.min(q1 - q0)];
+        let fused = Fused::of(self.rules, self.lo, self.hi, self.transposed);
+        let pair = Pair {
+            rules: self.rules,
+            lo: self.lo,
+            hi: self.hi,
+            transposed: self.transposed,
+        };
+        for t0 in (q0..q1).step_by(TILE) {
+            let t1 = (t0 + TILE).min(q1);
+            let tile = scratch.get_mut(..t1 - t0).unwrap_or_default();
+            // The swept samples this tile holds, and where they sit in it and in a row.
+            let (s0, s1) = ((LANES * t0).max(self.first), (LANES * t1).min(end));
+            let (from, to) = (s0 - LANES * t0, s1 - LANES * t0);
+            let (at, until) = (s0 - self.first, s1 - self.first);
+            for (&fixed, out) in self.fixed.iter().zip(self.out.chunks_mut(self.width)) {
+                if !pair.row(l, fused.as_ref(), fixed, t0..t1, tile) {
+                    return false;
+                }
+                match (out.get_mut(at..until), tile.as_flattened().get(from..to)) {
+                    (Some(o), Some(cells)) => o.copy_from_slice(cells),
+                    _ => return false,
+                }
+            }
+        }
+        true
+    }
+}
+
+/// Blocks of eight swept samples per tile.
+const TILE: usize = 1024;
+
+/// The parts of [`DenseRows`] one row reads.
+#[derive(Clone, Copy)]
+struct Pair<'a> {
+    rules: &'a Rules,
+    lo: &'a [VolumeTrack],
+    hi: &'a [VolumeTrack],
+    transposed: bool,
+}
+
+impl Pair<'_> {
+    /// One row's clearances over the swept blocks `quads`, into `out`.
+    #[inline(always)]
+    fn row<L: Lanes>(
+        self,
+        l: L,
+        fused: Option<&Fused<'_>>,
+        fixed: usize,
+        quads: std::ops::Range<usize>,
+        out: &mut [[f64; LANES]],
+    ) -> bool {
+        if let Some(f) = fused {
+            return f.sweep(l, fixed, quads, out);
+        }
+        // Through the flat slice: filling the array of arrays directly compiles to scatter
+        // instructions.
+        out.as_flattened_mut().fill(f64::INFINITY);
+        for rule in &self.rules.pairs {
+            let (Some(x), Some(y)) = (self.lo.get(rule.va), self.hi.get(rule.vb)) else {
+                return false;
+            };
+            let (at_fixed, swept) = if self.transposed { (y, x) } else { (x, y) };
+            if !sweep(l, rule, at_fixed, fixed, swept, quads.clone(), out) {
+                return false;
+            }
+        }
+        true
+    }
+}
+
+/// The usual pair of robots, one capsule and one sphere each: all four rules in one pass over
+/// the swept quads, so that the segment–segment arithmetic overlaps the other pairs' square
+/// roots instead of waiting its turn.
+struct Fused<'a> {
+    /// The fixed robot's capsule and sphere.
+    fixed: (&'a CapsuleTrack, &'a SphereTrack),
+    /// The swept robot's capsule and sphere.
+    swept: (&'a CapsuleTrack, &'a SphereTrack),
+    /// Thresholds: capsule–capsule, fixed capsule–swept sphere, fixed sphere–swept capsule,
+    /// sphere–sphere.
+    thresholds: [f64; 4],
+}
+
+impl<'a> Fused<'a> {
+    /// The fused form of these rules, when each robot has exactly one capsule and one sphere.
+    fn of(
+        rules: &Rules,
+        lo: &'a [VolumeTrack],
+        hi: &'a [VolumeTrack],
+        transposed: bool,
+    ) -> Option<Self> {
+        let (lc, ls) = capsule_and_sphere(lo)?;
+        let (hc, hs) = capsule_and_sphere(hi)?;
+        let threshold = |va: usize, vb: usize| {
+            rules
+                .pairs
+                .iter()
+                .find(|r| r.va == va && r.vb == vb)
+                .map(|r| r.threshold)
+        };
+        let cc = threshold(lc, hc)?;
+        let (lo_cap_hi_sph, lo_sph_hi_cap) = (threshold(lc, hs)?, threshold(ls, hc)?);
+        let ss = threshold(ls, hs)?;
+        if rules.pairs.len() != 4 {
+            return None;
+        }
+        let pair = |v: &'a [VolumeTrack], c: usize, s: usize| match (v.get(c), v.get(s)) {
+            (Some(VolumeTrack::Capsule(c)), Some(VolumeTrack::Sphere(s))) => Some((c, s)),
+            _ => None,
+        };
+        let lo_pair = pair(lo, lc, ls)?;
+        let hi_pair = pair(hi, hc, hs)?;
+        Some(if transposed {
+            Self {
+                fixed: hi_pair,
+                swept: lo_pair,
+                thresholds: [cc, lo_sph_hi_cap, lo_cap_hi_sph, ss],
+            }
+        } else {
+            Self {
+                fixed: lo_pair,
+                swept: hi_pair,
+                thresholds: [cc, lo_cap_hi_sph, lo_sph_hi_cap, ss],
+            }
+        })
+    }
+
+    /// All four rules over the swept quads at one fixed sample.
+    #[inline(always)]
+    fn sweep<L: Lanes>(
+        &self,
+        l: L,
+        fixed: usize,
+        quads: std::ops::Range<usize>,
+        out: &mut [[f64; LANES]],
+    ) -> bool {
+        let (fc, fs) = self.fixed;
+        let (sc, ss) = self.swept;
+        let (Some(p), Some(c), Some(caps), Some(spheres)) = (
+            splat_seg(l, fc, fixed),
+            splat_point(l, fs, fixed),
+            sc.quads.get(quads.clone()),
+            ss.quads.get(quads),
+        ) else {
+            return false;
+        };
+        let k = l.splat(1.0 - PARALLEL_SIN2);
+        let [t_cc, t_cs, t_sc, t_ss] = self.thresholds;
+        let [t_cc, t_cs, t_sc, t_ss] = [l.splat(t_cc), l.splat(t_cs), l.splat(t_sc), l.splat(t_ss)];
+        // Software-pipelined in three stages, so that the square-root unit always has work
+        // that is ready: step k takes the square roots of block k − 2, divides for block k
+        // (the segment–segment's stationary point) and finishes the squared distances of
+        // block k − 1. The division and the square roots share one unit; issued this way
+        // neither waits for the long dependent chain between them (measured: 10–20 % faster
+        // than one block per step).
+        let thresholds = [t_cc, t_cs, t_sc, t_ss];
+        type Stage<'s, L> = (
+            &'s CapsuleQuad,
+            &'s PointQuad,
+            &'s mut [f64; LANES],
+            Line<L>,
+        );
+        let mut divided: Option<Stage<'_, L>> = None;
+        let mut squared: Option<(&mut [f64; LANES], [L::V; 4])> = None;
+        for ((qc, qs), o) in caps.iter().zip(spheres).zip(out.iter_mut()) {
+            if let Some((done, d)) = squared.take() {
+                *done = finish(l, d, thresholds);
+            }
+            let line = seg_seg_line(l, &p, &quad_seg(l, qc), k);
+            if let Some((pc, ps, po, pline)) = divided.take() {
+                squared = Some((po, four_d2(l, &p, c, pc, ps, &pline)));
+            }
+            divided = Some((qc, qs, o, line));
+        }
+        if let Some((pc, ps, po, pline)) = divided {
+            let d2 = four_d2(l, &p, c, pc, ps, &pline);
+            if let Some((done, d)) = squared.take() {
+                *done = finish(l, d, thresholds);
+            }
+            squared = Some((po, d2));
+        }
+        if let Some((done, d)) = squared {
+            *done = finish(l, d, thresholds);
+        }
+        true
+    }
+}
+
+/// The four volume pairs' squared distances for one swept quad, given its segment–segment
+/// first half: capsule–capsule, fixed capsule–swept sphere, fixed sphere–swept capsule,
+/// sphere–sphere.
+#[inline(always)]
+fn four_d2<L: Lanes>(
+    l: L,
+    p: &SegL<L>,
+    c: [L::V; 3],
+    qc: &CapsuleQuad,
+    qs: &PointQuad,
+    line: &Line<L>,
+) -> [L::V; 4] {
+    let q = quad_seg(l, qc);
+    let centre = quad_point(l, qs);
+    let g = sub3(l, centre, c);
+    [
+        seg_seg_from_line(l, p, &q, line),
+        point_seg2(l, centre, p),
+        point_seg2(l, c, &q),
+        dot3(l, g, g),
+    ]
+}
+
+/// The clearance of four cells from their four volume pairs' squared distances.
+#[inline(always)]
+fn finish<L: Lanes>(l: L, d2: [L::V; 4], thresholds: [L::V; 4]) -> [f64; LANES] {
+    let [cc, cs, sc, ss] = d2;
+    let [t_cc, t_cs, t_sc, t_ss] = thresholds;
+    let cc = l.sub(l.sqrt(cc), t_cc);
+    let cs = l.sub(l.sqrt(cs), t_cs);
+    let sc = l.sub(l.sqrt(sc), t_sc);
+    let ss = l.sub(l.sqrt(ss), t_ss);
+    l.to_array(l.min(l.min(cc, cs), l.min(sc, ss)))
+}
+
+/// The indices of a robot's only capsule and only sphere, if that is what it has.
+fn capsule_and_sphere(volumes: &[VolumeTrack]) -> Option<(usize, usize)> {
+    let capsules: Vec<usize> = (0..volumes.len())
+        .filter(|&v| matches!(volumes.get(v), Some(VolumeTrack::Capsule(_))))
+        .collect();
+    let spheres: Vec<usize> = (0..volumes.len())
+        .filter(|&v| matches!(volumes.get(v), Some(VolumeTrack::Sphere(_))))
+        .collect();
+    match (capsules.as_slice(), spheres.as_slice()) {
+        (&[c], &[s]) => Some((c, s)),
+        _ => None,
+    }
+}
+
+/// One rule over the swept quads: `out[q] = min(out[q], distance − threshold)` lane by lane.
+#[inline(always)]
+fn sweep<L: Lanes>(
+    l: L,
+    rule: &Rule,
+    at_fixed: &VolumeTrack,
+    fixed: usize,
+    swept: &VolumeTrack,
+    quads: std::ops::Range<usize>,
+    out: &mut [[f64; LANES]],
+) -> bool {
+    let threshold = l.splat(rule.threshold);
+    match (at_fixed, swept) {
+        (VolumeTrack::Capsule(f), VolumeTrack::Capsule(s)) => {
+            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.quads.get(quads)) else {
+                return false;
+            };
+            let k = l.splat(1.0 - PARALLEL_SIN2);
+            each(l, threshold, qs, out, |q| {
+                seg_seg2(l, &p, &quad_seg(l, q), k)
+            });
+        }
+        (VolumeTrack::Capsule(f), VolumeTrack::Sphere(s)) => {
+            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.quads.get(quads)) else {
+                return false;
+            };
+            each(l, threshold, qs, out, |q| {
+                point_seg2(l, quad_point(l, q), &p)
+            });
+        }
+        (VolumeTrack::Sphere(f), VolumeTrack::Capsule(s)) => {
+            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.quads.get(quads)) else {
+                return false;
+            };
+            each(l, threshold, qs, out, |q| point_seg2(l, c, &quad_seg(l, q)));
+        }
+        (VolumeTrack::Sphere(f), VolumeTrack::Sphere(s)) => {
+            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.quads.get(quads)) else {
+                return false;
+            };
+            each(l, threshold, qs, out, |q| {
+                let g = sub3(l, quad_point(l, q), c);
+                dot3(l, g, g)
+            });
+        }
+    }
+    true
+}
+
+/// `out[q] = min(out[q], sqrt(d2(quad q)) − threshold)` for every quad.
+#[inline(always)]
+fn each<L: Lanes, T, F: Fn(&T) -> L::V>(
+    l: L,
+    threshold: L::V,
+    quads: &[T],
+    out: &mut [[f64; LANES]],
+    d2: F,
+) {
+    for (q, o) in quads.iter().zip(out.iter_mut()) {
+        let c = l.sub(l.sqrt(d2(q)), threshold);
+        *o = l.to_array(l.min(c, l.load(*o)));
+    }
+}
+
+/// One sample of a capsule in every lane.
+#[inline(always)]
+fn splat_seg<L: Lanes>(l: L, c: &CapsuleTrack, s: usize) -> Option<SegL<L>> {
+    let at = |v: &[f64]| v.get(s).map(|&x| l.splat(x));
+    let [sx, sy, sz] = &c.start;
+    let [dx, dy, dz] = &c.dir;
+    Some(SegL {
+        start: [at(sx)?, at(sy)?, at(sz)?],
+        dir: [at(dx)?, at(dy)?, at(dz)?],
+        len2: at(&c.len2)?,
+        inv_len2: at(&c.inv_len2)?,
+    })
+}
+
+/// One sample of a sphere's centre in every lane.
+#[inline(always)]
+fn splat_point<L: Lanes>(l: L, c: &SphereTrack, s: usize) -> Option<[L::V; 3]> {
+    let at = |v: &[f64]| v.get(s).map(|&x| l.splat(x));
+    let [x, y, z] = &c.centre;
+    Some([at(x)?, at(y)?, at(z)?])
+}
+
+#[inline(always)]
+fn quad_seg<L: Lanes>(l: L, q: &CapsuleQuad) -> SegL<L> {
+    SegL {
+        start: three(l, &q.start),
+        dir: three(l, &q.dir),
+        len2: l.load(q.len2),
+        inv_len2: l.load(q.inv_len2),
+    }
+}
+
+/// Three coordinates' lanes. (Written out: `array::map` with a closure may stay out of line,
+/// and code out of line is compiled for the baseline instruction set only.)
+#[inline(always)]
+fn three<L: Lanes>(l: L, v: &[[f64; LANES]; 3]) -> [L::V; 3] {
+    let [x, y, z] = v;
+    [l.load(*x), l.load(*y), l.load(*z)]
+}
+
+#[inline(always)]
+fn quad_point<L: Lanes>(l: L, q: &PointQuad) -> [L::V; 3] {
+    three(l, &q.centre)
+}
