@@ -4,17 +4,19 @@
 //!
 //! - `fk`: `RobotModel::frames_deg` and `world_volumes` of the built-in PUMA560 at one pose.
 //! - `distance`: every distance kernel over the 4,096 shared segment pairs of
-//!   `tests/common/segment_pairs.rs` per iteration (throughput in pairs): segment–segment,
-//!   its squared form, point–segment (`a.start` against `b`), and `axis_distance` for
+//!   `tests/common/segment_pairs.rs` per iteration (throughput in pairs): segment–segment one
+//!   pair at a time (with the closest points), the batch `distances_segment_segment_into` on
+//!   each instruction set (distances only, eight pairs to a vector), its squared form, point–segment (`a.start` against `b`), and `axis_distance` for
 //!   capsule–capsule, capsule–sphere (`a` against a sphere at `b.start`) and sphere–sphere.
 //! - `parry`: parry3d-f64 0.31 on the same pairs in the same run:
 //!   `query::details::distance_segment_segment`, and `query::distance` of two `Capsule`s
 //!   (r = 134.87 mm, the PUMA560 forearm's) at identity poses, which goes through parry's
 //!   dispatcher to GJK. `tests/segment_pairs_accuracy.rs` measures the accuracy of both.
-//! - `throughput`: the square-root and divide throughput of this build (`wide::f64x4`, which
-//!   is two SSE2 `sqrtpd`/`divpd` on baseline x86-64, and scalar `sqrtsd`) over 4,096
-//!   independent values: the bound for the map kernel, which needs 4 square roots and 1
-//!   division per cell where it computes a clearance.
+//! - `throughput`: the square-root and divide throughput of each instruction set this CPU has
+//!   (`workcell::simd::probe`: baseline `wide` on SSE2, AVX2 + FMA, AVX-512, chosen at run
+//!   time), over 4,096 values with four independent accumulators: one square root per value,
+//!   one division per value, and a cell's share, 4 square roots and 1 division per value. The
+//!   last is the bound the map kernel is held to.
 //! - `delay_check`: one delay checked on its own, by a SIMD scan of its path
 //!   (`DelayProblem::is_free_direct`), at T = 50 (`configs/paper/sim1.toml` as written) and at
 //!   T = 1,000 and 5,000 (sim1 with each motion replaced by a rest-to-rest `Motion::Cubic` over
@@ -23,8 +25,9 @@
 //!   first collision), `reference_free` is the scalar reference check (`Tracks::collides`).
 //! - `map`: `CollisionMap::new` from precomputed tracks with an empty cache (the whole map of
 //!   both robots: quadtree, kernel, summaries), throughput in cells; and `clearance_grid`, the
-//!   exact-to-the-band clearance of every cell through the SIMD kernel with no pruning (every
-//!   cell pays its 4 square roots and 1 division).
+//!   clearance of every cell with no pruning (every cell pays its 4 square roots and 1
+//!   division), through the dense kernel on each instruction set into a reused buffer, and
+//!   through the gathering kernel (columns in reverse order).
 //! - `exact`: `exact_search` over every delay 0..=3T from tracks with an empty map cache, so
 //!   each iteration builds the map; `reference` is the old per-delay scan, at T = 50 only.
 //! - `plan`: `Plan::new` (tracks, maps, blind, heuristic and exact searches for both robots,
@@ -36,72 +39,92 @@
 //!
 //! Results (median of criterion's estimate, one full `cargo bench --bench main` run):
 //!
-//! Machine: AMD EPYC (family 25, model 17, Zen 4), 2 cores under KVM, 24 GiB; rustc 1.95.0,
-//! baseline x86-64 (SSE2, no `-C target-cpu`); parry3d-f64 0.31.1, wide 1.7.1, rayon 1.12.0.
-//! Date: 2026-12-12. Other sessions shared the machine, so expect ±10–20 % between runs (the
-//! same binary measured segment–segment at 130–160 µs across runs). `per item` divides by the
-//! 4,096 pairs, by the values, or by the cells.
+//! Machine: AMD EPYC (family 25, model 17, Zen 4), 2 cores under KVM, 24 GiB, 2.6 GHz; rustc
+//! 1.95.0, baseline x86-64 build (no `-C target-cpu`; AVX2 and AVX-512 paths chosen at run time
+//! through `pulp` 0.22); parry3d-f64 0.31.1, wide 1.7.1, rayon 1.12.0. Date: 2026-12-12. Other
+//! tenants share the machine's cores, so expect ±10–20 % between runs, more for the FMA-heavy
+//! kernels (see the map kernel below). `per item` divides by the 4,096 pairs, by the values,
+//! or by the cells.
 //!
-//! | benchmark                              | median    | per item  |
-//! |----------------------------------------|-----------|-----------|
-//! | fk/frames_deg/puma560                  | 230.9 ns  |           |
-//! | fk/world_volumes/puma560               | 303.0 ns  |           |
-//! | distance/segment_segment/4096          | 151.4 µs  | 37.0 ns   |
-//! | distance/squared_segment_segment/4096  | 123.0 µs  | 30.0 ns   |
-//! | distance/point_segment/4096            | 51.3 µs   | 12.5 ns   |
-//! | distance/axis_capsule_capsule/4096     | 132.2 µs  | 32.3 ns   |
-//! | distance/axis_capsule_sphere/4096      | 60.9 µs   | 14.9 ns   |
-//! | distance/axis_sphere_sphere/4096       | 31.4 µs   | 7.7 ns    |
-//! | parry/segment_segment/4096             | 234.7 µs  | 57.3 ns   |
-//! | parry/capsule_capsule/4096             | 4.708 ms  | 1.149 µs  |
-//! | throughput/sqrt_f64x4/4096             | 4.918 µs  | 1.201 ns  |
-//! | throughput/div_f64x4/4096              | 2.678 µs  | 0.654 ns  |
-//! | throughput/sqrt_f64/4096               | 5.089 µs  | 1.242 ns  |
-//! | delay_check/free/50 (d = 2)            | 1.789 µs  |           |
-//! | delay_check/colliding/50 (d = 0)       | 1.006 µs  |           |
-//! | delay_check/reference_free/50          | 5.052 µs  |           |
-//! | delay_check/free/1000 (d = 40)         | 30.18 µs  |           |
-//! | delay_check/colliding/1000             | 18.47 µs  |           |
-//! | delay_check/reference_free/1000        | 86.11 µs  |           |
-//! | delay_check/free/5000 (d = 197)        | 131.6 µs  |           |
-//! | delay_check/colliding/5000             | 89.36 µs  |           |
-//! | map/build/50                           | 17.58 µs  | 6.76 ns   |
-//! | map/clearance_grid/50                  | 61.92 µs  | 23.8 ns   |
-//! | map/build/1000                         | 243.0 µs  | 0.243 ns  |
-//! | map/clearance_grid/1000                | 25.05 ms  | 25.0 ns   |
-//! | map/build/5000                         | 1.124 ms  | 0.045 ns  |
-//! | exact/exact_search/50                  | 19.73 µs  |           |
-//! | exact/reference/50                     | 1.878 ms  |           |
-//! | exact/exact_search/1000                | 281.6 µs  |           |
-//! | exact/exact_search/5000                | 1.235 ms  |           |
-//! | plan/plan_new/50                       | 55.44 µs  |           |
-//! | plan/plan_new/1000                     | 848.3 µs  |           |
-//! | plan/plan_new/5000                     | 3.593 ms  |           |
-//! | sweep/base_distance/13                 | 380.9 µs  |           |
-//! | frame/render/160x50                    | 494.0 µs  |           |
-//! | frame/replan_redraw/5000               | 5.452 ms  |           |
+//! | benchmark                                    | median    | per item  |
+//! |----------------------------------------------|-----------|-----------|
+//! | fk/frames_deg/puma560                        | 247.4 ns  |           |
+//! | fk/world_volumes/puma560                     | 310.6 ns  |           |
+//! | distance/segment_segment/4096                | 147.3 µs  | 36.0 ns   |
+//! | distance/segment_segment_batch/portable/4096 | 64.38 µs  | 15.7 ns   |
+//! | distance/segment_segment_batch/avx2+fma/4096 | 49.14 µs  | 12.0 ns   |
+//! | distance/segment_segment_batch/avx512/4096   | 44.76 µs  | 10.9 ns   |
+//! | distance/squared_segment_segment/4096        | 125.8 µs  | 30.7 ns   |
+//! | distance/point_segment/4096                  | 57.04 µs  | 13.9 ns   |
+//! | distance/axis_capsule_capsule/4096           | 135.1 µs  | 33.0 ns   |
+//! | distance/axis_capsule_sphere/4096            | 66.13 µs  | 16.1 ns   |
+//! | distance/axis_sphere_sphere/4096             | 32.44 µs  | 7.9 ns    |
+//! | parry/segment_segment/4096                   | 234.1 µs  | 57.2 ns   |
+//! | parry/capsule_capsule/4096                   | 4.916 ms  | 1.200 µs  |
+//! | throughput/sqrt/portable/4096                | 4.940 µs  | 1.206 ns  |
+//! | throughput/div/portable/4096                 | 2.665 µs  | 0.651 ns  |
+//! | throughput/cell_4sqrt_1div/portable/4096     | 22.41 µs  | 5.471 ns  |
+//! | throughput/sqrt/avx2+fma/4096                | 2.490 µs  | 0.608 ns  |
+//! | throughput/div/avx2+fma/4096                 | 1.292 µs  | 0.316 ns  |
+//! | throughput/cell_4sqrt_1div/avx2+fma/4096     | 11.14 µs  | 2.719 ns  |
+//! | throughput/sqrt/avx512/4096                  | 2.280 µs  | 0.557 ns  |
+//! | throughput/div/avx512/4096                   | 1.305 µs  | 0.319 ns  |
+//! | throughput/cell_4sqrt_1div/avx512/4096       | 10.38 µs  | 2.533 ns  |
+//! | delay_check/free/50 (d = 2)                  | 1.512 µs  |           |
+//! | delay_check/colliding/50 (d = 0)             | 1.087 µs  |           |
+//! | delay_check/reference_free/50                | 4.380 µs  |           |
+//! | delay_check/free/1000 (d = 40)               | 26.49 µs  |           |
+//! | delay_check/colliding/1000                   | 15.58 µs  |           |
+//! | delay_check/reference_free/1000              | 91.08 µs  |           |
+//! | delay_check/free/5000 (d = 197)              | 137.6 µs  |           |
+//! | delay_check/colliding/5000                   | 88.18 µs  |           |
+//! | map/build/50                                 | 16.59 µs  | 6.38 ns   |
+//! | map/clearance_grid/portable/50               | 48.00 µs  | 18.5 ns   |
+//! | map/clearance_grid/avx2+fma/50               | 18.42 µs  | 7.08 ns   |
+//! | map/clearance_grid/avx512/50                 | 11.71 µs  | 4.50 ns   |
+//! | map/clearance_grid/gathered/50               | 80.82 µs  | 31.1 ns   |
+//! | map/build/1000                               | 264.1 µs  | 0.264 ns  |
+//! | map/clearance_grid/portable/1000             | 14.08 ms  | 14.1 ns   |
+//! | map/clearance_grid/avx2+fma/1000             | 6.187 ms  | 6.17 ns   |
+//! | map/clearance_grid/avx512/1000               | 3.253 ms  | 3.25 ns   |
+//! | map/clearance_grid/gathered/1000             | 30.87 ms  | 30.8 ns   |
+//! | map/build/5000                               | 1.218 ms  | 0.049 ns  |
+//! | exact/exact_search/50                        | 19.12 µs  |           |
+//! | exact/reference/50                           | 1.743 ms  |           |
+//! | exact/exact_search/1000                      | 315.5 µs  |           |
+//! | exact/exact_search/5000                      | 1.227 ms  |           |
+//! | plan/plan_new/50                             | 55.31 µs  |           |
+//! | plan/plan_new/1000                           | 874.8 µs  |           |
+//! | plan/plan_new/5000                           | 3.742 ms  |           |
+//! | sweep/base_distance/13                       | 420.2 µs  |           |
+//! | frame/render/160x50                          | 470.5 µs  |           |
+//! | frame/replan_redraw/5000                     | 6.107 ms  |           |
+//!
+//! After writing the dense kernel's whole blocks straight into the output (the last change),
+//! `map/clearance_grid/avx512/1000` re-measured 3.159 ms (3.15 ns a cell) against a bound of
+//! 2.519 ns in the same run.
 //!
 //! Against the targets of issue 6:
 //!
-//! - Exact all-delay analysis: 1.24 ms at T = 5,000 (target 50 ms), 0.28 ms at T = 1,000
+//! - Exact all-delay analysis: 1.23 ms at T = 5,000 (target 50 ms), 0.32 ms at T = 1,000
 //!   (target 2 ms). `Plan::new` at T = 50: 55 µs (target 100 µs). Edit, re-plan and redraw at
-//!   T = 5,000: 5.5 ms (target 16 ms). One frame at 160×50: 0.49 ms (target 2 ms).
-//! - Square-root/divide bound: 4 × 1.201 ns + 0.654 ns = 5.46 ns per cell, 183 M cells/s. The
-//!   map build decides 22.3 G cells/s at T = 5,000 (121 × the bound) and 4.1 G cells/s at
-//!   T = 1,000 (22 ×), because only the cells near a threshold reach the kernel, and those
-//!   compare squared distances: no square root at all. At T = 50 (coarse motion, little
-//!   pruning) it is 148 M cells/s, 81 % of the bound. With every cell's clearance computed
-//!   (`clearance_grid`, no pruning) the kernel runs at 40 M cells/s, 22 % of the bound: on
-//!   baseline SSE2 a cell's ~200 other floating-point operations, not its square roots, are the
-//!   limit (the same kernel built for AVX2 + FMA ran at 14.5 ns a cell, 38 %), and calling an
-//!   AVX2 copy chosen at run time needs `unsafe`, which the crate forbids.
-//! - Segment–segment: 0.645 × parry's analytic segment–segment and 0.032 × its capsule–capsule
-//!   in this run (0.53–0.57 × and 0.029 × in quieter runs of the `distance` and `parry` groups
-//!   alone), against targets of 0.5 × and 0.03 × (1.85 × and 0.11 × in the previous table,
-//!   1.24 × when re-measured before this work). Accuracy on the same pairs against brute force:
-//!   ours 9.1e-13 mm at worst (target 1e-9 mm). The kernel is bound by the latency of its
-//!   longest chain (products, one `divpd`, the gap, the square root); the four edges and the
-//!   line solution now divide in parallel.
+//!   T = 5,000: 6.1 ms (target 16 ms). One frame at 160×50: 0.47 ms (target 2 ms).
+//! - Square-root/divide bound: this CPU's best is AVX-512, 4 × 0.557 + 0.319 ns, measured
+//!   together as 2.533 ns a cell (395 M cells/s); AVX2 gives 2.719 ns and SSE2 5.471 ns. The
+//!   dense clearance kernel (every cell's clearance, no pruning) runs at 3.25 ns a cell at
+//!   T = 1,000 in the full run, **78 %** of the bound (3.15 ns, 80 %, after the last change).
+//!   It is at the mercy of the other tenant on the core: interleaving the bound and the kernel
+//!   eight times in one process gives ratios in three bands, about 0.83, 0.65 and 0.42 (the
+//!   bound itself moves by 2 %: the neighbour competes for the FMA pipes, which the kernel
+//!   fills and the probe does not). At T = 50 (seven blocks a row) it is 56 %: each row fills
+//!   and drains the pipeline. The AVX2 build reaches 44 % of its own bound and the SSE2 build
+//!   39 %. The map build needs no square root for most cells (only cells near a threshold
+//!   reach its kernel, which compares squared distances): 20.5 G cells/s at T = 5,000, 52 ×
+//!   the bound.
+//! - Segment–segment: the batch query is 0.191 × parry's analytic segment–segment and
+//!   0.0091 × its capsule–capsule on the same 4,096 pairs (targets 0.5 × and 0.03 ×); the
+//!   one-pair-at-a-time query with closest points is 0.63 × and 0.030 ×. Accuracy against
+//!   brute force: 9.1e-13 mm at worst for both (target 1e-9 mm; parry 4.3e-6 mm).
 //!
 //! Before this work (the naive per-delay search, same machine): exact 1.40 s at T = 1,000 and
 //! 4.69 s at T = 2,000, `Plan::new` 5.49 ms at T = 50, sweep 7.74 ms, one delay check 782 µs

@@ -287,9 +287,10 @@ impl CollisionMap {
     /// for a PUMA cell; the tests hold them to 1e-3 mm); where coordinates are too large for the
     /// fast kernels, they are the reference's.
     ///
-    /// Consecutive columns (`cols[k] = cols[0] + k`) take the dense kernel
-    /// ([`crate::collision`]'s `dense`), about 2 ns a cell for two PUMA560s with AVX2; any other
-    /// column list takes the gathering kernel, about 25 ns a cell.
+    /// Consecutive columns (`cols[k] = cols[0] + k`) take the dense kernel (eight cells to a
+    /// vector, fused and software-pipelined): for two PUMA560s about 3.2 ns a cell with
+    /// AVX-512, 6 ns with AVX2 and 14 ns on baseline x86-64, on one core. Any other column list
+    /// takes the gathering kernel, about 30 ns a cell.
     #[must_use]
     pub fn clearance_grid(&self, rows: &[usize], cols: &[usize]) -> Vec<f64> {
         self.clearance_grid_on(Isa::best(), rows, cols)
@@ -354,6 +355,7 @@ impl CollisionMap {
                 first,
                 width: cols.len(),
                 transposed: self.transposed,
+                fuse: true,
                 out,
             },
         );

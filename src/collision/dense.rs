@@ -51,6 +51,9 @@ pub(crate) struct DenseRows<'a> {
     pub width: usize,
     /// Whether `lo` is swept and `hi` fixed.
     pub transposed: bool,
+    /// Whether the usual pair (one capsule and one sphere each) may take the fused pass; the
+    /// rule-by-rule pass gives the same values and is kept for every other set of volumes.
+    pub fuse: bool,
     /// `fixed.len() × width` clearances, mm.
     pub out: &'a mut [f64],
 }
@@ -64,12 +67,16 @@ impl Op for DenseRows<'_> {
             return true;
         }
         // The blocks of eight that hold the swept samples, taken in tiles of `TILE` blocks so
-        // that a tile's swept data (about 22 KB for two PUMA560s) stays in the L1 cache while
-        // every row sweeps it.
+        // that a tile's swept data (704 bytes a block for two PUMA560s, 720 KB a tile) stays in
+        // the L2 cache while every row sweeps it. (Tiles small enough for the L1 cache measured
+        // slower: each row's pipeline then fills and drains too often.)
         let end = self.first + self.width;
         let (q0, q1) = (self.first / LANES, end.div_ceil(LANES));
         let mut scratch = vec![[0.0; LANES]; TILE.min(q1 - q0)];
-        let fused = Fused::of(self.rules, self.lo, self.hi, self.transposed);
+        let fused = self
+            .fuse
+            .then(|| Fused::of(self.rules, self.lo, self.hi, self.transposed))
+            .flatten();
         let pair = Pair {
             rules: self.rules,
             lo: self.lo,
@@ -84,12 +91,27 @@ impl Op for DenseRows<'_> {
             let (from, to) = (s0 - LANES * t0, s1 - LANES * t0);
             let (at, until) = (s0 - self.first, s1 - self.first);
             for (&fixed, out) in self.fixed.iter().zip(self.out.chunks_mut(self.width)) {
-                if !pair.row(l, fused.as_ref(), fixed, t0..t1, tile) {
+                let Some(o) = out.get_mut(at..until) else {
+                    return false;
+                };
+                // Where the tile starts on a block boundary of the row, its whole blocks go
+                // straight into the row (no second pass over the output); the rest, through
+                // the scratch tile.
+                let (whole, _) = o.as_chunks_mut::<LANES>();
+                let direct = if from == 0 { whole.len() } else { 0 };
+                if direct > 0 && !pair.row(l, fused.as_ref(), fixed, t0..t0 + direct, whole) {
                     return false;
                 }
-                match (out.get_mut(at..until), tile.as_flattened().get(from..to)) {
-                    (Some(o), Some(cells)) => o.copy_from_slice(cells),
-                    _ => return false,
+                if t0 + direct < t1 {
+                    if !pair.row(l, fused.as_ref(), fixed, t0 + direct..t1, tile) {
+                        return false;
+                    }
+                    let done = LANES * direct;
+                    let cells = tile.as_flattened().get(from..to - done);
+                    match (o.get_mut(done..), cells) {
+                        (Some(o), Some(cells)) => o.copy_from_slice(cells),
+                        _ => return false,
+                    }
                 }
             }
         }
@@ -413,4 +435,69 @@ fn three<L: Lanes>(l: L, v: &[[f64; LANES]; 3]) -> [L::V; 3] {
 #[inline(always)]
 fn quad_point<L: Lanes>(l: L, q: &PointQuad) -> [L::V; 3] {
     three(l, &q.centre)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::collision::Tracks;
+    use crate::scenario::builtin::default_scenario;
+    use crate::simd::{Isa, dispatch_on};
+
+    /// Both passes, on every instruction set, both orientations, against the reference.
+    #[test]
+    fn fused_and_rule_by_rule_passes_equal_the_reference() -> Result<(), String> {
+        let scenario = default_scenario().map_err(|e| e.to_string())?;
+        let tracks = Tracks::new(&scenario);
+        let data = tracks.data();
+        let rules = data.rules(0, 1);
+        let (Some(lo), Some(hi)) = (data.soa.first(), data.soa.get(1)) else {
+            return Err("two robots expected".into());
+        };
+        let (rows, cols) = (lo.samples, hi.samples);
+        for isa in Isa::available() {
+            for fuse in [true, false] {
+                for transposed in [false, true] {
+                    let (fixed_n, swept_n) = if transposed {
+                        (cols, rows)
+                    } else {
+                        (rows, cols)
+                    };
+                    // Start off the block boundary and stop inside a block.
+                    let (first, width) = (3, swept_n - 5);
+                    let fixed: Vec<usize> = (0..fixed_n).collect();
+                    let mut out = vec![0.0; fixed.len() * width];
+                    let done = dispatch_on(
+                        isa,
+                        DenseRows {
+                            rules: &rules,
+                            lo: &lo.volumes,
+                            hi: &hi.volumes,
+                            fixed: &fixed,
+                            first,
+                            width,
+                            transposed,
+                            fuse,
+                            out: &mut out,
+                        },
+                    );
+                    if !done {
+                        return Err(format!("{isa:?} fuse {fuse}: refused"));
+                    }
+                    for (n, &got) in out.iter().enumerate() {
+                        let (f, w) = (n / width, first + n % width);
+                        let (i, j) = if transposed { (w, f) } else { (f, w) };
+                        let want = data.cell_clearance(0, i, 1, j);
+                        if (got - want).abs() > 1e-9 {
+                            return Err(format!(
+                                "{isa:?} fuse {fuse} transposed {transposed} ({i}, {j}): \
+                                 {got} against {want}"
+                            ));
+                        }
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
 }
