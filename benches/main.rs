@@ -34,8 +34,9 @@
 //!   the worst pair at delay 0) at T = 50, 1,000 and 5,000.
 //! - `sweep`: `sweep::sweep` of sim1 over the 13 base distances 1000..=2200 mm, step 100.
 //! - `frame`: one TUI frame at 160×50 (`text_render::render_buffer` of `App::new` on the
-//!   default scenario, hidden lines on), and an edit at T = 5,000: `Planned::new` (tracks,
-//!   plan, view bounds) then the frame.
+//!   default scenario, hidden lines on), the same frame drawn through ratatui's `Terminal` on a
+//!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
+//!   edit at T = 5,000: `Planned::new` (tracks, plan, view bounds) then the frame.
 //!
 //! Results (median of criterion's estimate, one full `cargo bench --bench main` run):
 //!
@@ -98,17 +99,20 @@
 //! | plan/plan_new/5000                           | 3.742 ms  |           |
 //! | sweep/base_distance/13                       | 420.2 µs  |           |
 //! | frame/render/160x50                          | 470.5 µs  |           |
+//! | frame/terminal_draw/160x50 (rerun, see below)| 530.4 µs  |           |
 //! | frame/replan_redraw/5000                     | 6.107 ms  |           |
 //!
 //! After writing the dense kernel's whole blocks straight into the output (the last change),
 //! `map/clearance_grid/avx512/1000` re-measured 3.159 ms (3.15 ns a cell) against a bound of
-//! 2.519 ns in the same run.
+//! 2.519 ns in the same run. `frame/terminal_draw` was added after the full run and measured
+//! on its own (`render` 455 µs in that rerun).
 //!
 //! Against the targets of issue 6:
 //!
 //! - Exact all-delay analysis: 1.23 ms at T = 5,000 (target 50 ms), 0.32 ms at T = 1,000
 //!   (target 2 ms). `Plan::new` at T = 50: 55 µs (target 100 µs). Edit, re-plan and redraw at
-//!   T = 5,000: 6.1 ms (target 16 ms). One frame at 160×50: 0.47 ms (target 2 ms).
+//!   T = 5,000: 6.1 ms (target 16 ms). One frame at 160×50: 0.47 ms into a buffer, 0.53 ms
+//!   through a `TestBackend` terminal (target 2 ms).
 //! - Square-root/divide bound: this CPU's best is AVX-512, 4 × 0.557 + 0.319 ns, measured
 //!   together as 2.533 ns a cell (395 M cells/s); AVX2 gives 2.719 ns and SSE2 5.471 ns. The
 //!   dense clearance kernel (every cell's clearance, no pruning) runs at 3.25 ns a cell at
@@ -143,6 +147,8 @@ use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, 
 use nalgebra::{Isometry3, Point3, Translation3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
+use ratatui::Terminal;
+use ratatui::backend::TestBackend;
 use workcell::collision::Tracks;
 use workcell::collision_map::CollisionMap;
 use workcell::geometry::{
@@ -544,6 +550,16 @@ fn frame(c: &mut Criterion) {
     let app = app_with_plan(default_scenario().expect("the built-in scenario loads"));
     group.bench_function(BenchmarkId::new("render", "160x50"), |b| {
         b.iter(|| render_buffer(black_box(&app), 160, 50));
+    });
+    // The same frame through ratatui's `Terminal` on a `TestBackend`: the widget tree, the diff
+    // against the previous frame and the backend's writes, as the app draws on a terminal.
+    let mut terminal = Terminal::new(TestBackend::new(160, 50)).expect("a test terminal");
+    group.bench_function(BenchmarkId::new("terminal_draw", "160x50"), |b| {
+        b.iter(|| {
+            terminal
+                .draw(|f| f.render_widget(black_box(&app), f.area()))
+                .map(|_| ())
+        });
     });
     // An edit at T = 5,000: re-plan (tracks, maps, every search, view bounds) and redraw.
     let mut big = app_with_plan(sim1_over(5_000));

@@ -18,6 +18,8 @@
 //! - [`sweep`]: delay against base distance (the paper's Fig. 4.3).
 //! - [`projection`]: cameras, and wireframe solids to 2-D strokes with hidden-line removal.
 //! - [`scene`]: what one frame shows, as strokes.
+//! - [`simd`]: eight-lane f64 vectors for the hot kernels, one build per instruction set,
+//!   chosen at run time.
 //! - [`error`]: input errors with file, line and key.
 //! - [`cli`]: the command-line front end.
 //! - [`tui`]: the terminal simulator (the only module that names ratatui or crossterm).

@@ -5,9 +5,9 @@
 //! each and a multiply-add takes two roundings. On a CPU with AVX2 and FMA the same kernel runs
 //! as two 256-bit registers with fused multiply-adds, and with AVX-512 as one 512-bit register
 //! with mask registers. A kernel is written once, generic over [`Lanes`], as an [`Op`];
-//! [`dispatch_on`] with [`Isa::best`] checks the CPU (once, then cached) and runs it compiled for the best
-//! instruction set present. The AVX2 and AVX-512 builds come from `pulp`, whose `V3` and `V4`
-//! tokens can only exist after the CPU was checked, so no `unsafe` is needed here.
+//! [`dispatch_on`] with [`Isa::best`] checks the CPU (once, then cached) and runs it compiled
+//! for the best instruction set present. The AVX2 and AVX-512 builds come from `pulp`, whose
+//! `V3` and `V4` tokens can only exist after the CPU was checked, so no `unsafe` is needed.
 //!
 //! Everything an [`Op`] calls on the hot path must be `#[inline(always)]`: code that is not
 //! inlined into the dispatched function is compiled for the baseline only.
@@ -98,7 +98,7 @@ pub(crate) trait Op {
 /// The instruction sets a kernel can run with on this CPU.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Isa {
-    /// Baseline x86-64 (or any other target): `wide`'s portable four-lane vectors.
+    /// Baseline x86-64 (or any other target): `wide`'s portable eight-lane vectors.
     Portable,
     /// AVX2 with FMA, detected at run time: eight lanes as two 256-bit registers.
     Avx2Fma,

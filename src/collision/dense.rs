@@ -23,7 +23,7 @@
 //! reference's, the same promise as the map's other kernels.
 
 use crate::collision::kernel::{Rule, Rules};
-use crate::collision::soa::{CapsuleQuad, CapsuleTrack, PointQuad, SphereTrack, VolumeTrack};
+use crate::collision::soa::{CapsuleBlock, CapsuleTrack, PointBlock, SphereTrack, VolumeTrack};
 use crate::geometry::lanes::{
     Line, SegL, dot3, point_seg2, seg_seg_from_line, seg_seg_line, seg_seg2, sub3,
 };
@@ -132,18 +132,18 @@ struct Pair<'a> {
 }
 
 impl Pair<'_> {
-    /// One row's clearances over the swept blocks `quads`, into `out`.
+    /// One row's clearances over the swept blocks `blocks`, into `out`.
     #[inline(always)]
     fn row<L: Lanes>(
         self,
         l: L,
         fused: Option<&Fused<'_>>,
         fixed: usize,
-        quads: std::ops::Range<usize>,
+        blocks: std::ops::Range<usize>,
         out: &mut [[f64; LANES]],
     ) -> bool {
         if let Some(f) = fused {
-            return f.sweep(l, fixed, quads, out);
+            return f.sweep(l, fixed, blocks, out);
         }
         // Through the flat slice: filling the array of arrays directly compiles to scatter
         // instructions.
@@ -153,7 +153,7 @@ impl Pair<'_> {
                 return false;
             };
             let (at_fixed, swept) = if self.transposed { (y, x) } else { (x, y) };
-            if !sweep(l, rule, at_fixed, fixed, swept, quads.clone(), out) {
+            if !sweep(l, rule, at_fixed, fixed, swept, blocks.clone(), out) {
                 return false;
             }
         }
@@ -162,7 +162,7 @@ impl Pair<'_> {
 }
 
 /// The usual pair of robots, one capsule and one sphere each: all four rules in one pass over
-/// the swept quads, so that the segment–segment arithmetic overlaps the other pairs' square
+/// the swept blocks, so that the segment–segment arithmetic overlaps the other pairs' square
 /// roots instead of waiting its turn.
 struct Fused<'a> {
     /// The fixed robot's capsule and sphere.
@@ -218,13 +218,13 @@ impl<'a> Fused<'a> {
         })
     }
 
-    /// All four rules over the swept quads at one fixed sample.
+    /// All four rules over the swept blocks at one fixed sample.
     #[inline(always)]
     fn sweep<L: Lanes>(
         &self,
         l: L,
         fixed: usize,
-        quads: std::ops::Range<usize>,
+        blocks: std::ops::Range<usize>,
         out: &mut [[f64; LANES]],
     ) -> bool {
         let (fc, fs) = self.fixed;
@@ -232,8 +232,8 @@ impl<'a> Fused<'a> {
         let (Some(p), Some(c), Some(caps), Some(spheres)) = (
             splat_seg(l, fc, fixed),
             splat_point(l, fs, fixed),
-            sc.quads.get(quads.clone()),
-            ss.quads.get(quads),
+            sc.blocks.get(blocks.clone()),
+            ss.blocks.get(blocks),
         ) else {
             return false;
         };
@@ -248,8 +248,8 @@ impl<'a> Fused<'a> {
         // than one block per step).
         let thresholds = [t_cc, t_cs, t_sc, t_ss];
         type Stage<'s, L> = (
-            &'s CapsuleQuad,
-            &'s PointQuad,
+            &'s CapsuleBlock,
+            &'s PointBlock,
             &'s mut [f64; LANES],
             Line<L>,
         );
@@ -259,7 +259,7 @@ impl<'a> Fused<'a> {
             if let Some((done, d)) = squared.take() {
                 *done = finish(l, d, thresholds);
             }
-            let line = seg_seg_line(l, &p, &quad_seg(l, qc), k);
+            let line = seg_seg_line(l, &p, &block_seg(l, qc), k);
             if let Some((pc, ps, po, pline)) = divided.take() {
                 squared = Some((po, four_d2(l, &p, c, pc, ps, &pline)));
             }
@@ -279,7 +279,7 @@ impl<'a> Fused<'a> {
     }
 }
 
-/// The four volume pairs' squared distances for one swept quad, given its segment–segment
+/// The four volume pairs' squared distances for one swept block, given its segment–segment
 /// first half: capsule–capsule, fixed capsule–swept sphere, fixed sphere–swept capsule,
 /// sphere–sphere.
 #[inline(always)]
@@ -287,12 +287,12 @@ fn four_d2<L: Lanes>(
     l: L,
     p: &SegL<L>,
     c: [L::V; 3],
-    qc: &CapsuleQuad,
-    qs: &PointQuad,
+    qc: &CapsuleBlock,
+    qs: &PointBlock,
     line: &Line<L>,
 ) -> [L::V; 4] {
-    let q = quad_seg(l, qc);
-    let centre = quad_point(l, qs);
+    let q = block_seg(l, qc);
+    let centre = block_point(l, qs);
     let g = sub3(l, centre, c);
     [
         seg_seg_from_line(l, p, &q, line),
@@ -302,7 +302,7 @@ fn four_d2<L: Lanes>(
     ]
 }
 
-/// The clearance of four cells from their four volume pairs' squared distances.
+/// The clearance of eight cells from their four volume pairs' squared distances.
 #[inline(always)]
 fn finish<L: Lanes>(l: L, d2: [L::V; 4], thresholds: [L::V; 4]) -> [f64; LANES] {
     let [cc, cs, sc, ss] = d2;
@@ -328,7 +328,7 @@ fn capsule_and_sphere(volumes: &[VolumeTrack]) -> Option<(usize, usize)> {
     }
 }
 
-/// One rule over the swept quads: `out[q] = min(out[q], distance − threshold)` lane by lane.
+/// One rule over the swept blocks: `out[q] = min(out[q], distance − threshold)` lane by lane.
 #[inline(always)]
 fn sweep<L: Lanes>(
     l: L,
@@ -336,40 +336,42 @@ fn sweep<L: Lanes>(
     at_fixed: &VolumeTrack,
     fixed: usize,
     swept: &VolumeTrack,
-    quads: std::ops::Range<usize>,
+    blocks: std::ops::Range<usize>,
     out: &mut [[f64; LANES]],
 ) -> bool {
     let threshold = l.splat(rule.threshold);
     match (at_fixed, swept) {
         (VolumeTrack::Capsule(f), VolumeTrack::Capsule(s)) => {
-            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.quads.get(quads)) else {
+            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.blocks.get(blocks)) else {
                 return false;
             };
             let k = l.splat(1.0 - PARALLEL_SIN2);
             each(l, threshold, qs, out, |q| {
-                seg_seg2(l, &p, &quad_seg(l, q), k)
+                seg_seg2(l, &p, &block_seg(l, q), k)
             });
         }
         (VolumeTrack::Capsule(f), VolumeTrack::Sphere(s)) => {
-            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.quads.get(quads)) else {
+            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.blocks.get(blocks)) else {
                 return false;
             };
             each(l, threshold, qs, out, |q| {
-                point_seg2(l, quad_point(l, q), &p)
+                point_seg2(l, block_point(l, q), &p)
             });
         }
         (VolumeTrack::Sphere(f), VolumeTrack::Capsule(s)) => {
-            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.quads.get(quads)) else {
-                return false;
-            };
-            each(l, threshold, qs, out, |q| point_seg2(l, c, &quad_seg(l, q)));
-        }
-        (VolumeTrack::Sphere(f), VolumeTrack::Sphere(s)) => {
-            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.quads.get(quads)) else {
+            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.blocks.get(blocks)) else {
                 return false;
             };
             each(l, threshold, qs, out, |q| {
-                let g = sub3(l, quad_point(l, q), c);
+                point_seg2(l, c, &block_seg(l, q))
+            });
+        }
+        (VolumeTrack::Sphere(f), VolumeTrack::Sphere(s)) => {
+            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.blocks.get(blocks)) else {
+                return false;
+            };
+            each(l, threshold, qs, out, |q| {
+                let g = sub3(l, block_point(l, q), c);
                 dot3(l, g, g)
             });
         }
@@ -377,16 +379,16 @@ fn sweep<L: Lanes>(
     true
 }
 
-/// `out[q] = min(out[q], sqrt(d2(quad q)) − threshold)` for every quad.
+/// `out[q] = min(out[q], sqrt(d2(block q)) − threshold)` for every block.
 #[inline(always)]
 fn each<L: Lanes, T, F: Fn(&T) -> L::V>(
     l: L,
     threshold: L::V,
-    quads: &[T],
+    blocks: &[T],
     out: &mut [[f64; LANES]],
     d2: F,
 ) {
-    for (q, o) in quads.iter().zip(out.iter_mut()) {
+    for (q, o) in blocks.iter().zip(out.iter_mut()) {
         let c = l.sub(l.sqrt(d2(q)), threshold);
         *o = l.to_array(l.min(c, l.load(*o)));
     }
@@ -415,7 +417,7 @@ fn splat_point<L: Lanes>(l: L, c: &SphereTrack, s: usize) -> Option<[L::V; 3]> {
 }
 
 #[inline(always)]
-fn quad_seg<L: Lanes>(l: L, q: &CapsuleQuad) -> SegL<L> {
+fn block_seg<L: Lanes>(l: L, q: &CapsuleBlock) -> SegL<L> {
     SegL {
         start: three(l, &q.start),
         dir: three(l, &q.dir),
@@ -433,7 +435,7 @@ fn three<L: Lanes>(l: L, v: &[[f64; LANES]; 3]) -> [L::V; 3] {
 }
 
 #[inline(always)]
-fn quad_point<L: Lanes>(l: L, q: &PointQuad) -> [L::V; 3] {
+fn block_point<L: Lanes>(l: L, q: &PointBlock) -> [L::V; 3] {
     three(l, &q.centre)
 }
 

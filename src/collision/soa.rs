@@ -31,12 +31,12 @@ pub(crate) struct CapsuleTrack {
     pub len: Vec<f64>,
     /// The same samples eight at a time (samples `8q..8q + 8` in block `q`), for kernels that
     /// sweep consecutive samples.
-    pub quads: Vec<CapsuleQuad>,
+    pub blocks: Vec<CapsuleBlock>,
 }
 
 /// Eight consecutive samples of one capsule, lane by lane.
 #[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct CapsuleQuad {
+pub(crate) struct CapsuleBlock {
     /// Axis start, x, y, z.
     pub start: [[f64; LANES]; 3],
     /// Axis direction `end − start`.
@@ -49,24 +49,24 @@ pub(crate) struct CapsuleQuad {
 
 /// Eight consecutive samples of one sphere's centre, lane by lane.
 #[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct PointQuad {
+pub(crate) struct PointBlock {
     /// Centre, x, y, z.
     pub centre: [[f64; LANES]; 3],
 }
 
 /// Samples `8q..8q + 8` of `v` (NaN past its end).
-fn quad(v: &[f64], q: usize) -> [f64; LANES] {
+fn block(v: &[f64], q: usize) -> [f64; LANES] {
     std::array::from_fn(|l| v.get(LANES * q + l).copied().unwrap_or(f64::NAN))
 }
 
 impl CapsuleTrack {
-    fn fill_quads(&mut self) {
-        self.quads = (0..self.len2.len().div_ceil(LANES))
-            .map(|q| CapsuleQuad {
-                start: [0, 1, 2].map(|k| quad(&self.start[k], q)),
-                dir: [0, 1, 2].map(|k| quad(&self.dir[k], q)),
-                len2: quad(&self.len2, q),
-                inv_len2: quad(&self.inv_len2, q),
+    fn fill_blocks(&mut self) {
+        self.blocks = (0..self.len2.len().div_ceil(LANES))
+            .map(|q| CapsuleBlock {
+                start: [0, 1, 2].map(|k| block(&self.start[k], q)),
+                dir: [0, 1, 2].map(|k| block(&self.dir[k], q)),
+                len2: block(&self.len2, q),
+                inv_len2: block(&self.inv_len2, q),
             })
             .collect();
     }
@@ -79,15 +79,15 @@ pub(crate) struct SphereTrack {
     pub radius: f64,
     /// Centre, x, y, z.
     pub centre: [Vec<f64>; 3],
-    /// The same samples four at a time.
-    pub quads: Vec<PointQuad>,
+    /// The same samples eight at a time.
+    pub blocks: Vec<PointBlock>,
 }
 
 impl SphereTrack {
-    fn fill_quads(&mut self) {
-        self.quads = (0..self.centre[0].len().div_ceil(LANES))
-            .map(|q| PointQuad {
-                centre: [0, 1, 2].map(|k| quad(&self.centre[k], q)),
+    fn fill_blocks(&mut self) {
+        self.blocks = (0..self.centre[0].len().div_ceil(LANES))
+            .map(|q| PointBlock {
+                centre: [0, 1, 2].map(|k| block(&self.centre[k], q)),
             })
             .collect();
     }
@@ -162,7 +162,7 @@ impl RobotSoa {
                         t.inv_len2.push(if len2 > 0.0 { 1.0 / len2 } else { 0.0 });
                         t.len.push(len2.sqrt());
                     }
-                    t.fill_quads();
+                    t.fill_blocks();
                     VolumeTrack::Capsule(t)
                 }
                 Volume::Sphere(first) => {
@@ -180,7 +180,7 @@ impl RobotSoa {
                             extent_mm = extent_mm.max(c[k].abs());
                         }
                     }
-                    t.fill_quads();
+                    t.fill_blocks();
                     VolumeTrack::Sphere(t)
                 }
             })
