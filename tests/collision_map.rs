@@ -358,6 +358,40 @@ fn map_of_a_long_motion_matches_the_reference_searches() {
     }
 }
 
+#[test]
+fn dense_grid_across_tiles_and_in_both_orientations() {
+    // T = 9,000: more than one tile of 1,024 blocks of eight samples, so a row is swept in two
+    // tiles; a few rows only, so that the test stays cheap. Robot 2 as the rows exercises the
+    // transposed orientation (the map's internal rows are always robot 1's samples).
+    let mut s = load(&Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1.toml"));
+    retime(&mut s, &[9_000, 8_500]);
+    let tracks = Tracks::new(&s);
+    for (a, b) in [(0, 1), (1, 0)] {
+        let map = CollisionMap::new(&tracks, a, b).unwrap();
+        let rows = [0, 1, 4_321, map.rows() - 1];
+        let runs: [std::ops::Range<usize>; 4] =
+            [0..map.cols(), 8_180..8_210, 8_192..map.cols(), 5..13];
+        for isa in Isa::available() {
+            for run in &runs {
+                let cols: Vec<usize> = run.clone().filter(|&j| j < map.cols()).collect();
+                let grid = map.clearance_grid_on(isa, &rows, &cols);
+                assert_eq!(grid.len(), rows.len() * cols.len());
+                for (n, g) in grid.iter().enumerate() {
+                    let (i, j) = (rows[n / cols.len()], cols[n % cols.len()]);
+                    if n % 7 != 0 && cols.len() > 100 {
+                        continue;
+                    }
+                    let want = brute_clearance(&tracks, a, i, b, j);
+                    assert!(
+                        (g - want).abs() <= 1e-6,
+                        "{isa:?} map {a}→{b} ({i}, {j}): {g} against {want}"
+                    );
+                }
+            }
+        }
+    }
+}
+
 /// Every motion replaced by a rest-to-rest cubic over its own number of samples.
 fn retime(s: &mut Scenario, samples: &[usize]) {
     for (robot, &t) in s.robots.iter_mut().zip(samples) {
