@@ -102,9 +102,11 @@
 //! | frame/terminal_draw/160x50 (rerun, see below)| 530.4 µs  |           |
 //! | frame/replan_redraw/5000                     | 6.107 ms  |           |
 //!
-//! After writing the dense kernel's whole blocks straight into the output (the last change),
+//! After writing the dense kernel's whole blocks straight into the output,
 //! `map/clearance_grid/avx512/1000` re-measured 3.159 ms (3.15 ns a cell) against a bound of
-//! 2.519 ns in the same run. `frame/terminal_draw` was added after the full run and measured
+//! 2.519 ns in the same run; after giving its stationary point the exact denominator (one more
+//! multiply a block, for accuracy near parallel), 3.227 and 3.345 ms in two reruns against
+//! bounds of 2.525 and 2.532 ns (78 % and 76 %). `frame/terminal_draw` was added after the full run and measured
 //! on its own (`render` 455 µs in that rerun).
 //!
 //! Against the targets of issue 6:
@@ -116,7 +118,7 @@
 //! - Square-root/divide bound: this CPU's best is AVX-512, 4 × 0.557 + 0.319 ns, measured
 //!   together as 2.533 ns a cell (395 M cells/s); AVX2 gives 2.719 ns and SSE2 5.471 ns. The
 //!   dense clearance kernel (every cell's clearance, no pruning) runs at 3.25 ns a cell at
-//!   T = 1,000 in the full run, **78 %** of the bound (3.15 ns, 80 %, after the last change).
+//!   T = 1,000 in the full run, **78 %** of the bound (76–80 % in the reruns above).
 //!   It is at the mercy of the other tenant on the core: interleaving the bound and the kernel
 //!   eight times in one process gives ratios in three bands, about 0.83, 0.65 and 0.42 (the
 //!   bound itself moves by 2 %: the neighbour competes for the FMA pipes, which the kernel

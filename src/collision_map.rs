@@ -281,8 +281,8 @@ impl CollisionMap {
 
     /// The clearance of every cell `(rows[r], cols[c])`, row-major, mm: a grid for drawing.
     ///
-    /// Computed by a SIMD kernel, four cells at a time with one square root per volume pair
-    /// (no bounds, no shortcuts), compiled for the best instruction set this CPU has. The
+    /// Computed by a SIMD kernel with one square root per volume pair per cell (no bounds, no
+    /// shortcuts), compiled for the best instruction set this CPU has. The
     /// values agree with [`Self::clearance`] to about 1e-6 of the scene's size (under 0.002 mm
     /// for a PUMA cell; the tests hold them to 1e-3 mm); where coordinates are too large for the
     /// fast kernels, they are the reference's.
@@ -315,7 +315,7 @@ impl CollisionMap {
         out: &mut Vec<f64>,
     ) {
         if !self.dense_grid(isa, rows, cols, out) {
-            *out = self.gathered_grid(rows, cols);
+            self.gathered_grid(rows, cols, out);
         }
     }
 
@@ -363,16 +363,17 @@ impl CollisionMap {
     }
 
     /// The gathering kernel's grid: any rows and columns.
-    fn gathered_grid(&self, rows: &[usize], cols: &[usize]) -> Vec<f64> {
+    fn gathered_grid(&self, rows: &[usize], cols: &[usize], out: &mut Vec<f64>) {
         use crate::collision::kernel::{Fetch, LANES};
+        out.clear();
         let data = &self.data;
         let (lo, hi) = (self.core.lo, self.core.hi);
         let rules = data.rules(lo, hi);
         let (Some(s_lo), Some(s_hi)) = (data.soa.get(lo), data.soa.get(hi)) else {
-            return Vec::new();
+            return;
         };
         let last = (self.rows() - 1, self.cols() - 1);
-        let mut out = Vec::with_capacity(rows.len() * cols.len());
+        out.reserve(rows.len() * cols.len());
         for &i in rows {
             let i = i.min(last.0);
             for group in cols.chunks(LANES) {
@@ -396,7 +397,6 @@ impl CollisionMap {
                 out.extend_from_slice(&c[..group.len()]);
             }
         }
-        out
     }
 
     /// Cheap bounds on cell `(i, j)`'s clearance: those of the block that decided it, O(1).

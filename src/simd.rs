@@ -26,8 +26,9 @@ pub(crate) const LANES: usize = 8;
 
 /// An instruction set's eight-lane f64 vector and its operations.
 ///
-/// `min` and `max` follow `minpd`/`maxpd`: when either operand is NaN they return the second,
-/// so a NaN never wins against a number in the first slot.
+/// On x86-64, `min` and `max` follow `minpd`/`maxpd`: when either operand is NaN they return
+/// the second. Other targets may return NaN instead; the kernels only ever feed NaN to lanes
+/// that a `select` then discards, so their answers do not depend on it.
 pub(crate) trait Lanes: Copy {
     /// Eight f64 lanes.
     type V: Copy;
@@ -80,7 +81,7 @@ pub(crate) trait Lanes: Copy {
     /// `mask ? yes : no` lane by lane.
     fn select(self, mask: Self::M, yes: Self::V, no: Self::V) -> Self::V;
 
-    /// `x` clamped to `[0, 1]`; NaN goes to 0.
+    /// `x` clamped to `[0, 1]` (NaN goes to 0 on x86-64).
     #[inline(always)]
     fn clamp_unit(self, x: Self::V) -> Self::V {
         self.min(self.max(x, self.splat(0.0)), self.splat(1.0))

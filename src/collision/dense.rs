@@ -16,11 +16,13 @@
 //!
 //! # Error
 //!
-//! For axes at least `1e-6` rad from parallel the error is rounding-level (below 1e-9 mm at
-//! PUMA scale; `tests/collision_map.rs` compares against the f64 reference). Closer to parallel
-//! `s* = 0` is used, which overestimates the distance by at most `min(|da|, |db|)·θ`, below
-//! 1e-3 mm for axes under 1 m. Either way a clearance is within [`Rules::band_mm`] of the
-//! reference's, the same promise as the map's other kernels.
+//! Axes more than `1e-6` rad from parallel take the stationary point, whose error is about
+//! `ε·|r|/sinθ` ([`crate::geometry::lanes`]): rounding-level for axes at ordinary angles (the
+//! paper scenarios agree with the f64 reference to ~5e-13 mm), ~3e-7 mm just above the
+//! threshold at PUMA scale. Closer to parallel `s* = 0` is used, which overestimates the
+//! distance by at most `min(|da|, |db|)·θ`, below 1e-3 mm for axes under 1 m. Either way a
+//! clearance is within [`Rules::band_mm`] of the reference's, the same promise as the map's
+//! other kernels, and what the tests hold it to.
 
 use crate::collision::kernel::{Rule, Rules};
 use crate::collision::soa::{CapsuleBlock, CapsuleTrack, PointBlock, SphereTrack, VolumeTrack};
@@ -237,7 +239,7 @@ impl<'a> Fused<'a> {
         ) else {
             return false;
         };
-        let k = l.splat(1.0 - PARALLEL_SIN2);
+        let k = l.splat(PARALLEL_SIN2);
         let [t_cc, t_cs, t_sc, t_ss] = self.thresholds;
         let [t_cc, t_cs, t_sc, t_ss] = [l.splat(t_cc), l.splat(t_cs), l.splat(t_sc), l.splat(t_ss)];
         // Software-pipelined in three stages, so that the square-root unit always has work
@@ -345,7 +347,7 @@ fn sweep<L: Lanes>(
             let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.blocks.get(blocks)) else {
                 return false;
             };
-            let k = l.splat(1.0 - PARALLEL_SIN2);
+            let k = l.splat(PARALLEL_SIN2);
             each(l, threshold, qs, out, |q| {
                 seg_seg2(l, &p, &block_seg(l, q), k)
             });
@@ -443,58 +445,127 @@ fn block_point<L: Lanes>(l: L, q: &PointBlock) -> [L::V; 3] {
 mod tests {
     use super::*;
     use crate::collision::Tracks;
+    use crate::motion::Motion;
+    use crate::scenario::Scenario;
     use crate::scenario::builtin::default_scenario;
     use crate::simd::{Isa, dispatch_on};
 
-    /// Both passes, on every instruction set, both orientations, against the reference.
-    #[test]
-    fn fused_and_rule_by_rule_passes_equal_the_reference() -> Result<(), String> {
-        let scenario = default_scenario().map_err(|e| e.to_string())?;
-        let tracks = Tracks::new(&scenario);
+    /// The default scenario with every motion a rest-to-rest cubic over `t` samples.
+    fn retimed(t: usize) -> Result<Scenario, String> {
+        let mut s = default_scenario().map_err(|e| e.to_string())?;
+        s.samples = t;
+        s.max_delay = 3 * t;
+        for robot in &mut s.robots {
+            robot.motion = Motion::Cubic {
+                from_deg: robot.motion.start_deg(),
+                to_deg: robot.motion.end_deg(),
+                samples: t,
+            };
+        }
+        Ok(s)
+    }
+
+    /// The dense rows for `fixed` over `first..first + width`.
+    #[allow(clippy::too_many_arguments)]
+    fn rows(
+        isa: Isa,
+        tracks: &Tracks,
+        fixed: &[usize],
+        first: usize,
+        width: usize,
+        transposed: bool,
+        fuse: bool,
+    ) -> Result<Vec<f64>, String> {
         let data = tracks.data();
         let rules = data.rules(0, 1);
         let (Some(lo), Some(hi)) = (data.soa.first(), data.soa.get(1)) else {
             return Err("two robots expected".into());
         };
-        let (rows, cols) = (lo.samples, hi.samples);
+        let mut out = vec![0.0; fixed.len() * width];
+        let op = DenseRows {
+            rules: &rules,
+            lo: &lo.volumes,
+            hi: &hi.volumes,
+            fixed,
+            first,
+            width,
+            transposed,
+            fuse,
+            out: &mut out,
+        };
+        if dispatch_on(isa, op) {
+            Ok(out)
+        } else {
+            Err(format!("{isa:?} refused {first}+{width}"))
+        }
+    }
+
+    /// Both passes, on every instruction set, in both orientations: equal to each other bit for
+    /// bit, and to the reference within the band.
+    #[test]
+    fn fused_and_rule_by_rule_passes_agree_and_equal_the_reference() -> Result<(), String> {
+        let tracks = Tracks::new(&default_scenario().map_err(|e| e.to_string())?);
+        let data = tracks.data();
+        let band = data.rules(0, 1).band_mm;
+        let n = data.soa.first().map_or(0, |s| s.samples);
+        for isa in Isa::available() {
+            for transposed in [false, true] {
+                // Start off the block boundary and stop inside a block.
+                let (first, width) = (3, n - 5);
+                let fixed: Vec<usize> = (0..n).collect();
+                let fused = rows(isa, &tracks, &fixed, first, width, transposed, true)?;
+                let plain = rows(isa, &tracks, &fixed, first, width, transposed, false)?;
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                if bits(&fused) != bits(&plain) {
+                    return Err(format!("{isa:?} transposed {transposed}: passes differ"));
+                }
+                for (k, &got) in fused.iter().enumerate() {
+                    let (f, w) = (k / width, first + k % width);
+                    let (i, j) = if transposed { (w, f) } else { (f, w) };
+                    let want = data.cell_clearance(0, i, 1, j);
+                    if (got - want).abs() > band {
+                        return Err(format!(
+                            "{isa:?} transposed {transposed} ({i}, {j}): {got} against {want}"
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// On a long motion (1,126 blocks: two tiles), every way of cutting a row (straight into
+    /// the output or through scratch, across the tile boundary, ending inside a block) gives
+    /// the full row's values bit for bit, on every instruction set and in both passes.
+    #[test]
+    fn any_run_of_columns_equals_the_full_row() -> Result<(), String> {
+        let tracks = Tracks::new(&retimed(9_000)?);
+        let n = 9_001;
+        let fixed = [0, 17, 4_500, 9_000];
+        let cases = [
+            (0, 8_192),
+            (0, 8_193),
+            (5, 8_200),
+            (8_190, 20),
+            (8_000, 1_001),
+            (3, 1),
+        ];
         for isa in Isa::available() {
             for fuse in [true, false] {
                 for transposed in [false, true] {
-                    let (fixed_n, swept_n) = if transposed {
-                        (cols, rows)
-                    } else {
-                        (rows, cols)
-                    };
-                    // Start off the block boundary and stop inside a block.
-                    let (first, width) = (3, swept_n - 5);
-                    let fixed: Vec<usize> = (0..fixed_n).collect();
-                    let mut out = vec![0.0; fixed.len() * width];
-                    let done = dispatch_on(
-                        isa,
-                        DenseRows {
-                            rules: &rules,
-                            lo: &lo.volumes,
-                            hi: &hi.volumes,
-                            fixed: &fixed,
-                            first,
-                            width,
-                            transposed,
-                            fuse,
-                            out: &mut out,
-                        },
-                    );
-                    if !done {
-                        return Err(format!("{isa:?} fuse {fuse}: refused"));
-                    }
-                    for (n, &got) in out.iter().enumerate() {
-                        let (f, w) = (n / width, first + n % width);
-                        let (i, j) = if transposed { (w, f) } else { (f, w) };
-                        let want = data.cell_clearance(0, i, 1, j);
-                        if (got - want).abs() > 1e-9 {
-                            return Err(format!(
-                                "{isa:?} fuse {fuse} transposed {transposed} ({i}, {j}): \
-                                 {got} against {want}"
-                            ));
+                    let full = rows(isa, &tracks, &fixed, 0, n, transposed, fuse)?;
+                    for (first, width) in cases {
+                        let part = rows(isa, &tracks, &fixed, first, width, transposed, fuse)?;
+                        for (r, row) in part.chunks(width).enumerate() {
+                            let want = full.get(r * n + first..r * n + first + width);
+                            if want.map(|w| w.iter().map(|x| x.to_bits()).collect::<Vec<_>>())
+                                != Some(row.iter().map(|x| x.to_bits()).collect())
+                            {
+                                return Err(format!(
+                                    "{isa:?} fuse {fuse} transposed {transposed}: \
+                                     {first}+{width}, row {r} differs"
+                                ));
+                            }
                         }
                     }
                 }

@@ -60,10 +60,7 @@ impl Op for Batch<'_> {
     fn run<L: Lanes>(self, l: L) {
         let (groups, tail) = self.pairs.as_chunks::<LANES>();
         let (outs, tail_out) = self.out.as_chunks_mut::<LANES>();
-        // The well-conditioned test is made apart from the distance, which takes the exact
-        // denominator (`k = 1`): shifting it by 1e-6 would move s* by 1e-6/sin²θ.
-        let k = l.splat(1.0 - PARALLEL_SIN2);
-        let exact = l.splat(1.0);
+        let k = l.splat(PARALLEL_SIN2);
         let (low, high) = (
             l.splat(f64::from_bits(0x39B0_0000_0000_0000)),
             l.splat(f64::from_bits(0x4630_0000_0000_0000)),
@@ -76,7 +73,7 @@ impl Op for Batch<'_> {
                 l.max(largest(l, p.start), largest(l, end(l, &p))),
                 l.max(largest(l, q.start), largest(l, end(l, &q))),
             );
-            let d2 = seg_seg2(l, &p, &q, exact);
+            let d2 = seg_seg2(l, &p, &q, k);
             let in_range = l.or(
                 l.and(l.le(low, big), l.le(big, high)),
                 l.le(big, l.splat(0.0)),
@@ -199,9 +196,11 @@ fn largest<L: Lanes>(l: L, v: [L::V; 3]) -> L::V {
     l.max(l.max(l.abs(v[0]), l.abs(v[1])), l.abs(v[2]))
 }
 
-/// Lanes whose axes are at least the threshold from parallel: `b² < (1 − K)·a·e`.
+/// Lanes whose axes are more than the threshold from parallel: `a·e − b² > K·a·e`, the same
+/// test the distance makes.
 #[inline(always)]
 fn well<L: Lanes>(l: L, p: &SegL<L>, q: &SegL<L>, k: L::V) -> L::M {
     let b = dot3(l, p.dir, q.dir);
-    l.lt(l.mul(b, b), l.mul(l.mul(p.len2, k), q.len2))
+    let ae = l.mul(p.len2, q.len2);
+    l.gt(l.neg_mul_add(b, b, ae), l.mul(ae, k))
 }

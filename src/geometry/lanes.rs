@@ -10,10 +10,10 @@
 //! cancels: `(s, t)` are a real pair of points, so rounding can only misplace them along the
 //! valley of the distance, which moves the distance to second order.
 //!
-//! Error: with `sin²θ ≥ K` (the caller's parallel threshold) the distance is overestimated by
-//! at most about `ε·|r|/sinθ` (`r` the offset between the segments' starts, ε = 2⁻⁵²), below
-//! 1e-9 mm at PUMA scale for `K = 1e-6`. Below `K`, `s* = 0` is used, which overestimates by at
-//! most `min(|d1|, |d2|)·θ`.
+//! Error: with `sin²θ > K` (the caller's parallel threshold) the distance is overestimated by
+//! at most about `ε·|r|/sinθ` (`r` the offset between the segments' starts, ε = 2⁻⁵²): below
+//! 1e-9 mm at PUMA scale for `K = 1e-6`, and at most ~3e-7 mm just above `K = 1e-12`. Below
+//! `K`, `s* = 0` is used, which overestimates by at most `min(|d1|, |d2|)·θ`.
 
 use crate::simd::Lanes;
 
@@ -41,8 +41,8 @@ pub(crate) fn dot3<L: Lanes>(l: L, a: [L::V; 3], b: [L::V; 3]) -> L::V {
     l.mul_add(a[2], b[2], l.mul_add(a[1], b[1], l.mul(a[0], b[0])))
 }
 
-/// Squared distance between eight pairs of segments (see the module doc); `k` is `1 − K`
-/// splat, `K` the parallel threshold on sin²θ.
+/// Squared distance between eight pairs of segments (see the module doc); `k` is the parallel
+/// threshold `K` on sin²θ, splat.
 #[inline(always)]
 pub(crate) fn seg_seg2<L: Lanes>(l: L, p: &SegL<L>, q: &SegL<L>, k: L::V) -> L::V {
     let line = seg_seg_line(l, p, q, k);
@@ -73,13 +73,12 @@ pub(crate) fn seg_seg_line<L: Lanes>(l: L, p: &SegL<L>, q: &SegL<L>, k: L::V) ->
     let b = dot3(l, d1, d2);
     let c = dot3(l, d1, r);
     let f = dot3(l, d2, r);
-    // (1 − K)·a·e − b²: positive exactly when sin²θ > K, and within a relative K/sin²θ of the
-    // true denominator a·e − b², which moves s* by as little (negligible for K = 1e-12; a
-    // caller that needs a larger K passes k = 1 and tests the angle itself).
-    let denom = l.neg_mul_add(b, b, l.mul(l.mul(p.len2, k), e));
+    // The exact denominator a·e − b² = a·e·sin²θ, and the test sin²θ > K apart from it.
+    let ae = l.mul(p.len2, e);
+    let denom = l.neg_mul_add(b, b, ae);
     // s* = (b·f − c·e)/denom, clamped; 0 where the axes are (nearly) parallel or a point.
     let s_line = l.clamp_unit(l.div(l.mul_sub(b, f, l.mul(c, e)), denom));
-    let s = l.select(l.gt(denom, l.splat(0.0)), s_line, l.splat(0.0));
+    let s = l.select(l.gt(denom, l.mul(ae, k)), s_line, l.splat(0.0));
     Line { r, b, c, f, s }
 }
 

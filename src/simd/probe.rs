@@ -17,8 +17,9 @@ pub enum Probe {
     Cell,
 }
 
-/// Runs `probe` over `values` (taken eight at a time; a tail of fewer is ignored) compiled for
-/// `isa`, and returns the sum of the results so that nothing can be optimised away.
+/// Runs `probe` over `values` (32 at a time, four vectors; a tail of fewer is ignored),
+/// compiled for `isa`, and returns the sum of the results so that nothing can be optimised
+/// away.
 #[must_use]
 pub fn probe(isa: Isa, probe: Probe, values: &[f64]) -> f64 {
     dispatch_on(isa, Run { probe, values })
