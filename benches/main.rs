@@ -106,8 +106,8 @@
 //! `map/clearance_grid/avx512/1000` re-measured 3.159 ms (3.15 ns a cell) against a bound of
 //! 2.519 ns in the same run; after giving its stationary point the exact denominator (one more
 //! multiply a block, for accuracy near parallel), 3.227 and 3.345 ms in two reruns against
-//! bounds of 2.525 and 2.532 ns (78 % and 76 %). `frame/terminal_draw` was added after the full run and measured
-//! on its own (`render` 455 µs in that rerun).
+//! bounds of 2.525 and 2.532 ns (78 % and 76 %). `frame/terminal_draw` was added after the
+//! full run and measured on its own (`render` 455 µs in that rerun).
 //!
 //! Against the targets of issue 6:
 //!
