@@ -158,7 +158,6 @@ use workcell::geometry::{
     distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
 };
 use workcell::model::builtin::builtin_model;
-use workcell::motion::Motion;
 use workcell::plan::Plan;
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
@@ -198,11 +197,7 @@ fn sim1_over(t: usize) -> Scenario {
     s.samples = t;
     s.max_delay = 3 * t;
     for robot in &mut s.robots {
-        robot.motion = Motion::Cubic {
-            from_deg: robot.motion.start_deg(),
-            to_deg: robot.motion.end_deg(),
-            samples: t,
-        };
+        robot.motion = robot.motion.rest_to_rest_over(t);
     }
     s
 }

@@ -43,7 +43,7 @@ pub(crate) mod delays;
 use std::ops::Range;
 use std::sync::Arc;
 
-use crate::collision::dense::DenseRows;
+use crate::collision::dense::{DenseRows, Robots};
 use crate::collision::path::PairPath;
 use crate::collision::track::TrackData;
 use crate::collision::{PairDistance, Tracks};
@@ -314,18 +314,14 @@ impl CollisionMap {
         cols: &[usize],
         out: &mut Vec<f64>,
     ) {
-        if !self.dense_grid(isa, rows, cols, out) {
+        if self.dense_grid(isa, rows, cols, out).is_none() {
             self.gathered_grid(rows, cols, out);
         }
     }
 
     /// The dense kernel's grid into `out`, when `cols` is a run of consecutive columns inside
-    /// the map; `false` (and `out` unspecified) otherwise.
-    fn dense_grid(&self, isa: Isa, rows: &[usize], cols: &[usize], out: &mut Vec<f64>) -> bool {
-        self.try_dense_grid(isa, rows, cols, out).is_some()
-    }
-
-    fn try_dense_grid(
+    /// the map; `None` (and `out` unspecified) otherwise.
+    fn dense_grid(
         &self,
         isa: Isa,
         rows: &[usize],
@@ -348,13 +344,15 @@ impl CollisionMap {
         let done = simd::dispatch_on(
             isa,
             DenseRows {
-                rules: &rules,
-                lo: &s_lo.volumes,
-                hi: &s_hi.volumes,
+                robots: Robots {
+                    rules: &rules,
+                    lo: &s_lo.volumes,
+                    hi: &s_hi.volumes,
+                    transposed: self.transposed,
+                },
                 fixed: &fixed,
                 first,
                 width: cols.len(),
-                transposed: self.transposed,
                 fuse: true,
                 out,
             },

@@ -151,6 +151,18 @@ impl Motion {
         self.pose_deg(self.duration())
     }
 
+    /// A rest-to-rest cubic from this motion's start pose to its end pose over `samples`
+    /// sampling periods: the same move at another sampling rate (whatever path it took in
+    /// between).
+    #[must_use]
+    pub fn rest_to_rest_over(&self, samples: usize) -> Self {
+        Self::Cubic {
+            from_deg: self.start_deg(),
+            to_deg: self.end_deg(),
+            samples,
+        }
+    }
+
     /// A short name of the motion kind, as written in scenario files.
     #[must_use]
     pub fn kind_name(&self) -> &'static str {

@@ -18,7 +18,6 @@ use proptest::prelude::*;
 
 use workcell::collision::{PairDistance, Tracks};
 use workcell::collision_map::{CollisionMap, MapError};
-use workcell::motion::Motion;
 use workcell::plan::Plan;
 use workcell::scenario::{Scenario, parse_scenario};
 use workcell::search::{self, DelayProblem, reference};
@@ -395,11 +394,7 @@ fn dense_grid_across_tiles_and_in_both_orientations() {
 /// Every motion replaced by a rest-to-rest cubic over its own number of samples.
 fn retime(s: &mut Scenario, samples: &[usize]) {
     for (robot, &t) in s.robots.iter_mut().zip(samples) {
-        robot.motion = Motion::Cubic {
-            from_deg: robot.motion.start_deg(),
-            to_deg: robot.motion.end_deg(),
-            samples: t,
-        };
+        robot.motion = robot.motion.rest_to_rest_over(t);
     }
     s.samples = samples.iter().copied().max().unwrap_or(1);
     s.max_delay = 3 * s.samples;

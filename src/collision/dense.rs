@@ -35,24 +35,17 @@ use crate::simd::{LANES, Lanes, Op};
 const PARALLEL_SIN2: f64 = 1e-12;
 
 /// Clearances of a block of cells, row-major: for every `fixed` sample, the cells against the
-/// swept samples `first..first + width`. Row robot `lo`, column robot `hi`; `transposed`
-/// sweeps `lo` against fixed samples of `hi`. Returns `false` (with `out` unspecified) when a
+/// swept samples `first..first + width`. Returns `false` (with `out` unspecified) when a
 /// sample or volume is missing.
 pub(crate) struct DenseRows<'a> {
-    /// The pair's rules, in the reference's order (`lo`'s volumes outer).
-    pub rules: &'a Rules,
-    /// The row robot's volume tracks.
-    pub lo: &'a [VolumeTrack],
-    /// The column robot's volume tracks.
-    pub hi: &'a [VolumeTrack],
+    /// The two robots and which of them is swept.
+    pub robots: Robots<'a>,
     /// The fixed samples, one per output row.
     pub fixed: &'a [usize],
     /// The first swept sample of every row.
     pub first: usize,
     /// Swept samples per row.
     pub width: usize,
-    /// Whether `lo` is swept and `hi` fixed.
-    pub transposed: bool,
     /// Whether the usual pair (one capsule and one sphere each) may take the fused pass; the
     /// rule-by-rule pass gives the same values and is kept for every other set of volumes.
     pub fuse: bool,
@@ -75,16 +68,8 @@ impl Op for DenseRows<'_> {
         let end = self.first + self.width;
         let (q0, q1) = (self.first / LANES, end.div_ceil(LANES));
         let mut scratch = vec![[0.0; LANES]; TILE.min(q1 - q0)];
-        let fused = self
-            .fuse
-            .then(|| Fused::of(self.rules, self.lo, self.hi, self.transposed))
-            .flatten();
-        let pair = Pair {
-            rules: self.rules,
-            lo: self.lo,
-            hi: self.hi,
-            transposed: self.transposed,
-        };
+        let robots = self.robots;
+        let fused = self.fuse.then(|| Fused::of(robots)).flatten();
         for t0 in (q0..q1).step_by(TILE) {
             let t1 = (t0 + TILE).min(q1);
             let tile = scratch.get_mut(..t1 - t0).unwrap_or_default();
@@ -101,11 +86,11 @@ impl Op for DenseRows<'_> {
                 // the scratch tile.
                 let (whole, _) = o.as_chunks_mut::<LANES>();
                 let direct = if from == 0 { whole.len() } else { 0 };
-                if direct > 0 && !pair.row(l, fused.as_ref(), fixed, t0..t0 + direct, whole) {
+                if direct > 0 && !robots.row(l, fused.as_ref(), fixed, t0..t0 + direct, whole) {
                     return false;
                 }
                 if t0 + direct < t1 {
-                    if !pair.row(l, fused.as_ref(), fixed, t0 + direct..t1, tile) {
+                    if !robots.row(l, fused.as_ref(), fixed, t0 + direct..t1, tile) {
                         return false;
                     }
                     let done = LANES * direct;
@@ -124,16 +109,20 @@ impl Op for DenseRows<'_> {
 /// Blocks of eight swept samples per tile.
 const TILE: usize = 1024;
 
-/// The parts of [`DenseRows`] one row reads.
+/// The two robots of a map: row robot `lo`, column robot `hi`.
 #[derive(Clone, Copy)]
-struct Pair<'a> {
-    rules: &'a Rules,
-    lo: &'a [VolumeTrack],
-    hi: &'a [VolumeTrack],
-    transposed: bool,
+pub(crate) struct Robots<'a> {
+    /// The pair's rules, in the reference's order (`lo`'s volumes outer).
+    pub rules: &'a Rules,
+    /// The row robot's volume tracks.
+    pub lo: &'a [VolumeTrack],
+    /// The column robot's volume tracks.
+    pub hi: &'a [VolumeTrack],
+    /// Whether `lo` is swept against fixed samples of `hi` (otherwise `hi` is swept).
+    pub transposed: bool,
 }
 
-impl Pair<'_> {
+impl Robots<'_> {
     /// One row's clearances over the swept blocks `blocks`, into `out`.
     #[inline(always)]
     fn row<L: Lanes>(
@@ -177,13 +166,14 @@ struct Fused<'a> {
 }
 
 impl<'a> Fused<'a> {
-    /// The fused form of these rules, when each robot has exactly one capsule and one sphere.
-    fn of(
-        rules: &Rules,
-        lo: &'a [VolumeTrack],
-        hi: &'a [VolumeTrack],
-        transposed: bool,
-    ) -> Option<Self> {
+    /// The fused form of these robots' rules, when each has exactly one capsule and one sphere.
+    fn of(robots: Robots<'a>) -> Option<Self> {
+        let Robots {
+            rules,
+            lo,
+            hi,
+            transposed,
+        } = robots;
         let (lc, ls) = capsule_and_sphere(lo)?;
         let (hc, hs) = capsule_and_sphere(hi)?;
         let threshold = |va: usize, vb: usize| {
@@ -445,7 +435,6 @@ fn block_point<L: Lanes>(l: L, q: &PointBlock) -> [L::V; 3] {
 mod tests {
     use super::*;
     use crate::collision::Tracks;
-    use crate::motion::Motion;
     use crate::scenario::Scenario;
     use crate::scenario::builtin::default_scenario;
     use crate::simd::{Isa, dispatch_on};
@@ -456,11 +445,7 @@ mod tests {
         s.samples = t;
         s.max_delay = 3 * t;
         for robot in &mut s.robots {
-            robot.motion = Motion::Cubic {
-                from_deg: robot.motion.start_deg(),
-                to_deg: robot.motion.end_deg(),
-                samples: t,
-            };
+            robot.motion = robot.motion.rest_to_rest_over(t);
         }
         Ok(s)
     }
@@ -483,13 +468,15 @@ mod tests {
         };
         let mut out = vec![0.0; fixed.len() * width];
         let op = DenseRows {
-            rules: &rules,
-            lo: &lo.volumes,
-            hi: &hi.volumes,
+            robots: Robots {
+                rules: &rules,
+                lo: &lo.volumes,
+                hi: &hi.volumes,
+                transposed,
+            },
             fixed,
             first,
             width,
-            transposed,
             fuse,
             out: &mut out,
         };

@@ -409,6 +409,13 @@ impl Tracks {
         self.data.volumes_at(r, s)
     }
 
+    /// The clearance of robot `ra` at local sample `sa` against `rb` at `sb`: the minimum over
+    /// their volume pairs of distance − threshold, mm, as the reference measures it.
+    #[must_use]
+    pub fn cell_clearance(&self, ra: usize, sa: usize, rb: usize, sb: usize) -> f64 {
+        self.data.cell_clearance(ra, sa, rb, sb)
+    }
+
     /// Every volume pair between robots `ra` and `rb` at their local samples `sa`, `sb`.
     pub fn pairs_between(
         &self,

@@ -186,19 +186,8 @@ impl MapCore {
             hb,
             rules: data.rules(lo, hi),
         };
-        let (decided, mut stats) = builder.run();
-        stats.cells = rows * cols;
-        let summary = Summary::new(&decided, rows, cols);
-        Self {
-            lo,
-            hi,
-            rows,
-            cols,
-            decided,
-            summary,
-            stats,
-            tiles: OnceLock::new(),
-        }
+        let (decided, stats) = builder.run();
+        Self::assemble(lo, hi, rows, cols, decided, stats)
     }
 
     fn empty(lo: usize, hi: usize, rows: usize, cols: usize) -> Self {
@@ -211,6 +200,19 @@ impl MapCore {
             lower: f64::INFINITY,
             upper: f64::INFINITY,
         }];
+        Self::assemble(lo, hi, rows, cols, decided, MapStats::default())
+    }
+
+    /// The map from its decided rectangles: the summaries, and the cell count in the stats.
+    fn assemble(
+        lo: usize,
+        hi: usize,
+        rows: usize,
+        cols: usize,
+        decided: Vec<Decided>,
+        mut stats: MapStats,
+    ) -> Self {
+        stats.cells = rows * cols;
         let summary = Summary::new(&decided, rows, cols);
         Self {
             lo,
@@ -219,10 +221,7 @@ impl MapCore {
             cols,
             decided,
             summary,
-            stats: MapStats {
-                cells: rows * cols,
-                ..MapStats::default()
-            },
+            stats,
             tiles: OnceLock::new(),
         }
     }

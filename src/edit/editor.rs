@@ -419,13 +419,10 @@ impl Editor {
                 "polynomial" => {
                     let coefficients = match &motion {
                         Motion::Polynomial { coefficients, .. } => *coefficients,
-                        other => Motion::Cubic {
-                            from_deg: other.start_deg(),
-                            to_deg: other.end_deg(),
-                            samples: other.duration().max(1),
-                        }
-                        .coefficients()
-                        .unwrap_or([[0.0; 4]; JOINTS]),
+                        other => other
+                            .rest_to_rest_over(other.duration().max(1))
+                            .coefficients()
+                            .unwrap_or([[0.0; 4]; JOINTS]),
                     };
                     let mut rows = Array::new();
                     for c in coefficients {

@@ -12,7 +12,7 @@
 
 use super::Segment;
 use super::distance_segment_segment;
-use super::lanes::{SegL, dot3, seg_seg2, sub3};
+use super::lanes::{SegL, dot3, seg_seg_from_line, seg_seg_line, sub3};
 use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Lanes whose axes are closer to parallel than this (sin²θ) take the scalar query.
@@ -73,15 +73,13 @@ impl Op for Batch<'_> {
                 l.max(largest(l, p.start), largest(l, end(l, &p))),
                 l.max(largest(l, q.start), largest(l, end(l, &q))),
             );
-            let d2 = seg_seg2(l, &p, &q, k);
+            let line = seg_seg_line(l, &p, &q, k);
+            let d2 = seg_seg_from_line(l, &p, &q, &line);
             let in_range = l.or(
                 l.and(l.le(low, big), l.le(big, high)),
                 l.le(big, l.splat(0.0)),
             );
-            let sure = l.and(
-                l.and(in_range, well(l, &p, &q, k)),
-                l.lt(d2, l.splat(f64::INFINITY)),
-            );
+            let sure = l.and(l.and(in_range, line.well), l.lt(d2, l.splat(f64::INFINITY)));
             *out = l.to_array(l.sqrt(d2));
             let unsure = !l.bits(sure) & ((1 << LANES) - 1);
             if unsure != 0 {
@@ -194,13 +192,4 @@ fn end<L: Lanes>(l: L, s: &SegL<L>) -> [L::V; 3] {
 #[inline(always)]
 fn largest<L: Lanes>(l: L, v: [L::V; 3]) -> L::V {
     l.max(l.max(l.abs(v[0]), l.abs(v[1])), l.abs(v[2]))
-}
-
-/// Lanes whose axes are more than the threshold from parallel: `a·e − b² > K·a·e`, the same
-/// test the distance makes.
-#[inline(always)]
-fn well<L: Lanes>(l: L, p: &SegL<L>, q: &SegL<L>, k: L::V) -> L::M {
-    let b = dot3(l, p.dir, q.dir);
-    let ae = l.mul(p.len2, q.len2);
-    l.gt(l.neg_mul_add(b, b, ae), l.mul(ae, k))
 }

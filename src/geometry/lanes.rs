@@ -61,6 +61,9 @@ pub(crate) struct Line<L: Lanes> {
     f: L::V,
     /// The clamped stationary `s*`, or 0.
     s: L::V,
+    /// Lanes whose axes are more than the threshold from parallel (neither of zero length),
+    /// where `s*` was used.
+    pub well: L::M,
 }
 
 /// The stationary point's `s*` and the dot products the rest needs.
@@ -78,15 +81,23 @@ pub(crate) fn seg_seg_line<L: Lanes>(l: L, p: &SegL<L>, q: &SegL<L>, k: L::V) ->
     let denom = l.neg_mul_add(b, b, ae);
     // s* = (b·f − c·e)/denom, clamped; 0 where the axes are (nearly) parallel or a point.
     let s_line = l.clamp_unit(l.div(l.mul_sub(b, f, l.mul(c, e)), denom));
-    let s = l.select(l.gt(denom, l.mul(ae, k)), s_line, l.splat(0.0));
-    Line { r, b, c, f, s }
+    let well = l.gt(denom, l.mul(ae, k));
+    let s = l.select(well, s_line, l.splat(0.0));
+    Line {
+        r,
+        b,
+        c,
+        f,
+        s,
+        well,
+    }
 }
 
 /// The second half of [`seg_seg2`]: the best `t` for `s*`, the best `s` for that `t`, and the
 /// squared length of the gap between them.
 #[inline(always)]
 pub(crate) fn seg_seg_from_line<L: Lanes>(l: L, p: &SegL<L>, q: &SegL<L>, line: &Line<L>) -> L::V {
-    let Line { r, b, c, f, s } = *line;
+    let Line { r, b, c, f, s, .. } = *line;
     let (d1, d2) = (p.dir, q.dir);
     let t = l.clamp_unit(l.mul(l.mul_add(b, s, f), q.inv_len2));
     let s = l.clamp_unit(l.mul(l.mul_sub(b, t, c), p.inv_len2));

@@ -11,7 +11,6 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::widgets::{Block, Paragraph, Widget};
 
-use crate::collision::Tracks;
 use crate::tui::app::App;
 
 /// The robots the map shows: (A, not delayed; B, delayed).
@@ -20,14 +19,6 @@ pub fn map_robots(app: &App) -> (usize, usize) {
     let b = app.scenario.delayed_robot;
     let a = if b == 0 { 1 } else { 0 };
     (a, b)
-}
-
-/// Minimum clearance over the volume pairs of A at `i` and B at `j`, mm.
-fn clearance(tracks: &Tracks, a: usize, i: usize, b: usize, j: usize) -> f64 {
-    tracks
-        .pairs_between(a, i, b, j)
-        .map(|p| p.clearance_mm())
-        .fold(f64::INFINITY, f64::min)
 }
 
 /// Heat colour: red for collision, then dark to bright teal with clearance.
@@ -74,7 +65,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     for (py, row) in grid.chunks_mut(cols).enumerate() {
         let j = sample_of(pixel_rows - 1 - py, pixel_rows, tb);
         for (px, cell) in row.iter_mut().enumerate() {
-            *cell = clearance(tracks, a, sample_of(px, cols, ta), b, j);
+            *cell = tracks.cell_clearance(a, sample_of(px, cols, ta), b, j);
         }
     }
     let top = grid
