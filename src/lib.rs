@@ -8,6 +8,7 @@
 //! - [`scenario`]: scenario files, validated.
 //! - [`geometry`]: segments, capsules, spheres and exact distances.
 //! - [`collision`]: volumes of every robot at every sample, and pair tests.
+//! - [`delays`]: per-robot start delays, local samples and the horizon.
 //! - [`collision_map`]: the clearance of every (sample of A, sample of B) cell; answers every delay.
 //! - [`search`]: blind, heuristic and exact start-delay searches.
 //! - [`plan`]: everything the searches say about one scenario.
@@ -28,6 +29,7 @@ pub mod certify;
 pub mod cli;
 pub mod collision;
 pub mod collision_map;
+pub mod delays;
 pub mod edit;
 pub mod error;
 pub mod geometry;
