@@ -151,6 +151,7 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
+use workcell::analysis::Analysis;
 use workcell::collision::Tracks;
 use workcell::collision_map::CollisionMap;
 use workcell::geometry::{
@@ -158,7 +159,6 @@ use workcell::geometry::{
     distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
 };
 use workcell::model::builtin::builtin_model;
-use workcell::plan::Plan;
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
 use workcell::search::{DelayProblem, blind_search, exact_search, reference};
@@ -169,6 +169,9 @@ use workcell::tui::app::Planned;
 use workcell::tui::text_render::render_buffer;
 
 use segment_pairs::{PAIRS, Pair, segment_pairs};
+
+/// Simulation 1 delays robot 2.
+const SIM1_DELAYED: usize = 1;
 
 /// The capsule radius used wherever a pair becomes capsules (the PUMA560 forearm's), mm.
 const RADIUS_MM: f64 = 134.87;
@@ -373,7 +376,7 @@ fn delay_check(c: &mut Criterion) {
         let tracks = Tracks::new(&scenario);
         let problem = DelayProblem {
             tracks: &tracks,
-            delayed_robot: scenario.delayed_robot,
+            delayed_robot: SIM1_DELAYED,
         };
         let free = blind_search(&problem, scenario.max_delay)
             .delay
@@ -485,7 +488,7 @@ fn exact(c: &mut Criterion) {
                 |fresh| {
                     let problem = DelayProblem {
                         tracks: &fresh,
-                        delayed_robot: scenario.delayed_robot,
+                        delayed_robot: SIM1_DELAYED,
                     };
                     exact_search(&problem, black_box(max))
                 },
@@ -495,7 +498,7 @@ fn exact(c: &mut Criterion) {
         if t == 50 {
             let problem = DelayProblem {
                 tracks: &tracks,
-                delayed_robot: scenario.delayed_robot,
+                delayed_robot: SIM1_DELAYED,
             };
             group.bench_with_input(BenchmarkId::new("reference", t), &(3 * t), |b, &max| {
                 b.iter(|| reference::exact_search(black_box(&problem), black_box(max)));
@@ -513,7 +516,7 @@ fn plan(c: &mut Criterion) {
             group.sample_size(20);
         }
         group.bench_with_input(BenchmarkId::new("plan_new", t), &scenario, |b, s| {
-            b.iter(|| Plan::new(black_box(s)));
+            b.iter(|| Analysis::new(black_box(s)));
         });
     }
     group.finish();
@@ -527,7 +530,7 @@ fn sweep_group(c: &mut Criterion) {
     group.bench_with_input(
         BenchmarkId::new("base_distance", points.len()),
         &points,
-        |b, points| b.iter(|| sweep(black_box(&scenario), black_box(points))),
+        |b, points| b.iter(|| sweep(black_box(&scenario), SIM1_DELAYED, black_box(points))),
     );
     group.finish();
 }

@@ -64,6 +64,7 @@
 //! interval; if it only has no collision at the samples themselves it is **clear at samples**.
 
 use crate::collision::{PairDistance, Tracks, VolumeId};
+use crate::delays::Delays;
 use crate::geometry::Volume;
 use crate::model::{JOINTS, RobotModel};
 use crate::motion::to_f64;
@@ -86,39 +87,6 @@ pub struct Certification {
     pub min_clearance_at_samples_mm: f64,
     /// Per robot, the farthest any point of its volumes' cores can move in one sample, mm.
     pub max_step_mm: Vec<f64>,
-}
-
-impl Certification {
-    /// One sentence for the user: which verdict holds, and where it is tightest.
-    #[must_use]
-    pub fn describe(&self, scenario: &Scenario) -> String {
-        let place = self.worst.map_or_else(String::new, |(k, a, b)| {
-            format!(
-                " between samples {k} and {} ({} vs {})",
-                k + 1,
-                volume_name(scenario, a),
-                volume_name(scenario, b)
-            )
-        });
-        if self.certified_clear {
-            format!(
-                "certified clear: no collision at any instant; the clearance bound is tightest \
-                 at {:.1} mm{place}",
-                self.worst_bound_mm
-            )
-        } else if self.clear_at_samples {
-            format!(
-                "clear at samples only: the bound on the clearance drops to {:.1} mm{place}, \
-                 so a collision between samples is not ruled out",
-                self.worst_bound_mm
-            )
-        } else {
-            format!(
-                "collides at samples (clearance {:.1} mm)",
-                self.min_clearance_at_samples_mm
-            )
-        }
-    }
 }
 
 /// The clearance bound for one volume pair over one sampling interval `[k, k + 1]`.
@@ -272,48 +240,263 @@ pub fn interval_bounds(
 }
 
 /// Certifies the plan with `delays` (indexed by robot) clear between samples, or not.
+///
+/// `tracks` must belong to `scenario`. The same verdict and numbers as the reference functions
+/// [`interval_bounds`] and [`step_bounds`], bit for bit, from a [`Certifier`]; prefer one
+/// [`Certifier`] when certifying many delays of one scenario.
 #[must_use]
 pub fn certify(scenario: &Scenario, tracks: &Tracks, delays: &[usize]) -> Certification {
-    let horizon = tracks_horizon(tracks, delays);
-    let mut min_at_samples = f64::INFINITY;
-    let mut worst_sample: Option<(usize, VolumeId, VolumeId)> = None;
-    for k in 0..=horizon {
-        for p in sample_pairs(tracks, delays, k) {
-            if p.clearance_mm() < min_at_samples {
-                min_at_samples = p.clearance_mm();
-                worst_sample = Some((k, p.a, p.b));
+    Certifier::new(scenario, tracks).certify(&Delays::from(delays))
+}
+
+/// Certification of one scenario's plans, with each robot's step bounds computed once.
+///
+/// Per robot and local interval `[s, s + 1]`, how far each volume's core can move
+/// (module docs); per plan, one pass over the global samples where anything moves, reusing
+/// each sample's clearances for the next interval and allocating nothing per sample.
+#[derive(Debug, Clone)]
+pub struct Certifier<'a> {
+    tracks: &'a Tracks,
+    margin_mm: f64,
+    /// `steps[r][s * volumes_r + v]`, mm.
+    steps: Vec<Vec<f64>>,
+    /// Volumes per robot.
+    volumes: Vec<usize>,
+}
+
+impl<'a> Certifier<'a> {
+    /// Step bounds for every robot of `scenario` (whose tracks `tracks` are).
+    #[must_use]
+    pub fn new(scenario: &Scenario, tracks: &'a Tracks) -> Self {
+        let mut steps = Vec::with_capacity(scenario.robots.len());
+        let mut volumes = Vec::with_capacity(scenario.robots.len());
+        for robot in &scenario.robots {
+            let levers = lever_arms(&robot.model);
+            let speeds = robot.motion.speed_bounds_deg();
+            let mut per = Vec::with_capacity(speeds.len() * levers.len());
+            for speed in &speeds {
+                // The same operations, in the same order, as `step_bounds`.
+                let omega: [f64; JOINTS] = std::array::from_fn(|j| speed[j].to_radians());
+                per.extend(
+                    levers
+                        .iter()
+                        .map(|l| l.iter().zip(&omega).map(|(l, w)| l * w).sum::<f64>()),
+                );
+            }
+            volumes.push(levers.len());
+            steps.push(per);
+        }
+        Self {
+            tracks,
+            margin_mm: scenario.margin_mm,
+            steps,
+            volumes,
+        }
+    }
+
+    /// How far volume `v` of robot `r` can move in global interval `[k, k + 1]` under `delays`.
+    fn step(&self, delays: &Delays, r: usize, v: usize, k: usize) -> f64 {
+        let d = delays.of(r);
+        if k < d {
+            return 0.0;
+        }
+        let s = k - d;
+        let n = self.volumes.get(r).copied().unwrap_or(0);
+        if s >= self.tracks.duration(r) {
+            return 0.0;
+        }
+        self.steps
+            .get(r)
+            .and_then(|x| x.get(s * n + v))
+            .copied()
+            .unwrap_or(0.0)
+    }
+
+    /// The full verdict on `delays`.
+    #[must_use]
+    pub fn certify(&self, delays: &Delays) -> Certification {
+        let mut out = Scan::default();
+        self.scan(delays, &mut out, false);
+        out.finish(self, delays)
+    }
+
+    /// Only whether `delays` is certified clear, stopping at the first interval that is not.
+    #[must_use]
+    pub fn certified_clear(&self, delays: &Delays) -> bool {
+        let mut out = Scan::default();
+        self.scan(delays, &mut out, true)
+    }
+
+    /// Walks every volume pair over every interval; returns whether every bound is above zero
+    /// and every sample clear (with `stop_early`, as soon as one is not).
+    fn scan(&self, delays: &Delays, out: &mut Scan, stop_early: bool) -> bool {
+        let tracks = self.tracks;
+        let n = tracks.robots();
+        let horizon = tracks.horizon(delays.as_slice());
+        let margin = self.margin_mm;
+        let mut ok = true;
+        for ra in 0..n {
+            for rb in ra + 1..n {
+                let (ta, tb) = (tracks.duration(ra), tracks.duration(rb));
+                let volumes_a = self.volumes.get(ra).copied().unwrap_or(0);
+                let volumes_b = self.volumes.get(rb).copied().unwrap_or(0);
+                for va in 0..volumes_a {
+                    for vb in 0..volumes_b {
+                        let clearance = |k: usize| {
+                            let sa = delays.local_sample(ra, k, ta);
+                            let sb = delays.local_sample(rb, k, tb);
+                            match (
+                                tracks.volumes_at(ra, sa).get(va),
+                                tracks.volumes_at(rb, sb).get(vb),
+                            ) {
+                                (Some(a), Some(b)) => {
+                                    let p = PairDistance::measure(
+                                        VolumeId {
+                                            robot: ra,
+                                            volume: va,
+                                        },
+                                        a,
+                                        VolumeId {
+                                            robot: rb,
+                                            volume: vb,
+                                        },
+                                        b,
+                                        margin,
+                                    );
+                                    (p.clearance_mm(), p.collided())
+                                }
+                                _ => (f64::NAN, true),
+                            }
+                        };
+                        let ids = (
+                            VolumeId {
+                                robot: ra,
+                                volume: va,
+                            },
+                            VolumeId {
+                                robot: rb,
+                                volume: vb,
+                            },
+                        );
+                        let (mut c0, hit0) = clearance(0);
+                        ok &= out.sample(0, ids, c0, hit0);
+                        if stop_early && !ok {
+                            return false;
+                        }
+                        for k in 0..horizon {
+                            let (c1, hit1) = clearance(k + 1);
+                            ok &= out.sample(k + 1, ids, c1, hit1);
+                            let step = self.step(delays, ra, va, k) + self.step(delays, rb, vb, k);
+                            let bound = interval_min_bound(c0, c1, step);
+                            ok &= out.interval(k, ids, bound);
+                            if stop_early && !ok {
+                                return false;
+                            }
+                            c0 = c1;
+                        }
+                    }
+                }
             }
         }
+        ok
     }
-    let clear_at_samples = (0..=horizon).all(|k| {
-        sample_pairs(tracks, delays, k)
-            .iter()
-            .all(|p| !p.collided())
-    });
-    let mut worst_bound_mm = f64::INFINITY;
-    let mut worst = None;
-    for b in interval_bounds(scenario, tracks, delays) {
-        if b.bound_mm < worst_bound_mm || worst.is_none() {
-            worst_bound_mm = b.bound_mm;
-            worst = Some((b.k, b.a, b.b));
+}
+
+/// What a scan has seen so far.
+///
+/// The scan runs pair by pair, the reference sample by sample; ties are broken by the key
+/// `(k, robot a, robot b, volume a, volume b)`, which is the reference's visiting order, so both
+/// keep the same first of equal minima.
+#[derive(Debug)]
+struct Scan {
+    clear_at_samples: bool,
+    min_at_samples: (f64, Option<Key>),
+    worst: Option<(f64, Key)>,
+}
+
+/// A volume pair at a global sample, in the reference's visiting order.
+type Key = (usize, usize, usize, usize, usize);
+
+fn key(k: usize, a: VolumeId, b: VolumeId) -> Key {
+    (k, a.robot, b.robot, a.volume, b.volume)
+}
+
+impl Default for Scan {
+    fn default() -> Self {
+        Self {
+            clear_at_samples: true,
+            min_at_samples: (f64::INFINITY, None),
+            worst: None,
         }
     }
-    if horizon == 0 {
-        // A plan without motion has only its one sample to judge.
-        worst_bound_mm = min_at_samples;
-        worst = worst_sample;
+}
+
+impl Scan {
+    /// Records a sample's clearance; whether it is clear.
+    fn sample(&mut self, k: usize, (a, b): (VolumeId, VolumeId), c: f64, hit: bool) -> bool {
+        self.clear_at_samples &= !hit;
+        let here = key(k, a, b);
+        let (m, at) = self.min_at_samples;
+        if c < m || (c == m && at.is_some_and(|at| here < at)) {
+            self.min_at_samples = (c, Some(here));
+        }
+        !hit
     }
-    let max_step_mm = step_bounds(scenario, delays)
-        .iter()
-        .map(|per_k| per_k.iter().flatten().copied().fold(0.0, f64::max))
-        .collect();
-    Certification {
-        certified_clear: clear_at_samples && worst_bound_mm > 0.0,
-        clear_at_samples,
-        worst_bound_mm,
-        worst,
-        min_clearance_at_samples_mm: min_at_samples,
-        max_step_mm,
+
+    /// Records an interval's bound; whether it is above zero.
+    fn interval(&mut self, k: usize, (a, b): (VolumeId, VolumeId), bound: f64) -> bool {
+        let here = key(k, a, b);
+        let better = match self.worst {
+            None => true,
+            Some((w, at)) => bound < w || (bound == w && here < at),
+        };
+        if better {
+            self.worst = Some((bound, here));
+        }
+        bound > 0.0
+    }
+
+    fn finish(self, certifier: &Certifier<'_>, delays: &Delays) -> Certification {
+        let tracks = certifier.tracks;
+        let horizon = tracks.horizon(delays.as_slice());
+        let at = |(k, ra, rb, va, vb): Key| {
+            (
+                k,
+                VolumeId {
+                    robot: ra,
+                    volume: va,
+                },
+                VolumeId {
+                    robot: rb,
+                    volume: vb,
+                },
+            )
+        };
+        let (min_at_samples, min_key) = self.min_at_samples;
+        let (mut worst_bound_mm, mut worst) = self
+            .worst
+            .map_or((f64::INFINITY, None), |(b, k)| (b, Some(at(k))));
+        if horizon == 0 {
+            // A plan without motion has only its one sample to judge.
+            worst_bound_mm = min_at_samples;
+            worst = min_key.map(at);
+        }
+        let max_step_mm = (0..tracks.robots())
+            .map(|r| {
+                certifier
+                    .steps
+                    .get(r)
+                    .map_or(0.0, |s| s.iter().copied().fold(0.0, f64::max))
+            })
+            .collect();
+        Certification {
+            certified_clear: self.clear_at_samples && worst_bound_mm > 0.0,
+            clear_at_samples: self.clear_at_samples,
+            worst_bound_mm,
+            worst,
+            min_clearance_at_samples_mm: min_at_samples,
+            max_step_mm,
+        }
     }
 }
 
@@ -412,21 +595,6 @@ fn sample_pairs(tracks: &Tracks, delays: &[usize], k: usize) -> Vec<PairDistance
         }
     }
     out
-}
-
-/// "robot 1 links 3-4".
-fn volume_name(scenario: &Scenario, id: VolumeId) -> String {
-    scenario.robots.get(id.robot).map_or_else(
-        || format!("robot {} volume {}", id.robot + 1, id.volume + 1),
-        |r| {
-            let v = r
-                .model
-                .volumes
-                .get(id.volume)
-                .map_or_else(|| format!("volume {}", id.volume + 1), |v| v.name.clone());
-            format!("{} {v}", r.name)
-        },
-    )
 }
 
 #[cfg(test)]

@@ -18,6 +18,7 @@ use std::process::ExitCode;
 
 use clap::Parser as _;
 
+use crate::analysis::Analysis;
 use crate::error::InputError;
 use crate::scenario::Scenario;
 use crate::scenario::builtin::default_scenario;
@@ -64,17 +65,22 @@ pub fn load_scenario(file: Option<&Path>) -> Result<Scenario, InputError> {
     }
 }
 
-/// Applies the flags, then lets the planner pick the waiting robot where the file leaves it open.
+/// Applies the flags to the scenario.
 ///
 /// # Errors
 /// Bad flag values.
 pub fn prepare(scenario: Scenario, overrides: &Overrides) -> Result<Scenario, CliError> {
-    let mut scenario = overrides.apply(scenario)?;
-    if scenario.choose_waiting_robot {
-        let tracks = crate::collision::Tracks::new(&scenario);
-        crate::wait::choose_waiting_robot(&mut scenario, &tracks);
-    }
-    Ok(scenario)
+    overrides.apply(scenario)
+}
+
+/// The delayed robot (0-based): the scenario's, or the analysis's choice where it leaves it
+/// open.
+#[must_use]
+pub fn delayed_robot(scenario: &Scenario) -> usize {
+    scenario
+        .delayed_robot
+        .fixed()
+        .unwrap_or_else(|| Analysis::new(scenario).delayed_robot())
 }
 
 /// Parses the process arguments and runs the command.
@@ -135,7 +141,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             json,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            report::plan(&scenario, json)
+            report::plan(&Analysis::new(&scenario), json)
         }
         Some(Command::Distances {
             file,
@@ -145,7 +151,8 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             csv,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            report::distances(&scenario, delay, report::Format::pick(json, csv))
+            let robot = delayed_robot(&scenario);
+            report::distances(&scenario, robot, delay, report::Format::pick(json, csv))
         }
         Some(Command::Sweep {
             file,
@@ -160,14 +167,21 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             csv,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
+            let robot = delayed_robot(&scenario);
             match (margin_from, margin_to, margin_step) {
                 (Some(m0), Some(m1), Some(dm)) => report::sweep_with_margin(
                     &scenario,
+                    robot,
                     (from, to, step),
                     (m0, m1, dm),
                     report::Format::pick(json, true),
                 )?,
-                _ => report::sweep(&scenario, from, to, step, report::Format::pick(json, csv))?,
+                _ => report::sweep(
+                    &scenario,
+                    robot,
+                    (from, to, step),
+                    report::Format::pick(json, csv),
+                )?,
             }
         }
         Some(Command::New { file }) => new_scenario(&file)?,
@@ -183,8 +197,10 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             pgm,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
+            let robot = delayed_robot(&scenario);
             let bytes = map::map(
                 &scenario,
+                robot,
                 robots.as_deref(),
                 map::MapFormat::pick(json, pgm),
             )?;
@@ -199,7 +215,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             json,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            report::programme(&scenario, delay, json)
+            report::programme(&Analysis::new(&scenario), delay, json)
         }
     };
     out.write_all(text.as_bytes())?;

@@ -10,11 +10,13 @@
 //! - [`collision`]: volumes of every robot at every sample, and pair tests.
 //! - [`delays`]: per-robot start delays, local samples and the horizon.
 //! - [`collision_map`]: the clearance of every (sample of A, sample of B) cell; answers every delay.
-//! - [`search`]: blind, heuristic and exact start-delay searches.
-//! - [`plan`]: everything the searches say about one scenario.
-//! - [`schedule`]: prioritized start delays for three or more robots, over every priority order.
+//! - [`search`]: blind, heuristic and exact start-delay searches, the waiting robot, and the
+//!   prioritized schedule of three or more robots.
+//! - [`analysis`]: everything one scenario's check produces, made in one place: the searches,
+//!   the waiting robot, the N-robot schedule, certification.
 //! - [`certify`]: safety between samples: bounds on motion within a sampling period.
-//! - [`wait`]: which robot should wait, when the scenario leaves it open.
+//! - [`substeps`]: the tracks at a finer time step, for checks between samples.
+//! - [`text`]: every typed result turned into words, in one place.
 //! - [`programme`]: the rewritten schedule (the paper's Table 4).
 //! - [`sweep`]: delay against base distance (the paper's Fig. 4.3).
 //! - [`projection`]: cameras, and wireframe solids to 2-D strokes with hidden-line removal.
@@ -25,6 +27,7 @@
 //! - [`cli`]: the command-line front end.
 //! - [`tui`]: the terminal simulator (the only module that names ratatui or crossterm).
 
+pub mod analysis;
 pub mod certify;
 pub mod cli;
 pub mod collision;
@@ -35,14 +38,13 @@ pub mod error;
 pub mod geometry;
 pub mod model;
 pub mod motion;
-pub mod plan;
 pub mod programme;
 pub mod projection;
 pub mod scenario;
 pub mod scene;
-pub mod schedule;
 pub mod search;
 pub mod simd;
+pub mod substeps;
 pub mod sweep;
+pub mod text;
 pub mod tui;
-pub mod wait;

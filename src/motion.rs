@@ -117,25 +117,37 @@ impl Motion {
             return 0.0;
         }
         match self {
-            Self::Cubic { .. } | Self::Polynomial { .. } => {
-                let Some(c) = self.coefficients().and_then(|c| c.get(joint).copied()) else {
-                    return 0.0;
-                };
-                let speed = |t: f64| (c[1] + t * (2.0 * c[2] + t * 3.0 * c[3])).abs();
-                let (lo, hi) = (to_f64(s), to_f64(s + 1));
-                let mut best = speed(lo).max(speed(hi));
-                if c[3] != 0.0 {
-                    let vertex = -c[2] / (3.0 * c[3]);
-                    if vertex > lo && vertex < hi {
-                        best = best.max(speed(vertex));
-                    }
-                }
-                best
-            }
+            Self::Cubic { .. } | Self::Polynomial { .. } => self
+                .coefficients()
+                .and_then(|c| c.get(joint).copied())
+                .map_or(0.0, |c| cubic_max_speed(&c, s)),
             Self::Samples { rows, .. } => match (rows.get(s), rows.get(s + 1)) {
                 (Some(a), Some(b)) => (b[joint] - a[joint]).abs(),
                 _ => 0.0,
             },
+        }
+    }
+
+    /// [`Self::max_speed_deg`] of every joint over every local interval `[s, s + 1]`,
+    /// `s = 0..T`, computed once (the same values bit for bit).
+    #[must_use]
+    pub fn speed_bounds_deg(&self) -> Vec<PoseDeg> {
+        let intervals = 0..self.duration();
+        match self {
+            Self::Cubic { .. } | Self::Polynomial { .. } => {
+                let Some(c) = self.coefficients() else {
+                    return intervals.map(|_| [0.0; JOINTS]).collect();
+                };
+                intervals
+                    .map(|s| std::array::from_fn(|j| cubic_max_speed(&c[j], s)))
+                    .collect()
+            }
+            Self::Samples { rows, .. } => intervals
+                .map(|s| match (rows.get(s), rows.get(s + 1)) {
+                    (Some(a), Some(b)) => std::array::from_fn(|j| (b[j] - a[j]).abs()),
+                    _ => [0.0; JOINTS],
+                })
+                .collect(),
         }
     }
 
@@ -199,6 +211,21 @@ impl Motion {
             Self::Samples { .. } => None,
         }
     }
+}
+
+/// The largest |dθ/dt| of `c0 + c1·t + c2·t² + c3·t³` over `[s, s + 1]`: the derivative is a
+/// quadratic, so at an end or at its vertex `t = −c2/(3c3)`.
+fn cubic_max_speed(c: &[f64; 4], s: usize) -> f64 {
+    let speed = |t: f64| (c[1] + t * (2.0 * c[2] + t * 3.0 * c[3])).abs();
+    let (lo, hi) = (to_f64(s), to_f64(s + 1));
+    let mut best = speed(lo).max(speed(hi));
+    if c[3] != 0.0 {
+        let vertex = -c[2] / (3.0 * c[3]);
+        if vertex > lo && vertex < hi {
+            best = best.max(speed(vertex));
+        }
+    }
+    best
 }
 
 /// Sample counts are far below 2^52, so the conversion is exact.

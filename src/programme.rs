@@ -7,6 +7,7 @@ use std::fmt::Write as _;
 
 use crate::motion::Motion;
 use crate::scenario::Scenario;
+use crate::text::format_number;
 
 /// One robot's line in the rewritten schedule.
 #[derive(Debug, Clone, PartialEq)]
@@ -41,34 +42,6 @@ pub fn schedule(scenario: &Scenario, delays: &[usize]) -> Vec<ScheduledRobot> {
             }
         })
         .collect()
-}
-
-/// Formats a coefficient compactly: at most 9 decimals, trailing zeros trimmed.
-#[must_use]
-pub fn format_number(x: f64) -> String {
-    let s = format!("{x:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
-
-/// Closed intervals as text, `2, 5..9` style, with `range` between the ends (`..` or `..=`).
-#[must_use]
-pub fn format_intervals(intervals: &[(usize, usize)], range: &str) -> String {
-    let parts: Vec<String> = intervals
-        .iter()
-        .map(|&(a, b)| {
-            if a == b {
-                a.to_string()
-            } else {
-                format!("{a}{range}{b}")
-            }
-        })
-        .collect();
-    parts.join(", ")
 }
 
 /// `c3(t−d)³ + c2(t−d)² + c1(t−d) + c0` in the paper's style, zero terms left out.

@@ -62,6 +62,44 @@ pub struct RangeWarning {
     pub value_deg: f64,
     /// The joint's range, degrees.
     pub range_deg: [f64; 2],
+    /// The farthest the joint goes outside its range over the whole motion, degrees.
+    pub worst_excess_deg: f64,
+    /// The local sample of that farthest value.
+    pub worst_sample: usize,
+}
+
+/// Beyond this excess over a joint's range (one full turn) a motion has run away.
+pub const RUNAWAY_EXCESS_DEG: f64 = 360.0;
+
+impl RangeWarning {
+    /// Whether the joint leaves its range by more than a turn: a motion that has run away
+    /// (such as a cubic fitted over 50 samples evaluated over 5,000), not a small overshoot.
+    #[must_use]
+    pub fn runaway(&self) -> bool {
+        self.worst_excess_deg > RUNAWAY_EXCESS_DEG || self.worst_excess_deg.is_nan()
+    }
+}
+
+/// Which robot waits at its start.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum DelayedRobot {
+    /// The file left the choice to the planner (`delayed_robot` absent or `"auto"`): the
+    /// analysis picks the robot with the shorter wait ([`crate::search::waiting_robot`]). The
+    /// choice is the analysis's, never written back here.
+    Auto,
+    /// This robot (0-based), as the file, a flag or the user chose.
+    Fixed(usize),
+}
+
+impl DelayedRobot {
+    /// The robot, when one was chosen.
+    #[must_use]
+    pub fn fixed(self) -> Option<usize> {
+        match self {
+            Self::Auto => None,
+            Self::Fixed(r) => Some(r),
+        }
+    }
 }
 
 /// A validated scenario.
@@ -73,11 +111,8 @@ pub struct Scenario {
     pub samples: usize,
     /// Margin added to the radii, mm (the paper's Margin).
     pub margin_mm: f64,
-    /// 0-based index of the robot whose start is delayed.
-    pub delayed_robot: usize,
-    /// The file left the choice to the planner (`delayed_robot` absent or `"auto"`): the robot
-    /// whose minimal delay is smaller waits (see [`crate::wait::choose_waiting_robot`]).
-    pub choose_waiting_robot: bool,
+    /// The robot whose start is delayed, or the planner's choice.
+    pub delayed_robot: DelayedRobot,
     /// Extra evenly spaced instants checked inside each sampling period (0: samples only).
     pub substeps: usize,
     /// Largest delay the searches try, in samples.
@@ -103,17 +138,45 @@ impl Scenario {
     pub fn range_warnings(&self) -> Vec<RangeWarning> {
         let mut out = Vec::new();
         for (r, robot) in self.robots.iter().enumerate() {
+            let mut first: Vec<Option<(usize, f64)>> = vec![None; robot.model.joints.len()];
+            let mut worst: Vec<(f64, usize)> = vec![(0.0, 0); robot.model.joints.len()];
+            for s in 0..=robot.motion.duration() {
+                let pose = robot.motion.pose_deg(s);
+                for (j, joint) in robot.model.joints.iter().enumerate() {
+                    let v = pose.get(j).copied().unwrap_or(0.0);
+                    if joint.in_range(v) {
+                        continue;
+                    }
+                    let [lo, hi] = joint.range_deg;
+                    // NaN counts as the worst excess of all.
+                    let excess = if v < lo { lo - v } else { v - hi };
+                    let excess = if excess.is_nan() {
+                        f64::INFINITY
+                    } else {
+                        excess
+                    };
+                    if let Some(slot) = first.get_mut(j) {
+                        slot.get_or_insert((s, v));
+                    }
+                    if let Some(w) = worst.get_mut(j)
+                        && excess > w.0
+                    {
+                        *w = (excess, s);
+                    }
+                }
+            }
             for (j, joint) in robot.model.joints.iter().enumerate() {
-                let hit = (0..=robot.motion.duration())
-                    .map(|s| (s, robot.motion.pose_deg(s)[j]))
-                    .find(|&(_, v)| !joint.in_range(v));
-                if let Some((sample, value_deg)) = hit {
+                if let (Some(Some((sample, value_deg))), Some(&(excess, at))) =
+                    (first.get(j), worst.get(j))
+                {
                     out.push(RangeWarning {
                         robot: r,
                         joint: j,
-                        sample,
-                        value_deg,
+                        sample: *sample,
+                        value_deg: *value_deg,
                         range_deg: joint.range_deg,
+                        worst_excess_deg: excess,
+                        worst_sample: at,
                     });
                 }
             }
@@ -137,24 +200,5 @@ impl Scenario {
             .map(|r| r.motion.duration())
             .max()
             .unwrap_or(0)
-    }
-}
-
-impl RangeWarning {
-    /// The warning as a sentence, with 1-based robot and joint numbers.
-    #[must_use]
-    pub fn describe(&self, scenario: &Scenario) -> String {
-        let name = scenario
-            .robots
-            .get(self.robot)
-            .map_or("?", |r| r.name.as_str());
-        format!(
-            "{name}: θ{} = {} at sample {} is outside its range {}..{}",
-            self.joint + 1,
-            crate::programme::format_number((self.value_deg * 100.0).round() / 100.0),
-            self.sample,
-            self.range_deg[0],
-            self.range_deg[1]
-        )
     }
 }

@@ -5,6 +5,11 @@
 //! - [`exact`]: every free delay in `0..=max_delay`, as intervals.
 //! - [`explain`]: why no delay works, in words.
 //! - [`reference`]: the same searches with the plain per-delay scalar check, for tests.
+//! - [`waiting_robot`]: which robot should wait, when the scenario leaves it open.
+//! - [`priority`]: prioritized start delays for three or more robots, over every order.
+//! - [`DelayFreedom`], [`PairFreedom`]: the one freedom predicate every search asks (at every
+//!   sample and, with substeps, between them), for one delayed robot or for a pair at any
+//!   two delays.
 //!
 //! The delayed robot waits at its start pose for `d` samples; the others start at 0 and hold
 //! their end poses once finished. A delay is *free* when no pair collides at any global sample.
@@ -19,18 +24,48 @@ pub mod blind;
 pub mod exact;
 pub mod explain;
 pub mod heuristic;
+pub mod priority;
 pub mod reference;
+pub mod waiting_robot;
 
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
+
+use serde::Serialize;
 
 use crate::collision::Tracks;
 use crate::collision::path::PairPath;
+use crate::collision_map::CollisionMap;
 use crate::collision_map::build::MapCore;
+use crate::substeps::Substeps;
 
 pub use blind::{BlindResult, blind_search};
 pub use exact::{ExactResult, exact_search};
 pub use explain::{NoDelayReason, explain_no_delay};
 pub use heuristic::{HeuristicResult, heuristic_search};
+
+/// Which of the paper's searches (or the exact one) produced a delay.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SearchKind {
+    /// The paper's halving search.
+    Heuristic,
+    /// The paper's blind search.
+    Blind,
+    /// Every delay checked.
+    Exact,
+}
+
+impl SearchKind {
+    /// Name for display.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Heuristic => "heuristic",
+            Self::Blind => "blind",
+            Self::Exact => "exact",
+        }
+    }
+}
 
 /// One robot's start delay, to be tested against the others at delay 0.
 #[derive(Debug, Clone, Copy)]
@@ -143,5 +178,146 @@ impl DelayProblem<'_> {
     #[must_use]
     pub fn is_free_reference(&self, d: usize) -> bool {
         !self.tracks.collides(&self.delays(d))
+    }
+}
+
+/// The one freedom predicate for delaying one robot against the others at delay 0: a delay
+/// is free when no pair collides at any global sample and, when the scenario asks for
+/// substeps, at none of the instants between samples either ([`Substeps`]). Every search, the
+/// choice of the waiting robot and the comparison with the other robots ask this, so they
+/// can never disagree.
+pub struct DelayFreedom {
+    coarse: Checker,
+    /// The same checks on the tracks sampled between samples, and samples per sample there.
+    fine: Option<(Checker, usize)>,
+}
+
+impl DelayFreedom {
+    /// The predicate for delaying `robot` (0-based).
+    #[must_use]
+    pub fn new(tracks: &Tracks, substeps: Option<&Substeps>, robot: usize) -> Self {
+        let coarse = DelayProblem {
+            tracks,
+            delayed_robot: robot,
+        }
+        .checker();
+        let fine = substeps.map(|s| {
+            let checker = DelayProblem {
+                tracks: &s.tracks,
+                delayed_robot: robot,
+            }
+            .checker();
+            (checker, s.parts)
+        });
+        Self { coarse, fine }
+    }
+
+    /// Whether delay `d` is free: O(1) per map.
+    #[must_use]
+    pub fn is_free(&self, d: usize) -> bool {
+        self.coarse.is_free(d)
+            && self
+                .fine
+                .as_ref()
+                .is_none_or(|(fine, parts)| fine.is_free(d.saturating_mul(*parts)))
+    }
+
+    /// Whether delay `d` is free at the samples themselves (substeps not asked).
+    #[must_use]
+    pub fn is_free_at_samples(&self, d: usize) -> bool {
+        self.coarse.is_free(d)
+    }
+
+    /// Every free delay in `0..=max_delay`, as closed ascending intervals.
+    #[must_use]
+    pub fn free_delays(&self, max_delay: usize) -> Vec<(usize, usize)> {
+        exact::intervals((0..=max_delay).map(|d| self.is_free(d)))
+    }
+}
+
+/// One ordered pair's collision map at the samples, and between them with substeps.
+type PairMaps = (CollisionMap, Option<CollisionMap>);
+
+/// The freedom of any two robots at any two delays, from their collision maps: a pair at
+/// delays `(d_a, d_b)` collides exactly when the later one delayed by `|d_b − d_a|` against
+/// the other at 0 does, since shifting both delays only adds samples where both hold their
+/// start poses (see [`priority`]). With substeps the pair must also be clear between samples.
+pub struct PairFreedom<'a> {
+    tracks: &'a Tracks,
+    substeps: Option<&'a Substeps>,
+    /// `maps[a * n + b]`: rows `a` (at 0), columns `b` (delayed); with the fine maps beside.
+    maps: Vec<OnceLock<Option<PairMaps>>>,
+}
+
+impl<'a> PairFreedom<'a> {
+    /// The freedom of every pair of `tracks`' robots (and between samples, with `substeps`).
+    #[must_use]
+    pub fn new(tracks: &'a Tracks, substeps: Option<&'a Substeps>) -> Self {
+        let n = tracks.robots();
+        Self {
+            tracks,
+            substeps,
+            maps: (0..n * n).map(|_| OnceLock::new()).collect(),
+        }
+    }
+
+    /// The tracks asked about.
+    #[must_use]
+    pub fn tracks(&self) -> &'a Tracks {
+        self.tracks
+    }
+
+    fn maps(&self, a: usize, b: usize) -> Option<&PairMaps> {
+        let n = self.tracks.robots();
+        self.maps
+            .get(a.checked_mul(n)?.checked_add(b)?)?
+            .get_or_init(|| {
+                let coarse = CollisionMap::new(self.tracks, a, b).ok()?;
+                let fine = match self.substeps {
+                    Some(s) => Some(CollisionMap::new(&s.tracks, a, b).ok()?),
+                    None => None,
+                };
+                Some((coarse, fine))
+            })
+            .as_ref()
+    }
+
+    /// The pair in the orientation where the later robot is delayed: (rows, columns, offset).
+    fn oriented(r: usize, dr: usize, s: usize, ds: usize) -> (usize, usize, usize) {
+        if ds >= dr {
+            (r, s, ds - dr)
+        } else {
+            (s, r, dr - ds)
+        }
+    }
+
+    /// Whether robot `r` at delay `dr` and robot `s` at delay `ds` stay clear: O(1).
+    #[must_use]
+    pub fn pair_free(&self, r: usize, dr: usize, s: usize, ds: usize) -> bool {
+        if r == s {
+            return true;
+        }
+        let (a, b, offset) = Self::oriented(r, dr, s, ds);
+        let Some((coarse, fine)) = self.maps(a, b) else {
+            return false;
+        };
+        coarse.is_free(offset)
+            && match (fine, self.substeps) {
+                (Some(fine), Some(sub)) => fine.is_free(offset.saturating_mul(sub.parts)),
+                _ => true,
+            }
+    }
+
+    /// The first global sample at which `r` at `dr` and `s` at `ds` collide at a sample, if any.
+    #[must_use]
+    pub fn first_collision(&self, r: usize, dr: usize, s: usize, ds: usize) -> Option<usize> {
+        if r == s {
+            return None;
+        }
+        let (a, b, offset) = Self::oriented(r, dr, s, ds);
+        let (coarse, _) = self.maps(a, b)?;
+        let k = coarse.first_collision(offset)?;
+        // Before the earlier start both hold their start poses: the offset path's cell at 0.
+        Some(if k == 0 { 0 } else { k + dr.min(ds) })
     }
 }

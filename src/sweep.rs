@@ -5,7 +5,9 @@
 
 use crate::collision::Tracks;
 use crate::scenario::Scenario;
-use crate::search::{DelayProblem, blind_search};
+use crate::search::DelayFreedom;
+use crate::search::blind::blind_by;
+use crate::substeps::Substeps;
 
 /// One distance of a sweep.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -17,7 +19,7 @@ pub struct SweepRow {
 }
 
 /// Why a sweep cannot run.
-#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum SweepError {
     /// The scenario does not have exactly two robots.
@@ -27,38 +29,63 @@ pub enum SweepError {
     #[error("the two bases are at the same point, so there is no line to move them along")]
     SameBase,
     /// from/to/step make no range.
-    #[error("--from {from} --to {to} --step {step}: {reason}")]
+    #[error("from {from} to {to} in steps of {step}: {problem}")]
     BadRange {
-        from: String,
-        to: String,
-        step: String,
-        reason: String,
+        /// The first value.
+        from: f64,
+        /// The last value.
+        to: f64,
+        /// The step.
+        step: f64,
+        /// What is wrong with them.
+        problem: RangeProblem,
     },
 }
+
+/// What is wrong with a sweep's range.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[non_exhaustive]
+pub enum RangeProblem {
+    /// A value is NaN or infinite.
+    #[error("values must be finite numbers")]
+    NotFinite,
+    /// The step is zero or negative.
+    #[error("the step must be > 0")]
+    StepNotPositive,
+    /// The range is backwards or negative.
+    #[error("need 0 <= from <= to")]
+    Backwards,
+    /// Too many points.
+    #[error("more than {MAX_POINTS} points")]
+    TooMany,
+}
+
+/// The most points one range may have.
+pub const MAX_POINTS: usize = 100_000;
 
 /// The distances `from, from + step, …` up to `to` (inclusive, with a small tolerance).
 ///
 /// # Errors
 /// Non-finite values, a step ≤ 0, to < from, negative distances, or more than 100 000 points.
 pub fn distances(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> {
-    let bad = |reason: &str| SweepError::BadRange {
-        from: from.to_string(),
-        to: to.to_string(),
-        step: step.to_string(),
-        reason: reason.to_string(),
+    let bad = |problem| SweepError::BadRange {
+        from,
+        to,
+        step,
+        problem,
     };
     if !(from.is_finite() && to.is_finite() && step.is_finite()) {
-        return Err(bad("values must be finite numbers"));
+        return Err(bad(RangeProblem::NotFinite));
     }
     if step <= 0.0 {
-        return Err(bad("the step must be > 0"));
+        return Err(bad(RangeProblem::StepNotPositive));
     }
     if from < 0.0 || to < from {
-        return Err(bad("need 0 <= from <= to"));
+        return Err(bad(RangeProblem::Backwards));
     }
     let count = ((to - from) / step + 1e-9).floor();
-    if count > 100_000.0 {
-        return Err(bad("more than 100000 distances"));
+    if count >= crate::motion::to_f64(MAX_POINTS) {
+        return Err(bad(RangeProblem::TooMany));
     }
     // count is a small non-negative whole number here.
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
@@ -89,30 +116,41 @@ pub fn with_base_distance(scenario: &Scenario, distance_mm: f64) -> Result<Scena
     Ok(out)
 }
 
-/// Re-plans at every distance, the distances spread over the cores (rows in input order).
+/// Re-plans the delay of `robot` (0-based) at every distance, the distances spread over the
+/// cores (rows in input order).
 ///
-/// Each distance builds its own tracks and collision map; the blind search then reads the map.
+/// Each distance builds its own tracks and collision map (and the tracks between samples when
+/// the scenario asks for substeps); the blind search then asks the same freedom predicate as
+/// every other search.
 ///
 /// # Errors
 /// As [`with_base_distance`] (the same error at every distance, so it does not matter which
 /// one reports it).
-pub fn sweep(scenario: &Scenario, distances: &[f64]) -> Result<Vec<SweepRow>, SweepError> {
+pub fn sweep(
+    scenario: &Scenario,
+    robot: usize,
+    distances: &[f64],
+) -> Result<Vec<SweepRow>, SweepError> {
     use rayon::prelude::*;
     distances
         .par_iter()
         .map(|&d| {
             let moved = with_base_distance(scenario, d)?;
-            let tracks = Tracks::new(&moved);
-            let problem = DelayProblem {
-                tracks: &tracks,
-                delayed_robot: moved.delayed_robot,
-            };
             Ok(SweepRow {
                 base_distance_mm: d,
-                delay: blind_search(&problem, moved.max_delay).delay,
+                delay: delay_at(&moved, robot),
             })
         })
         .collect()
+}
+
+/// The minimal free delay of `robot` in `scenario`, by the blind search.
+#[must_use]
+pub fn delay_at(scenario: &Scenario, robot: usize) -> Option<usize> {
+    let tracks = Tracks::new(scenario);
+    let substeps = Substeps::new(scenario, scenario.substeps);
+    let freedom = DelayFreedom::new(&tracks, substeps.as_ref(), robot);
+    blind_by(scenario.max_delay, |d| freedom.is_free(d)).delay
 }
 
 /// The smallest swept distance from which every row is collision-free without delay.

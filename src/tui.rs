@@ -3,6 +3,7 @@
 //! - [`app`]: the [`App`] model and its one `update`.
 //! - [`action`]: the [`Action`] messages.
 //! - [`keymap`]: the pure key map and the help table.
+//! - [`jobs`]: work that can take longer than a frame, off the UI thread.
 //! - [`ui`]: `impl Widget for &App` and the layout.
 //! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`]: the parts of the screen.
 //! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
@@ -12,6 +13,7 @@
 pub mod action;
 pub mod app;
 pub mod form;
+pub mod jobs;
 pub mod keymap;
 pub mod map_view;
 pub mod panes;
@@ -36,7 +38,7 @@ use crate::edit::Editor;
 /// # Errors
 /// Terminal I/O failures.
 pub fn run(editor: Editor, marker: MarkerKind) -> std::io::Result<()> {
-    let mut app = App::with_editor(editor);
+    let mut app = App::with_editor_on(editor, app::Runner::Background);
     app.marker = marker;
     let result = ratatui::try_init().and_then(|mut terminal| event_loop(&mut terminal, &mut app));
     ratatui::restore();
@@ -46,7 +48,8 @@ pub fn run(editor: Editor, marker: MarkerKind) -> std::io::Result<()> {
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
     let mut last_tick = Instant::now();
     loop {
-        app.poll_planner();
+        app.poll_jobs();
+        app.settle(app::SETTLE);
         terminal.draw(|frame| frame.render_widget(&*app, frame.area()))?;
         if app.should_quit {
             return Ok(());

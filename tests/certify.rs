@@ -160,7 +160,7 @@ fn paper_scenarios_bound_holds_at_zero_and_at_the_minimal_delay() {
         let tracks = Tracks::new(&s);
         let problem = DelayProblem {
             tracks: &tracks,
-            delayed_robot: s.delayed_robot,
+            delayed_robot: s.delayed_robot.fixed().unwrap(),
         };
         check_certification(&s, &tracks, &problem.delays(0));
         if let Some(d) = exact_search(&problem, s.max_delay).delay {
@@ -199,7 +199,7 @@ fn far_apart_robots_are_certified_clear() {
     assert!(certified);
     assert!(!dense.collided);
     let cert = certify(&s, &tracks, &[0, 0]);
-    assert!(cert.describe(&s).starts_with("certified clear"));
+    assert!(workcell::text::certification(&s, &cert).starts_with("certified clear"));
     assert!(cert.max_step_mm.iter().all(|&m| m > 0.0));
 }
 
@@ -222,7 +222,7 @@ fn huge_joint_speeds_are_clear_at_samples_but_not_certified() {
     assert!(cert.clear_at_samples);
     assert!(!certified);
     assert!(dense.collided, "the sweep really does hit the bystander");
-    assert!(cert.describe(&s).starts_with("clear at samples only"));
+    assert!(workcell::text::certification(&s, &cert).starts_with("clear at samples only"));
     // 2π rad per sample at ≥ 900 mm from joint 1's axis.
     assert!(cert.max_step_mm[0] > 2.0 * std::f64::consts::PI * 900.0);
     assert_eq!(cert.max_step_mm[1], 0.0);

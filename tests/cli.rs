@@ -439,7 +439,7 @@ fn check_warns_about_theta1_180_on_table1() {
     let text = stdout(&["check", &path("table1.toml")]);
     assert!(text.contains("valid (2 robots, T = 50 samples)"), "{text}");
     assert!(
-        text.contains("warning: robot 1: θ1 = 180 at sample 0 is outside its range -160..160"),
+        text.contains("warning: robot 1: θ1 = 180 at sample 0 is outside its range -160..=160"),
         "{text}"
     );
     assert!(text.contains("warning: robot 2: θ1 = "), "{text}");
@@ -563,7 +563,7 @@ fn plan_reports_the_smallest_delay_certified_between_samples() {
         let tracks = Tracks::new(&s);
         let at = |d: usize| {
             let mut delays = vec![0; s.robots.len()];
-            delays[s.delayed_robot] = d;
+            delays[s.delayed_robot.fixed().unwrap()] = d;
             certify(&s, &tracks, &delays)
         };
         assert!(at(certified).certified_clear, "{name}");

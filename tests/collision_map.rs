@@ -16,9 +16,10 @@ use std::process::Command;
 
 use proptest::prelude::*;
 
+use workcell::analysis::Analysis;
 use workcell::collision::{PairDistance, Tracks};
 use workcell::collision_map::{CollisionMap, MapError};
-use workcell::plan::Plan;
+use workcell::scenario::DelayedRobot;
 use workcell::scenario::{Scenario, parse_scenario};
 use workcell::search::{self, DelayProblem, reference};
 use workcell::simd::Isa;
@@ -139,7 +140,7 @@ fn check_free_delays(tracks: &Tracks, map: &CollisionMap, max_delay: usize) {
 fn check_searches(scenario: &Scenario, tracks: &Tracks) {
     let problem = DelayProblem {
         tracks,
-        delayed_robot: scenario.delayed_robot,
+        delayed_robot: scenario.delayed_robot.fixed().unwrap_or(1),
     };
     let max = scenario.max_delay;
     assert_eq!(
@@ -246,11 +247,13 @@ fn check_scenario(scenario: &Scenario) {
     }
     for delayed in 0..tracks.robots() {
         let mut s = scenario.clone();
-        s.delayed_robot = delayed;
+        s.delayed_robot = DelayedRobot::Fixed(delayed);
         check_searches(&s, &tracks);
     }
     assert_eq!(
-        Plan::with_tracks(scenario, &tracks).worst_at_zero,
+        Analysis::with_tracks(scenario, tracks.clone())
+            .as_programmed
+            .worst,
         brute_worst(&tracks)
     );
 }
@@ -412,7 +415,10 @@ fn robots_with_different_durations_and_touching_volumes() {
     // A margin that makes the closest pair touch exactly: not a collision (strict <).
     let s = with_base_distance(&load(&path), 2_200.0).unwrap();
     let tracks = Tracks::new(&s);
-    let (k, worst) = Plan::with_tracks(&s, &tracks).worst_at_zero.unwrap();
+    let (k, worst) = Analysis::with_tracks(&s, tracks.clone())
+        .as_programmed
+        .worst
+        .unwrap();
     let zero = [0, 0];
     let radius = |id: workcell::collision::VolumeId| {
         tracks.volumes_at(id.robot, tracks.local_sample(id.robot, 0, k))[id.volume].radius()
@@ -463,7 +469,7 @@ fn three_robots_intersect_their_maps() {
     // Robot 3 becomes a copy of robot 1: identical start poses collide.
     crowded.robots[2] = crowded.robots[0].clone();
     crowded.robots[2].name = "robot 3".into();
-    crowded.delayed_robot = 1;
+    crowded.delayed_robot = DelayedRobot::Fixed(1);
     let tracks = Tracks::new(&crowded);
     let problem = DelayProblem {
         tracks: &tracks,
@@ -630,7 +636,7 @@ fn map_json_has_dims_robots_matrix_and_free_delays() {
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     let s = load(Path::new(&paper_path("table2.toml")));
-    let delayed = s.delayed_robot;
+    let delayed = s.delayed_robot.fixed().unwrap();
     let partner = 1 - delayed;
     assert_eq!(v["rows"], 51);
     assert_eq!(v["cols"], 51);

@@ -9,8 +9,9 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use workcell::plan::Plan;
+use workcell::analysis::Analysis as Plan;
 use workcell::programme::programme_text;
+use workcell::scenario::DelayedRobot;
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
 use workcell::sweep;
@@ -28,7 +29,7 @@ fn load(name: &str) -> Scenario {
 
 /// The scenario with robot `robot` (1-based, as in the paper) delayed.
 fn delaying(mut scenario: Scenario, robot: usize) -> Scenario {
-    scenario.delayed_robot = robot - 1;
+    scenario.delayed_robot = DelayedRobot::Fixed(robot - 1);
     scenario
 }
 
@@ -80,9 +81,13 @@ fn assert_blind_checks_equal_delay(plan: &Plan) {
 fn table1_literal_reading_gives_21_with_heuristic_21_in_5_checks() {
     let s = load("paper/table1.toml");
     assert_eq!(s.samples, 50);
-    assert_eq!(s.delayed_robot, 1, "robot 2 is delayed");
+    assert_eq!(
+        s.delayed_robot,
+        DelayedRobot::Fixed(1),
+        "robot 2 is delayed"
+    );
     let plan = plan_of("paper/table1.toml", 2);
-    assert!(!plan.collision_free_at_zero_delay);
+    assert!(!plan.as_programmed.collision_free);
     assert_eq!(
         answers(&plan),
         Answers {
@@ -98,7 +103,10 @@ fn table1_literal_reading_gives_21_with_heuristic_21_in_5_checks() {
 
 #[test]
 fn table1_bases_1700_gives_the_papers_17_with_the_exact_heuristic_trace() {
-    assert_eq!(load("paper/table1-bases-1700.toml").delayed_robot, 1);
+    assert_eq!(
+        load("paper/table1-bases-1700.toml").delayed_robot,
+        DelayedRobot::Fixed(1)
+    );
     let plan = plan_of("paper/table1-bases-1700.toml", 2);
     assert_eq!(
         answers(&plan),
@@ -121,7 +129,7 @@ fn table1_bases_1700_gives_the_papers_17_with_the_exact_heuristic_trace() {
     );
     assert_eq!(plan.heuristic.checks, 5);
     assert_blind_checks_equal_delay(&plan);
-    assert!(plan.heuristic_reliable);
+    assert!(plan.heuristic_reliable());
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -131,7 +139,11 @@ fn table1_bases_1700_gives_the_papers_17_with_the_exact_heuristic_trace() {
 #[test]
 fn table2_literal_reading_gives_15_with_robot_2_delayed() {
     let s = load("paper/table2.toml");
-    assert_eq!(s.delayed_robot, 1, "the literal reading delays robot 2");
+    assert_eq!(
+        s.delayed_robot,
+        DelayedRobot::Fixed(1),
+        "the literal reading delays robot 2"
+    );
     let plan = plan_of("paper/table2.toml", 2);
     assert_eq!(plan.blind.delay, Some(15));
     assert_eq!(plan.exact.delay, Some(15));
@@ -157,7 +169,11 @@ fn table2_literal_reading_gives_10_with_robot_1_delayed() {
 #[test]
 fn table2_bases_1700_robot_1_delayed_gives_the_papers_7() {
     let s = load("paper/table2-bases-1700.toml");
-    assert_eq!(s.delayed_robot, 0, "this reading delays robot 1");
+    assert_eq!(
+        s.delayed_robot,
+        DelayedRobot::Fixed(0),
+        "this reading delays robot 1"
+    );
     let plan = plan_of("paper/table2-bases-1700.toml", 1);
     assert_eq!(plan.blind.delay, Some(7));
     assert_eq!(plan.exact.delay, Some(7));
@@ -174,7 +190,7 @@ fn table2_bases_1700_robot_1_delayed_gives_the_papers_7() {
 #[test]
 fn sim1_literal_reading_gives_2_with_robot_2_delayed() {
     let s = load("paper/sim1.toml");
-    assert_eq!(s.delayed_robot, 1);
+    assert_eq!(s.delayed_robot, DelayedRobot::Fixed(1));
     let plan = plan_of("paper/sim1.toml", 2);
     assert_eq!(plan.blind.delay, Some(2));
     assert_eq!(plan.exact.delay, Some(2));
@@ -196,10 +212,11 @@ fn sim1_literal_reading_has_no_delay_at_all_with_robot_1_delayed() {
     );
     assert!(plan.exact.free_delays.is_empty());
     // The paper's stated limitation: robot 2's final position lies on robot 1's path.
-    let reason = plan
+    let why = plan
         .no_delay_reason
-        .as_deref()
+        .as_ref()
         .expect("a reason why no delay works");
+    let reason = &workcell::text::no_delay_reason(plan.scenario(), why, 0, plan.max_delay());
     assert!(
         reason.contains("end pose lies on"),
         "reason should say the end pose lies on the path: {reason}"
@@ -211,7 +228,10 @@ fn sim1_literal_reading_has_no_delay_at_all_with_robot_1_delayed() {
 
 #[test]
 fn sim1_with_robot_2_theta2_read_as_plus_45_gives_the_papers_11() {
-    assert_eq!(load("paper/sim1-theta2-plus45.toml").delayed_robot, 1);
+    assert_eq!(
+        load("paper/sim1-theta2-plus45.toml").delayed_robot,
+        DelayedRobot::Fixed(1)
+    );
     let plan = plan_of("paper/sim1-theta2-plus45.toml", 2);
     assert_eq!(
         answers(&plan),
@@ -239,7 +259,7 @@ fn heuristic_always_makes_5_checks_at_t_50() {
         for robot in [1, 2] {
             assert_eq!(load(name).samples, 50);
             let plan = plan_of(name, robot);
-            assert!(!plan.collision_free_at_zero_delay, "{name}");
+            assert!(!plan.as_programmed.collision_free, "{name}");
             assert_eq!(plan.heuristic.checks, 5, "{name}, robot {robot} delayed");
             assert_eq!(
                 plan.heuristic.trace.len(),
@@ -268,7 +288,7 @@ fn blind_check_counts_equal_the_delay_in_every_paper_scenario() {
             let plan = plan_of(name, robot);
             match plan.blind.delay {
                 Some(d) => assert_eq!(plan.blind.checks, d, "{name}, robot {robot}"),
-                None => assert_eq!(plan.blind.checks, plan.max_delay, "{name}, robot {robot}"),
+                None => assert_eq!(plan.blind.checks, plan.max_delay(), "{name}, robot {robot}"),
             }
         }
     }
@@ -282,7 +302,7 @@ fn sweep_1000_to_2200(name: &str) -> Vec<sweep::SweepRow> {
     let s = load(name);
     let distances = sweep::distances(1000.0, 2200.0, 100.0).unwrap();
     assert_eq!(distances.len(), 13);
-    sweep::sweep(&s, &distances).unwrap()
+    sweep::sweep(&s, 1, &distances).unwrap()
 }
 
 #[test]
@@ -336,7 +356,7 @@ fn sweep_at_the_scenarios_own_distance_agrees_with_the_plan() {
         ("paper/sim1-theta2-plus45.toml", 11),
     ] {
         let s = load(name);
-        let rows = sweep::sweep(&s, &[1500.0]).unwrap();
+        let rows = sweep::sweep(&s, 1, &[1500.0]).unwrap();
         assert_eq!(rows[0].delay, Some(delay), "{name}");
         let moved = sweep::with_base_distance(&s, 1500.0).unwrap();
         for (a, b) in moved.robots.iter().zip(&s.robots) {

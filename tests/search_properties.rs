@@ -35,8 +35,8 @@ use std::path::Path;
 
 use proptest::prelude::*;
 
+use workcell::analysis::Analysis as Plan;
 use workcell::collision::Tracks;
-use workcell::plan::Plan;
 use workcell::scenario::{Scenario, parse_scenario};
 use workcell::search::{DelayProblem, ExactResult};
 use workcell::sweep::with_base_distance;
@@ -310,7 +310,7 @@ proptest! {
         let s = scenario(&c);
         prop_assert_eq!(s.max_delay, 3 * s.samples);
         let tracks = Tracks::new(&s);
-        let problem = DelayProblem { tracks: &tracks, delayed_robot: s.delayed_robot };
+        let problem = DelayProblem { tracks: &tracks, delayed_robot: s.delayed_robot.fixed().unwrap() };
         let plan = Plan::new(&s);
         let free0 = problem.is_free(0);
 
@@ -394,25 +394,25 @@ proptest! {
                 *m == 0 || points.contains(m)
             );
         }
-        prop_assert_eq!(plan.heuristic_reliable, plan.heuristic.delay == plan.exact.delay);
+        prop_assert_eq!(plan.heuristic_reliable(), plan.heuristic.delay == plan.exact.delay);
     }
 
     #[test]
     fn zero_delay_answers_agree(c in cell()) {
         let s = scenario(&c);
         let tracks = Tracks::new(&s);
-        let problem = DelayProblem { tracks: &tracks, delayed_robot: s.delayed_robot };
+        let problem = DelayProblem { tracks: &tracks, delayed_robot: s.delayed_robot.fixed().unwrap() };
         let plan = Plan::new(&s);
         let free0 = problem.is_free(0);
-        prop_assert_eq!(plan.collision_free_at_zero_delay, free0);
+        prop_assert_eq!(plan.as_programmed.collision_free, free0);
         // Collision is distance < threshold, strictly; clearance is distance − threshold. For
         // finite floats a − b < 0 exactly when a < b, so the minimum clearance is ≥ 0 exactly
         // when nothing collides (touching, clearance 0, is free).
         prop_assert_eq!(
-            plan.min_clearance_mm >= 0.0,
+            plan.as_programmed.min_clearance_mm() >= 0.0,
             free0,
             "min clearance {}",
-            plan.min_clearance_mm
+            plan.as_programmed.min_clearance_mm()
         );
         prop_assert_eq!(plan.blind.delay == Some(0), free0);
         prop_assert_eq!(plan.exact.delay == Some(0), free0);
@@ -427,7 +427,7 @@ proptest! {
                 prop_assert_eq!(p.collided(), p.distance_mm < p.threshold_mm);
             }
         }
-        prop_assert_eq!(plan.min_clearance_mm, min);
+        prop_assert_eq!(plan.as_programmed.min_clearance_mm(), min);
         let timeline = tracks.clearance_timeline(&zero);
         prop_assert_eq!(timeline.len(), s.samples + 1);
         prop_assert_eq!(timeline.iter().copied().fold(f64::INFINITY, f64::min), min);
@@ -470,7 +470,7 @@ fn sim1_literal_heuristic_answers_3_above_the_minimum_2() {
         plan.heuristic.trace,
         vec![(25, false), (13, false), (7, false), (4, false), (3, false)]
     );
-    assert!(!plan.heuristic_reliable);
+    assert!(!plan.heuristic_reliable());
     assert!(plan.heuristic_warning.is_some());
     assert_eq!(halving_points(50).range(2..).next(), Some(&3));
 }
@@ -516,14 +516,14 @@ fn touching_is_not_colliding_and_one_ulp_more_margin_is() {
     );
     assert!(!pair.collided());
     let plan = Plan::new(&s);
-    assert!(plan.collision_free_at_zero_delay);
-    assert_eq!(plan.min_clearance_mm, 0.0);
+    assert!(plan.as_programmed.collision_free);
+    assert_eq!(plan.as_programmed.min_clearance_mm(), 0.0);
     assert_eq!(plan.blind.delay, Some(0));
 
     s.margin_mm = margin.next_up();
     let plan = Plan::new(&s);
-    assert!(!plan.collision_free_at_zero_delay);
-    assert!(plan.min_clearance_mm < 0.0);
+    assert!(!plan.as_programmed.collision_free);
+    assert!(plan.as_programmed.min_clearance_mm() < 0.0);
     assert_ne!(plan.blind.delay, Some(0));
 }
 
@@ -538,7 +538,7 @@ fn heuristic_warning_does_not_deny_a_free_delay_it_found_beyond_max_delay() {
     let tracks = Tracks::new(&s);
     let problem = DelayProblem {
         tracks: &tracks,
-        delayed_robot: s.delayed_robot,
+        delayed_robot: s.delayed_robot.fixed().unwrap(),
     };
     let plan = Plan::new(&s);
     assert_eq!(plan.blind.delay, None);
@@ -546,6 +546,7 @@ fn heuristic_warning_does_not_deny_a_free_delay_it_found_beyond_max_delay() {
     assert_eq!(plan.heuristic.delay, Some(17));
     assert!(problem.is_free(17));
     if let Some(w) = &plan.heuristic_warning {
+        let w = workcell::text::heuristic_warning(w);
         assert!(
             !w.contains("no delay is free at all"),
             "the warning contradicts the free delay 17 the heuristic found: {w}"

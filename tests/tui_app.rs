@@ -229,18 +229,18 @@ fn playback_steps_loops_and_stops() {
 #[test]
 fn applying_the_delay_switches_between_fig_4_1_and_fig_4_2() {
     let mut app = default_app();
-    assert_eq!(app.delays(), vec![0, 0]);
+    assert_eq!(app.delays().as_slice(), &[0, 0]);
     app.update(Action::ToggleDelay);
     assert!(app.delay_applied);
     assert_eq!(
-        app.delays(),
-        vec![0, 2],
+        app.delays().as_slice(),
+        &[0, 2],
         "the exact minimum of the literal simulation 1"
     );
     assert_eq!(app.horizon(), 52);
     app.update(Action::JumpEnd);
     app.update(Action::ToggleDelay);
-    assert_eq!(app.delays(), vec![0, 0]);
+    assert_eq!(app.delays().as_slice(), &[0, 0]);
     assert_eq!(
         app.sample, 50,
         "the cursor is clamped to the shorter horizon"
@@ -268,13 +268,12 @@ fn rerunning_the_heuristic_finds_its_own_answer_and_counts_checks() {
 fn choosing_the_other_robot_replans_and_says_no_delay_works() {
     let mut app = default_app();
     app.update(Action::NextDelayedRobot);
-    assert_eq!(app.scenario.delayed_robot, 0);
-    let plan = &app.planned.as_ref().unwrap().plan;
+    assert_eq!(app.delayed_robot(), 0);
+    let plan = app.analysis().unwrap();
     assert_eq!(plan.exact.delay, None);
+    let why = plan.no_delay_reason.as_ref().unwrap();
     assert!(
-        plan.no_delay_reason
-            .as_deref()
-            .unwrap()
+        workcell::text::no_delay_reason(&app.scenario, why, 0, plan.max_delay())
             .contains("end pose lies on")
     );
     app.update(Action::ToggleDelay);
@@ -286,7 +285,7 @@ fn margin_keys_replan_and_never_go_negative() {
     let mut app = default_app();
     app.update(Action::AdjustMargin(-10.0));
     assert_eq!(app.scenario.margin_mm, 90.0);
-    let smaller = app.planned.as_ref().unwrap().plan.exact.delay;
+    let smaller = app.analysis().unwrap().exact.delay;
     for _ in 0..20 {
         app.update(Action::AdjustMargin(-10.0));
     }
@@ -470,7 +469,7 @@ mod snapshots {
     #[test]
     fn no_delay_works_when_robot_1_waits_in_simulation_1() {
         let mut scenario = default_scenario().unwrap();
-        scenario.delayed_robot = 0;
+        scenario.delayed_robot = workcell::scenario::DelayedRobot::Fixed(0);
         let app = App::new(scenario);
         let screen = text(&app, 140, 45);
         assert!(screen.contains("NO DELAY WORKS"));
@@ -513,7 +512,11 @@ mod snapshots {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/three-arms.toml");
         let mut app = App::new(Scenario::load(&path).unwrap());
         app.update(Action::ToggleDelay);
-        assert_eq!(app.delays(), vec![5, 0, 11], "the best order 2 > 1 > 3");
+        assert_eq!(
+            app.delays().as_slice(),
+            &[5, 0, 11],
+            "the best order 2 > 1 > 3"
+        );
         app.sample = 40;
         let screen = text(&app, 140, 45);
         assert!(

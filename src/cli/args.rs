@@ -227,14 +227,14 @@ impl Overrides {
     /// A robot that does not exist, or a margin that is negative or not finite.
     pub fn apply(&self, mut scenario: Scenario) -> Result<Scenario, CliError> {
         if let Some(r) = &self.delayed_robot {
-            scenario.delayed_robot = resolve_robot(&scenario, r).ok_or_else(|| {
+            let robot = resolve_robot(&scenario, r).ok_or_else(|| {
                 let names: Vec<&str> = scenario.robots.iter().map(|x| x.name.as_str()).collect();
                 CliError::Flag(format!(
                     "--delayed-robot '{r}': no such robot; give 1 to {} or one of {names:?}",
                     scenario.robots.len()
                 ))
             })?;
-            scenario.choose_waiting_robot = false;
+            scenario.delayed_robot = crate::scenario::DelayedRobot::Fixed(robot);
         }
         if let Some(m) = self.margin_mm {
             if !m.is_finite() || m < 0.0 {

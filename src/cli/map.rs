@@ -48,14 +48,18 @@ impl MapFormat {
 }
 
 /// Robots A and B (0-based) from `--robots A,B`, or the delayed robot's partner and the delayed
-/// robot.
+/// robot (`delayed`, 0-based).
 ///
 /// # Errors
 /// Not two comma-separated robots, an unknown robot, or the same robot twice.
-pub fn pick_robots(scenario: &Scenario, robots: Option<&str>) -> Result<(usize, usize), CliError> {
+pub fn pick_robots(
+    scenario: &Scenario,
+    delayed: usize,
+    robots: Option<&str>,
+) -> Result<(usize, usize), CliError> {
     let n = scenario.robots.len();
     let Some(text) = robots else {
-        let b = scenario.delayed_robot.min(n.saturating_sub(1));
+        let b = delayed.min(n.saturating_sub(1));
         let a = if b == 0 { 1 } else { 0 };
         return Ok((a, b));
     };
@@ -88,10 +92,11 @@ pub fn pick_robots(scenario: &Scenario, robots: Option<&str>) -> Result<(usize, 
 /// Bad `--robots`.
 pub fn map(
     scenario: &Scenario,
+    delayed: usize,
     robots: Option<&str>,
     format: MapFormat,
 ) -> Result<Vec<u8>, CliError> {
-    let (a, b) = pick_robots(scenario, robots)?;
+    let (a, b) = pick_robots(scenario, delayed, robots)?;
     let tracks = Tracks::new(scenario);
     let map =
         CollisionMap::new(&tracks, a, b).map_err(|e| CliError::Flag(format!("--robots: {e}")))?;

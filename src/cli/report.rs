@@ -1,17 +1,23 @@
-//! Text, CSV and JSON for the headless commands.
+//! Text, CSV and JSON for the headless commands: formatting only.
+//!
+//! Every command reads an [`Analysis`] (or, for `distances` and `check`, the tracks and the
+//! scenario); JSON comes from the `Serialize` report types here, text from the same values
+//! through [`crate::text`].
 
 use std::fmt::Write as _;
 
-use serde_json::{Value, json};
+use serde::Serialize;
 
-use crate::certify::{Certification, certify};
+use crate::analysis::{Analysis, ChosenBy};
+use crate::certify::Certification;
 use crate::cli::CliError;
-use crate::collision::{PairDistance, Tracks, VolumeId};
-use crate::plan::Plan;
-use crate::programme::{format_intervals, format_number, programme_text, schedule};
+use crate::collision::{PairDistance, Tracks};
+use crate::delays::Delays;
+use crate::programme::{programme_text, schedule};
 use crate::scenario::Scenario;
-use crate::schedule::{OrderResult, Schedule, best_order};
+use crate::search::priority::{OrderResult, Schedule};
 use crate::sweep;
+use crate::text::{self, delay_or_none, format_intervals, format_number, robot_name, volume_label};
 
 /// Output format of commands that offer several.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -38,182 +44,300 @@ impl Format {
     }
 }
 
-fn robot_name(s: &Scenario, r: usize) -> String {
-    s.robots
-        .get(r)
-        .map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
+/// A length in mm as JSON: rounded to 1e-6 mm, `null` when not finite.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Mm(pub f64);
+
+impl Serialize for Mm {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        if self.0.is_finite() {
+            let x = (self.0 * 1e6).round() / 1e6;
+            // Never -0.
+            s.serialize_f64(if x == 0.0 { 0.0 } else { x })
+        } else {
+            s.serialize_none()
+        }
+    }
 }
 
-/// "robot 1 links 3-4".
-#[must_use]
-pub fn volume_label(s: &Scenario, id: VolumeId) -> String {
-    let vol = s
-        .robots
-        .get(id.robot)
-        .and_then(|r| r.model.volumes.get(id.volume))
-        .map_or_else(|| format!("volume {}", id.volume + 1), |v| v.name.clone());
-    format!("{} {vol}", robot_name(s, id.robot))
-}
-
-fn delay_text(d: Option<usize>) -> String {
-    d.map_or_else(|| "none found".to_string(), |d| d.to_string())
-}
-
-fn pretty(value: &Value) -> String {
+fn pretty<T: Serialize>(value: &T) -> String {
     let mut s = serde_json::to_string_pretty(value).unwrap_or_else(|_| "{}".to_string());
     s.push('\n');
     s
 }
 
-fn mm(x: f64) -> Value {
-    if x.is_finite() {
-        json!((x * 1e6).round() / 1e6)
-    } else {
-        Value::Null
-    }
-}
-
-/// The plan as a JSON value (keys documented in the README).
-#[must_use]
-pub fn plan_json(s: &Scenario, p: &Plan, extras: &PlanExtras) -> Value {
-    json!({
-        "scenario": s.name,
-        "samples": s.samples,
-        "margin_mm": s.margin_mm,
-        "delayed_robot": p.delayed_robot + 1,
-        "delayed_robot_chosen_by": if s.choose_waiting_robot { "planner: the shorter wait" } else { "scenario" },
-        "max_delay": p.max_delay,
-        "collision_free_at_zero_delay": p.collision_free_at_zero_delay,
-        "min_clearance_mm": mm(p.min_clearance_mm),
-        "worst_at_zero_delay": p.worst_at_zero.map(|(k, pair)| json!({
-            "k": k,
-            "a": volume_label(s, pair.a),
-            "b": volume_label(s, pair.b),
-            "distance_mm": mm(pair.distance_mm),
-            "threshold_mm": mm(pair.threshold_mm),
-        })),
-        "blind": { "delay": p.blind.delay, "checks": p.blind.checks },
-        "heuristic": {
-            "delay": p.heuristic.delay,
-            "checks": p.heuristic.checks,
-            "trace": p.heuristic.trace.iter().map(|&(d, c)| json!([d, c])).collect::<Vec<_>>(),
-        },
-        "exact": {
-            "delay": p.exact.delay,
-            "free_delays": p.exact.free_delays.iter().map(|&(a, b)| json!([a, b])).collect::<Vec<_>>(),
-        },
-        "heuristic_reliable": p.heuristic_reliable,
-        "heuristic_warning": p.heuristic_warning,
-        "no_delay_reason": p.no_delay_reason,
-        "other_robots": p.other_robots.iter().map(|o| json!({
-            "delayed_robot": o.delayed_robot + 1,
-            "name": robot_name(s, o.delayed_robot),
-            "delay": o.delay,
-        })).collect::<Vec<_>>(),
-        "warnings": s.range_warnings().iter().map(|w| w.describe(s)).collect::<Vec<_>>(),
-        "certified_clear": extras.at_delay.as_ref().is_some_and(|c| c.certified_clear),
-        "certified_delay": extras.certified_delay,
-        "certification": {
-            "at_zero_delay": certification_json(s, &extras.at_zero),
-            "at_minimal_delay": extras.at_delay.as_ref().map(|c| certification_json(s, c)),
-            "with_schedule": extras.at_schedule.as_ref().map(|c| certification_json(s, c)),
-        },
-        "schedule": extras.schedule.as_ref().map(|sch| schedule_json(s, sch)),
-    })
-}
-
-/// What `plan` reports beyond the searches: safety between samples and the N-robot schedule.
-#[derive(Debug, Clone)]
-pub struct PlanExtras {
-    /// Certification of the plan as programmed.
-    pub at_zero: Certification,
-    /// Certification with the exact minimal delay applied, when there is one.
-    pub at_delay: Option<Certification>,
-    /// Prioritized schedule, for three or more robots.
-    pub schedule: Option<Schedule>,
-    /// Certification with the best schedule's delays applied.
-    pub at_schedule: Option<Certification>,
-    /// The smallest free delay that is also certified clear between samples.
+/// `plan --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PlanReport {
+    /// Scenario name.
+    pub scenario: String,
+    /// T.
+    pub samples: usize,
+    /// The margin, mm.
+    pub margin_mm: f64,
+    /// The delayed robot, 1-based.
+    pub delayed_robot: usize,
+    /// Who chose it.
+    pub delayed_robot_chosen_by: &'static str,
+    /// The largest delay tried.
+    pub max_delay: usize,
+    /// Instants checked between samples.
+    pub substeps: usize,
+    /// No collision at any sample as programmed.
+    pub collision_free_at_zero_delay: bool,
+    /// The smallest clearance at delay 0.
+    pub min_clearance_mm: Mm,
+    /// Where it is.
+    pub worst_at_zero_delay: Option<WorstReport>,
+    /// The blind search.
+    pub blind: SearchReport,
+    /// The heuristic search.
+    pub heuristic: HeuristicReport,
+    /// The exact search.
+    pub exact: ExactReport,
+    /// Whether the heuristic's delay equals the exact minimum.
+    pub heuristic_reliable: bool,
+    /// Why not, in words.
+    pub heuristic_warning: Option<String>,
+    /// Why no delay works, in words.
+    pub no_delay_reason: Option<String>,
+    /// Delaying each other robot instead.
+    pub other_robots: Vec<OtherRobotReport>,
+    /// Range warnings, in words.
+    pub warnings: Vec<String>,
+    /// Whether the plan at the exact minimal delay is certified clear between samples.
+    pub certified_clear: bool,
+    /// The smallest free delay certified clear between samples.
     pub certified_delay: Option<usize>,
+    /// The certifications.
+    pub certification: CertificationsReport,
+    /// The prioritized schedule, for three or more robots.
+    pub schedule: Option<ScheduleReport>,
 }
 
-impl PlanExtras {
-    /// Computes them.
-    #[must_use]
-    pub fn new(s: &Scenario, p: &Plan, tracks: &Tracks) -> Self {
-        let zero = vec![0; s.robots.len()];
-        let at_delay = p.exact.delay.map(|d| {
-            let mut delays = zero.clone();
-            if let Some(slot) = delays.get_mut(p.delayed_robot) {
-                *slot = d;
-            }
-            certify(s, tracks, &delays)
-        });
-        let schedule = (s.robots.len() >= 3).then(|| best_order(s, tracks));
-        let at_schedule = schedule
-            .as_ref()
-            .and_then(|sch| sch.best.as_ref())
-            .and_then(OrderResult::full_delays)
-            .map(|delays| certify(s, tracks, &delays));
-        let certified_delay = p
-            .exact
-            .free_delays
-            .iter()
-            .flat_map(|&(lo, hi)| lo..=hi)
-            .find(|&d| {
-                let mut delays = zero.clone();
-                if let Some(slot) = delays.get_mut(p.delayed_robot) {
-                    *slot = d;
-                }
-                certify(s, tracks, &delays).certified_clear
-            });
-        Self {
-            at_zero: certify(s, tracks, &zero),
-            at_delay,
-            schedule,
-            at_schedule,
-            certified_delay,
-        }
+/// Where the smallest clearance at delay 0 is.
+#[derive(Debug, Clone, Serialize)]
+pub struct WorstReport {
+    /// Global sample.
+    pub k: usize,
+    /// First volume ("robot 1 links 3-4").
+    pub a: String,
+    /// Second volume.
+    pub b: String,
+    /// Distance between the cores, mm.
+    pub distance_mm: Mm,
+    /// Threshold, mm.
+    pub threshold_mm: Mm,
+}
+
+/// The blind search.
+#[derive(Debug, Clone, Serialize)]
+pub struct SearchReport {
+    /// Its delay.
+    pub delay: Option<usize>,
+    /// Its checks.
+    pub checks: usize,
+}
+
+/// The heuristic search.
+#[derive(Debug, Clone, Serialize)]
+pub struct HeuristicReport {
+    /// Its delay.
+    pub delay: Option<usize>,
+    /// Its checks.
+    pub checks: usize,
+    /// Each check: `[delay, collided]`.
+    pub trace: Vec<(usize, bool)>,
+}
+
+/// The exact search.
+#[derive(Debug, Clone, Serialize)]
+pub struct ExactReport {
+    /// The minimal free delay.
+    pub delay: Option<usize>,
+    /// Every free delay, `[from, to]`.
+    pub free_delays: Vec<(usize, usize)>,
+}
+
+/// Delaying another robot instead.
+#[derive(Debug, Clone, Serialize)]
+pub struct OtherRobotReport {
+    /// The robot, 1-based.
+    pub delayed_robot: usize,
+    /// Its name.
+    pub name: String,
+    /// Its minimal free delay.
+    pub delay: Option<usize>,
+}
+
+/// The certifications of the proposed plans.
+#[derive(Debug, Clone, Serialize)]
+pub struct CertificationsReport {
+    /// As programmed.
+    pub at_zero_delay: CertificationReport,
+    /// At the exact minimal delay.
+    pub at_minimal_delay: Option<CertificationReport>,
+    /// With the schedule.
+    pub with_schedule: Option<CertificationReport>,
+}
+
+/// One certification.
+#[derive(Debug, Clone, Serialize)]
+pub struct CertificationReport {
+    /// No collision at any instant.
+    pub certified_clear: bool,
+    /// No collision at any sample.
+    pub clear_at_samples: bool,
+    /// The smallest lower bound on any clearance between samples, mm.
+    pub worst_bound_mm: Mm,
+    /// Per robot, the farthest a volume's core can move in one sample, mm.
+    pub max_step_mm: Vec<Mm>,
+    /// The verdict in words.
+    pub verdict: String,
+}
+
+/// The prioritized schedule.
+#[derive(Debug, Clone, Serialize)]
+pub struct ScheduleReport {
+    /// The best order.
+    pub best: Option<OrderReport>,
+    /// The best order in words.
+    pub best_text: Option<String>,
+    /// Whether every order was tried.
+    pub exhaustive: bool,
+    /// Notes, in words.
+    pub note: Option<String>,
+    /// Every order tried.
+    pub orders: Vec<OrderReport>,
+}
+
+/// One priority order.
+#[derive(Debug, Clone, Serialize)]
+pub struct OrderReport {
+    /// The order, 1-based.
+    pub order: Vec<usize>,
+    /// Each robot's delay, by robot.
+    pub delays: Vec<Option<usize>>,
+    /// The makespan.
+    pub makespan: Option<usize>,
+    /// Why it is infeasible, in words.
+    pub blocked: Option<String>,
+}
+
+fn certification_report(s: &Scenario, c: &Certification) -> CertificationReport {
+    CertificationReport {
+        certified_clear: c.certified_clear,
+        clear_at_samples: c.clear_at_samples,
+        worst_bound_mm: Mm(c.worst_bound_mm),
+        max_step_mm: c.max_step_mm.iter().map(|&x| Mm(x)).collect(),
+        verdict: text::certification(s, c),
     }
 }
 
-fn certification_json(s: &Scenario, c: &Certification) -> Value {
-    json!({
-        "certified_clear": c.certified_clear,
-        "clear_at_samples": c.clear_at_samples,
-        "worst_bound_mm": mm(c.worst_bound_mm),
-        "max_step_mm": c.max_step_mm.iter().map(|&x| mm(x)).collect::<Vec<_>>(),
-        "verdict": c.describe(s),
-    })
+fn order_report(s: &Scenario, o: &OrderResult) -> OrderReport {
+    OrderReport {
+        order: o.order.iter().map(|r| r + 1).collect(),
+        delays: o.delays.clone(),
+        makespan: o.makespan,
+        blocked: o.blocked.as_ref().map(|b| text::blocked(s, b)),
+    }
 }
 
-fn schedule_json(s: &Scenario, sch: &Schedule) -> Value {
-    let order = |o: &OrderResult| {
-        json!({
-            "order": o.order.iter().map(|r| r + 1).collect::<Vec<_>>(),
-            "delays": o.delays,
-            "makespan": o.makespan,
-            "blocked": o.blocked,
-        })
-    };
-    json!({
-        "best": sch.best.as_ref().map(order),
-        "best_text": sch.best.as_ref().map(|b| b.describe(s)),
-        "exhaustive": sch.exhaustive,
-        "note": sch.note,
-        "orders": sch.orders.iter().map(order).collect::<Vec<_>>(),
-    })
+fn schedule_report(s: &Scenario, sch: &Schedule) -> ScheduleReport {
+    let notes: Vec<String> = sch.notes.iter().map(text::schedule_note).collect();
+    ScheduleReport {
+        best: sch.best.as_ref().map(|b| order_report(s, b)),
+        best_text: sch.best.as_ref().map(|b| text::order_result(s, b)),
+        exhaustive: sch.exhaustive,
+        note: (!notes.is_empty()).then(|| notes.join("; ")),
+        orders: sch.orders.iter().map(|o| order_report(s, o)).collect(),
+    }
+}
+
+/// The plan report of an analysis.
+#[must_use]
+pub fn plan_report(a: &Analysis) -> PlanReport {
+    let s = a.scenario();
+    let r = a.delayed_robot();
+    let c = &a.certification;
+    PlanReport {
+        scenario: s.name.clone(),
+        samples: s.samples,
+        margin_mm: s.margin_mm,
+        delayed_robot: r + 1,
+        delayed_robot_chosen_by: match a.waiting.chosen_by {
+            ChosenBy::Planner => "planner: the shorter wait",
+            ChosenBy::Scenario => "scenario",
+        },
+        max_delay: a.max_delay(),
+        substeps: s.substeps,
+        collision_free_at_zero_delay: a.as_programmed.collision_free,
+        min_clearance_mm: Mm(a.as_programmed.min_clearance_mm()),
+        worst_at_zero_delay: a.as_programmed.worst.map(|(k, p)| WorstReport {
+            k,
+            a: volume_label(s, p.a),
+            b: volume_label(s, p.b),
+            distance_mm: Mm(p.distance_mm),
+            threshold_mm: Mm(p.threshold_mm),
+        }),
+        blind: SearchReport {
+            delay: a.blind.delay,
+            checks: a.blind.checks,
+        },
+        heuristic: HeuristicReport {
+            delay: a.heuristic.delay,
+            checks: a.heuristic.checks,
+            trace: a.heuristic.trace.clone(),
+        },
+        exact: ExactReport {
+            delay: a.exact.delay,
+            free_delays: a.exact.free_delays.clone(),
+        },
+        heuristic_reliable: a.heuristic_reliable(),
+        heuristic_warning: a.heuristic_warning.as_ref().map(text::heuristic_warning),
+        no_delay_reason: a
+            .no_delay_reason
+            .as_ref()
+            .map(|why| text::no_delay_reason(s, why, r, a.max_delay())),
+        other_robots: a
+            .other_robots
+            .iter()
+            .map(|o| OtherRobotReport {
+                delayed_robot: o.delayed_robot + 1,
+                name: robot_name(s, o.delayed_robot),
+                delay: o.delay,
+            })
+            .collect(),
+        warnings: a
+            .range_warnings
+            .iter()
+            .map(|w| text::range_warning(s, w))
+            .collect(),
+        certified_clear: c.at_delay.as_ref().is_some_and(|c| c.certified_clear),
+        certified_delay: a.certified_delay,
+        certification: CertificationsReport {
+            at_zero_delay: certification_report(s, &c.as_programmed),
+            at_minimal_delay: c.at_delay.as_ref().map(|c| certification_report(s, c)),
+            with_schedule: c.with_schedule.as_ref().map(|c| certification_report(s, c)),
+        },
+        schedule: a.schedule.as_ref().map(|sch| schedule_report(s, sch)),
+    }
 }
 
 /// `workcell plan`.
 #[must_use]
-pub fn plan(s: &Scenario, json: bool) -> String {
-    let tracks = Tracks::new(s);
-    let p = Plan::with_tracks(s, &tracks);
-    let extras = PlanExtras::new(s, &p, &tracks);
+pub fn plan(a: &Analysis, json: bool) -> String {
     if json {
-        return pretty(&plan_json(s, &p, &extras));
+        return pretty(&plan_report(a));
     }
+    plan_text(a)
+}
+
+/// `workcell plan` as text.
+#[must_use]
+pub fn plan_text(a: &Analysis) -> String {
+    let s = a.scenario();
+    let r = a.delayed_robot();
     let mut o = String::new();
     let _ = writeln!(o, "scenario: {}", s.name);
     let _ = writeln!(
@@ -221,18 +345,18 @@ pub fn plan(s: &Scenario, json: bool) -> String {
         "T = {} samples, margin {} mm, delayed robot: {} ({}{}), max delay {}",
         s.samples,
         format_number(s.margin_mm),
-        robot_name(s, p.delayed_robot),
-        p.delayed_robot + 1,
-        if s.choose_waiting_robot {
+        robot_name(s, r),
+        r + 1,
+        if a.waiting.chosen_by == ChosenBy::Planner {
             ", chosen for the shorter wait"
         } else {
             ""
         },
-        p.max_delay
+        a.max_delay()
     );
-    match p.worst_at_zero {
+    match a.as_programmed.worst {
         Some((k, pair)) => {
-            let state = if p.collision_free_at_zero_delay {
+            let state = if a.as_programmed.collision_free {
                 "collision-free"
             } else {
                 "COLLIDES"
@@ -240,7 +364,7 @@ pub fn plan(s: &Scenario, json: bool) -> String {
             let _ = writeln!(
                 o,
                 "as programmed: {state}; min clearance {:.1} mm at sample {k} ({} vs {})",
-                p.min_clearance_mm,
+                a.as_programmed.min_clearance_mm(),
                 volume_label(s, pair.a),
                 volume_label(s, pair.b)
             );
@@ -252,10 +376,10 @@ pub fn plan(s: &Scenario, json: bool) -> String {
     let _ = writeln!(
         o,
         "blind search:     delay {} ({} checks)",
-        delay_text(p.blind.delay),
-        p.blind.checks
+        delay_or_none(a.blind.delay),
+        a.blind.checks
     );
-    let trace: Vec<String> = p
+    let trace: Vec<String> = a
         .heuristic
         .trace
         .iter()
@@ -264,105 +388,158 @@ pub fn plan(s: &Scenario, json: bool) -> String {
     let _ = writeln!(
         o,
         "heuristic search: delay {} ({} checks){}",
-        delay_text(p.heuristic.delay),
-        p.heuristic.checks,
+        delay_or_none(a.heuristic.delay),
+        a.heuristic.checks,
         if trace.is_empty() {
             String::new()
         } else {
             format!(": {}", trace.join(", "))
         }
     );
-    let free = format_intervals(&p.exact.free_delays, "..=");
+    let free = format_intervals(&a.exact.free_delays);
     let _ = writeln!(
         o,
         "exact search:     delay {}; free delays {}",
-        delay_text(p.exact.delay),
+        delay_or_none(a.exact.delay),
         if free.is_empty() {
             "none".to_string()
         } else {
             free
         }
     );
-    if let Some(w) = &p.heuristic_warning {
-        let _ = writeln!(o, "heuristic WARNING: {w}");
+    if let Some(w) = &a.heuristic_warning {
+        let _ = writeln!(o, "heuristic WARNING: {}", text::heuristic_warning(w));
     }
-    for alt in &p.other_robots {
+    for alt in &a.other_robots {
         let _ = writeln!(
             o,
             "delaying {} instead: delay {}",
             robot_name(s, alt.delayed_robot),
-            delay_text(alt.delay)
+            delay_or_none(alt.delay)
         );
     }
-    if let Some(reason) = &p.no_delay_reason {
-        let _ = writeln!(o, "NO DELAY WORKS: {reason}");
+    if let Some(reason) = &a.no_delay_reason {
+        let _ = writeln!(
+            o,
+            "NO DELAY WORKS: {}",
+            text::no_delay_reason(s, reason, r, a.max_delay())
+        );
     }
+    let c = &a.certification;
     let _ = writeln!(
         o,
         "between samples, as programmed: {}",
-        extras.at_zero.describe(s)
+        text::certification(s, &c.as_programmed)
     );
-    if let (Some(c), Some(d)) = (&extras.at_delay, p.exact.delay) {
-        let _ = writeln!(o, "between samples, with delay {d}: {}", c.describe(s));
-        if !c.certified_clear {
-            let _ = match extras.certified_delay {
+    if let (Some(cert), Some(d)) = (&c.at_delay, a.exact.delay) {
+        let _ = writeln!(
+            o,
+            "between samples, with delay {d}: {}",
+            text::certification(s, cert)
+        );
+        if !cert.certified_clear {
+            let _ = match a.certified_delay {
                 Some(cd) => writeln!(o, "smallest delay certified clear between samples: {cd}"),
                 None => writeln!(
                     o,
                     "no free delay up to {} is certified clear between samples",
-                    p.max_delay
+                    a.max_delay()
                 ),
             };
         }
     }
-    if let Some(sch) = &extras.schedule {
+    if let Some(sch) = &a.schedule {
         match &sch.best {
             Some(best) => {
-                let _ = writeln!(o, "prioritized schedule, best order: {}", best.describe(s));
+                let _ = writeln!(
+                    o,
+                    "prioritized schedule, best order: {}",
+                    text::order_result(s, best)
+                );
             }
             None => {
                 let _ = writeln!(o, "prioritized schedule: no priority order works");
             }
         }
         for other in sch.orders.iter().filter(|x| Some(*x) != sch.best.as_ref()) {
-            let _ = writeln!(o, "  order {}", other.describe(s));
+            let _ = writeln!(o, "  order {}", text::order_result(s, other));
         }
-        if let Some(note) = &sch.note {
-            let _ = writeln!(o, "  {note}");
+        for note in &sch.notes {
+            let _ = writeln!(o, "  {}", text::schedule_note(note));
         }
-        if let Some(c) = &extras.at_schedule {
-            let _ = writeln!(o, "between samples, with the schedule: {}", c.describe(s));
+        if let Some(cert) = &c.with_schedule {
+            let _ = writeln!(
+                o,
+                "between samples, with the schedule: {}",
+                text::certification(s, cert)
+            );
         }
     }
-    for w in s.range_warnings() {
-        let _ = writeln!(o, "warning: {}", w.describe(s));
+    for w in &a.range_warnings {
+        let _ = writeln!(o, "warning: {}", text::range_warning(s, w));
     }
     o
 }
 
-fn pair_json(s: &Scenario, p: &PairDistance) -> Value {
-    json!({
-        "a": volume_label(s, p.a),
-        "b": volume_label(s, p.b),
-        "distance_mm": mm(p.distance_mm),
-        "threshold_mm": mm(p.threshold_mm),
-        "clearance_mm": mm(p.clearance_mm()),
-        "collided": p.collided(),
-        "closest_a_mm": [mm(p.closest.on_first.x), mm(p.closest.on_first.y), mm(p.closest.on_first.z)],
-        "closest_b_mm": [mm(p.closest.on_second.x), mm(p.closest.on_second.y), mm(p.closest.on_second.z)],
-    })
+/// One volume pair in `distances --json`.
+#[derive(Debug, Clone, Serialize)]
+pub struct PairReport {
+    /// First volume.
+    pub a: String,
+    /// Second volume.
+    pub b: String,
+    /// Distance, mm.
+    pub distance_mm: Mm,
+    /// Threshold, mm.
+    pub threshold_mm: Mm,
+    /// Distance − threshold, mm.
+    pub clearance_mm: Mm,
+    /// Whether it collides.
+    pub collided: bool,
+    /// Closest point on `a`'s core, mm.
+    pub closest_a_mm: [Mm; 3],
+    /// Closest point on `b`'s core, mm.
+    pub closest_b_mm: [Mm; 3],
 }
 
-/// `workcell distances`.
-#[must_use]
-pub fn distances(s: &Scenario, delay: usize, format: Format) -> String {
-    let tracks = Tracks::new(s);
-    let mut delays = vec![0; s.robots.len()];
-    if let Some(d) = delays.get_mut(s.delayed_robot) {
-        *d = delay;
+fn pair_report(s: &Scenario, p: &PairDistance) -> PairReport {
+    let point = |q: &nalgebra::Point3<f64>| [Mm(q.x), Mm(q.y), Mm(q.z)];
+    PairReport {
+        a: volume_label(s, p.a),
+        b: volume_label(s, p.b),
+        distance_mm: Mm(p.distance_mm),
+        threshold_mm: Mm(p.threshold_mm),
+        clearance_mm: Mm(p.clearance_mm()),
+        collided: p.collided(),
+        closest_a_mm: point(&p.closest.on_first),
+        closest_b_mm: point(&p.closest.on_second),
     }
-    let rows: Vec<(usize, Vec<PairDistance>)> = (0..=tracks.horizon(&delays))
-        .map(|k| (k, tracks.pairs_at(&delays, k)))
+}
+
+/// `distances --json`.
+#[derive(Debug, Clone, Serialize)]
+struct DistancesReport {
+    scenario: String,
+    delayed_robot: usize,
+    delay: usize,
+    margin_mm: f64,
+    samples: Vec<SampleReport>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct SampleReport {
+    k: usize,
+    clearance_mm: Mm,
+    pairs: Vec<PairReport>,
+}
+
+/// `workcell distances`: robot `robot` (0-based) delayed by `delay`.
+#[must_use]
+pub fn distances(s: &Scenario, robot: usize, delay: usize, format: Format) -> String {
+    let tracks = Tracks::new(s);
+    let delays = Delays::only(s.robots.len(), robot, delay);
+    let rows: Vec<(usize, Vec<PairDistance>)> = (0..=tracks.horizon(delays.as_slice()))
+        .map(|k| (k, tracks.pairs_at(delays.as_slice(), k)))
         .collect();
     let clearance = |pairs: &[PairDistance]| {
         pairs
@@ -371,17 +548,20 @@ pub fn distances(s: &Scenario, delay: usize, format: Format) -> String {
             .fold(f64::INFINITY, f64::min)
     };
     match format {
-        Format::Json => pretty(&json!({
-            "scenario": s.name,
-            "delayed_robot": s.delayed_robot + 1,
-            "delay": delay,
-            "margin_mm": s.margin_mm,
-            "samples": rows.iter().map(|(k, pairs)| json!({
-                "k": k,
-                "clearance_mm": mm(clearance(pairs)),
-                "pairs": pairs.iter().map(|p| pair_json(s, p)).collect::<Vec<_>>(),
-            })).collect::<Vec<_>>(),
-        })),
+        Format::Json => pretty(&DistancesReport {
+            scenario: s.name.clone(),
+            delayed_robot: robot + 1,
+            delay,
+            margin_mm: s.margin_mm,
+            samples: rows
+                .iter()
+                .map(|(k, pairs)| SampleReport {
+                    k: *k,
+                    clearance_mm: Mm(clearance(pairs)),
+                    pairs: pairs.iter().map(|p| pair_report(s, p)).collect(),
+                })
+                .collect(),
+        }),
         Format::Csv => {
             let mut o = String::from("k,a,b,distance_mm,threshold_mm,clearance_mm,collided\n");
             for (k, pairs) in &rows {
@@ -404,7 +584,7 @@ pub fn distances(s: &Scenario, delay: usize, format: Format) -> String {
             let mut o = format!(
                 "'{}': {} delayed by {delay}, margin {} mm\n   k  clearance_mm  worst pair\n",
                 s.name,
-                robot_name(s, s.delayed_robot),
+                robot_name(s, robot),
                 format_number(s.margin_mm)
             );
             for (k, pairs) in &rows {
@@ -428,28 +608,64 @@ pub fn distances(s: &Scenario, delay: usize, format: Format) -> String {
     }
 }
 
-/// `workcell sweep`.
+/// The CLI's words for a bad sweep range: the flags by name.
+fn range_error(e: &sweep::SweepError, flags: (&str, &str, &str)) -> CliError {
+    match e {
+        sweep::SweepError::BadRange {
+            from,
+            to,
+            step,
+            problem,
+        } => CliError::Flag(format!(
+            "--{} {from} --{} {to} --{} {step}: {problem}",
+            flags.0, flags.1, flags.2
+        )),
+        other => CliError::Flag(other.to_string()),
+    }
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct SweepReport {
+    scenario: String,
+    delayed_robot: usize,
+    rows: Vec<SweepRowReport>,
+    collision_free_from_mm: Option<f64>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct SweepRowReport {
+    base_distance_mm: f64,
+    delay: Option<usize>,
+}
+
+/// `workcell sweep` of robot `robot`'s delay (0-based).
 ///
 /// # Errors
 /// A bad range or a scenario without exactly two robots.
 pub fn sweep(
     s: &Scenario,
-    from: f64,
-    to: f64,
-    step: f64,
+    robot: usize,
+    (from, to, step): (f64, f64, f64),
     format: Format,
 ) -> Result<String, CliError> {
-    let distances = sweep::distances(from, to, step).map_err(|e| CliError::Flag(e.to_string()))?;
-    let rows =
-        sweep::sweep(s, &distances).map_err(|e| CliError::Flag(format!("{}: {e}", s.name)))?;
+    let distances =
+        sweep::distances(from, to, step).map_err(|e| range_error(&e, ("from", "to", "step")))?;
+    let rows = sweep::sweep(s, robot, &distances)
+        .map_err(|e| CliError::Flag(format!("{}: {e}", s.name)))?;
     let free_from = sweep::collision_free_from_mm(&rows);
     Ok(match format {
-        Format::Json => pretty(&json!({
-            "scenario": s.name,
-            "delayed_robot": s.delayed_robot + 1,
-            "rows": rows.iter().map(|r| json!({ "base_distance_mm": r.base_distance_mm, "delay": r.delay })).collect::<Vec<_>>(),
-            "collision_free_from_mm": free_from,
-        })),
+        Format::Json => pretty(&SweepReport {
+            scenario: s.name.clone(),
+            delayed_robot: robot + 1,
+            rows: rows
+                .iter()
+                .map(|r| SweepRowReport {
+                    base_distance_mm: r.base_distance_mm,
+                    delay: r.delay,
+                })
+                .collect(),
+            collision_free_from_mm: free_from,
+        }),
         Format::Csv => {
             let mut o = String::from("base_distance_mm,delay\n");
             for r in &rows {
@@ -466,7 +682,7 @@ pub fn sweep(
             let mut o = format!(
                 "'{}': delay of {} against base distance\n",
                 s.name,
-                robot_name(s, s.delayed_robot)
+                robot_name(s, robot)
             );
             let _ = writeln!(o, "base_distance_mm  delay");
             for r in &rows {
@@ -491,42 +707,72 @@ pub fn sweep(
     })
 }
 
+#[derive(Debug, Clone, Serialize)]
+struct MarginSweepReport {
+    scenario: String,
+    delayed_robot: usize,
+    rows: Vec<MarginRowReport>,
+    collision_free_from_mm: Vec<MarginFreeFrom>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct MarginRowReport {
+    base_distance_mm: f64,
+    margin_mm: f64,
+    delay: Option<usize>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct MarginFreeFrom {
+    margin_mm: f64,
+    from_mm: Option<f64>,
+}
+
 /// `workcell sweep --margin-from … --margin-to … --margin-step …`: base distance × margin.
 ///
 /// # Errors
 /// A bad range or a scenario without exactly two robots.
 pub fn sweep_with_margin(
     s: &Scenario,
+    robot: usize,
     (from, to, step): (f64, f64, f64),
     (m_from, m_to, m_step): (f64, f64, f64),
     format: Format,
 ) -> Result<String, CliError> {
-    let distances = sweep::distances(from, to, step).map_err(|e| CliError::Flag(e.to_string()))?;
-    let margins = sweep::distances(m_from, m_to, m_step).map_err(|e| {
-        CliError::Flag(format!(
-            "margin {}",
-            e.to_string().replace("--", "--margin-")
-        ))
-    })?;
+    let distances =
+        sweep::distances(from, to, step).map_err(|e| range_error(&e, ("from", "to", "step")))?;
+    let margins = sweep::distances(m_from, m_to, m_step)
+        .map_err(|e| range_error(&e, ("margin-from", "margin-to", "margin-step")))?;
     let mut grid = Vec::with_capacity(margins.len());
     for &margin in &margins {
         let mut at = s.clone();
         at.margin_mm = margin;
-        let rows = sweep::sweep(&at, &distances)
+        let rows = sweep::sweep(&at, robot, &distances)
             .map_err(|e| CliError::Flag(format!("{}: {e}", s.name)))?;
         grid.push((margin, rows));
     }
     Ok(match format {
-        Format::Json => pretty(&json!({
-            "scenario": s.name,
-            "delayed_robot": s.delayed_robot + 1,
-            "rows": grid.iter().flat_map(|(m, rows)| rows.iter().map(move |r| json!({
-                "base_distance_mm": r.base_distance_mm, "margin_mm": m, "delay": r.delay,
-            }))).collect::<Vec<_>>(),
-            "collision_free_from_mm": grid.iter().map(|(m, rows)| json!({
-                "margin_mm": m, "from_mm": sweep::collision_free_from_mm(rows),
-            })).collect::<Vec<_>>(),
-        })),
+        Format::Json => pretty(&MarginSweepReport {
+            scenario: s.name.clone(),
+            delayed_robot: robot + 1,
+            rows: grid
+                .iter()
+                .flat_map(|(m, rows)| {
+                    rows.iter().map(move |r| MarginRowReport {
+                        base_distance_mm: r.base_distance_mm,
+                        margin_mm: *m,
+                        delay: r.delay,
+                    })
+                })
+                .collect(),
+            collision_free_from_mm: grid
+                .iter()
+                .map(|(m, rows)| MarginFreeFrom {
+                    margin_mm: *m,
+                    from_mm: sweep::collision_free_from_mm(rows),
+                })
+                .collect(),
+        }),
         _ => {
             let mut o = String::from("base_distance_mm,margin_mm,delay\n");
             for (m, rows) in &grid {
@@ -545,18 +791,31 @@ pub fn sweep_with_margin(
     })
 }
 
+#[derive(Debug, Clone, Serialize)]
+struct CheckReport {
+    scenario: String,
+    valid: bool,
+    robots: usize,
+    samples: usize,
+    warnings: Vec<String>,
+}
+
 /// `workcell check`.
 #[must_use]
 pub fn check(s: &Scenario, json: bool) -> String {
-    let warnings: Vec<String> = s.range_warnings().iter().map(|w| w.describe(s)).collect();
+    let warnings: Vec<String> = s
+        .range_warnings()
+        .iter()
+        .map(|w| text::range_warning(s, w))
+        .collect();
     if json {
-        return pretty(&json!({
-            "scenario": s.name,
-            "valid": true,
-            "robots": s.robots.len(),
-            "samples": s.samples,
-            "warnings": warnings,
-        }));
+        return pretty(&CheckReport {
+            scenario: s.name.clone(),
+            valid: true,
+            robots: s.robots.len(),
+            samples: s.samples,
+            warnings,
+        });
     }
     let mut o = format!(
         "{}: valid ({} robots, T = {} samples)\n",
@@ -570,58 +829,74 @@ pub fn check(s: &Scenario, json: bool) -> String {
     o
 }
 
+#[derive(Debug, Clone, Serialize)]
+struct ProgrammeReport {
+    scenario: String,
+    from_schedule: bool,
+    delayed_robot: usize,
+    delay: Option<usize>,
+    no_delay_reason: Option<String>,
+    robots: Vec<ProgrammeRobot>,
+}
+
+#[derive(Debug, Clone, Serialize)]
+struct ProgrammeRobot {
+    name: String,
+    delay: usize,
+    from: usize,
+    to: usize,
+    kind: &'static str,
+    coefficients_in_t_minus_delay: Option<[[f64; 4]; crate::model::JOINTS]>,
+}
+
 /// `workcell programme`.
 #[must_use]
-pub fn programme(s: &Scenario, delay: Option<usize>, json: bool) -> String {
-    let (delay, note) = match delay {
+pub fn programme(a: &Analysis, delay: Option<usize>, json: bool) -> String {
+    let s = a.scenario();
+    let r = a.delayed_robot();
+    let (delay, mut note) = match delay {
         Some(d) => (d, None),
-        None => {
-            let p = Plan::new(s);
-            match p.exact.delay {
-                Some(d) => (d, None),
-                None => (
-                    0,
-                    p.no_delay_reason
-                        .or_else(|| Some("no delay works".to_string())),
-                ),
-            }
-        }
+        None => match a.exact.delay {
+            Some(d) => (d, None),
+            None => (
+                0,
+                Some(a.no_delay_reason.as_ref().map_or_else(
+                    || "no delay works".to_string(),
+                    |why| text::no_delay_reason(s, why, r, a.max_delay()),
+                )),
+            ),
+        },
     };
-    let mut delays = vec![0; s.robots.len()];
-    if let Some(d) = delays.get_mut(s.delayed_robot) {
-        *d = delay;
-    }
+    let mut delays = a.delaying(delay);
     // With three or more robots and no delay given, the prioritized schedule is the programme.
-    let mut note = note;
     let mut from_schedule = false;
-    if s.robots.len() >= 3 && note.is_some() {
-        let tracks = Tracks::new(s);
-        if let Some(full) = best_order(s, &tracks)
-            .best
-            .as_ref()
-            .and_then(OrderResult::full_delays)
-        {
-            delays = full;
-            note = None;
-            from_schedule = true;
-        }
+    if s.robots.len() >= 3
+        && note.is_some()
+        && let Some(full) = a.schedule_delays()
+    {
+        delays = full;
+        note = None;
+        from_schedule = true;
     }
     if json {
-        return pretty(&json!({
-            "scenario": s.name,
-            "from_schedule": from_schedule,
-            "delayed_robot": s.delayed_robot + 1,
-            "delay": if note.is_some() { Value::Null } else { json!(delay) },
-            "no_delay_reason": note,
-            "robots": schedule(s, &delays).iter().map(|r| json!({
-                "name": r.name,
-                "delay": r.delay,
-                "from": r.from,
-                "to": r.to,
-                "kind": r.motion.kind_name(),
-                "coefficients_in_t_minus_delay": r.motion.coefficients(),
-            })).collect::<Vec<_>>(),
-        }));
+        return pretty(&ProgrammeReport {
+            scenario: s.name.clone(),
+            from_schedule,
+            delayed_robot: r + 1,
+            delay: if note.is_some() { None } else { Some(delay) },
+            no_delay_reason: note,
+            robots: schedule(s, delays.as_slice())
+                .iter()
+                .map(|x| ProgrammeRobot {
+                    name: x.name.clone(),
+                    delay: x.delay,
+                    from: x.from,
+                    to: x.to,
+                    kind: x.motion.kind_name(),
+                    coefficients_in_t_minus_delay: x.motion.coefficients(),
+                })
+                .collect(),
+        });
     }
     let mut o = String::new();
     if let Some(reason) = note {
@@ -636,6 +911,6 @@ pub fn programme(s: &Scenario, delay: Option<usize>, json: bool) -> String {
             "delays from the best prioritized schedule (see `workcell plan`)\n"
         );
     }
-    o.push_str(&programme_text(s, &delays));
+    o.push_str(&programme_text(s, delays.as_slice()));
     o
 }

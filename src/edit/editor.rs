@@ -528,7 +528,7 @@ impl Editor {
                 r + 1
             )));
         }
-        let delayed = self.scenario.delayed_robot;
+        let delayed = self.scenario.delayed_robot.fixed().unwrap_or(usize::MAX);
         let removed_name = self.scenario.robots[r].name.clone();
         self.apply(|doc| {
             robots(doc)?.remove(r);
@@ -620,7 +620,7 @@ fn shift_positions(table: &mut toml_edit::Table, by: isize) {
 }
 
 fn fmt(x: f64) -> String {
-    crate::programme::format_number(x)
+    crate::text::format_number(x)
 }
 
 fn pose_array(pose: &[f64; JOINTS]) -> Value {

@@ -99,7 +99,7 @@ const COEFFICIENT_STEPS: [(f64, f64); 4] =
 
 /// Formats a value for the form.
 fn num(x: f64) -> String {
-    crate::programme::format_number(x)
+    crate::text::format_number(x)
 }
 
 /// The form's fields for a scenario, in order.
@@ -141,7 +141,10 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
         Field {
             id: FieldId::DelayedRobot,
             label: "delayed robot".into(),
-            value: (s.delayed_robot + 1).to_string(),
+            value: s
+                .delayed_robot
+                .fixed()
+                .map_or_else(|| "auto".to_string(), |r| (r + 1).to_string()),
             kind: FieldKind::Integer {
                 step: 1,
                 large: 1,

@@ -13,7 +13,7 @@ use crate::model::{JOINTS, RobotModel};
 use crate::motion::{Motion, PoseDeg};
 use crate::scenario::csv::read_motion_csv;
 use crate::scenario::raw::{RawMotion, RawRobot, RawRobotRef, RawScenario};
-use crate::scenario::{Robot, Scenario};
+use crate::scenario::{DelayedRobot, Robot, Scenario};
 
 /// Parses and validates scenario text read from `file` (used for messages and relative paths).
 ///
@@ -103,18 +103,13 @@ impl Validator<'_> {
             robots.push(self.robot(i, r, samples)?);
         }
         let auto = |name: &str| name == "auto" && !robots.iter().any(|r: &Robot| r.name == "auto");
-        let choose_waiting_robot = match &raw.delayed_robot {
-            None => true,
-            Some(RawRobotRef::Name(name)) => auto(name),
-            Some(RawRobotRef::Index(_)) => false,
-        };
         let delayed_robot = match &raw.delayed_robot {
-            None => robots.len() - 1,
-            Some(RawRobotRef::Name(name)) if auto(name) => robots.len() - 1,
+            None => DelayedRobot::Auto,
+            Some(RawRobotRef::Name(name)) if auto(name) => DelayedRobot::Auto,
             Some(RawRobotRef::Index(n)) => usize::try_from(*n)
                 .ok()
                 .filter(|&n| (1..=robots.len()).contains(&n))
-                .map(|n| n - 1)
+                .map(|n| DelayedRobot::Fixed(n - 1))
                 .ok_or_else(|| {
                     self.bad(
                         &[KeySeg::Key("delayed_robot")],
@@ -128,6 +123,7 @@ impl Validator<'_> {
             Some(RawRobotRef::Name(name)) => robots
                 .iter()
                 .position(|r: &Robot| r.name == *name)
+                .map(DelayedRobot::Fixed)
                 .ok_or_else(|| {
                     let known: Vec<&str> = robots.iter().map(|r| r.name.as_str()).collect();
                     self.bad(
@@ -148,7 +144,6 @@ impl Validator<'_> {
             samples,
             margin_mm: raw.margin_mm,
             delayed_robot,
-            choose_waiting_robot,
             substeps,
             max_delay,
             robots,

@@ -2,7 +2,6 @@
 
 use crate::collision::path::PairPath;
 use crate::collision::{PairDistance, Tracks};
-use crate::scenario::Scenario;
 use crate::search::DelayProblem;
 
 /// The cause of a plan that no delay up to `max_delay` repairs.
@@ -30,6 +29,14 @@ pub enum NoDelayReason {
         moving: usize,
         /// Its local sample where it hits the waiting robot.
         sample: usize,
+        /// The pair.
+        pair: PairDistance,
+    },
+    /// Every delay is clear at the samples, but not at the instants between them that the
+    /// scenario's substeps check.
+    BetweenSamples {
+        /// The real global time of the first collision at `max_delay`, in samples.
+        time: f64,
         /// The pair.
         pair: PairDistance,
     },
@@ -77,7 +84,7 @@ pub fn explain_no_delay(problem: &DelayProblem<'_>, max_delay: usize) -> Option<
 
 /// [`Tracks::first_collision`] with each pair's path scanned by the SIMD kernel: the same
 /// global sample (decisions are exact) and the same pair (measured there by the reference).
-fn first_collision(tracks: &Tracks, delays: &[usize]) -> Option<(usize, PairDistance)> {
+pub(crate) fn first_collision(tracks: &Tracks, delays: &[usize]) -> Option<(usize, PairDistance)> {
     let data = tracks.data();
     let n = tracks.robots();
     let k = (0..n)
@@ -89,66 +96,4 @@ fn first_collision(tracks: &Tracks, delays: &[usize]) -> Option<(usize, PairDist
         })
         .min()?;
     tracks.worst_collided_at(delays, k)
-}
-
-impl NoDelayReason {
-    /// A plain sentence for the user, with 1-based robot names from `scenario`.
-    #[must_use]
-    pub fn describe(&self, scenario: &Scenario, delayed_robot: usize, max_delay: usize) -> String {
-        let name = |r: usize| {
-            scenario
-                .robots
-                .get(r)
-                .map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
-        };
-        let vol = |id: crate::collision::VolumeId| {
-            scenario
-                .robots
-                .get(id.robot)
-                .and_then(|r| r.model.volumes.get(id.volume))
-                .map_or_else(|| format!("volume {}", id.volume + 1), |v| v.name.clone())
-        };
-        let pair_text = |p: &PairDistance| {
-            format!(
-                "{} {} vs {} {} ({:.1} mm apart, threshold {:.1} mm)",
-                name(p.a.robot),
-                vol(p.a),
-                name(p.b.robot),
-                vol(p.b),
-                p.distance_mm,
-                p.threshold_mm
-            )
-        };
-        let delayed = name(delayed_robot);
-        match self {
-            Self::OthersCollide { k, pair } => format!(
-                "no delay of {delayed} works: robots that are not delayed collide with each other at sample {k}: {}",
-                pair_text(pair)
-            ),
-            Self::EndPoseOnPath {
-                resting,
-                sample,
-                pair,
-            } => format!(
-                "no delay of {delayed} up to {max_delay} works: {}'s end pose lies on {delayed}'s path \
-                 (at {delayed}'s sample {sample}): {}",
-                name(*resting),
-                pair_text(pair)
-            ),
-            Self::StartPoseOnPath {
-                moving,
-                sample,
-                pair,
-            } => format!(
-                "no delay of {delayed} up to {max_delay} works: {delayed}'s start pose lies on {}'s path \
-                 (at its sample {sample}), so waiting there collides: {}",
-                name(*moving),
-                pair_text(pair)
-            ),
-            Self::Other { k, pair } => format!(
-                "no delay of {delayed} up to {max_delay} works: at that delay it still collides at sample {k}: {}",
-                pair_text(pair)
-            ),
-        }
-    }
 }

@@ -67,3 +67,86 @@ pub(crate) fn heuristic_by(
         trace,
     }
 }
+
+/// Why the heuristic's answer is not to be trusted, when it differs from the exact minimum.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum HeuristicWarning {
+    /// The halving landed beyond `max_delay`, where the exact search does not look (the
+    /// paper's steps have no `max_delay`).
+    BeyondMaxDelay {
+        /// The heuristic's delay.
+        heuristic: usize,
+        /// The largest delay the exact search tried.
+        max_delay: usize,
+        /// The exact minimum, if any.
+        exact: Option<usize>,
+    },
+    /// The heuristic and the exact search disagree.
+    Disagrees {
+        /// The heuristic's delay, if it found one.
+        heuristic: Option<usize>,
+        /// The exact minimum, if any.
+        exact: Option<usize>,
+        /// What the free delays look like, which is why the halving went wrong.
+        shape: FreeShape,
+        /// The largest delay the exact search tried.
+        max_delay: usize,
+    },
+}
+
+/// The shape of the free delays, as it explains a wrong halving.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum FreeShape {
+    /// No delay up to `max_delay` is free.
+    NoneFree,
+    /// One interval up to `max_delay`, whose start integer halving stepped over.
+    SteppedOverStart,
+    /// One interval that ends before `max_delay`, so the halving can land beyond it.
+    EndsEarly {
+        /// First free delay.
+        from: usize,
+        /// Last free delay.
+        to: usize,
+    },
+    /// Separate intervals, which the halving assumes away.
+    Separate {
+        /// How many.
+        count: usize,
+    },
+}
+
+/// Compares the heuristic with the exact answer: `None` when they agree.
+#[must_use]
+pub fn judge(
+    h: &HeuristicResult,
+    exact: &crate::search::ExactResult,
+    max_delay: usize,
+) -> Option<HeuristicWarning> {
+    if h.delay == exact.delay {
+        return None;
+    }
+    if let Some(heuristic) = h.delay.filter(|&d| d > max_delay) {
+        return Some(HeuristicWarning::BeyondMaxDelay {
+            heuristic,
+            max_delay,
+            exact: exact.delay,
+        });
+    }
+    let shape = match exact.free_delays.as_slice() {
+        [] => FreeShape::NoneFree,
+        [(_, to)] if *to == max_delay => FreeShape::SteppedOverStart,
+        [(from, to)] => FreeShape::EndsEarly {
+            from: *from,
+            to: *to,
+        },
+        many => FreeShape::Separate { count: many.len() },
+    };
+    Some(HeuristicWarning::Disagrees {
+        heuristic: h.delay,
+        exact: exact.delay,
+        shape,
+        max_delay,
+    })
+}

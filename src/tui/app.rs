@@ -1,27 +1,35 @@
 //! The app's model and its one `update`.
 
 use std::cell::RefCell;
-use std::sync::mpsc::{Receiver, TryRecvError, channel};
-
 use std::path::PathBuf;
+use std::sync::Arc;
+use std::time::Duration;
 
-use crate::collision::Tracks;
+use crate::analysis::Analysis;
+use crate::certify::Certification;
+use crate::delays::Delays;
 use crate::edit::{EditError, Editor, FieldId, SaveError};
-use crate::plan::Plan;
 use crate::projection::{Camera, HiddenLineRenderer, ProjectionKind};
-use crate::scenario::Scenario;
+use crate::scenario::{DelayedRobot, Scenario};
 use crate::scene::{CellBounds, cell_bounds};
-use crate::search::{DelayProblem, blind_search, exact_search, heuristic_search};
 use crate::tui::action::{Action, SearchKind};
-
-/// A memo of one certification: the delays, the verdict and the plan it belongs to.
-type CertificationCache = RefCell<Option<(Vec<usize>, (crate::certify::Certification, Plan))>>;
+use crate::tui::jobs::{Job, Poll};
 
 /// Playback speeds, samples per second.
 pub const SPEEDS: &[u32] = &[1, 2, 5, 10, 20, 50, 100];
 
-/// Plans estimated to cost more distance evaluations than this run off the UI thread.
-pub const BACKGROUND_PLAN_COST: usize = 200_000;
+/// How long the event loop waits for a new analysis before drawing the "working…" state: an
+/// analysis that finishes within a frame is shown at once, without a flash of "planning…".
+pub const SETTLE: Duration = Duration::from_millis(12);
+
+/// Where an app's long work runs.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Runner {
+    /// On the calling thread, before `update` returns (tests, `workcell render`).
+    Inline,
+    /// Off the UI thread, as [`Job`]s polled by the event loop (the interactive app).
+    Background,
+}
 
 /// Whether the animation runs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -66,35 +74,29 @@ pub struct Found {
     pub checks: usize,
 }
 
-/// A plan with the tracks it was computed from.
+/// An analysis with the box the view is fitted to.
 #[derive(Debug, Clone)]
 pub struct Planned {
-    /// Per-sample volumes.
-    pub tracks: Tracks,
-    /// All search results.
-    pub plan: Plan,
+    /// Everything the scenario's check produced.
+    pub analysis: Arc<Analysis>,
     /// The box the view is fitted to.
     pub bounds: CellBounds,
-    /// The prioritized schedule over every order, for three or more robots.
-    pub schedule: Option<crate::schedule::Schedule>,
 }
 
 impl Planned {
-    /// Plans a scenario.
+    /// Analyses a scenario.
     #[must_use]
     pub fn new(scenario: &Scenario) -> Self {
-        let tracks = Tracks::new(scenario);
-        let mut scenario = scenario.clone();
-        crate::wait::choose_waiting_robot(&mut scenario, &tracks);
-        let plan = Plan::with_tracks(&scenario, &tracks);
-        let bounds = cell_bounds(&scenario, &tracks);
-        let schedule =
-            (scenario.robots.len() >= 3).then(|| crate::schedule::best_order(&scenario, &tracks));
+        Self::of(Analysis::new(scenario))
+    }
+
+    /// The planned state of a finished analysis.
+    #[must_use]
+    pub fn of(analysis: Analysis) -> Self {
+        let bounds = cell_bounds(analysis.scenario(), analysis.tracks());
         Self {
-            tracks,
-            plan,
+            analysis: Arc::new(analysis),
             bounds,
-            schedule,
         }
     }
 }
@@ -106,15 +108,6 @@ pub fn start_camera() -> Camera {
         zoom: 1.0,
         ..Camera::default()
     }
-}
-
-/// A rough size of a plan: samples on the longest delay path times robots.
-///
-/// The collision map answers every delay in O(1) after one pruned build, so a plan costs about
-/// this many cheap steps; a T = 5,000 plan (40,000 here) takes about 4 ms.
-#[must_use]
-pub fn plan_cost(scenario: &Scenario) -> usize {
-    (scenario.longest_motion() + scenario.max_delay).saturating_mul(scenario.robots.len())
 }
 
 /// What the main area shows.
@@ -193,10 +186,14 @@ pub struct App {
     pub sweep: Option<Result<Vec<crate::sweep::SweepRow>, String>>,
     /// Quit once the pending save succeeds.
     pub quit_after_save: bool,
-    /// The current plan; None while one is computed in the background.
+    /// The current analysis; None while one is computed in the background.
     pub planned: Option<Planned>,
-    /// A plan being computed off the UI thread.
-    pending: Option<Receiver<Planned>>,
+    /// Where long work runs.
+    pub runner: Runner,
+    /// An analysis being computed off the UI thread.
+    pending: Option<Job<Planned>>,
+    /// A sweep chart being computed off the UI thread.
+    pending_sweep: Option<Job<Result<Vec<crate::sweep::SweepRow>, String>>>,
     /// The global sample shown.
     pub sample: usize,
     /// Whether the found delay is applied (Fig. 4.2) or not (Fig. 4.1).
@@ -225,14 +222,22 @@ pub struct App {
     pub should_quit: bool,
     /// Buffers for hidden-line removal, reused between frames (not state: output never depends on them).
     pub(crate) renderer: RefCell<HiddenLineRenderer>,
-    /// The last certification and the delays and plan it was computed for.
-    certification_cache: CertificationCache,
+    /// The last certification computed for delays the analysis had not stored, and those
+    /// delays (only `render --delay` gives such delays).
+    certification_cache: RefCell<Option<(Delays, Certification)>>,
 }
 
 impl App {
-    /// A new app on `scenario`, planned at once.
+    /// A new app on `scenario`, analysed at once on this thread.
     #[must_use]
     pub fn new(scenario: Scenario) -> Self {
+        Self::new_on(scenario, Runner::Inline)
+    }
+
+    /// A new app on `scenario` whose long work runs as `runner` says (analysed at once, or
+    /// with the first analysis started in the background).
+    #[must_use]
+    pub fn new_on(scenario: Scenario, runner: Runner) -> Self {
         let mut app = Self {
             scenario,
             editor: None,
@@ -243,7 +248,9 @@ impl App {
             sweep: None,
             quit_after_save: false,
             planned: None,
+            runner,
             pending: None,
+            pending_sweep: None,
             sample: 0,
             delay_applied: false,
             found: None,
@@ -267,7 +274,13 @@ impl App {
     /// An app on an editable scenario.
     #[must_use]
     pub fn with_editor(editor: Editor) -> Self {
-        let mut app = Self::new(editor.scenario().clone());
+        Self::with_editor_on(editor, Runner::Inline)
+    }
+
+    /// An app on an editable scenario whose long work runs as `runner` says.
+    #[must_use]
+    pub fn with_editor_on(editor: Editor, runner: Runner) -> Self {
+        let mut app = Self::new_on(editor.scenario().clone(), runner);
         app.editor = Some(editor);
         app
     }
@@ -299,72 +312,98 @@ impl App {
         }
     }
 
-    /// Whether a plan is being computed.
+    /// Whether an analysis is being computed.
     #[must_use]
     pub fn busy(&self) -> bool {
         self.pending.is_some()
     }
 
-    /// The best prioritized schedule's delays, for three or more robots, when there is one.
+    /// How far the running analysis is, in whole percent, while one runs.
     #[must_use]
-    pub fn schedule_delays(&self) -> Option<Vec<usize>> {
-        self.planned
-            .as_ref()
-            .and_then(|p| p.schedule.as_ref())
-            .and_then(|s| s.best.as_ref())
-            .and_then(crate::schedule::OrderResult::full_delays)
+    pub fn working_percent(&self) -> Option<u32> {
+        self.pending.as_ref().map(Job::percent)
     }
 
-    /// The certification of the delays in use now (cached; recomputed when they change).
+    /// How far the running sweep chart is, in whole percent, while one runs.
     #[must_use]
-    pub fn certification(&self) -> Option<crate::certify::Certification> {
-        let planned = self.planned.as_ref()?;
+    pub fn sweep_percent(&self) -> Option<u32> {
+        self.pending_sweep.as_ref().map(Job::percent)
+    }
+
+    /// The current analysis, when one is ready.
+    #[must_use]
+    pub fn analysis(&self) -> Option<&Analysis> {
+        self.planned.as_ref().map(|p| p.analysis.as_ref())
+    }
+
+    /// The delayed robot (0-based): the analysis's, or the scenario's while it plans.
+    #[must_use]
+    pub fn delayed_robot(&self) -> usize {
+        self.analysis().map_or_else(
+            || {
+                self.scenario
+                    .delayed_robot
+                    .fixed()
+                    .unwrap_or(self.scenario.robots.len().saturating_sub(1))
+            },
+            Analysis::delayed_robot,
+        )
+    }
+
+    /// The best prioritized schedule's delays, for three or more robots, when there is one.
+    #[must_use]
+    pub fn schedule_delays(&self) -> Option<Delays> {
+        self.analysis().and_then(Analysis::schedule_delays)
+    }
+
+    /// The certification of the delays in use now: the analysis's stored one, or (for delays
+    /// it did not propose) computed once and cached.
+    #[must_use]
+    pub fn certification(&self) -> Option<Certification> {
+        let analysis = self.analysis()?;
         let delays = self.delays();
+        if let Some(c) = analysis.stored_certification(&delays) {
+            return Some(c.clone());
+        }
         let mut cache = self.certification_cache.borrow_mut();
         if let Some((d, c)) = cache.as_ref()
             && *d == delays
-            && planned.plan == c.1
         {
-            return Some(c.0.clone());
+            return Some(c.clone());
         }
-        let c = crate::certify::certify(&self.scenario, &planned.tracks, &delays);
-        *cache = Some((delays, (c.clone(), planned.plan.clone())));
+        let c = analysis.certification_of(&delays);
+        *cache = Some((delays, c.clone()));
         Some(c)
     }
 
     /// The per-robot delays in use now.
     #[must_use]
-    pub fn delays(&self) -> Vec<usize> {
-        if self.delay_applied
-            && let Some(delays) = self.schedule_delays()
-        {
+    pub fn delays(&self) -> Delays {
+        let n = self.scenario.robots.len();
+        if !self.delay_applied {
+            return Delays::none(n);
+        }
+        if let Some(delays) = self.schedule_delays() {
             return delays;
         }
-        let mut delays = vec![0; self.scenario.robots.len()];
-        if self.delay_applied
-            && let Some(Found { delay: Some(d), .. }) = self.found
-            && let Some(slot) = delays.get_mut(self.scenario.delayed_robot)
-        {
-            *slot = d;
+        match self.found {
+            Some(Found { delay: Some(d), .. }) => Delays::only(n, self.delayed_robot(), d),
+            _ => Delays::none(n),
         }
-        delays
     }
 
     /// The delay in use now.
     #[must_use]
     pub fn delay_in_use(&self) -> usize {
-        self.delays()
-            .get(self.scenario.delayed_robot)
-            .copied()
-            .unwrap_or(0)
+        self.delays().of(self.delayed_robot())
     }
 
     /// The last global sample.
     #[must_use]
     pub fn horizon(&self) -> usize {
-        self.planned.as_ref().map_or_else(
+        self.analysis().map_or_else(
             || self.scenario.longest_motion(),
-            |p| p.tracks.horizon(&self.delays()),
+            |a| a.horizon(&self.delays()),
         )
     }
 
@@ -374,64 +413,132 @@ impl App {
         SPEEDS.get(self.speed_index).copied().unwrap_or(10)
     }
 
-    /// Recomputes tracks and plan after a scenario change; off the UI thread when it is costly.
+    /// Analyses the scenario again after a change: inline, or as a background job that
+    /// supersedes (and cancels) any analysis still running.
     pub fn replan(&mut self) {
-        if plan_cost(&self.scenario) > BACKGROUND_PLAN_COST {
-            let (tx, rx) = channel();
-            let scenario = self.scenario.clone();
-            std::thread::spawn(move || {
-                let _ = tx.send(Planned::new(&scenario));
-            });
-            self.pending = Some(rx);
-            self.planned = None;
-            self.message = Some("planning…".to_string());
-        } else {
-            self.pending = None;
-            self.install(Planned::new(&self.scenario));
+        match self.runner {
+            Runner::Inline => {
+                self.pending = None;
+                self.install(Planned::new(&self.scenario));
+            }
+            Runner::Background => {
+                let scenario = self.scenario.clone();
+                self.pending = Some(Job::spawn(move |progress| {
+                    Analysis::observed(&scenario, None, progress).map(Planned::of)
+                }));
+                self.planned = None;
+            }
         }
     }
 
-    /// Computes the sweep chart's rows for the current scenario.
+    /// Computes the sweep chart's rows for the current scenario (inline, or as a job).
     fn compute_sweep(&mut self) {
-        let (from, to, step) = SWEEP_RANGE_MM;
-        let result = crate::sweep::distances(from, to, step)
-            .and_then(|d| crate::sweep::sweep(&self.scenario, &d))
-            .map_err(|e| e.to_string());
-        self.sweep = Some(result);
+        let scenario = self.scenario.clone();
+        let robot = self.delayed_robot();
+        let work = move |progress: &crate::tui::jobs::Progress| {
+            let (from, to, step) = SWEEP_RANGE_MM;
+            let distances = match crate::sweep::distances(from, to, step) {
+                Ok(d) => d,
+                Err(e) => return Some(Err(e.to_string())),
+            };
+            let mut rows = Vec::with_capacity(distances.len());
+            for (i, &d) in distances.iter().enumerate() {
+                use crate::analysis::Observer as _;
+                if progress.cancelled() {
+                    return None;
+                }
+                progress
+                    .progress(crate::motion::to_f64(i) / crate::motion::to_f64(distances.len()));
+                match crate::sweep::with_base_distance(&scenario, d) {
+                    Ok(moved) => rows.push(crate::sweep::SweepRow {
+                        base_distance_mm: d,
+                        delay: crate::sweep::delay_at(&moved, robot),
+                    }),
+                    Err(e) => return Some(Err(e.to_string())),
+                }
+            }
+            Some(Ok(rows))
+        };
+        match self.runner {
+            Runner::Inline => {
+                self.pending_sweep = None;
+                self.sweep = work(&crate::tui::jobs::Progress::default());
+            }
+            Runner::Background => {
+                self.sweep = None;
+                self.pending_sweep = Some(Job::spawn(work));
+            }
+        }
     }
 
-    /// Installs a finished plan; the found delay becomes the exact minimum.
+    /// Installs a finished analysis; the found delay becomes the exact minimum.
     fn install(&mut self, planned: Planned) {
         self.sweep = None;
-        // Where the scenario leaves the choice open, the plan picked the waiting robot.
-        self.scenario.delayed_robot = planned.plan.delayed_robot;
+        self.pending_sweep = None;
+        let (delay, checks) = planned.analysis.found(crate::search::SearchKind::Exact);
+        self.found = Some(Found {
+            kind: SearchKind::Exact,
+            delay,
+            checks,
+        });
+        self.planned = Some(planned);
+        self.certification_cache.replace(None);
         if self.main_view == MainView::Sweep {
             self.compute_sweep();
         }
-        let exact = &planned.plan.exact;
-        self.found = Some(Found {
-            kind: SearchKind::Exact,
-            delay: exact.delay,
-            checks: planned.plan.max_delay + 1,
-        });
-        self.planned = Some(planned);
         self.sample = self.sample.min(self.horizon());
     }
 
-    /// Picks up a background plan if it has finished. Returns whether the state changed.
-    pub fn poll_planner(&mut self) -> bool {
-        let Some(rx) = &self.pending else {
+    /// Picks up finished background work. Returns whether the state changed.
+    pub fn poll_jobs(&mut self) -> bool {
+        let mut changed = false;
+        if let Some(job) = &self.pending {
+            match job.poll() {
+                Poll::Pending => {}
+                Poll::Done(planned) => {
+                    self.pending = None;
+                    self.install(planned);
+                    changed = true;
+                }
+                Poll::Failed => {
+                    self.pending = None;
+                    self.message = Some("planning failed".to_string());
+                    changed = true;
+                }
+            }
+        }
+        if let Some(job) = &self.pending_sweep {
+            match job.poll() {
+                Poll::Pending => {}
+                Poll::Done(rows) => {
+                    self.pending_sweep = None;
+                    self.sweep = Some(rows);
+                    changed = true;
+                }
+                Poll::Failed => {
+                    self.pending_sweep = None;
+                    self.sweep = Some(Err("the sweep failed".to_string()));
+                    changed = true;
+                }
+            }
+        }
+        changed
+    }
+
+    /// Waits up to `timeout` for a running analysis (so that one finishing within a frame is
+    /// drawn at once). Returns whether it was installed.
+    pub fn settle(&mut self, timeout: Duration) -> bool {
+        let Some(job) = &self.pending else {
             return false;
         };
-        match rx.try_recv() {
-            Ok(planned) => {
+        match job.wait(timeout) {
+            Poll::Pending => false,
+            Poll::Done(planned) => {
                 self.pending = None;
-                self.message = None;
                 self.install(planned);
                 true
             }
-            Err(TryRecvError::Empty) => false,
-            Err(TryRecvError::Disconnected) => {
+            Poll::Failed => {
                 self.pending = None;
                 self.message = Some("planning failed".to_string());
                 true
@@ -507,25 +614,22 @@ impl App {
             Action::ToggleDelay => self.toggle_delay(),
             Action::NextDelayedRobot => {
                 let n = self.scenario.robots.len().max(1);
-                let next = (self.scenario.delayed_robot + 1) % n;
+                let next = (self.delayed_robot() + 1) % n;
                 self.delay_applied = false;
                 if self.editor.is_some() {
                     self.edit(|e| e.set_text(FieldId::DelayedRobot, &(next + 1).to_string()));
                 } else {
-                    self.scenario.delayed_robot = next;
+                    self.scenario.delayed_robot = DelayedRobot::Fixed(next);
                     self.replan();
                 }
-                self.message = Some(format!(
-                    "delaying {} now",
-                    self.robot_name(self.scenario.delayed_robot)
-                ));
+                self.message = Some(format!("delaying {} now", self.robot_name(next)));
             }
             Action::AdjustMargin(step) => {
                 let margin = (self.scenario.margin_mm + step).max(0.0);
                 if (margin - self.scenario.margin_mm).abs() > f64::EPSILON {
                     if self.editor.is_some() {
                         self.edit(|e| {
-                            e.set_text(FieldId::Margin, &crate::programme::format_number(margin))
+                            e.set_text(FieldId::Margin, &crate::text::format_number(margin))
                         });
                     } else {
                         self.scenario.margin_mm = margin;
@@ -533,7 +637,7 @@ impl App {
                     }
                     self.message = Some(format!(
                         "margin {} mm",
-                        crate::programme::format_number(self.scenario.margin_mm)
+                        crate::text::format_number(self.scenario.margin_mm)
                     ));
                 }
             }
@@ -583,12 +687,7 @@ impl App {
     fn sync_from_editor(&mut self) {
         let Some(editor) = &self.editor else { return };
         let n = editor.fields().len();
-        let mut incoming = editor.scenario().clone();
-        if incoming.choose_waiting_robot {
-            // The planner's choice of waiting robot is not an edit.
-            incoming.delayed_robot = self.scenario.delayed_robot;
-        }
-        let changed = incoming != self.scenario;
+        let changed = *editor.scenario() != self.scenario;
         if changed {
             self.scenario = editor.scenario().clone();
         }
@@ -848,40 +947,27 @@ impl App {
             .map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
     }
 
+    /// Shows (and makes applicable) the stored result of search `kind`: every search was
+    /// run by the analysis through the one freedom predicate, substeps included.
     fn run_search(&mut self, kind: SearchKind) {
-        let Some(planned) = &self.planned else {
+        let Some(analysis) = self.analysis() else {
             self.message = Some("still planning; try again in a moment".to_string());
             return;
         };
-        let problem = DelayProblem {
-            tracks: &planned.tracks,
-            delayed_robot: self.scenario.delayed_robot,
+        let core = match kind {
+            SearchKind::Heuristic => crate::search::SearchKind::Heuristic,
+            SearchKind::Blind => crate::search::SearchKind::Blind,
+            SearchKind::Exact | SearchKind::Given => crate::search::SearchKind::Exact,
         };
-        let found = match kind {
-            SearchKind::Heuristic => {
-                let h = heuristic_search(&problem, self.scenario.samples);
-                Found {
-                    kind,
-                    delay: h.delay,
-                    checks: h.checks,
-                }
-            }
-            SearchKind::Blind => {
-                let b = blind_search(&problem, self.scenario.max_delay);
-                Found {
-                    kind,
-                    delay: b.delay,
-                    checks: b.checks,
-                }
-            }
-            SearchKind::Exact | SearchKind::Given => {
-                let e = exact_search(&problem, self.scenario.max_delay);
-                Found {
-                    kind: SearchKind::Exact,
-                    delay: e.delay,
-                    checks: self.scenario.max_delay + 1,
-                }
-            }
+        let (delay, checks) = analysis.found(core);
+        let found = Found {
+            kind: match core {
+                crate::search::SearchKind::Heuristic => SearchKind::Heuristic,
+                crate::search::SearchKind::Blind => SearchKind::Blind,
+                crate::search::SearchKind::Exact => SearchKind::Exact,
+            },
+            delay,
+            checks,
         };
         self.message = Some(match found.delay {
             Some(d) => format!(

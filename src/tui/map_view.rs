@@ -16,7 +16,7 @@ use crate::tui::app::App;
 /// The robots the map shows: (A, not delayed; B, delayed).
 #[must_use]
 pub fn map_robots(app: &App) -> (usize, usize) {
-    let b = app.scenario.delayed_robot;
+    let b = app.delayed_robot();
     let a = if b == 0 { 1 } else { 0 };
     (a, b)
 }
@@ -52,7 +52,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         Paragraph::new("planning…").render(inner, buf);
         return;
     };
-    let tracks = &planned.tracks;
+    let tracks = planned.analysis.tracks();
     if tracks.robots() < 2 || inner.width < 8 || inner.height < 4 {
         return;
     }
@@ -75,22 +75,22 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .fold(1.0_f64, f64::max);
     // The current delay's path and the cursor on it, as pixels.
     let delays = app.delays();
-    let d = delays.get(b).copied().unwrap_or(0);
+    let d = delays.of(b);
     let pixel_of = |i: usize, j: usize| {
         let px = (i * cols / (ta + 1)).min(cols - 1);
         let py = pixel_rows - 1 - (j * pixel_rows / (tb + 1)).min(pixel_rows - 1);
         (px, py)
     };
     let mut path = vec![false; cols * pixel_rows];
-    for k in 0..=tracks.horizon(&delays) {
+    for k in 0..=tracks.horizon(delays.as_slice()) {
         let (px, py) = pixel_of(
-            tracks.local_sample(a, delays.get(a).copied().unwrap_or(0), k),
+            tracks.local_sample(a, delays.of(a), k),
             tracks.local_sample(b, d, k),
         );
         path[py * cols + px] = true;
     }
     let cursor = pixel_of(
-        tracks.local_sample(a, delays.get(a).copied().unwrap_or(0), app.sample),
+        tracks.local_sample(a, delays.of(a), app.sample),
         tracks.local_sample(b, d, app.sample),
     );
     let colour_at = |px: usize, py: usize| {
@@ -118,7 +118,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         }
     }
     // Free delays along the bottom edge: delay d starts its path at A's sample d.
-    let free = &planned.plan.exact.free_delays;
+    let free = &planned.analysis.exact.free_delays;
     let is_free = |delay: usize| free.iter().any(|&(lo, hi)| (lo..=hi).contains(&delay));
     let y = inner.y + inner.height - 1;
     for col in 0..cols {

@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
 use crate::collision::{PairDistance, VolumeId};
 use crate::geometry::Volume;
-use crate::programme::{format_intervals, format_number};
+use crate::text::{self, format_intervals, format_number};
 use crate::tui::app::App;
 use crate::tui::ui::{COLLISION_COLOR, robot_color};
 
@@ -23,7 +23,13 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let margin_h = 3 + u16::from(robots > 0);
     let distances_h = (app.planned.as_ref().map_or(4, |p| {
         let delays = app.delays();
-        u16::try_from(p.tracks.pairs_at(&delays, app.sample).len()).unwrap_or(8)
+        u16::try_from(
+            p.analysis
+                .tracks()
+                .pairs_at(delays.as_slice(), app.sample)
+                .len(),
+        )
+        .unwrap_or(8)
     }) + 3)
         .min(10);
     let [joints, margin, distances, search, warnings] = Layout::vertical([
@@ -66,9 +72,7 @@ fn render_joints(app: &App, area: Rect, buf: &mut Buffer) {
     for j in 0..crate::model::JOINTS {
         let mut spans = vec![Span::styled(format!(" θ{} ", j + 1), DIM)];
         for (r, robot) in app.scenario.robots.iter().enumerate() {
-            let now = app
-                .scenario
-                .pose_at(r, delays.get(r).copied().unwrap_or(0), app.sample)[j];
+            let now = app.scenario.pose_at(r, delays.of(r), app.sample)[j];
             let start = robot.motion.start_deg()[j];
             let end = robot.motion.end_deg()[j];
             let in_range = robot
@@ -150,7 +154,10 @@ fn render_distances(app: &App, area: Rect, buf: &mut Buffer) {
         Paragraph::new("planning…").block(block).render(area, buf);
         return;
     };
-    let mut pairs: Vec<PairDistance> = planned.tracks.pairs_at(&app.delays(), app.sample);
+    let mut pairs: Vec<PairDistance> = planned
+        .analysis
+        .tracks()
+        .pairs_at(app.delays().as_slice(), app.sample);
     pairs.sort_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
     let mut lines = vec![Line::from(Span::styled(
         " pair           dist   thr  clear",
@@ -182,7 +189,7 @@ fn delay_text(d: Option<usize>) -> String {
 }
 
 fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
-    let delayed = app.scenario.delayed_robot;
+    let delayed = app.delayed_robot();
     let block =
         Block::bordered().title(format!(" search: delaying {} ", short_robot(app, delayed)));
     let Some(planned) = &app.planned else {
@@ -194,9 +201,9 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
         .render(area, buf);
         return;
     };
-    let plan = &planned.plan;
+    let plan = planned.analysis.as_ref();
     let mut lines = Vec::new();
-    lines.push(if plan.collision_free_at_zero_delay {
+    lines.push(if plan.as_programmed.collision_free {
         Line::from(Span::styled(
             " as programmed: collision-free",
             Style::default().fg(Color::Green),
@@ -205,7 +212,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
         Line::from(Span::styled(
             format!(
                 " as programmed: COLLIDES (min clearance {:.0} mm)",
-                plan.min_clearance_mm
+                plan.as_programmed.min_clearance_mm()
             ),
             WARN,
         ))
@@ -215,7 +222,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
         delay_text(plan.blind.delay),
         plan.blind.checks
     )));
-    let mark = if plan.heuristic_reliable {
+    let mark = if plan.heuristic_reliable() {
         Span::raw("")
     } else {
         Span::styled("  ≠ exact!", WARN)
@@ -240,7 +247,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
             DIM,
         )));
     }
-    let free = format_intervals(&plan.exact.free_delays, "..");
+    let free = format_intervals(&plan.exact.free_delays);
     lines.push(Line::from(format!(
         " exact     delay {:>4}  free {}",
         delay_text(plan.exact.delay),
@@ -299,6 +306,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
     }
     if let Some(reason) = &plan.no_delay_reason {
         // Right under the verdict, so a short pane still says it.
+        let reason = text::no_delay_reason(&app.scenario, reason, delayed, plan.max_delay());
         lines.insert(
             1,
             Line::from(Span::styled(
@@ -308,7 +316,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
         );
     }
     // For three or more robots the schedule is the answer: it goes right under the verdict.
-    if let Some(schedule) = &planned.schedule {
+    if let Some(schedule) = &plan.schedule {
         match &schedule.best {
             Some(best) => {
                 let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
@@ -346,18 +354,21 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
 
 fn render_warnings(app: &App, area: Rect, buf: &mut Buffer) {
     let mut lines = Vec::new();
-    if let Some(w) = app
-        .planned
-        .as_ref()
-        .and_then(|p| p.plan.heuristic_warning.as_ref())
-    {
+    if let Some(w) = app.analysis().and_then(|a| a.heuristic_warning.as_ref()) {
         lines.push(Line::from(Span::styled(
-            format!(" {w}"),
+            format!(" {}", text::heuristic_warning(w)),
             Style::default().fg(Color::Yellow),
         )));
     }
-    for w in app.scenario.range_warnings() {
-        lines.push(Line::from(format!(" {}", w.describe(&app.scenario))));
+    let warnings = app.analysis().map_or_else(
+        || app.scenario.range_warnings(),
+        |a| a.range_warnings.clone(),
+    );
+    for w in &warnings {
+        lines.push(Line::from(format!(
+            " {}",
+            text::range_warning(&app.scenario, w)
+        )));
     }
     if lines.is_empty() {
         lines.push(Line::from(Span::styled(" none", DIM)));

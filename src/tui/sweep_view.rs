@@ -8,8 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph, Widget, Wrap};
 
 use crate::motion::to_f64;
-use crate::programme::format_number;
 use crate::sweep::collision_free_from_mm;
+use crate::text::format_number;
 use crate::tui::app::App;
 
 /// Draws the chart into `area`.

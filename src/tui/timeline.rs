@@ -5,8 +5,8 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::widgets::{Block, Widget};
 
-use crate::programme::format_intervals;
 use crate::search::exact::intervals;
+use crate::text::format_intervals;
 use crate::tui::app::App;
 use crate::tui::ui::COLLISION_COLOR;
 
@@ -21,7 +21,10 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         return;
     };
     let delays = app.delays();
-    let clearance = planned.tracks.clearance_timeline(&delays);
+    let clearance = planned
+        .analysis
+        .tracks()
+        .clearance_timeline(delays.as_slice());
     let collisions = intervals(clearance.iter().map(|c| *c < 0.0));
     let worst = clearance
         .iter()
@@ -35,7 +38,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     if collisions.is_empty() {
         title.push_str("; no collision ");
     } else {
-        let list = format_intervals(&collisions, "..");
+        let list = format_intervals(&collisions);
         title.push_str(&format!("; collides at t = {} ", list));
     }
     let block = Block::bordered().title(title);

@@ -109,8 +109,8 @@ fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
         ));
     }
     let delays = app.delays();
-    let timing = if delays.iter().filter(|d| **d > 0).count() > 1 {
-        let list: Vec<String> = delays.iter().map(ToString::to_string).collect();
+    let timing = if delays.as_slice().iter().filter(|d| **d > 0).count() > 1 {
+        let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
         format!("(delays {})", list.join("/"))
     } else {
         format!("(T {t} + d {delay})")

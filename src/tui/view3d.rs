@@ -68,8 +68,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         let mut renderer = app.renderer.borrow_mut();
         frame_strokes(
             &app.scenario,
-            &planned.tracks,
-            &app.delays(),
+            planned.analysis.tracks(),
+            app.delays().as_slice(),
             app.sample,
             &camera,
             &vp,

@@ -1,0 +1,364 @@
+//! Words for the user: every typed result of the core turned into a sentence, in one place.
+//!
+//! The core returns values ([`NoDelayReason`], [`HeuristicWarning`], [`Blocked`],
+//! [`Certification`], [`RangeWarning`], …); the terminal app and the commands show them
+//! through these functions, so a message reads the same everywhere. Numbers are formatted by
+//! [`format_number`] and intervals by [`format_intervals`], with one range syntax, `a..=b`
+//! (both ends included), everywhere.
+
+use crate::certify::Certification;
+use crate::collision::{PairDistance, VolumeId};
+use crate::scenario::{RangeWarning, Scenario};
+use crate::search::NoDelayReason;
+use crate::search::heuristic::{FreeShape, HeuristicWarning};
+use crate::search::priority::{BlockCause, Blocked, OrderResult, ScheduleNote};
+
+/// The one range syntax: both ends included.
+pub const RANGE: &str = "..=";
+
+/// Formats a number compactly: at most 9 decimals, trailing zeros trimmed, never `-0`.
+#[must_use]
+pub fn format_number(x: f64) -> String {
+    let s = format!("{x:.9}");
+    let s = s.trim_end_matches('0').trim_end_matches('.');
+    if s == "-0" {
+        "0".to_string()
+    } else {
+        s.to_string()
+    }
+}
+
+/// Closed intervals as text, `2, 5..=9` style.
+#[must_use]
+pub fn format_intervals(intervals: &[(usize, usize)]) -> String {
+    let parts: Vec<String> = intervals
+        .iter()
+        .map(|&(a, b)| {
+            if a == b {
+                a.to_string()
+            } else {
+                format!("{a}{RANGE}{b}")
+            }
+        })
+        .collect();
+    parts.join(", ")
+}
+
+/// A delay, or "none found".
+#[must_use]
+pub fn delay_or_none(d: Option<usize>) -> String {
+    d.map_or_else(|| "none found".to_string(), |d| d.to_string())
+}
+
+/// A robot's name, or "robot N" (1-based) when the scenario has no such robot.
+#[must_use]
+pub fn robot_name(s: &Scenario, r: usize) -> String {
+    s.robots
+        .get(r)
+        .map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
+}
+
+/// A volume's own name ("links 3-4"), or "volume N".
+#[must_use]
+pub fn volume_name(s: &Scenario, id: VolumeId) -> String {
+    s.robots
+        .get(id.robot)
+        .and_then(|r| r.model.volumes.get(id.volume))
+        .map_or_else(|| format!("volume {}", id.volume + 1), |v| v.name.clone())
+}
+
+/// "robot 1 links 3-4".
+#[must_use]
+pub fn volume_label(s: &Scenario, id: VolumeId) -> String {
+    format!("{} {}", robot_name(s, id.robot), volume_name(s, id))
+}
+
+/// "1:L3-4": robot number and a short volume name, for narrow tables.
+#[must_use]
+pub fn volume_short(s: &Scenario, id: VolumeId) -> String {
+    let vol = s
+        .robots
+        .get(id.robot)
+        .and_then(|r| r.model.volumes.get(id.volume))
+        .map_or_else(
+            || format!("v{}", id.volume + 1),
+            |v| v.name.replace("links ", "L"),
+        );
+    format!("{}:{vol}", id.robot + 1)
+}
+
+/// "robot 1 links 3-4 vs robot 2 links 5-6 (12.0 mm apart, threshold 292.9 mm)".
+#[must_use]
+pub fn pair_text(s: &Scenario, p: &PairDistance) -> String {
+    format!(
+        "{} vs {} ({:.1} mm apart, threshold {:.1} mm)",
+        volume_label(s, p.a),
+        volume_label(s, p.b),
+        p.distance_mm,
+        p.threshold_mm
+    )
+}
+
+/// A joint value outside its range, with 1-based robot and joint numbers; loud when the
+/// joint runs away by more than a turn.
+#[must_use]
+pub fn range_warning(s: &Scenario, w: &RangeWarning) -> String {
+    let name = robot_name(s, w.robot);
+    let j = w.joint + 1;
+    let first = format!(
+        "{name}: θ{j} = {} at sample {} is outside its range {}{RANGE}{}",
+        format_number((w.value_deg * 100.0).round() / 100.0),
+        w.sample,
+        format_number(w.range_deg[0]),
+        format_number(w.range_deg[1])
+    );
+    if w.runaway() {
+        format!(
+            "{first}; RUNAWAY: it goes {}° beyond the range (more than a full turn) at sample \
+             {}; the motion is not what a real arm can do (a polynomial evaluated far past the \
+             duration it was fitted for?)",
+            format_number(w.worst_excess_deg.round()),
+            w.worst_sample
+        )
+    } else {
+        first
+    }
+}
+
+/// Why no delay of the delayed robot works.
+#[must_use]
+pub fn no_delay_reason(
+    s: &Scenario,
+    reason: &NoDelayReason,
+    delayed_robot: usize,
+    max_delay: usize,
+) -> String {
+    let delayed = robot_name(s, delayed_robot);
+    match reason {
+        NoDelayReason::OthersCollide { k, pair } => format!(
+            "no delay of {delayed} works: robots that are not delayed collide with each other at sample {k}: {}",
+            pair_text(s, pair)
+        ),
+        NoDelayReason::EndPoseOnPath {
+            resting,
+            sample,
+            pair,
+        } => format!(
+            "no delay of {delayed} up to {max_delay} works: {}'s end pose lies on {delayed}'s path \
+             (at {delayed}'s sample {sample}): {}",
+            robot_name(s, *resting),
+            pair_text(s, pair)
+        ),
+        NoDelayReason::StartPoseOnPath {
+            moving,
+            sample,
+            pair,
+        } => format!(
+            "no delay of {delayed} up to {max_delay} works: {delayed}'s start pose lies on {}'s path \
+             (at its sample {sample}), so waiting there collides: {}",
+            robot_name(s, *moving),
+            pair_text(s, pair)
+        ),
+        NoDelayReason::BetweenSamples { time, pair } => format!(
+            "no delay of {delayed} up to {max_delay} works between samples: at that delay it is \
+             clear at every sample but collides at t = {}: {}",
+            format_number((time * 1000.0).round() / 1000.0),
+            pair_text(s, pair)
+        ),
+        NoDelayReason::Other { k, pair } => format!(
+            "no delay of {delayed} up to {max_delay} works: at that delay it still collides at sample {k}: {}",
+            pair_text(s, pair)
+        ),
+    }
+}
+
+/// Why the heuristic's answer is not to be trusted.
+#[must_use]
+pub fn heuristic_warning(w: &HeuristicWarning) -> String {
+    match *w {
+        HeuristicWarning::BeyondMaxDelay {
+            heuristic,
+            max_delay,
+            exact,
+        } => {
+            let truth = exact.map_or_else(
+                || format!("no delay up to max_delay {max_delay} is free"),
+                |d| format!("the minimum is {d}"),
+            );
+            format!(
+                "heuristic answered {heuristic}, beyond max_delay {max_delay} where the exact search does not look; {truth}"
+            )
+        }
+        HeuristicWarning::Disagrees {
+            heuristic,
+            exact,
+            shape,
+            max_delay,
+        } => {
+            let shape = match shape {
+                FreeShape::NoneFree => format!("no delay up to max_delay {max_delay} is free"),
+                FreeShape::SteppedOverStart => {
+                    "the free delays form one interval, but integer halving stepped over its start"
+                        .to_string()
+                }
+                FreeShape::EndsEarly { from, to } => format!(
+                    "the free delays form one interval {from}{RANGE}{to} that ends before max_delay, so halving can land beyond it"
+                ),
+                FreeShape::Separate { count } => format!(
+                    "the free delays form {count} separate intervals, which the halving search assumes away"
+                ),
+            };
+            let found = heuristic.map_or_else(|| "no delay".to_string(), |d| format!("{d}"));
+            let truth = exact.map_or_else(
+                || "no delay works".to_string(),
+                |d| format!("the minimum is {d}"),
+            );
+            format!("heuristic answered {found} but {truth}: {shape}")
+        }
+    }
+}
+
+/// One sentence on a certification: which verdict holds, and where it is tightest.
+#[must_use]
+pub fn certification(s: &Scenario, c: &Certification) -> String {
+    let place = c.worst.map_or_else(String::new, |(k, a, b)| {
+        format!(
+            " between samples {k} and {} ({} vs {})",
+            k + 1,
+            volume_label(s, a),
+            volume_label(s, b)
+        )
+    });
+    if c.certified_clear {
+        format!(
+            "certified clear: no collision at any instant; the clearance bound is tightest \
+             at {:.1} mm{place}",
+            c.worst_bound_mm
+        )
+    } else if c.clear_at_samples {
+        format!(
+            "clear at samples only: the bound on the clearance drops to {:.1} mm{place}, \
+             so a collision between samples is not ruled out",
+            c.worst_bound_mm
+        )
+    } else {
+        format!(
+            "collides at samples (clearance {:.1} mm)",
+            c.min_clearance_at_samples_mm
+        )
+    }
+}
+
+/// Why a priority order cannot be scheduled.
+#[must_use]
+pub fn blocked(s: &Scenario, b: &Blocked) -> String {
+    match b {
+        Blocked::NotAPermutation { order, robots } => format!(
+            "the order {order:?} does not list each of the {robots} robots (0-based) exactly once"
+        ),
+        Blocked::NoDelay {
+            robot,
+            by,
+            at,
+            max_delay,
+        } => {
+            let name_r = robot_name(s, *robot);
+            let names = by
+                .iter()
+                .map(|&r| robot_name(s, r))
+                .collect::<Vec<_>>()
+                .join(", ");
+            let tail = format!(
+                "no delay of {name_r} in 0{RANGE}{max_delay} keeps it clear of the robots scheduled before it \
+                 (it collides with {names})"
+            );
+            let Some(at) = at else {
+                return tail;
+            };
+            let name_s = robot_name(s, at.other);
+            let reason = match at.cause {
+                BlockCause::EndPosesCollide => {
+                    format!("the end poses of {name_r} and {name_s} collide, so no delay can help")
+                }
+                BlockCause::StartMeetsEnd => {
+                    format!("{name_r}'s start pose collides with {name_s}'s end pose")
+                }
+                BlockCause::EndPoseOnPath => format!(
+                    "{name_s}'s end pose lies on {name_r}'s path (at {name_r}'s sample {})",
+                    at.own_sample
+                ),
+                BlockCause::StartPoseOnPath => format!(
+                    "{name_r}'s start pose lies on {name_s}'s path (at {name_s}'s sample {}), so \
+                     waiting there collides",
+                    at.other_sample
+                ),
+                BlockCause::BothMoving => format!(
+                    "even at delay {} it collides with {name_s} at global sample {}",
+                    at.delay, at.sample
+                ),
+            };
+            let pair = at
+                .pair
+                .map_or_else(String::new, |p| format!(": {}", pair_text(s, &p)));
+            format!("{name_r} cannot clear {name_s}: {reason}{pair}; {tail}")
+        }
+    }
+}
+
+/// One line on a priority order: the order by name, the delays and the makespan, or why not.
+#[must_use]
+pub fn order_result(s: &Scenario, o: &OrderResult) -> String {
+    let order = o
+        .order
+        .iter()
+        .map(|&r| robot_name(s, r))
+        .collect::<Vec<_>>()
+        .join(" > ");
+    let delays = o
+        .order
+        .iter()
+        .map(|&r| {
+            let d = o
+                .delays
+                .get(r)
+                .copied()
+                .flatten()
+                .map_or_else(|| "-".to_string(), |d| d.to_string());
+            format!("{} {d}", robot_name(s, r))
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    match (&o.blocked, o.makespan) {
+        (None, Some(m)) => format!("{order}: delays {delays}; makespan {m}"),
+        (Some(why), _) => format!("{order}: infeasible: {}", blocked(s, why)),
+        (None, None) => format!("{order}: infeasible"),
+    }
+}
+
+/// What the user should know about how the orders were chosen.
+#[must_use]
+pub fn schedule_note(n: &ScheduleNote) -> String {
+    match *n {
+        ScheduleNote::OnlyIndexOrder { robots } => format!(
+            "{robots} robots: only the index order was tried (every order is tried up to {} robots)",
+            crate::search::priority::MAX_EXHAUSTIVE_ROBOTS
+        ),
+        ScheduleNote::NoneFeasible { max_delay } => {
+            format!("no priority order tried is feasible with delays up to {max_delay}")
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_and_intervals_read_one_way() {
+        assert_eq!(format_number(-0.0), "0");
+        assert_eq!(format_number(0.001_680_000), "0.00168");
+        assert_eq!(format_number(150.0), "150");
+        assert_eq!(format_intervals(&[(2, 2), (5, 9)]), "2, 5..=9");
+        assert_eq!(format_intervals(&[]), "");
+    }
+}
