@@ -567,3 +567,35 @@ mod snapshots {
         insta::assert_snapshot!(screen);
     }
 }
+
+/// Robot 1 turns θ1 by 360° every sample, sweeping through robot 2 between samples only.
+fn spinner(substeps: usize) -> Scenario {
+    let text = format!(
+        "name = \"spinner\"\nsamples = 4\nmargin_mm = 100.0\ndelayed_robot = 2\nsubsteps = {substeps}\n\n\
+         [[robot]]\nname = \"spinner\"\nmodel = \"puma560\"\nbase_mm = [0.0, 0.0, 0.0]\n\n\
+         [robot.motion]\nkind = \"polynomial\"\ncoefficients = [[180.0, 360.0, 0.0, 0.0], \
+         [0.0, 0.0, 0.0, 0.0], [90.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], \
+         [0.0, 0.0, 0.0, 0.0]]\n\n\
+         [[robot]]\nname = \"bystander\"\nmodel = \"puma560\"\nbase_mm = [1300.0, 0.0, 0.0]\n\n\
+         [robot.motion]\nkind = \"cubic\"\nfrom_deg = [180.0, 0.0, 90.0, 0.0, 0.0, 0.0]\n\
+         to_deg = [180.0, 0.0, 90.0, 0.0, 0.0, 0.0]\n"
+    );
+    workcell::scenario::parse_scenario(std::path::Path::new("spinner.toml"), &text).unwrap()
+}
+
+/// Regression: the rerun keys used to search again without the substeps, so `e` replaced the
+/// plan's substep-aware answer with a delay the plan had rejected, and `t` applied it.
+#[test]
+fn rerun_keys_keep_the_substep_aware_answer_and_t_never_applies_a_rejected_delay() {
+    let plain = App::new(spinner(0));
+    assert_eq!(plain.found.unwrap().delay, Some(0), "clear at every sample");
+    let mut app = App::new(spinner(3));
+    assert_eq!(app.found.unwrap().delay, None, "collides between samples");
+    for kind in [SearchKind::Exact, SearchKind::Blind, SearchKind::Heuristic] {
+        app.update(Action::RunSearch(kind));
+        assert_eq!(app.found.unwrap().delay, None, "{kind:?}");
+        app.update(Action::ToggleDelay);
+        assert!(!app.delay_applied, "{kind:?}: nothing free to apply");
+        assert_eq!(app.delays().as_slice(), &[0, 0]);
+    }
+}
