@@ -324,6 +324,15 @@ impl App {
         self.pending.as_ref().map(Job::percent)
     }
 
+    /// What a pane shows while the analysis runs: "working… n %".
+    #[must_use]
+    pub fn working_text(&self) -> String {
+        match self.working_percent() {
+            Some(p) => format!("working… {p} %"),
+            None => "working…".to_string(),
+        }
+    }
+
     /// How far the running sweep chart is, in whole percent, while one runs.
     #[must_use]
     pub fn sweep_percent(&self) -> Option<u32> {

@@ -49,7 +49,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let inner = block.inner(area);
     block.render(area, buf);
     let Some(planned) = &app.planned else {
-        Paragraph::new("planning…").render(inner, buf);
+        Paragraph::new(app.working_text()).render(inner, buf);
         return;
     };
     let tracks = planned.analysis.tracks();

@@ -151,7 +151,7 @@ fn volume_short(app: &App, id: VolumeId) -> String {
 fn render_distances(app: &App, area: Rect, buf: &mut Buffer) {
     let block = Block::bordered().title(format!(" distances at t = {} ", app.sample));
     let Some(planned) = &app.planned else {
-        Paragraph::new("planning…").block(block).render(area, buf);
+        Paragraph::new(app.working_text()).block(block).render(area, buf);
         return;
     };
     let mut pairs: Vec<PairDistance> = planned
@@ -194,7 +194,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
         Block::bordered().title(format!(" search: delaying {} ", short_robot(app, delayed)));
     let Some(planned) = &app.planned else {
         Paragraph::new(Span::styled(
-            "planning…",
+            app.working_text(),
             Style::default().fg(Color::Yellow),
         ))
         .block(block)

@@ -18,7 +18,11 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .title(" delay against base distance (Fig. 4.3) │ c: back to the 3-D view ");
     let rows = match &app.sweep {
         None => {
-            Paragraph::new("computing the sweep…")
+            let text = app.sweep_percent().map_or_else(
+                || "computing the sweep…".to_string(),
+                |p| format!("computing the sweep… {p} %"),
+            );
+            Paragraph::new(text)
                 .block(block)
                 .render(area, buf);
             return;

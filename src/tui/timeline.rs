@@ -16,7 +16,7 @@ const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇",
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let Some(planned) = &app.planned else {
         Block::bordered()
-            .title(" clearance over time: planning… ")
+            .title(format!(" clearance over time: {} ", app.working_text()))
             .render(area, buf);
         return;
     };

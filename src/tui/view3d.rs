@@ -53,7 +53,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let inner = block.inner(area);
     block.render(area, buf);
     let Some(planned) = &app.planned else {
-        Span::styled("planning…", Style::default().fg(Color::Yellow)).render(inner, buf);
+        Span::styled(app.working_text(), Style::default().fg(Color::Yellow)).render(inner, buf);
         return;
     };
     let (dx, dy) = app.marker.dots_per_cell();
