@@ -35,7 +35,7 @@ pub struct Waiting {
 }
 
 /// Who chose the waiting robot.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, schemars::JsonSchema)]
 #[serde(rename_all = "snake_case")]
 pub enum ChosenBy {
     /// The scenario (or a flag) names it.
@@ -48,7 +48,7 @@ pub enum ChosenBy {
 /// The plan as programmed (no delay).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AsProgrammed {
-    /// No collision at any sample.
+    /// No collision at any sample (nor, with substeps, at any instant checked between them).
     pub collision_free: bool,
     /// The smallest clearance over every pair and global sample, and where; `None` without
     /// volume pairs.
@@ -229,7 +229,11 @@ impl Analysis {
         };
         let worst = worst_without_delay(&tracks);
         let as_programmed = AsProgrammed {
-            collision_free: worst.is_none_or(|(_, p)| !p.collided()),
+            // Delay 0 of any robot is the plan as programmed, substeps included.
+            collision_free: freedoms.get(r).map_or_else(
+                || worst.is_none_or(|(_, p)| !p.collided()),
+                |f| f.is_free(0),
+            ),
             worst,
         };
         let schedule = (n >= 3)

@@ -5,7 +5,9 @@
 //! - [`render`]: `workcell render`, one frame as text.
 //! - [`map`]: `workcell map`, the collision map of two robots as CSV, JSON or PGM.
 //!
-//! Exit status: 0 on success, 2 for bad input (file, key or flag), 1 when output fails.
+//! Exit status: 0 on success, 2 for bad input (file, key or flag), 1 when output fails;
+//! `plan` and `check` also say their verdict: 0 collision-free as programmed, 3 it collides
+//! and a delay (or the prioritized schedule) fixes it, 4 it collides and nothing works.
 
 pub mod args;
 pub mod map;
@@ -88,7 +90,7 @@ pub fn delayed_robot(scenario: &Scenario) -> usize {
 pub fn main() -> ExitCode {
     let cli = Cli::parse();
     match run(cli) {
-        Ok(()) => ExitCode::SUCCESS,
+        Ok(code) => ExitCode::from(code),
         Err(CliError::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
             let _ = writeln!(std::io::stderr(), "error: {e}");
@@ -97,15 +99,19 @@ pub fn main() -> ExitCode {
     }
 }
 
-/// Runs one parsed command line.
+/// Runs one parsed command line; returns the exit status (0, or the verdict's for `plan` and
+/// `check`: see [`report::Verdict`]).
 ///
 /// # Errors
 /// Bad input, bad flags, or failed output.
-pub fn run(cli: Cli) -> Result<(), CliError> {
+pub fn run(cli: Cli) -> Result<u8, CliError> {
     let mut out = std::io::stdout().lock();
+    let mut code = 0;
     let text = match cli.command {
-        None => return open_terminal(cli.file.as_deref(), cli.marker),
-        Some(Command::Run { file, marker }) => return open_terminal(file.as_deref(), marker),
+        None => return open_terminal(cli.file.as_deref(), cli.marker).map(|()| 0),
+        Some(Command::Run { file, marker }) => {
+            return open_terminal(file.as_deref(), marker).map(|()| 0);
+        }
         Some(Command::Render {
             file,
             sample,
@@ -136,12 +142,19 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             render::render(scenario, &options)
         }
         Some(Command::Plan {
+            print_schema: true, ..
+        }) => report::plan_schema(),
+        Some(Command::Plan {
             file,
             overrides,
+            verdict,
             json,
+            print_schema: false,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            report::plan(&Analysis::new(&scenario), json)
+            let analysis = Analysis::new(&scenario);
+            code = verdict_code(&analysis, verdict);
+            report::plan(&analysis, json, verdict.certified)
         }
         Some(Command::Distances {
             file,
@@ -185,8 +198,14 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             }
         }
         Some(Command::New { file }) => new_scenario(&file)?,
-        Some(Command::Check { file, json }) => {
-            report::check(&load_scenario(file.as_deref())?, json)
+        Some(Command::Check {
+            file,
+            verdict,
+            json,
+        }) => {
+            let analysis = Analysis::new(&load_scenario(file.as_deref())?);
+            code = verdict_code(&analysis, verdict);
+            report::check(&analysis, json, verdict.certified)
         }
         Some(Command::Map {
             file,
@@ -206,7 +225,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             )?;
             out.write_all(&bytes)?;
             out.flush()?;
-            return Ok(());
+            return Ok(0);
         }
         Some(Command::Programme {
             file,
@@ -220,7 +239,16 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
     };
     out.write_all(text.as_bytes())?;
     out.flush()?;
-    Ok(())
+    Ok(code)
+}
+
+/// The exit status of a verdict, unless `--exit-zero`.
+fn verdict_code(analysis: &Analysis, flags: args::VerdictFlags) -> u8 {
+    if flags.exit_zero {
+        0
+    } else {
+        report::Verdict::of(analysis, flags.certified).exit_code()
+    }
 }
 
 /// `workcell new FILE`: the template, written atomically, never over an existing file.

@@ -82,13 +82,24 @@ pub fn format_polynomial(c: &[f64; 4], delay: usize) -> String {
     if out.is_empty() { "0".to_string() } else { out }
 }
 
-/// The whole rewritten programme as text.
+/// The whole rewritten programme as text, headed by whether it is collision-free (the
+/// caller's check of these delays).
 #[must_use]
-pub fn programme_text(scenario: &Scenario, delays: &[usize]) -> String {
+pub fn programme_text(scenario: &Scenario, delays: &[usize], collision_free: bool) -> String {
     let mut out = String::new();
+    let title = if delays.iter().all(|&d| d == 0) {
+        "programme as written"
+    } else {
+        "modified programme"
+    };
+    let verdict = if collision_free {
+        "collision-free"
+    } else {
+        "STILL COLLIDES"
+    };
     let _ = writeln!(
         out,
-        "modified programme for '{}' (T = {} samples, margin {} mm)",
+        "{title} for '{}' (T = {} samples, margin {} mm): {verdict}",
         scenario.name,
         scenario.samples,
         format_number(scenario.margin_mm)

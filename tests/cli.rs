@@ -22,11 +22,12 @@ fn run(args: &[&str]) -> Output {
         .unwrap()
 }
 
-/// Runs a command that must succeed and returns its stdout.
+/// Runs a command that must succeed (for `plan` and `check`, with any verdict: 0, 3 or 4) and
+/// returns its stdout.
 fn stdout(args: &[&str]) -> String {
     let out = run(args);
     assert!(
-        out.status.success(),
+        out.status.success() || matches!(out.status.code(), Some(3 | 4)),
         "workcell {args:?} failed: {}",
         String::from_utf8_lossy(&out.stderr)
     );
@@ -67,10 +68,17 @@ fn plan_json_of_table1_bases_1700() {
     );
     assert_eq!(v["samples"], 50);
     assert_eq!(v["margin_mm"], 100.0);
-    assert_eq!(v["delayed_robot"], 2, "1-based");
+    assert_eq!(v["schema"], "workcell.plan/1");
+    assert_eq!(
+        v["delayed_robot"],
+        json!({ "index": 2, "name": "robot 2" }),
+        "1-based"
+    );
+    assert_eq!(v["delayed_robot_chosen_by"], "scenario");
+    assert_eq!(v["verdict"], "delay_fixes");
     assert_eq!(v["max_delay"], 150);
     assert_eq!(v["collision_free_at_zero_delay"], false);
-    let clearance = v["min_clearance_mm"].as_f64().unwrap();
+    let clearance = v["min_clearance_at_zero_delay_mm"].as_f64().unwrap();
     assert!(clearance < 0.0, "it collides as programmed: {clearance}");
     assert_eq!(v["blind"], json!({ "delay": 17, "checks": 17 }));
     assert_eq!(v["heuristic"]["delay"], 17);
@@ -78,20 +86,20 @@ fn plan_json_of_table1_bases_1700() {
     assert_eq!(
         v["heuristic"]["trace"],
         json!([
-            [25, false],
-            [13, true],
-            [19, false],
-            [16, true],
-            [17, false]
+            { "delay": 25, "free": true },
+            { "delay": 13, "free": false },
+            { "delay": 19, "free": true },
+            { "delay": 16, "free": false },
+            { "delay": 17, "free": true }
         ])
     );
     assert_eq!(
         v["exact"],
-        json!({ "delay": 17, "free_delays": [[17, 150]] })
+        json!({ "delay": 17, "free_delays": [{ "from": 17, "to": 150 }] })
     );
     let others = v["other_robots"].as_array().unwrap();
     assert_eq!(others.len(), 1);
-    assert_eq!(others[0]["delayed_robot"], 1);
+    assert_eq!(others[0]["robot"]["index"], 1);
     assert_eq!(others[0]["delay"], 17);
     assert_eq!(v["no_delay_reason"], Value::Null);
     assert_eq!(v["heuristic_reliable"], true);
@@ -111,7 +119,7 @@ fn plan_json_min_clearance_agrees_with_distances() {
         .iter()
         .map(|s| s["clearance_mm"].as_f64().unwrap())
         .fold(f64::INFINITY, f64::min);
-    let reported = plan["min_clearance_mm"].as_f64().unwrap();
+    let reported = plan["min_clearance_at_zero_delay_mm"].as_f64().unwrap();
     assert!((min - reported).abs() < 1e-5, "{min} vs {reported}");
     let worst = &plan["worst_at_zero_delay"];
     let k = usize::try_from(worst["k"].as_u64().unwrap()).unwrap();
@@ -124,17 +132,17 @@ fn plan_delayed_robot_flag_switches_the_robot() {
     // Table 2, literal reading: 15 with robot 2 delayed, 10 with robot 1 (PAPER.md §5).
     let file = path("table2.toml");
     let default = json_of(&["plan", &file, "--json"]);
-    assert_eq!(default["delayed_robot"], 2);
+    assert_eq!(default["delayed_robot"]["index"], 2);
     assert_eq!(default["exact"]["delay"], 15);
     assert_eq!(default["blind"]["delay"], 15);
-    assert_eq!(default["other_robots"][0]["delayed_robot"], 1);
+    assert_eq!(default["other_robots"][0]["robot"]["index"], 1);
     assert_eq!(default["other_robots"][0]["delay"], 10);
     for flag in ["1", "robot 1"] {
         let one = json_of(&["plan", &file, "--json", "--delayed-robot", flag]);
-        assert_eq!(one["delayed_robot"], 1, "--delayed-robot {flag}");
+        assert_eq!(one["delayed_robot"]["index"], 1, "--delayed-robot {flag}");
         assert_eq!(one["exact"]["delay"], 10);
         assert_eq!(one["blind"], json!({ "delay": 10, "checks": 10 }));
-        assert_eq!(one["other_robots"][0]["delayed_robot"], 2);
+        assert_eq!(one["other_robots"][0]["robot"]["index"], 2);
         assert_eq!(one["other_robots"][0]["delay"], 15);
     }
     let bad = fails_with_2(&["plan", &file, "--delayed-robot", "3"]);
@@ -166,7 +174,7 @@ fn plan_margin_flag_changes_the_delay_monotonically() {
     let huge = json_of(&["plan", &file, "--json", "--margin-mm", "10000"]);
     assert_eq!(huge["exact"]["delay"], Value::Null);
     assert_eq!(huge["blind"]["delay"], Value::Null);
-    assert!(huge["no_delay_reason"].is_string());
+    assert!(huge["no_delay_reason"]["text"].is_string());
 }
 
 #[test]
@@ -181,7 +189,7 @@ fn plan_max_delay_flag_limits_blind_and_exact() {
     assert_eq!(v["max_delay"], 10);
     assert_eq!(v["blind"], json!({ "delay": null, "checks": 10 }));
     assert_eq!(v["exact"], json!({ "delay": null, "free_delays": [] }));
-    let reason = v["no_delay_reason"].as_str().unwrap();
+    let reason = v["no_delay_reason"]["text"].as_str().unwrap();
     assert!(reason.contains("up to 10"), "{reason}");
     assert_eq!(v["other_robots"][0]["delay"], Value::Null);
     // 17 is exactly the first free delay: a max_delay of 17 finds it.
@@ -194,7 +202,7 @@ fn plan_max_delay_flag_limits_blind_and_exact() {
     ]);
     assert_eq!(
         v["exact"],
-        json!({ "delay": 17, "free_delays": [[17, 17]] })
+        json!({ "delay": 17, "free_delays": [{ "from": 17, "to": 17 }] })
     );
 }
 
@@ -236,10 +244,16 @@ fn plan_with_no_delay_says_so_and_never_offers_0() {
     assert_eq!(v["heuristic"]["delay"], Value::Null);
     assert_eq!(v["exact"]["delay"], Value::Null);
     assert!(
-        v["no_delay_reason"]
+        v["no_delay_reason"]["text"]
             .as_str()
             .unwrap()
             .contains("end pose lies on")
+    );
+    assert_eq!(v["no_delay_reason"]["kind"], "end_pose_on_path");
+    assert_eq!(v["verdict"], "nothing_works");
+    assert_eq!(
+        run(&["plan", &file, "--delayed-robot", "1"]).status.code(),
+        Some(4)
     );
     // Delaying robot 2 instead works.
     assert_eq!(v["other_robots"][0]["delay"], 2);
@@ -259,7 +273,8 @@ fn plan_without_a_file_uses_the_built_in_sim1() {
     assert_eq!(v["blind"]["delay"], 2);
     assert_eq!(v["heuristic"]["delay"], 3);
     assert_eq!(v["heuristic_reliable"], false);
-    assert!(v["heuristic_warning"].is_string());
+    assert!(v["heuristic_warning"]["text"].is_string());
+    assert_eq!(v["heuristic_warning"]["kind"], "stepped_over_start");
 }
 
 #[test]
@@ -291,7 +306,7 @@ fn distances_json_with_the_papers_delay_is_collision_free() {
         "--json",
     ]);
     assert_eq!(v["delay"], 11);
-    assert_eq!(v["delayed_robot"], 2);
+    assert_eq!(v["delayed_robot"]["index"], 2);
     let samples = v["samples"].as_array().unwrap();
     // Global samples k = 0..=T+d (Table 4: "11 ≤ t ≤ 61").
     assert_eq!(samples.len(), 50 + 11 + 1);
@@ -571,4 +586,135 @@ fn plan_reports_the_smallest_delay_certified_between_samples() {
             assert!(!at(d).certified_clear, "{name}: {d} is certified too");
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// exit status and the JSON schema
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn plan_and_check_exit_with_their_verdict() {
+    // 3: collides, and a delay fixes it.
+    for cmd in ["plan", "check"] {
+        let out = run(&[cmd, &path("table1-bases-1700.toml")]);
+        assert_eq!(out.status.code(), Some(3), "{cmd}");
+        // --exit-zero opts out.
+        let out = run(&[cmd, &path("table1-bases-1700.toml"), "--exit-zero"]);
+        assert_eq!(out.status.code(), Some(0), "{cmd} --exit-zero");
+    }
+    // 4: nothing works.
+    let out = run(&["plan", &path("sim1.toml"), "--delayed-robot", "1"]);
+    assert_eq!(out.status.code(), Some(4));
+    // 0: moved apart, nothing collides.
+    let dir = std::env::temp_dir().join(format!("workcell-exit-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let far = dir.join("far.toml");
+    let text = std::fs::read_to_string(config("sim1.toml"))
+        .unwrap()
+        .replace(
+            "base_mm = [0.0, 750.0, 0.0]",
+            "base_mm = [0.0, 2750.0, 0.0]",
+        );
+    std::fs::write(&far, text).unwrap();
+    let far = far.to_str().unwrap();
+    for cmd in ["plan", "check"] {
+        let out = run(&[cmd, far, "--json"]);
+        assert_eq!(out.status.code(), Some(0), "{cmd}");
+        let v: Value = serde_json::from_slice(&out.stdout).unwrap();
+        assert_eq!(v["verdict"], "collision_free", "{cmd}");
+    }
+    // Clear at samples is not enough with --certified when the bound says otherwise; here the
+    // arms are so far apart that it is certified too.
+    assert_eq!(run(&["plan", far, "--certified"]).status.code(), Some(0));
+    // Bad input stays 2.
+    assert_eq!(run(&["plan", "no-such-file.toml"]).status.code(), Some(2));
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn certified_verdict_needs_the_bound_between_samples() {
+    // Table 1 with bases 1700 mm apart: the minimal delay 17 is clear at samples only, the
+    // smallest certified one is 19; both fix it, so both verdicts are 3, but the certified
+    // one counts only certified plans.
+    let v = json_of(&[
+        "plan",
+        &path("table1-bases-1700.toml"),
+        "--json",
+        "--certified",
+    ]);
+    assert_eq!(v["verdict"], "delay_fixes");
+    assert_eq!(v["certified_delay"], 19);
+    assert_eq!(v["certified_clear"], false);
+}
+
+#[test]
+fn the_committed_json_schema_is_the_one_the_types_make() {
+    let schema = stdout(&["plan", "--print-schema"]);
+    let committed = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/schema/plan.schema.json"),
+    )
+    .unwrap();
+    assert_eq!(
+        schema, committed,
+        "regenerate: workcell plan --print-schema > configs/schema/plan.schema.json"
+    );
+    // And a real document has every key the schema requires at the top.
+    let doc = json_of(&["plan", &path("sim1.toml"), "--json"]);
+    let schema: Value = serde_json::from_str(&schema).unwrap();
+    for key in schema["required"].as_array().unwrap() {
+        let key = key.as_str().unwrap();
+        assert!(doc.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(doc["schema"], "workcell.plan/1");
+}
+
+#[test]
+fn printed_distances_agree_with_collided() {
+    // Every pair of every sample: distance < threshold exactly when collided, and clearance is
+    // distance − threshold as printed; never -0.
+    for name in ["sim1.toml", "table1-bases-1700.toml", "table2.toml"] {
+        let v = json_of(&["distances", &path(name), "--json"]);
+        for sample in v["samples"].as_array().unwrap() {
+            for p in sample["pairs"].as_array().unwrap() {
+                let d = p["distance_mm"].as_f64().unwrap();
+                let t = p["threshold_mm"].as_f64().unwrap();
+                let c = p["clearance_mm"].as_f64().unwrap();
+                assert_eq!(d < t, p["collided"].as_bool().unwrap(), "{name}: {p}");
+                assert!(((d - t) - c).abs() < 2e-6, "{name}: {p}");
+                for x in [d, t, c] {
+                    assert!(!(x == 0.0 && x.is_sign_negative()), "{name}: -0 in {p}");
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn programme_says_whether_it_is_collision_free() {
+    let file = path("sim1-theta2-plus45.toml");
+    let good = json_of(&["programme", &file, "--json"]);
+    assert_eq!(good["delay"], 11);
+    assert_eq!(good["collision_free"], true);
+    let text = stdout(&["programme", &file]);
+    assert!(text.starts_with("modified programme for"), "{text}");
+    assert!(
+        text.lines().next().unwrap().ends_with(": collision-free"),
+        "{text}"
+    );
+    let bad = json_of(&["programme", &file, "--delay", "3", "--json"]);
+    assert_eq!(bad["collision_free"], false);
+    let text = stdout(&["programme", &file, "--delay", "3"]);
+    assert!(
+        text.lines().next().unwrap().ends_with(": STILL COLLIDES"),
+        "{text}"
+    );
+    // With no delay working, the unchanged programme says so too.
+    let none = json_of(&[
+        "programme",
+        &path("sim1.toml"),
+        "--delayed-robot",
+        "1",
+        "--json",
+    ]);
+    assert_eq!(none["collision_free"], false);
 }

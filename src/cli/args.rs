@@ -106,14 +106,22 @@ pub enum Command {
         overrides: Overrides,
     },
     /// Check for collisions and search for the smallest start delay (blind, heuristic, exact).
+    ///
+    /// Exit status: 0 collision-free as programmed, 3 it collides and a delay (or schedule)
+    /// fixes it, 4 it collides and nothing up to max_delay works, 2 bad input.
     Plan {
         /// Scenario file (default: the built-in scenario).
         file: Option<PathBuf>,
         #[command(flatten)]
         overrides: Overrides,
+        #[command(flatten)]
+        verdict: VerdictFlags,
         /// Print one JSON document.
         #[arg(long)]
         json: bool,
+        /// Print the JSON Schema of `plan --json` and exit.
+        #[arg(long, conflicts_with_all = ["json", "file"])]
+        print_schema: bool,
     },
     /// Per global sample: the clearance, and every pair's distance and threshold.
     Distances {
@@ -162,10 +170,14 @@ pub enum Command {
         #[arg(long)]
         csv: bool,
     },
-    /// Validate a scenario and print its warnings.
+    /// Validate a scenario, print its warnings and whether it collides.
+    ///
+    /// Exit status as `plan`: 0 collision-free, 3 a delay fixes it, 4 nothing works, 2 bad input.
     Check {
         /// Scenario file (default: the built-in scenario).
         file: Option<PathBuf>,
+        #[command(flatten)]
+        verdict: VerdictFlags,
         /// Print one JSON document.
         #[arg(long)]
         json: bool,
@@ -203,6 +215,18 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
+}
+
+/// How `plan` and `check` turn their verdict into an exit status.
+#[derive(Debug, Clone, Copy, Default, Args)]
+pub struct VerdictFlags {
+    /// Exit 0 whatever the verdict (bad input still exits 2).
+    #[arg(long)]
+    pub exit_zero: bool,
+    /// Count a plan as collision-free (exit 0) only when it is also certified clear between
+    /// samples, and as fixed (exit 3) only by a certified delay or schedule.
+    #[arg(long)]
+    pub certified: bool,
 }
 
 /// Flags that override the scenario's own planning settings.

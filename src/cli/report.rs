@@ -6,15 +6,18 @@
 
 use std::fmt::Write as _;
 
+use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::analysis::{Analysis, ChosenBy};
 use crate::certify::Certification;
 use crate::cli::CliError;
-use crate::collision::{PairDistance, Tracks};
+use crate::collision::{PairDistance, Tracks, VolumeId};
 use crate::delays::Delays;
 use crate::programme::{programme_text, schedule};
 use crate::scenario::Scenario;
+use crate::search::NoDelayReason;
+use crate::search::heuristic::{FreeShape, HeuristicWarning};
 use crate::search::priority::{OrderResult, Schedule};
 use crate::sweep;
 use crate::text::{self, delay_or_none, format_intervals, format_number, robot_name, volume_label};
@@ -44,19 +47,40 @@ impl Format {
     }
 }
 
-/// A length in mm as JSON: rounded to 1e-6 mm, `null` when not finite.
+/// A length in mm as JSON: rounded to 1e-6 mm, `null` when not finite, never `-0`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Mm(pub f64);
 
+impl Mm {
+    /// The value as it will be printed.
+    #[must_use]
+    pub fn rounded(self) -> Option<f64> {
+        self.0.is_finite().then(|| {
+            let x = (self.0 * 1e6).round() / 1e6;
+            if x == 0.0 { 0.0 } else { x }
+        })
+    }
+}
+
 impl Serialize for Mm {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        if self.0.is_finite() {
-            let x = (self.0 * 1e6).round() / 1e6;
-            // Never -0.
-            s.serialize_f64(if x == 0.0 { 0.0 } else { x })
-        } else {
-            s.serialize_none()
+        match self.rounded() {
+            Some(x) => s.serialize_f64(x),
+            None => s.serialize_none(),
         }
+    }
+}
+
+impl JsonSchema for Mm {
+    fn schema_name() -> std::borrow::Cow<'static, str> {
+        "Mm".into()
+    }
+
+    fn json_schema(_: &mut schemars::SchemaGenerator) -> schemars::Schema {
+        schemars::json_schema!({
+            "description": "A length in mm, rounded to 1e-6 mm; null when not finite.",
+            "type": ["number", "null"]
+        })
     }
 }
 
@@ -66,162 +90,381 @@ fn pretty<T: Serialize>(value: &T) -> String {
     s
 }
 
-/// `plan --json`.
-#[derive(Debug, Clone, Serialize)]
+/// The version of the `plan --json` document; bumped when a key changes meaning or goes away.
+pub const PLAN_SCHEMA: &str = "workcell.plan/1";
+
+/// A robot, by 1-based index and name.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, JsonSchema)]
+pub struct RobotRef {
+    /// 1-based, as in scenario files (`delayed_robot = 2`).
+    pub index: usize,
+    /// Its name.
+    pub name: String,
+}
+
+impl RobotRef {
+    fn of(s: &Scenario, r: usize) -> Self {
+        Self {
+            index: r + 1,
+            name: robot_name(s, r),
+        }
+    }
+}
+
+/// A collision volume of a robot.
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, JsonSchema)]
+pub struct VolumeRef {
+    /// The robot.
+    pub robot: RobotRef,
+    /// The volume's name in its model ("links 3-4").
+    pub volume: String,
+}
+
+impl VolumeRef {
+    fn of(s: &Scenario, id: VolumeId) -> Self {
+        Self {
+            robot: RobotRef::of(s, id.robot),
+            volume: text::volume_name(s, id),
+        }
+    }
+}
+
+/// A distance against its threshold, rounded so that the printed numbers agree with
+/// `collided`: `distance_mm < threshold_mm` exactly when the pair collides, and
+/// `clearance_mm = distance_mm − threshold_mm` as printed.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, JsonSchema)]
+pub struct Measured {
+    /// Distance between the cores (capsule axes, sphere centres), mm.
+    pub distance_mm: Mm,
+    /// `r_a + r_b + margin`, mm.
+    pub threshold_mm: Mm,
+    /// `distance_mm − threshold_mm`, mm: negative when colliding.
+    pub clearance_mm: Mm,
+    /// Whether the pair collides (`distance < threshold`, strictly, as the paper).
+    pub collided: bool,
+}
+
+impl Measured {
+    /// The rounded numbers of a pair (see the type's doc).
+    #[must_use]
+    pub fn of(p: &PairDistance) -> Self {
+        let collided = p.collided();
+        let (d, t) = (Mm(p.distance_mm).rounded(), Mm(p.threshold_mm).rounded());
+        let (d, t) = match (d, t) {
+            (Some(d), Some(t)) => {
+                // Rounding can make a colliding pair print as touching; print it one step
+                // (1e-6 mm) inside instead, so the numbers say what `collided` says.
+                let d = if collided && d >= t {
+                    ((t - 1e-6) * 1e6).round() / 1e6
+                } else {
+                    d
+                };
+                (d, t)
+            }
+            _ => {
+                return Self {
+                    distance_mm: Mm(p.distance_mm),
+                    threshold_mm: Mm(p.threshold_mm),
+                    clearance_mm: Mm(p.clearance_mm()),
+                    collided,
+                };
+            }
+        };
+        Self {
+            distance_mm: Mm(d),
+            threshold_mm: Mm(t),
+            clearance_mm: Mm(d - t),
+            collided,
+        }
+    }
+}
+
+/// `plan --json`: the whole analysis of one scenario.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct PlanReport {
+    /// `workcell.plan/1`.
+    pub schema: &'static str,
     /// Scenario name.
     pub scenario: String,
-    /// T.
+    /// T, samples.
     pub samples: usize,
     /// The margin, mm.
     pub margin_mm: f64,
-    /// The delayed robot, 1-based.
-    pub delayed_robot: usize,
-    /// Who chose it.
-    pub delayed_robot_chosen_by: &'static str,
-    /// The largest delay tried.
+    /// The largest delay tried, samples.
     pub max_delay: usize,
     /// Instants checked between samples.
     pub substeps: usize,
-    /// No collision at any sample as programmed.
+    /// The robot whose start is delayed.
+    pub delayed_robot: RobotRef,
+    /// Who chose it.
+    pub delayed_robot_chosen_by: ChosenBy,
+    /// What the exit status says (see the README's exit codes).
+    pub verdict: Verdict,
+    /// No collision at any sample as programmed (with substeps: at no substep either).
     pub collision_free_at_zero_delay: bool,
-    /// The smallest clearance at delay 0.
-    pub min_clearance_mm: Mm,
+    /// The smallest clearance over every pair and sample as programmed, mm.
+    pub min_clearance_at_zero_delay_mm: Mm,
     /// Where it is.
     pub worst_at_zero_delay: Option<WorstReport>,
-    /// The blind search.
+    /// The paper's blind search.
     pub blind: SearchReport,
-    /// The heuristic search.
+    /// The paper's heuristic (halving) search.
     pub heuristic: HeuristicReport,
-    /// The exact search.
+    /// Every free delay.
     pub exact: ExactReport,
     /// Whether the heuristic's delay equals the exact minimum.
     pub heuristic_reliable: bool,
-    /// Why not, in words.
-    pub heuristic_warning: Option<String>,
-    /// Why no delay works, in words.
-    pub no_delay_reason: Option<String>,
+    /// Why the heuristic is not to be trusted.
+    pub heuristic_warning: Option<Explained>,
+    /// Why no delay of the delayed robot works.
+    pub no_delay_reason: Option<Explained>,
     /// Delaying each other robot instead.
     pub other_robots: Vec<OtherRobotReport>,
-    /// Range warnings, in words.
-    pub warnings: Vec<String>,
+    /// Joint values outside their ranges.
+    pub warnings: Vec<RangeWarningReport>,
     /// Whether the plan at the exact minimal delay is certified clear between samples.
     pub certified_clear: bool,
     /// The smallest free delay certified clear between samples.
     pub certified_delay: Option<usize>,
-    /// The certifications.
+    /// Safety between samples of each proposed plan.
     pub certification: CertificationsReport,
     /// The prioritized schedule, for three or more robots.
     pub schedule: Option<ScheduleReport>,
 }
 
+/// What `plan` and `check` conclude, as their exit status says it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, JsonSchema)]
+#[serde(rename_all = "snake_case")]
+pub enum Verdict {
+    /// Exit 0: collision-free as programmed.
+    CollisionFree,
+    /// Exit 3: collides as programmed; a start delay (or, for three or more robots, the
+    /// prioritized schedule) removes every collision.
+    DelayFixes,
+    /// Exit 4: collides as programmed, and no delay up to `max_delay` (nor any schedule) helps.
+    NothingWorks,
+}
+
+impl Verdict {
+    /// The verdict of an analysis; with `certified`, "collision-free" also needs the plan
+    /// certified clear between samples, and a fix needs a certified delay.
+    #[must_use]
+    pub fn of(a: &Analysis, certified: bool) -> Self {
+        let clear = a.as_programmed.collision_free
+            && (!certified || a.certification.as_programmed.certified_clear);
+        if clear {
+            return Self::CollisionFree;
+        }
+        let fixed = if certified {
+            a.certified_delay.is_some()
+                || a.certification
+                    .with_schedule
+                    .as_ref()
+                    .is_some_and(|c| c.certified_clear)
+        } else {
+            a.exact.delay.is_some() || a.schedule_delays().is_some()
+        };
+        if fixed {
+            Self::DelayFixes
+        } else {
+            Self::NothingWorks
+        }
+    }
+
+    /// The process exit status for this verdict.
+    #[must_use]
+    pub fn exit_code(self) -> u8 {
+        match self {
+            Self::CollisionFree => 0,
+            Self::DelayFixes => 3,
+            Self::NothingWorks => 4,
+        }
+    }
+}
+
+/// A typed reason with its words.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct Explained {
+    /// What kind of reason, for scripts.
+    pub kind: &'static str,
+    /// The reason in words.
+    pub text: String,
+}
+
 /// Where the smallest clearance at delay 0 is.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct WorstReport {
     /// Global sample.
     pub k: usize,
-    /// First volume ("robot 1 links 3-4").
-    pub a: String,
-    /// Second volume.
-    pub b: String,
-    /// Distance between the cores, mm.
-    pub distance_mm: Mm,
-    /// Threshold, mm.
-    pub threshold_mm: Mm,
+    /// The first volume (lower robot index).
+    pub a: VolumeRef,
+    /// The second volume.
+    pub b: VolumeRef,
+    /// Its numbers.
+    #[serde(flatten)]
+    pub measured: Measured,
 }
 
 /// The blind search.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct SearchReport {
-    /// Its delay.
+    /// The minimal free delay it found, or null.
     pub delay: Option<usize>,
-    /// Its checks.
+    /// Checks after the initial d = 0 check.
     pub checks: usize,
+}
+
+/// One check of the heuristic search.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+pub struct TraceEntry {
+    /// The delay checked.
+    pub delay: usize,
+    /// Whether it was free (the same sense as `free_delays`).
+    pub free: bool,
 }
 
 /// The heuristic search.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct HeuristicReport {
-    /// Its delay.
+    /// Its delay, or null.
     pub delay: Option<usize>,
-    /// Its checks.
+    /// Step-4 checks.
     pub checks: usize,
-    /// Each check: `[delay, collided]`.
-    pub trace: Vec<(usize, bool)>,
+    /// Each step-4 check, in order.
+    pub trace: Vec<TraceEntry>,
+}
+
+/// A closed interval of delays.
+#[derive(Debug, Clone, Copy, Serialize, JsonSchema)]
+pub struct Interval {
+    /// First delay.
+    pub from: usize,
+    /// Last delay (included).
+    pub to: usize,
 }
 
 /// The exact search.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct ExactReport {
-    /// The minimal free delay.
+    /// The minimal free delay, or null.
     pub delay: Option<usize>,
-    /// Every free delay, `[from, to]`.
-    pub free_delays: Vec<(usize, usize)>,
+    /// Every free delay in `0..=max_delay`, as closed ascending intervals.
+    pub free_delays: Vec<Interval>,
 }
 
 /// Delaying another robot instead.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct OtherRobotReport {
-    /// The robot, 1-based.
-    pub delayed_robot: usize,
-    /// Its name.
-    pub name: String,
-    /// Its minimal free delay.
+    /// The robot.
+    pub robot: RobotRef,
+    /// Its minimal free delay, or null.
     pub delay: Option<usize>,
 }
 
+/// A joint value outside its range.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct RangeWarningReport {
+    /// The robot.
+    pub robot: RobotRef,
+    /// 1-based joint number.
+    pub joint: usize,
+    /// The first local sample outside the range.
+    pub sample: usize,
+    /// The value there, degrees.
+    pub value_deg: f64,
+    /// The joint's range, degrees.
+    pub range_deg: [f64; 2],
+    /// More than a full turn beyond the range somewhere: the motion has run away.
+    pub runaway: bool,
+    /// The warning in words.
+    pub text: String,
+}
+
 /// The certifications of the proposed plans.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct CertificationsReport {
     /// As programmed.
     pub at_zero_delay: CertificationReport,
     /// At the exact minimal delay.
     pub at_minimal_delay: Option<CertificationReport>,
-    /// With the schedule.
+    /// With the prioritized schedule.
     pub with_schedule: Option<CertificationReport>,
 }
 
-/// One certification.
-#[derive(Debug, Clone, Serialize)]
+/// One robot's largest step between samples.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct StepReport {
+    /// The robot.
+    pub robot: RobotRef,
+    /// The farthest any point of its volumes' cores can move in one sample, mm.
+    pub max_step_mm: Mm,
+}
+
+/// Where a certification's bound is tightest.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct TightestReport {
+    /// The interval's first global sample (the interval is `[k, k + 1]`).
+    pub k: usize,
+    /// The first volume.
+    pub a: VolumeRef,
+    /// The second volume.
+    pub b: VolumeRef,
+}
+
+/// One certification between samples.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct CertificationReport {
     /// No collision at any instant.
     pub certified_clear: bool,
     /// No collision at any sample.
     pub clear_at_samples: bool,
-    /// The smallest lower bound on any clearance between samples, mm.
+    /// The smallest lower bound on any pair's clearance between samples, mm.
     pub worst_bound_mm: Mm,
-    /// Per robot, the farthest a volume's core can move in one sample, mm.
-    pub max_step_mm: Vec<Mm>,
+    /// Where it is.
+    pub tightest: Option<TightestReport>,
+    /// The smallest clearance at any sample, mm.
+    pub min_clearance_at_samples_mm: Mm,
+    /// Per robot, the farthest a volume's core can move in one sample.
+    pub steps: Vec<StepReport>,
     /// The verdict in words.
-    pub verdict: String,
+    pub text: String,
 }
 
 /// The prioritized schedule.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct ScheduleReport {
-    /// The best order.
+    /// The best order, or null when none works.
     pub best: Option<OrderReport>,
-    /// The best order in words.
-    pub best_text: Option<String>,
     /// Whether every order was tried.
     pub exhaustive: bool,
-    /// Notes, in words.
-    pub note: Option<String>,
-    /// Every order tried.
+    /// Notes on how the orders were chosen, in words.
+    pub notes: Vec<String>,
+    /// Every order tried, in lexicographic order.
     pub orders: Vec<OrderReport>,
 }
 
+/// One robot's delay in a schedule.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct ScheduledDelay {
+    /// The robot.
+    pub robot: RobotRef,
+    /// Its delay, or null when it could not be scheduled.
+    pub delay: Option<usize>,
+}
+
 /// One priority order.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct OrderReport {
-    /// The order, 1-based.
-    pub order: Vec<usize>,
-    /// Each robot's delay, by robot.
-    pub delays: Vec<Option<usize>>,
-    /// The makespan.
+    /// The order, highest priority first.
+    pub order: Vec<RobotRef>,
+    /// Each robot's delay, in robot order.
+    pub delays: Vec<ScheduledDelay>,
+    /// The end of the last motion, or null when infeasible.
     pub makespan: Option<usize>,
-    /// Why it is infeasible, in words.
+    /// Why it is infeasible, or null.
     pub blocked: Option<String>,
+    /// The order in words.
+    pub text: String,
 }
 
 fn certification_report(s: &Scenario, c: &Certification) -> CertificationReport {
@@ -229,56 +472,97 @@ fn certification_report(s: &Scenario, c: &Certification) -> CertificationReport 
         certified_clear: c.certified_clear,
         clear_at_samples: c.clear_at_samples,
         worst_bound_mm: Mm(c.worst_bound_mm),
-        max_step_mm: c.max_step_mm.iter().map(|&x| Mm(x)).collect(),
-        verdict: text::certification(s, c),
+        tightest: c.worst.map(|(k, a, b)| TightestReport {
+            k,
+            a: VolumeRef::of(s, a),
+            b: VolumeRef::of(s, b),
+        }),
+        min_clearance_at_samples_mm: Mm(c.min_clearance_at_samples_mm),
+        steps: c
+            .max_step_mm
+            .iter()
+            .enumerate()
+            .map(|(r, &x)| StepReport {
+                robot: RobotRef::of(s, r),
+                max_step_mm: Mm(x),
+            })
+            .collect(),
+        text: text::certification(s, c),
     }
 }
 
 fn order_report(s: &Scenario, o: &OrderResult) -> OrderReport {
     OrderReport {
-        order: o.order.iter().map(|r| r + 1).collect(),
-        delays: o.delays.clone(),
+        order: o.order.iter().map(|&r| RobotRef::of(s, r)).collect(),
+        delays: o
+            .delays
+            .iter()
+            .enumerate()
+            .map(|(r, &d)| ScheduledDelay {
+                robot: RobotRef::of(s, r),
+                delay: d,
+            })
+            .collect(),
         makespan: o.makespan,
         blocked: o.blocked.as_ref().map(|b| text::blocked(s, b)),
+        text: text::order_result(s, o),
     }
 }
 
 fn schedule_report(s: &Scenario, sch: &Schedule) -> ScheduleReport {
-    let notes: Vec<String> = sch.notes.iter().map(text::schedule_note).collect();
     ScheduleReport {
         best: sch.best.as_ref().map(|b| order_report(s, b)),
-        best_text: sch.best.as_ref().map(|b| text::order_result(s, b)),
         exhaustive: sch.exhaustive,
-        note: (!notes.is_empty()).then(|| notes.join("; ")),
+        notes: sch.notes.iter().map(text::schedule_note).collect(),
         orders: sch.orders.iter().map(|o| order_report(s, o)).collect(),
+    }
+}
+
+fn no_delay_kind(r: &NoDelayReason) -> &'static str {
+    match r {
+        NoDelayReason::OthersCollide { .. } => "others_collide",
+        NoDelayReason::EndPoseOnPath { .. } => "end_pose_on_path",
+        NoDelayReason::StartPoseOnPath { .. } => "start_pose_on_path",
+        NoDelayReason::BetweenSamples { .. } => "between_samples",
+        NoDelayReason::Other { .. } => "other",
+    }
+}
+
+fn heuristic_kind(w: &HeuristicWarning) -> &'static str {
+    match w {
+        HeuristicWarning::BeyondMaxDelay { .. } => "beyond_max_delay",
+        HeuristicWarning::Disagrees { shape, .. } => match shape {
+            FreeShape::NoneFree => "none_free",
+            FreeShape::SteppedOverStart => "stepped_over_start",
+            FreeShape::EndsEarly { .. } => "interval_ends_early",
+            FreeShape::Separate { .. } => "separate_intervals",
+        },
     }
 }
 
 /// The plan report of an analysis.
 #[must_use]
-pub fn plan_report(a: &Analysis) -> PlanReport {
+pub fn plan_report(a: &Analysis, certified: bool) -> PlanReport {
     let s = a.scenario();
     let r = a.delayed_robot();
     let c = &a.certification;
     PlanReport {
+        schema: PLAN_SCHEMA,
         scenario: s.name.clone(),
         samples: s.samples,
         margin_mm: s.margin_mm,
-        delayed_robot: r + 1,
-        delayed_robot_chosen_by: match a.waiting.chosen_by {
-            ChosenBy::Planner => "planner: the shorter wait",
-            ChosenBy::Scenario => "scenario",
-        },
         max_delay: a.max_delay(),
         substeps: s.substeps,
+        delayed_robot: RobotRef::of(s, r),
+        delayed_robot_chosen_by: a.waiting.chosen_by,
+        verdict: Verdict::of(a, certified),
         collision_free_at_zero_delay: a.as_programmed.collision_free,
-        min_clearance_mm: Mm(a.as_programmed.min_clearance_mm()),
+        min_clearance_at_zero_delay_mm: Mm(a.as_programmed.min_clearance_mm()),
         worst_at_zero_delay: a.as_programmed.worst.map(|(k, p)| WorstReport {
             k,
-            a: volume_label(s, p.a),
-            b: volume_label(s, p.b),
-            distance_mm: Mm(p.distance_mm),
-            threshold_mm: Mm(p.threshold_mm),
+            a: VolumeRef::of(s, p.a),
+            b: VolumeRef::of(s, p.b),
+            measured: Measured::of(&p),
         }),
         blind: SearchReport {
             delay: a.blind.delay,
@@ -287,31 +571,54 @@ pub fn plan_report(a: &Analysis) -> PlanReport {
         heuristic: HeuristicReport {
             delay: a.heuristic.delay,
             checks: a.heuristic.checks,
-            trace: a.heuristic.trace.clone(),
+            trace: a
+                .heuristic
+                .trace
+                .iter()
+                .map(|&(delay, collided)| TraceEntry {
+                    delay,
+                    free: !collided,
+                })
+                .collect(),
         },
         exact: ExactReport {
             delay: a.exact.delay,
-            free_delays: a.exact.free_delays.clone(),
+            free_delays: a
+                .exact
+                .free_delays
+                .iter()
+                .map(|&(from, to)| Interval { from, to })
+                .collect(),
         },
         heuristic_reliable: a.heuristic_reliable(),
-        heuristic_warning: a.heuristic_warning.as_ref().map(text::heuristic_warning),
-        no_delay_reason: a
-            .no_delay_reason
-            .as_ref()
-            .map(|why| text::no_delay_reason(s, why, r, a.max_delay())),
+        heuristic_warning: a.heuristic_warning.as_ref().map(|w| Explained {
+            kind: heuristic_kind(w),
+            text: text::heuristic_warning(w),
+        }),
+        no_delay_reason: a.no_delay_reason.as_ref().map(|why| Explained {
+            kind: no_delay_kind(why),
+            text: text::no_delay_reason(s, why, r, a.max_delay()),
+        }),
         other_robots: a
             .other_robots
             .iter()
             .map(|o| OtherRobotReport {
-                delayed_robot: o.delayed_robot + 1,
-                name: robot_name(s, o.delayed_robot),
+                robot: RobotRef::of(s, o.delayed_robot),
                 delay: o.delay,
             })
             .collect(),
         warnings: a
             .range_warnings
             .iter()
-            .map(|w| text::range_warning(s, w))
+            .map(|w| RangeWarningReport {
+                robot: RobotRef::of(s, w.robot),
+                joint: w.joint + 1,
+                sample: w.sample,
+                value_deg: w.value_deg,
+                range_deg: w.range_deg,
+                runaway: w.runaway(),
+                text: text::range_warning(s, w),
+            })
             .collect(),
         certified_clear: c.at_delay.as_ref().is_some_and(|c| c.certified_clear),
         certified_delay: a.certified_delay,
@@ -324,11 +631,18 @@ pub fn plan_report(a: &Analysis) -> PlanReport {
     }
 }
 
+/// The JSON Schema of `plan --json`, as the types above derive it.
+#[must_use]
+pub fn plan_schema() -> String {
+    let schema = schemars::schema_for!(PlanReport);
+    pretty(&schema)
+}
+
 /// `workcell plan`.
 #[must_use]
-pub fn plan(a: &Analysis, json: bool) -> String {
+pub fn plan(a: &Analysis, json: bool, certified: bool) -> String {
     if json {
-        return pretty(&plan_report(a));
+        return pretty(&plan_report(a, certified));
     }
     plan_text(a)
 }
@@ -484,18 +798,13 @@ pub fn plan_text(a: &Analysis) -> String {
 /// One volume pair in `distances --json`.
 #[derive(Debug, Clone, Serialize)]
 pub struct PairReport {
-    /// First volume.
-    pub a: String,
-    /// Second volume.
-    pub b: String,
-    /// Distance, mm.
-    pub distance_mm: Mm,
-    /// Threshold, mm.
-    pub threshold_mm: Mm,
-    /// Distance − threshold, mm.
-    pub clearance_mm: Mm,
-    /// Whether it collides.
-    pub collided: bool,
+    /// The first volume (lower robot index).
+    pub a: VolumeRef,
+    /// The second volume.
+    pub b: VolumeRef,
+    /// Its numbers.
+    #[serde(flatten)]
+    pub measured: Measured,
     /// Closest point on `a`'s core, mm.
     pub closest_a_mm: [Mm; 3],
     /// Closest point on `b`'s core, mm.
@@ -505,12 +814,9 @@ pub struct PairReport {
 fn pair_report(s: &Scenario, p: &PairDistance) -> PairReport {
     let point = |q: &nalgebra::Point3<f64>| [Mm(q.x), Mm(q.y), Mm(q.z)];
     PairReport {
-        a: volume_label(s, p.a),
-        b: volume_label(s, p.b),
-        distance_mm: Mm(p.distance_mm),
-        threshold_mm: Mm(p.threshold_mm),
-        clearance_mm: Mm(p.clearance_mm()),
-        collided: p.collided(),
+        a: VolumeRef::of(s, p.a),
+        b: VolumeRef::of(s, p.b),
+        measured: Measured::of(p),
         closest_a_mm: point(&p.closest.on_first),
         closest_b_mm: point(&p.closest.on_second),
     }
@@ -520,7 +826,7 @@ fn pair_report(s: &Scenario, p: &PairDistance) -> PairReport {
 #[derive(Debug, Clone, Serialize)]
 struct DistancesReport {
     scenario: String,
-    delayed_robot: usize,
+    delayed_robot: RobotRef,
     delay: usize,
     margin_mm: f64,
     samples: Vec<SampleReport>,
@@ -530,6 +836,7 @@ struct DistancesReport {
 struct SampleReport {
     k: usize,
     clearance_mm: Mm,
+    collided: bool,
     pairs: Vec<PairReport>,
 }
 
@@ -541,24 +848,27 @@ pub fn distances(s: &Scenario, robot: usize, delay: usize, format: Format) -> St
     let rows: Vec<(usize, Vec<PairDistance>)> = (0..=tracks.horizon(delays.as_slice()))
         .map(|k| (k, tracks.pairs_at(delays.as_slice(), k)))
         .collect();
-    let clearance = |pairs: &[PairDistance]| {
-        pairs
-            .iter()
-            .map(PairDistance::clearance_mm)
-            .fold(f64::INFINITY, f64::min)
-    };
     match format {
         Format::Json => pretty(&DistancesReport {
             scenario: s.name.clone(),
-            delayed_robot: robot + 1,
+            delayed_robot: RobotRef::of(s, robot),
             delay,
             margin_mm: s.margin_mm,
             samples: rows
                 .iter()
-                .map(|(k, pairs)| SampleReport {
-                    k: *k,
-                    clearance_mm: Mm(clearance(pairs)),
-                    pairs: pairs.iter().map(|p| pair_report(s, p)).collect(),
+                .map(|(k, pairs)| {
+                    let pairs: Vec<PairReport> = pairs.iter().map(|p| pair_report(s, p)).collect();
+                    // The sample's clearance as its pairs print it.
+                    let clearance = pairs
+                        .iter()
+                        .filter_map(|p| p.measured.clearance_mm.rounded())
+                        .fold(f64::INFINITY, f64::min);
+                    SampleReport {
+                        k: *k,
+                        clearance_mm: Mm(clearance),
+                        collided: pairs.iter().any(|p| p.measured.collided),
+                        pairs,
+                    }
                 })
                 .collect(),
         }),
@@ -627,7 +937,7 @@ fn range_error(e: &sweep::SweepError, flags: (&str, &str, &str)) -> CliError {
 #[derive(Debug, Clone, Serialize)]
 struct SweepReport {
     scenario: String,
-    delayed_robot: usize,
+    delayed_robot: RobotRef,
     rows: Vec<SweepRowReport>,
     collision_free_from_mm: Option<f64>,
 }
@@ -656,7 +966,7 @@ pub fn sweep(
     Ok(match format {
         Format::Json => pretty(&SweepReport {
             scenario: s.name.clone(),
-            delayed_robot: robot + 1,
+            delayed_robot: RobotRef::of(s, robot),
             rows: rows
                 .iter()
                 .map(|r| SweepRowReport {
@@ -710,7 +1020,7 @@ pub fn sweep(
 #[derive(Debug, Clone, Serialize)]
 struct MarginSweepReport {
     scenario: String,
-    delayed_robot: usize,
+    delayed_robot: RobotRef,
     rows: Vec<MarginRowReport>,
     collision_free_from_mm: Vec<MarginFreeFrom>,
 }
@@ -754,7 +1064,7 @@ pub fn sweep_with_margin(
     Ok(match format {
         Format::Json => pretty(&MarginSweepReport {
             scenario: s.name.clone(),
-            delayed_robot: robot + 1,
+            delayed_robot: RobotRef::of(s, robot),
             rows: grid
                 .iter()
                 .flat_map(|(m, rows)| {
@@ -797,31 +1107,37 @@ struct CheckReport {
     valid: bool,
     robots: usize,
     samples: usize,
+    verdict: Verdict,
     warnings: Vec<String>,
 }
 
-/// `workcell check`.
+/// `workcell check`: the file is valid (else the caller never gets here), its warnings, and
+/// the verdict its exit status gives.
 #[must_use]
-pub fn check(s: &Scenario, json: bool) -> String {
-    let warnings: Vec<String> = s
-        .range_warnings()
+pub fn check(a: &Analysis, json: bool, certified: bool) -> String {
+    let s = a.scenario();
+    let warnings: Vec<String> = a
+        .range_warnings
         .iter()
         .map(|w| text::range_warning(s, w))
         .collect();
+    let verdict = Verdict::of(a, certified);
     if json {
         return pretty(&CheckReport {
             scenario: s.name.clone(),
             valid: true,
             robots: s.robots.len(),
             samples: s.samples,
+            verdict,
             warnings,
         });
     }
     let mut o = format!(
-        "{}: valid ({} robots, T = {} samples)\n",
+        "{}: valid ({} robots, T = {} samples); {}\n",
         s.name,
         s.robots.len(),
-        s.samples
+        s.samples,
+        verdict_text(a, verdict)
     );
     for w in warnings {
         let _ = writeln!(o, "warning: {w}");
@@ -829,12 +1145,41 @@ pub fn check(s: &Scenario, json: bool) -> String {
     o
 }
 
+/// The verdict in words, with the delay that fixes it.
+fn verdict_text(a: &Analysis, v: Verdict) -> String {
+    match v {
+        Verdict::CollisionFree => "collision-free as programmed".to_string(),
+        Verdict::DelayFixes => match (a.schedule_delays(), a.exact.delay) {
+            (Some(d), _) if a.scenario().robots.len() >= 3 => format!(
+                "collides as programmed; the prioritized schedule fixes it (delays {})",
+                d.as_slice()
+                    .iter()
+                    .map(ToString::to_string)
+                    .collect::<Vec<_>>()
+                    .join("/")
+            ),
+            (_, Some(d)) => format!(
+                "collides as programmed; delaying {} by {d} samples fixes it",
+                robot_name(a.scenario(), a.delayed_robot())
+            ),
+            _ => "collides as programmed; a delay fixes it".to_string(),
+        },
+        Verdict::NothingWorks => format!(
+            "collides as programmed, and no delay up to {} works",
+            a.max_delay()
+        ),
+    }
+}
+
 #[derive(Debug, Clone, Serialize)]
 struct ProgrammeReport {
     scenario: String,
     from_schedule: bool,
-    delayed_robot: usize,
+    delayed_robot: RobotRef,
     delay: Option<usize>,
+    /// Whether the printed programme is collision-free (at every sample, and at every substep
+    /// instant when the scenario asks for them).
+    collision_free: bool,
     no_delay_reason: Option<String>,
     robots: Vec<ProgrammeRobot>,
 }
@@ -878,12 +1223,14 @@ pub fn programme(a: &Analysis, delay: Option<usize>, json: bool) -> String {
         note = None;
         from_schedule = true;
     }
+    let collision_free = a.clear_with(&delays);
     if json {
         return pretty(&ProgrammeReport {
             scenario: s.name.clone(),
             from_schedule,
-            delayed_robot: r + 1,
+            delayed_robot: RobotRef::of(s, r),
             delay: if note.is_some() { None } else { Some(delay) },
+            collision_free,
             no_delay_reason: note,
             robots: schedule(s, delays.as_slice())
                 .iter()
@@ -911,6 +1258,6 @@ pub fn programme(a: &Analysis, delay: Option<usize>, json: bool) -> String {
             "delays from the best prioritized schedule (see `workcell plan`)\n"
         );
     }
-    o.push_str(&programme_text(s, delays.as_slice()));
+    o.push_str(&programme_text(s, delays.as_slice(), collision_free));
     o
 }

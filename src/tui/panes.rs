@@ -151,7 +151,9 @@ fn volume_short(app: &App, id: VolumeId) -> String {
 fn render_distances(app: &App, area: Rect, buf: &mut Buffer) {
     let block = Block::bordered().title(format!(" distances at t = {} ", app.sample));
     let Some(planned) = &app.planned else {
-        Paragraph::new(app.working_text()).block(block).render(area, buf);
+        Paragraph::new(app.working_text())
+            .block(block)
+            .render(area, buf);
         return;
     };
     let mut pairs: Vec<PairDistance> = planned

@@ -22,9 +22,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 || "computing the sweep…".to_string(),
                 |p| format!("computing the sweep… {p} %"),
             );
-            Paragraph::new(text)
-                .block(block)
-                .render(area, buf);
+            Paragraph::new(text).block(block).render(area, buf);
             return;
         }
         Some(Err(reason)) => {
