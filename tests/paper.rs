@@ -377,7 +377,11 @@ fn programme_of_sim1_theta2_plus45_runs_robot_2_over_11_to_61_in_t_minus_11() {
         .delay
         .unwrap();
     assert_eq!(d, 11);
-    let text = programme_text(&s, &[0, d]);
+    let plan = plan_of("paper/sim1-theta2-plus45.toml", 2);
+    let clear = plan.clear_with(&plan.delaying(d));
+    assert!(clear, "Table 4's programme is collision-free");
+    let text = programme_text(&s, &[0, d], clear);
+    assert!(text.starts_with("modified programme for"), "{text}");
     assert!(text.contains("robot 1 (0 ≤ t ≤ 50)"), "{text}");
     assert!(text.contains("robot 2 (11 ≤ t ≤ 61)"), "{text}");
     // Table 4's robot-2 θ1, and robot 1's θ1 of §4 unchanged.
