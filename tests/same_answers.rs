@@ -71,7 +71,7 @@ fn compare(path: &Path) {
     let mut app = App::new(Scenario::load(path).unwrap());
     let analysis = app.analysis().unwrap();
     assert_eq!(
-        opt(&cli["delayed_robot"]),
+        opt(&cli["delayed_robot"]["index"]),
         Some(app.delayed_robot() + 1),
         "{name}"
     );
@@ -105,7 +105,7 @@ fn compare(path: &Path) {
                         .as_array()
                         .unwrap()
                         .iter()
-                        .map(opt)
+                        .map(|d| opt(&d["delay"]))
                         .collect();
                     let got: Vec<Option<usize>> =
                         delays.as_slice().iter().map(|&d| Some(d)).collect();
