@@ -56,6 +56,9 @@ impl CliError {
     }
 }
 
+/// The largest delay a flag may give, samples (the largest `max_delay` a file may).
+pub const MAX_FLAG_DELAY: usize = 10_000_000;
+
 /// Loads the scenario at `file`, or the built-in default when there is none.
 ///
 /// # Errors
@@ -126,6 +129,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             ansi,
             overrides,
         }) => {
+            check_delay(delay)?;
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             let options = render::RenderOptions {
                 sample,
@@ -164,8 +168,23 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             csv,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
+            check_delay(Some(delay))?;
+            if delay > scenario.max_delay {
+                let _ = writeln!(
+                    std::io::stderr(),
+                    "note: --delay {delay} is beyond the scenario's max_delay {}, where the searches do not look",
+                    scenario.max_delay
+                );
+            }
             let robot = delayed_robot(&scenario);
-            report::distances(&scenario, robot, delay, report::Format::pick(json, csv))
+            report::distances(
+                &scenario,
+                robot,
+                delay,
+                report::Format::pick(json, csv),
+                &mut out,
+            )?;
+            return Ok(0);
         }
         Some(Command::Sweep {
             file,
@@ -217,14 +236,13 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             let robot = delayed_robot(&scenario);
-            let bytes = map::map(
+            map::map(
                 &scenario,
                 robot,
                 robots.as_deref(),
                 map::MapFormat::pick(json, pgm),
+                &mut out,
             )?;
-            out.write_all(&bytes)?;
-            out.flush()?;
             return Ok(0);
         }
         Some(Command::Programme {
@@ -233,6 +251,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             overrides,
             json,
         }) => {
+            check_delay(delay)?;
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             report::programme(&Analysis::new(&scenario), delay, json)
         }
@@ -240,6 +259,17 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     out.write_all(text.as_bytes())?;
     out.flush()?;
     Ok(code)
+}
+
+/// Refuses a `--delay` beyond [`MAX_FLAG_DELAY`] (arithmetic on it would overflow long
+/// before anything useful came of it).
+fn check_delay(delay: Option<usize>) -> Result<(), CliError> {
+    match delay {
+        Some(d) if d > MAX_FLAG_DELAY => Err(CliError::Flag(format!(
+            "--delay {d}: must be a whole number of samples from 0 to {MAX_FLAG_DELAY}"
+        ))),
+        _ => Ok(()),
+    }
 }
 
 /// The exit status of a verdict, unless `--exit-zero`.

@@ -245,23 +245,21 @@ pub fn frame_strokes(
         };
         frame.strokes.extend(strokes);
     };
-    let mut x = lo.x;
-    while x <= hi.x + 1e-6 {
+    // Counted lines, never a float loop: a cell kilometres wide (or with infinite bounds)
+    // gets a coarser grid, not a hang.
+    for x in grid_lines(lo.x, hi.x) {
         line(
             &mut frame,
             &[Point3::new(x, lo.y, floor), Point3::new(x, hi.y, floor)],
             grid_style,
         );
-        x += GRID_STEP_MM;
     }
-    let mut y = lo.y;
-    while y <= hi.y + 1e-6 {
+    for y in grid_lines(lo.y, hi.y) {
         line(
             &mut frame,
             &[Point3::new(lo.x, y, floor), Point3::new(hi.x, y, floor)],
             grid_style,
         );
-        y += GRID_STEP_MM;
     }
     for (r, robot) in scenario.robots.iter().enumerate() {
         let style = frame.style(StrokeKind::BaseMarker(r));
@@ -334,6 +332,36 @@ pub fn frame_strokes(
 pub const GRID_STEP_MM: f64 = 500.0;
 /// Length of the drawn world axes, mm.
 pub const AXIS_LENGTH_MM: f64 = 400.0;
+
+/// The most floor-grid lines drawn in each direction.
+pub const MAX_GRID_LINES: usize = 100;
+
+/// The grid lines from `lo` to `hi` (both on the grid): every [`GRID_STEP_MM`], or every few
+/// steps when that would be more than [`MAX_GRID_LINES`]; none when the range is not finite.
+fn grid_lines(lo: f64, hi: f64) -> impl Iterator<Item = f64> {
+    let span = hi - lo;
+    let steps = if span.is_finite() && span >= 0.0 {
+        (span / GRID_STEP_MM).round()
+    } else {
+        -1.0
+    };
+    let max = crate::motion::to_f64(MAX_GRID_LINES - 1);
+    let every = if steps > max {
+        (steps / max).ceil()
+    } else {
+        1.0
+    };
+    let count = if steps < 0.0 {
+        0
+    } else {
+        // Both are small whole numbers here: at most MAX_GRID_LINES lines.
+        #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+        let n = (steps / every).floor() as usize + 1;
+        n.min(MAX_GRID_LINES)
+    };
+    let step = GRID_STEP_MM * every;
+    (0..count).map(move |i| lo + step * crate::motion::to_f64(i))
+}
 
 /// The grid covers the cell's footprint, snapped outwards to the grid step.
 fn grid_extent(bounds: &CellBounds) -> (Point2<f64>, Point2<f64>) {

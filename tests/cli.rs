@@ -718,3 +718,35 @@ fn programme_says_whether_it_is_collision_free() {
     ]);
     assert_eq!(none["collision_free"], false);
 }
+
+#[test]
+fn a_delay_near_the_top_of_the_integers_is_refused_not_wrapped() {
+    let file = path("sim1.toml");
+    for cmd in ["distances", "render", "programme"] {
+        let line = fails_with_2(&[cmd, &file, "--delay", "18446744073709551615"]);
+        assert!(
+            line.contains("--delay 18446744073709551615"),
+            "{cmd}: {line}"
+        );
+    }
+    let line = fails_with_2(&["plan", &file, "--max-delay", "18446744073709551615"]);
+    assert!(line.contains("--max-delay"), "{line}");
+    fails_with_2(&["plan", &file, "--max-delay", "1000000000"]);
+}
+
+#[test]
+fn distances_beyond_max_delay_say_so_and_stream_every_sample() {
+    let out = run(&["distances", &path("sim1.toml"), "--delay", "400", "--csv"]);
+    assert!(out.status.success());
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(
+        stderr.contains("beyond the scenario's max_delay 150"),
+        "{stderr}"
+    );
+    let text = String::from_utf8(out.stdout).unwrap();
+    // Horizon 450: 451 samples of 4 pairs, and the header.
+    assert_eq!(text.lines().count(), 1 + 451 * 4);
+    let v = json_of(&["distances", &path("sim1.toml"), "--delay", "2", "--json"]);
+    assert_eq!(v["samples"].as_array().unwrap().len(), 53);
+    assert_eq!(v["delayed_robot"]["index"], 2);
+}

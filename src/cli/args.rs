@@ -269,6 +269,12 @@ impl Overrides {
             scenario.margin_mm = m;
         }
         if let Some(d) = self.max_delay {
+            if d > crate::cli::MAX_FLAG_DELAY {
+                return Err(CliError::Flag(format!(
+                    "--max-delay {d}: must be a whole number of samples from 0 to {}",
+                    crate::cli::MAX_FLAG_DELAY
+                )));
+            }
             scenario.max_delay = d;
         }
         Ok(scenario)

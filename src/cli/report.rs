@@ -822,14 +822,13 @@ fn pair_report(s: &Scenario, p: &PairDistance) -> PairReport {
     }
 }
 
-/// `distances --json`.
+/// `distances --json`'s head; its `samples` array follows, one sample at a time.
 #[derive(Debug, Clone, Serialize)]
-struct DistancesReport {
+struct DistancesHead {
     scenario: String,
     delayed_robot: RobotRef,
     delay: usize,
     margin_mm: f64,
-    samples: Vec<SampleReport>,
 }
 
 #[derive(Debug, Clone, Serialize)]
@@ -840,82 +839,105 @@ struct SampleReport {
     pairs: Vec<PairReport>,
 }
 
-/// `workcell distances`: robot `robot` (0-based) delayed by `delay`.
-#[must_use]
-pub fn distances(s: &Scenario, robot: usize, delay: usize, format: Format) -> String {
+/// `workcell distances`: robot `robot` (0-based) delayed by `delay`, written to `out` one
+/// global sample at a time (so a long horizon never sits in memory).
+///
+/// # Errors
+/// A failed write.
+pub fn distances(
+    s: &Scenario,
+    robot: usize,
+    delay: usize,
+    format: Format,
+    out: &mut dyn std::io::Write,
+) -> std::io::Result<()> {
     let tracks = Tracks::new(s);
     let delays = Delays::only(s.robots.len(), robot, delay);
-    let rows: Vec<(usize, Vec<PairDistance>)> = (0..=tracks.horizon(delays.as_slice()))
-        .map(|k| (k, tracks.pairs_at(delays.as_slice(), k)))
-        .collect();
+    let horizon = tracks.horizon(delays.as_slice());
+    let mut line = String::new();
     match format {
-        Format::Json => pretty(&DistancesReport {
-            scenario: s.name.clone(),
-            delayed_robot: RobotRef::of(s, robot),
-            delay,
-            margin_mm: s.margin_mm,
-            samples: rows
-                .iter()
-                .map(|(k, pairs)| {
-                    let pairs: Vec<PairReport> = pairs.iter().map(|p| pair_report(s, p)).collect();
-                    // The sample's clearance as its pairs print it.
-                    let clearance = pairs
-                        .iter()
-                        .filter_map(|p| p.measured.clearance_mm.rounded())
-                        .fold(f64::INFINITY, f64::min);
-                    SampleReport {
-                        k: *k,
-                        clearance_mm: Mm(clearance),
-                        collided: pairs.iter().any(|p| p.measured.collided),
-                        pairs,
-                    }
-                })
-                .collect(),
-        }),
+        Format::Json => {
+            let head = serde_json::to_string(&DistancesHead {
+                scenario: s.name.clone(),
+                delayed_robot: RobotRef::of(s, robot),
+                delay,
+                margin_mm: s.margin_mm,
+            })
+            .unwrap_or_else(|_| "{}".to_string());
+            let open = head.strip_suffix('}').unwrap_or(&head);
+            writeln!(out, "{open},\"samples\":[")?;
+            for k in 0..=horizon {
+                let pairs: Vec<PairReport> = tracks
+                    .pairs_at(delays.as_slice(), k)
+                    .iter()
+                    .map(|p| pair_report(s, p))
+                    .collect();
+                // The sample's clearance as its pairs print it.
+                let clearance = pairs
+                    .iter()
+                    .filter_map(|p| p.measured.clearance_mm.rounded())
+                    .fold(f64::INFINITY, f64::min);
+                let sample = SampleReport {
+                    k,
+                    clearance_mm: Mm(clearance),
+                    collided: pairs.iter().any(|p| p.measured.collided),
+                    pairs,
+                };
+                let text = serde_json::to_string(&sample).unwrap_or_else(|_| "{}".to_string());
+                let sep = if k < horizon { "," } else { "" };
+                writeln!(out, "{text}{sep}")?;
+            }
+            writeln!(out, "]}}")?;
+        }
         Format::Csv => {
-            let mut o = String::from("k,a,b,distance_mm,threshold_mm,clearance_mm,collided\n");
-            for (k, pairs) in &rows {
-                for p in pairs {
-                    let _ = writeln!(
-                        o,
-                        "{k},{},{},{:.6},{:.6},{:.6},{}",
+            writeln!(out, "k,a,b,distance_mm,threshold_mm,clearance_mm,collided")?;
+            for k in 0..=horizon {
+                for p in tracks.pairs_at(delays.as_slice(), k) {
+                    let m = Measured::of(&p);
+                    let num = |x: Mm| x.rounded().map_or_else(String::new, |v| format!("{v:.6}"));
+                    line.clear();
+                    let _ = write!(
+                        line,
+                        "{k},{},{},{},{},{},{}",
                         volume_label(s, p.a),
                         volume_label(s, p.b),
-                        p.distance_mm,
-                        p.threshold_mm,
-                        p.clearance_mm(),
-                        p.collided()
+                        num(m.distance_mm),
+                        num(m.threshold_mm),
+                        num(m.clearance_mm),
+                        m.collided
                     );
+                    writeln!(out, "{line}")?;
                 }
             }
-            o
         }
         Format::Text => {
-            let mut o = format!(
+            write!(
+                out,
                 "'{}': {} delayed by {delay}, margin {} mm\n   k  clearance_mm  worst pair\n",
                 s.name,
                 robot_name(s, robot),
                 format_number(s.margin_mm)
-            );
-            for (k, pairs) in &rows {
+            )?;
+            for k in 0..=horizon {
+                let pairs = tracks.pairs_at(delays.as_slice(), k);
                 let worst = pairs
                     .iter()
                     .min_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
-                let _ = match worst {
+                match worst {
                     Some(w) => writeln!(
-                        o,
+                        out,
                         "{k:>4}  {:>12.1}  {} vs {}{}",
                         w.clearance_mm(),
                         volume_label(s, w.a),
                         volume_label(s, w.b),
                         if w.collided() { "  COLLISION" } else { "" }
-                    ),
-                    None => writeln!(o, "{k:>4}  (no pairs)"),
-                };
+                    )?,
+                    None => writeln!(out, "{k:>4}  (no pairs)")?,
+                }
             }
-            o
         }
     }
+    out.flush()
 }
 
 /// The CLI's words for a bad sweep range: the flags by name.
