@@ -750,3 +750,24 @@ fn distances_beyond_max_delay_say_so_and_stream_every_sample() {
     assert_eq!(v["samples"].as_array().unwrap().len(), 53);
     assert_eq!(v["delayed_robot"]["index"], 2);
 }
+
+#[test]
+fn a_sweep_of_too_many_plans_is_refused_up_front() {
+    let line = fails_with_2(&[
+        "sweep",
+        &path("sim1.toml"),
+        "--from",
+        "0",
+        "--to",
+        "100000",
+        "--step",
+        "1",
+        "--margin-from",
+        "0",
+        "--margin-to",
+        "100",
+        "--margin-step",
+        "1",
+    ]);
+    assert!(line.contains("plans: at most 10000"), "{line}");
+}

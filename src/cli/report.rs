@@ -1060,6 +1060,9 @@ struct MarginFreeFrom {
     from_mm: Option<f64>,
 }
 
+/// The most plans one base distance × margin sweep may make.
+pub const MAX_SWEEP_PLANS: usize = 10_000;
+
 /// `workcell sweep --margin-from … --margin-to … --margin-step …`: base distance × margin.
 ///
 /// # Errors
@@ -1075,6 +1078,14 @@ pub fn sweep_with_margin(
         sweep::distances(from, to, step).map_err(|e| range_error(&e, ("from", "to", "step")))?;
     let margins = sweep::distances(m_from, m_to, m_step)
         .map_err(|e| range_error(&e, ("margin-from", "margin-to", "margin-step")))?;
+    let plans = distances.len().saturating_mul(margins.len());
+    if plans > MAX_SWEEP_PLANS {
+        return Err(CliError::Flag(format!(
+            "{} base distances × {} margins = {plans} plans: at most {MAX_SWEEP_PLANS}; widen a step",
+            distances.len(),
+            margins.len()
+        )));
+    }
     let mut grid = Vec::with_capacity(margins.len());
     for &margin in &margins {
         let mut at = s.clone();
