@@ -759,7 +759,7 @@ fn a_sweep_of_too_many_plans_is_refused_up_front() {
         "--from",
         "0",
         "--to",
-        "100000",
+        "10000",
         "--step",
         "1",
         "--margin-from",
