@@ -6,6 +6,7 @@
 //! - [`jobs`]: work that can take longer than a frame, off the UI thread.
 //! - [`ui`]: `impl Widget for &App` and the layout.
 //! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`]: the parts of the screen.
+//! - [`palette`]: the colours.
 //! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
 //!
 //! Only this module names ratatui or crossterm.
@@ -16,6 +17,7 @@ pub mod form;
 pub mod jobs;
 pub mod keymap;
 pub mod map_view;
+pub mod palette;
 pub mod panes;
 pub mod sweep_view;
 pub mod text_render;

@@ -7,7 +7,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Block, Paragraph, Widget};
 
 use crate::tui::app::{App, Mode, Typing};
-use crate::tui::ui::robot_color;
+use crate::tui::palette::robot_color;
 
 /// Draws the form into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {

@@ -11,7 +11,7 @@ use crate::collision::{PairDistance, VolumeId};
 use crate::geometry::Volume;
 use crate::text::{self, format_intervals, format_number};
 use crate::tui::app::App;
-use crate::tui::ui::{COLLISION_COLOR, robot_color};
+use crate::tui::palette::{COLLISION_COLOR, robot_color};
 
 const DIM: Style = Style::new().fg(Color::DarkGray);
 const WARN: Style = Style::new().fg(Color::Red).add_modifier(Modifier::BOLD);

@@ -8,7 +8,7 @@ use ratatui::widgets::{Block, Widget};
 use crate::search::exact::intervals;
 use crate::text::format_intervals;
 use crate::tui::app::App;
-use crate::tui::ui::COLLISION_COLOR;
+use crate::tui::palette::COLLISION_COLOR;
 
 const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"];
 

@@ -10,25 +10,9 @@ use crate::tui::app::{App, MainView, Mode, PlayState, Question, Typing};
 use crate::tui::keymap::{BINDINGS, EDIT_BINDINGS};
 use crate::tui::{form, map_view, panes, sweep_view, timeline, view3d};
 
+
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
-
-/// Colour of robot `i`.
-#[must_use]
-pub fn robot_color(i: usize) -> Color {
-    const PALETTE: [Color; 6] = [
-        Color::Cyan,
-        Color::Yellow,
-        Color::Magenta,
-        Color::Green,
-        Color::LightBlue,
-        Color::LightRed,
-    ];
-    PALETTE[i % PALETTE.len()]
-}
-
-/// The warning colour for collisions.
-pub const COLLISION_COLOR: Color = Color::Red;
 
 impl Widget for &App {
     fn render(self, area: Rect, buf: &mut Buffer) {

@@ -11,7 +11,7 @@ use ratatui::widgets::{Block, Widget};
 use crate::projection::Viewport;
 use crate::scene::{SceneOptions, StrokeKind, fitted_camera, frame_strokes};
 use crate::tui::app::{App, MarkerKind};
-use crate::tui::ui::{COLLISION_COLOR, robot_color};
+use crate::tui::palette::{COLLISION_COLOR, robot_color};
 
 /// The colour of a stroke kind.
 #[must_use]
