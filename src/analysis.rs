@@ -142,6 +142,15 @@ impl Analysis {
         }
     }
 
+    /// The tracks of `previous` when they still describe `scenario` (the same robots, models,
+    /// bases, motions and margin), so that a change of anything else re-runs no kinematics.
+    #[must_use]
+    pub fn reusable_tracks(previous: &Self, scenario: &Scenario) -> Option<Tracks> {
+        let p = previous.scenario();
+        (p.robots == scenario.robots && p.margin_mm == scenario.margin_mm)
+            .then(|| previous.tracks.clone())
+    }
+
     /// Analyses `scenario` (with its tracks, when they are already made), reporting progress
     /// to `observer` and stopping with `None` as soon as it asks to cancel.
     #[must_use]

@@ -428,16 +428,28 @@ impl App {
         match self.runner {
             Runner::Inline => {
                 self.pending = None;
-                self.install(Planned::new(&self.scenario));
+                let tracks = self.reusable_tracks();
+                let analysis = match tracks {
+                    Some(t) => Analysis::with_tracks(&self.scenario, t),
+                    None => Analysis::new(&self.scenario),
+                };
+                self.install(Planned::of(analysis));
             }
             Runner::Background => {
                 let scenario = self.scenario.clone();
+                let tracks = self.reusable_tracks();
                 self.pending = Some(Job::spawn(move |progress| {
-                    Analysis::observed(&scenario, None, progress).map(Planned::of)
+                    Analysis::observed(&scenario, tracks, progress).map(Planned::of)
                 }));
                 self.planned = None;
             }
         }
+    }
+
+    /// The current analysis's tracks, when the scenario's change leaves them valid.
+    fn reusable_tracks(&self) -> Option<crate::collision::Tracks> {
+        self.analysis()
+            .and_then(|a| Analysis::reusable_tracks(a, &self.scenario))
     }
 
     /// Computes the sweep chart's rows for the current scenario (inline, or as a job).
