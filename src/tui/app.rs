@@ -192,6 +192,8 @@ pub struct App {
     pub runner: Runner,
     /// An analysis being computed off the UI thread.
     pending: Option<Job<Planned>>,
+    /// The last analysis installed, kept while a new one runs so that its tracks can be reused.
+    last_analysis: Option<Arc<Analysis>>,
     /// A sweep chart being computed off the UI thread.
     pending_sweep: Option<Job<Result<Vec<crate::sweep::SweepRow>, String>>>,
     /// The global sample shown.
@@ -250,6 +252,7 @@ impl App {
             planned: None,
             runner,
             pending: None,
+            last_analysis: None,
             pending_sweep: None,
             sample: 0,
             delay_applied: false,
@@ -448,7 +451,8 @@ impl App {
 
     /// The current analysis's tracks, when the scenario's change leaves them valid.
     fn reusable_tracks(&self) -> Option<crate::collision::Tracks> {
-        self.analysis()
+        self.last_analysis
+            .as_deref()
             .and_then(|a| Analysis::reusable_tracks(a, &self.scenario))
     }
 
@@ -502,6 +506,7 @@ impl App {
             delay,
             checks,
         });
+        self.last_analysis = Some(Arc::clone(&planned.analysis));
         self.planned = Some(planned);
         self.certification_cache.replace(None);
         if self.main_view == MainView::Sweep {
