@@ -85,7 +85,9 @@ pub fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(CliError::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            let _ = writeln!(std::io::stderr(), "error: {e}");
+            // One line, whatever the message quotes (a flag value, a path).
+            let message = crate::error::escape_text(&e.to_string());
+            let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::from(e.exit_code())
         }
     }
@@ -96,9 +98,15 @@ pub fn main() -> ExitCode {
 /// # Errors
 /// Bad input, bad flags, or failed output.
 pub fn run(cli: Cli) -> Result<(), CliError> {
-    let mut out = std::io::stdout().lock();
+    // Standard output is locked only to write a command's output: the app's signal handler
+    // (`crate::tui::run`) writes to it to restore the terminal.
     let text = match cli.command {
-        None => return open_terminal(cli.file.as_deref(), cli.marker),
+        None => {
+            if let Some(file) = &cli.file {
+                not_a_command(file)?;
+            }
+            return open_terminal(cli.file.as_deref(), cli.marker);
+        }
         Some(Command::Run { file, marker }) => return open_terminal(file.as_deref(), marker),
         Some(Command::Render {
             file,
@@ -188,6 +196,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
                 robots.as_deref(),
                 map::MapFormat::pick(json, pgm),
             )?;
+            let mut out = std::io::stdout().lock();
             out.write_all(&bytes)?;
             out.flush()?;
             return Ok(());
@@ -202,6 +211,7 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
             report::programme(&scenario, delay, json)
         }
     };
+    let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
     Ok(())
@@ -209,20 +219,52 @@ pub fn run(cli: Cli) -> Result<(), CliError> {
 
 /// `workcell new FILE`: the template, written atomically, never over an existing file.
 fn new_scenario(file: &Path) -> Result<String, CliError> {
-    if file.exists() {
-        return Err(CliError::Flag(format!(
-            "{}: already exists; choose another name or edit it with `workcell {}`",
-            file.display(),
-            file.display()
-        )));
+    let shown = crate::error::show_path(file);
+    let exists = || {
+        CliError::Flag(format!(
+            "{shown}: already exists; choose another name or edit it with `workcell {shown}`"
+        ))
+    };
+    if std::fs::symlink_metadata(file).is_ok() {
+        return Err(exists());
     }
-    crate::edit::write_atomically(file, crate::edit::template::TEMPLATE_TOML)
-        .map_err(|e| CliError::Flag(e.to_string()))?;
+    match crate::edit::save::write_new(file, crate::edit::template::TEMPLATE_TOML) {
+        Ok(()) => {}
+        Err(crate::edit::SaveError::Exists { .. }) => return Err(exists()),
+        Err(e) => {
+            return Err(CliError::Flag(format!(
+                "{shown}: could not write the new scenario: {}; nothing was written",
+                e.reason()
+            )));
+        }
+    }
     Ok(format!(
-        "wrote {} (a new scenario from the template); open it with `workcell {}`\n",
-        file.display(),
-        file.display()
+        "wrote {shown} (a new scenario from the template); open it with `workcell {shown}`\n"
     ))
+}
+
+/// `workcell WORD` where WORD is no file and looks like a mistyped command, not a path: say so,
+/// and list the commands, instead of "cannot read file".
+fn not_a_command(file: &Path) -> Result<(), CliError> {
+    let text = file.to_string_lossy();
+    let word = !text.is_empty()
+        && text
+            .chars()
+            .all(|c| c.is_alphanumeric() || c == '-' || c == '_');
+    if !word || std::fs::symlink_metadata(file).is_ok() {
+        return Ok(());
+    }
+    let command = <Cli as clap::CommandFactory>::command();
+    let names: Vec<&str> = command
+        .get_subcommands()
+        .map(clap::Command::get_name)
+        .filter(|n| *n != "help")
+        .collect();
+    Err(CliError::Flag(format!(
+        "'{}': no such command or file; the commands are {} (see `workcell --help`), or give a scenario file",
+        crate::error::escape_text(&text),
+        names.join(", ")
+    )))
 }
 
 /// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.

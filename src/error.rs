@@ -6,6 +6,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use crate::limits::MAX_FILE_BYTES;
+
 /// A position in a text file, 1-based.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Location {
@@ -28,21 +30,26 @@ impl Location {
 }
 
 /// Something wrong with an input file.
+///
+/// Every message is one line: paths with control or invisible characters are quoted with those
+/// characters escaped ([`show_path`]), and so is every other piece of text taken from a file
+/// ([`escape_text`]), so no input can break a message over lines or reach the terminal as an
+/// escape sequence.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InputError {
     /// The file could not be read.
-    #[error("{}: cannot read file: {reason}", file.display())]
+    #[error("{}: cannot read file: {}", show_path(file), escape_text(reason))]
     Unreadable { file: PathBuf, reason: String },
     /// TOML syntax or a value of the wrong type.
-    #[error("{}{}: {message}", file.display(), At(*location))]
+    #[error("{}{}: {}", show_path(file), At(*location), escape_text(message))]
     Syntax {
         file: PathBuf,
         location: Option<Location>,
         message: String,
     },
     /// A well-formed value that makes no sense (a negative radius, an unknown model).
-    #[error("{}{}: '{key}' = {value}: {message}", file.display(), At(*location))]
+    #[error("{}{}: '{}' = {}: {}", show_path(file), At(*location), escape_text(key), escape_text(value), escape_text(message))]
     Invalid {
         file: PathBuf,
         location: Option<Location>,
@@ -50,6 +57,68 @@ pub enum InputError {
         value: String,
         message: String,
     },
+}
+
+/// Whether `c` would not show as itself in a terminal line: a control character (C0, DEL, C1,
+/// so every escape sequence), any space but the plain one (a tab, a no-break space, a line or
+/// paragraph separator), or an invisible format character
+/// (a byte-order mark, a zero-width space, a bidirectional override). Decided by the standard
+/// library's own tables (`str::escape_debug` for what prints, `char::is_whitespace` for spaces
+/// other than the plain one, such as a no-break space).
+#[must_use]
+pub fn is_hidden_char(c: char) -> bool {
+    match c {
+        ' ' | '\'' | '"' | '\\' => false,
+        _ => {
+            // `str::escape_debug` escapes what does not print, but leaves combining marks
+            // after a base character alone (a name in NFD is not hidden text).
+            let mut pair = String::with_capacity(8);
+            pair.push('a');
+            pair.push(c);
+            c.is_control() || c.is_whitespace() || pair.escape_debug().nth(2).is_some()
+        }
+    }
+}
+
+/// `text` with every hidden character ([`is_hidden_char`]) written as a visible escape
+/// (`\n`, `\u{1b}`, `\u{feff}`); other text unchanged.
+#[must_use]
+pub fn escape_text(text: &str) -> String {
+    if !text.chars().any(is_hidden_char) {
+        return text.to_string();
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if is_hidden_char(c) {
+            match c {
+                '\n' => out.push_str("\\n"),
+                '\r' => out.push_str("\\r"),
+                '\t' => out.push_str("\\t"),
+                _ => out.push_str(&format!("\\u{{{:x}}}", u32::from(c))),
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `text` in single quotes, hidden characters escaped: how messages quote a value.
+#[must_use]
+pub fn quoted(text: &str) -> String {
+    format!("'{}'", escape_text(text))
+}
+
+/// A path for messages: as it is when it shows as itself, else in double quotes with its hidden
+/// characters escaped (a path with a newline stays on one line).
+#[must_use]
+pub fn show_path(path: &Path) -> String {
+    let text = path.to_string_lossy();
+    if text.chars().any(is_hidden_char) || text.contains('\u{fffd}') {
+        format!("\"{}\"", escape_text(&text))
+    } else {
+        text.into_owned()
+    }
 }
 
 /// Formats an optional location as `:line:column`.
@@ -116,9 +185,26 @@ fn plain_type_names(message: &str) -> String {
 
 /// The display path of the key, value or table header whose span is exactly `span`, if any.
 fn key_path_of_span(source: &str, span: std::ops::Range<usize>) -> Option<String> {
-    let doc = toml_edit::Document::parse(source).ok()?;
+    if let Ok(doc) = toml_edit::Document::parse(source) {
+        let mut path = Vec::new();
+        let found = span_in_table(doc.as_table(), None, &span, &mut path);
+        return (found && !path.is_empty()).then(|| key_path_display(&path));
+    }
+    // `toml_edit` refuses the same value (an integer beyond 64 bits): put a 0 of the same
+    // length in its place and find the key of that.
+    let bad = source.get(span.clone())?;
+    if bad.is_empty() || bad.contains('\n') {
+        return None;
+    }
+    let mut patched = String::with_capacity(source.len());
+    patched.push_str(source.get(..span.start)?);
+    patched.push('0');
+    patched.extend(std::iter::repeat_n(' ', bad.len() - 1));
+    patched.push_str(source.get(span.end..)?);
+    let doc = toml_edit::Document::parse(patched).ok()?;
+    let zero = span.start..span.start + 1;
     let mut path = Vec::new();
-    let found = span_in_table(doc.as_table(), None, &span, &mut path);
+    let found = span_in_table(doc.as_table(), None, &zero, &mut path);
     (found && !path.is_empty()).then(|| key_path_display(&path))
 }
 
@@ -184,15 +270,138 @@ fn span_in_value<'a>(
     }
 }
 
+/// What is wrong with `file` as something to read, if anything: missing, a broken symbolic
+/// link, a directory, a FIFO, a device or a socket (only regular files are read, after
+/// following symbolic links), or larger than [`MAX_FILE_BYTES`]. Never opens the file, so a
+/// FIFO cannot block.
+#[must_use]
+pub fn file_problem(file: &Path) -> Option<String> {
+    match std::fs::metadata(file) {
+        Ok(meta) => kind_problem(&meta).or_else(|| size_problem(meta.len())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(file).is_ok() {
+                Some("is a symbolic link to a file that does not exist".into())
+            } else {
+                Some("does not exist".into())
+            }
+        }
+        Err(e) => Some(e.to_string()),
+    }
+}
+
+/// Why a file of this type is not read, or None for a regular file.
+fn kind_problem(meta: &std::fs::Metadata) -> Option<String> {
+    let kind = meta.file_type();
+    if kind.is_file() {
+        return None;
+    }
+    if kind.is_dir() {
+        return Some("is a directory, not a file".into());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        let what = if kind.is_fifo() {
+            "a FIFO (named pipe)"
+        } else if kind.is_char_device() {
+            "a character device"
+        } else if kind.is_block_device() {
+            "a block device"
+        } else if kind.is_socket() {
+            "a socket"
+        } else {
+            "not a regular file"
+        };
+        if what != "not a regular file" {
+            return Some(format!("is {what}, not a regular file"));
+        }
+    }
+    Some("is not a regular file".into())
+}
+
+fn size_problem(len: u64) -> Option<String> {
+    (len > MAX_FILE_BYTES).then(|| {
+        format!(
+            "is {len} bytes; files larger than {} MiB are not read",
+            MAX_FILE_BYTES / (1024 * 1024)
+        )
+    })
+}
+
 /// Reads a whole text file, mapping failure to [`InputError::Unreadable`].
 ///
+/// Only a regular file is read (after following symbolic links), and at most
+/// [`MAX_FILE_BYTES`] of it: a FIFO, a directory or a device is refused before it is opened,
+/// the file is opened without blocking and checked again once open (in case it was swapped), and
+/// reading stops past the limit.
+///
 /// # Errors
-/// When the file is missing, unreadable or not UTF-8.
+/// When the file is missing, not a regular file, too large, unreadable or not UTF-8.
 pub fn read_text(file: &Path) -> Result<String, InputError> {
-    std::fs::read_to_string(file).map_err(|e| InputError::Unreadable {
+    let fail = |reason: String| InputError::Unreadable {
         file: file.to_path_buf(),
-        reason: e.to_string(),
+        reason,
+    };
+    match std::fs::metadata(file) {
+        Ok(meta) => {
+            if let Some(problem) = kind_problem(&meta).or_else(|| size_problem(meta.len())) {
+                return Err(fail(problem));
+            }
+        }
+        Err(e) => {
+            let dangling =
+                e.kind() == std::io::ErrorKind::NotFound && std::fs::symlink_metadata(file).is_ok();
+            return Err(fail(if dangling {
+                "is a symbolic link to a file that does not exist".into()
+            } else {
+                e.to_string()
+            }));
+        }
+    }
+    let bytes = read_limited(file).map_err(|e| fail(e.to_string()))?;
+    let bytes = match bytes {
+        Ok(bytes) => bytes,
+        Err(problem) => return Err(fail(problem)),
+    };
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(bytes.get(..at).unwrap_or_default());
+        let l = Location::of_offset(&before, before.len());
+        fail(format!(
+            "not UTF-8 text: byte 0x{:02x} at line {}, column {} is not valid UTF-8",
+            bytes.get(at).copied().unwrap_or(0),
+            l.line,
+            l.column
+        ))
     })
+}
+
+/// Opens without blocking (a FIFO swapped in after the check cannot hang), re-checks the type
+/// of what was opened, and reads at most [`MAX_FILE_BYTES`].
+fn read_limited(file: &Path) -> std::io::Result<Result<Vec<u8>, String>> {
+    use std::io::Read as _;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt as _;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let f = options.open(file)?;
+    let meta = f.metadata()?;
+    if let Some(problem) = kind_problem(&meta).or_else(|| size_problem(meta.len())) {
+        return Ok(Err(problem));
+    }
+    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+    f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)?;
+    if u64::try_from(bytes.len()).unwrap_or(u64::MAX) > MAX_FILE_BYTES {
+        return Ok(Err(format!(
+            "grew past {} MiB while it was read; files larger than that are not read",
+            MAX_FILE_BYTES / (1024 * 1024)
+        )));
+    }
+    Ok(Ok(bytes))
 }
 
 /// One step of a key path inside a TOML document.

@@ -22,6 +22,7 @@
 //! - [`simd`]: eight-lane f64 vectors for the hot kernels, one build per instruction set,
 //!   chosen at run time.
 //! - [`error`]: input errors with file, line and key.
+//! - [`limits`]: every bound on what files, the edit form and the flags accept.
 //! - [`cli`]: the command-line front end.
 //! - [`tui`]: the terminal simulator (the only module that names ratatui or crossterm).
 
@@ -33,6 +34,7 @@ pub mod delays;
 pub mod edit;
 pub mod error;
 pub mod geometry;
+pub mod limits;
 pub mod model;
 pub mod motion;
 pub mod plan;

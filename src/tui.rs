@@ -38,16 +38,47 @@ use crate::edit::Editor;
 pub fn run(editor: Editor, marker: MarkerKind) -> std::io::Result<()> {
     let mut app = App::with_editor(editor);
     app.marker = marker;
+    restore_on_signals()?;
     let result = ratatui::try_init().and_then(|mut terminal| event_loop(&mut terminal, &mut app));
     ratatui::restore();
     result
+}
+
+/// Held while a frame is drawn, and by the signal thread from restoring the terminal to the
+/// exit, so that no frame is drawn over the restored terminal.
+static SCREEN: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
+/// On SIGTERM, SIGHUP, SIGINT or SIGQUIT (`kill`, a closed terminal; in raw mode Ctrl-C is a
+/// key, not a signal), restores the terminal and exits with status 128 + the signal's number,
+/// as a shell reports a process killed by it. A thread waits for the signals (`signal-hook`),
+/// so the event loop knows nothing of them.
+fn restore_on_signals() -> std::io::Result<()> {
+    use signal_hook::consts::{SIGHUP, SIGINT, SIGQUIT, SIGTERM};
+    let mut signals = signal_hook::iterator::Signals::new([SIGTERM, SIGHUP, SIGINT, SIGQUIT])?;
+    std::thread::Builder::new()
+        .name("workcell-signals".into())
+        .spawn(move || {
+            if let Some(signal) = signals.forever().next() {
+                let _screen = SCREEN
+                    .lock()
+                    .unwrap_or_else(std::sync::PoisonError::into_inner);
+                ratatui::restore();
+                std::process::exit(128 + signal);
+            }
+        })?;
+    Ok(())
 }
 
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
     let mut last_tick = Instant::now();
     loop {
         app.poll_planner();
-        terminal.draw(|frame| frame.render_widget(&*app, frame.area()))?;
+        {
+            let _screen = SCREEN
+                .lock()
+                .unwrap_or_else(std::sync::PoisonError::into_inner);
+            terminal.draw(|frame| frame.render_widget(&*app, frame.area()))?;
+        }
         if app.should_quit {
             return Ok(());
         }

@@ -105,4 +105,38 @@ grep -q '^margin_mm = 110.0' "$dir/cell.toml" || fail "the saved file does not h
 grep -q '^# The paper' "$dir/cell.toml" || fail "the saved file lost its header comment"
 t send-keys -t "$session" 'Escape' 'q'
 wait_for "exit status 0"
+t kill-session -t "$session" 2>/dev/null || true
+
+# Killed by a signal, the app restores the terminal (cooked mode, echo, signals) and exits with
+# 128 + the signal's number. The wrapper records the app's own pid, so exactly that process is
+# signalled, and prints the terminal's modes once the app is gone.
+cat >"$dir/after.sh" <<'SH'
+sh -c 'echo $$ > "$0"; exec "$@"' "$@"
+echo "exit status $?"
+printf 'modes:'
+for f in $(stty -a); do
+  case "$f" in icanon|-icanon|echo|-echo|isig|-isig) printf ' %s' "$f" ;; esac
+done
+echo " end"
+sleep 30
+SH
+for signal in TERM HUP INT QUIT; do
+  rm -f "$dir/app.pid"
+  t new-session -d -s "$session" -x 160 -y 50 "sh $dir/after.sh $dir/app.pid $bin $dir/cell.toml" || fail "cannot start tmux"
+  wait_for "paper table 1"
+  [ -s "$dir/app.pid" ] || fail "no pid recorded"
+  # Raw mode while it runs, so the check after the kill means something.
+  tty=$(t display-message -p -t "$session" '#{pane_tty}')
+  stty -a -F "$tty" | grep -q -- '-icanon' || fail "the app is not in raw mode"
+  kill "-$signal" "$(cat "$dir/app.pid")" || fail "cannot signal the app"
+  case $signal in TERM) n=15 ;; HUP) n=1 ;; INT) n=2 ;; QUIT) n=3 ;; esac
+  wait_for "exit status $((128 + n))"
+  wait_for " end"
+  modes=$(screen | grep -F 'modes:')
+  case "$modes" in
+    *"modes: isig icanon echo end"*) ;;
+    *) fail "after SIG$signal the terminal is not restored: $modes" ;;
+  esac
+  t kill-session -t "$session" 2>/dev/null || true
+done
 echo "tmux_smoke: ok"

@@ -5,8 +5,10 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::cli::CliError;
+use crate::limits::{MARGIN_MM, MAX_DELAY};
 use crate::projection::ViewPreset;
 use crate::scenario::Scenario;
+use crate::scenario::validate::same_name;
 use crate::tui::MarkerKind;
 
 /// Parses `120x40`.
@@ -237,25 +239,42 @@ impl Overrides {
             scenario.choose_waiting_robot = false;
         }
         if let Some(m) = self.margin_mm {
-            if !m.is_finite() || m < 0.0 {
+            if !MARGIN_MM.contains(m) {
                 return Err(CliError::Flag(format!(
-                    "--margin-mm '{m}': must be a finite number >= 0"
+                    "--margin-mm '{m}': must be {}",
+                    MARGIN_MM.describe()
                 )));
             }
             scenario.margin_mm = m;
         }
         if let Some(d) = self.max_delay {
+            if d > MAX_DELAY.max_usize() {
+                return Err(CliError::Flag(format!(
+                    "--max-delay '{d}': must be a whole number of samples from {} to {}",
+                    MAX_DELAY.min, MAX_DELAY.max
+                )));
+            }
             scenario.max_delay = d;
         }
         Ok(scenario)
     }
 }
 
-/// A robot by 1-based number or by name.
+/// A robot by 1-based number or by name (compared as the scenario compares names: NFC
+/// normalised and case-folded, see [`crate::scenario::validate::name_key`]).
 #[must_use]
 pub fn resolve_robot(scenario: &Scenario, text: &str) -> Option<usize> {
     if let Ok(n) = text.trim().parse::<usize>() {
         return (1..=scenario.robots.len()).contains(&n).then(|| n - 1);
     }
-    scenario.robots.iter().position(|r| r.name == text)
+    scenario
+        .robots
+        .iter()
+        .position(|r| r.name == text)
+        .or_else(|| {
+            scenario
+                .robots
+                .iter()
+                .position(|r| same_name(&r.name, text))
+        })
 }

@@ -1,20 +1,35 @@
 //! The [`Editor`]: a scenario document changed one validated step at a time.
+//!
+//! Undo and redo store changes, not documents: each step is the one span of text that changed
+//! (what was there before and what is there after), so a one-number edit of a 50 MB scenario
+//! costs a few bytes. The history keeps at most [`HISTORY_LIMIT`] steps and at most
+//! [`HISTORY_BYTES`] of changed text; past either, the oldest steps are dropped (the newest is
+//! always kept) and [`Editor::history_note`] says how many.
+//!
+//! A file's byte-order mark and CRLF line endings are kept: the document is edited with LF
+//! and written back as it was.
 
-use std::path::{Path, PathBuf};
+use std::collections::VecDeque;
+use std::path::{Component, Path, PathBuf};
 
 use toml_edit::{Array, DocumentMut, Item, TableLike, Value};
 
 use crate::edit::field::{Field, FieldId, FieldKind, fields};
-use crate::edit::save::{SaveError, write_atomically};
+use crate::edit::save::{OnDisk, SaveError, SaveLock, on_disk, real_path, write_atomically};
 use crate::edit::template::TEMPLATE_TOML;
 use crate::error::{InputError, read_text};
 use crate::model::JOINTS;
+use crate::model::builtin::builtin_model;
 use crate::motion::Motion;
+use crate::scenario::Scenario;
 use crate::scenario::builtin::DEFAULT_SCENARIO_TOML;
-use crate::scenario::{Scenario, parse_scenario};
+use crate::scenario::validate::{parse_scenario_in, same_name};
 
-/// Undo keeps at least this many steps.
+/// Undo keeps at most this many steps.
 pub const HISTORY_LIMIT: usize = 500;
+
+/// Undo and redo together keep at most this much changed text, in bytes (64 MiB).
+pub const HISTORY_BYTES: usize = 64 * 1024 * 1024;
 
 /// Why an edit was refused. The document and the scenario are unchanged.
 #[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
@@ -39,18 +54,143 @@ pub enum EditError {
     Unsupported(String),
 }
 
+/// One change of the document's text: at byte `at`, `before` was replaced by `after`.
+#[derive(Debug, Clone, PartialEq, Eq)]
+struct Patch {
+    at: usize,
+    before: String,
+    after: String,
+}
+
+impl Patch {
+    /// The one span where `old` and `new` differ (common prefix and suffix left out).
+    fn between(old: &str, new: &str) -> Self {
+        let (a, b) = (old.as_bytes(), new.as_bytes());
+        let mut prefix = a.iter().zip(b).take_while(|(x, y)| x == y).count();
+        while !(old.is_char_boundary(prefix) && new.is_char_boundary(prefix)) {
+            prefix -= 1;
+        }
+        let room = a.len().min(b.len()) - prefix;
+        let mut suffix = a
+            .iter()
+            .rev()
+            .zip(b.iter().rev())
+            .take(room)
+            .take_while(|(x, y)| x == y)
+            .count();
+        while !(old.is_char_boundary(a.len() - suffix) && new.is_char_boundary(b.len() - suffix)) {
+            suffix -= 1;
+        }
+        Self {
+            at: prefix,
+            before: old
+                .get(prefix..a.len() - suffix)
+                .unwrap_or_default()
+                .to_string(),
+            after: new
+                .get(prefix..b.len() - suffix)
+                .unwrap_or_default()
+                .to_string(),
+        }
+    }
+
+    /// `text` with the change undone, if `text` holds the change's result where expected.
+    fn revert(&self, text: &str) -> Option<String> {
+        let end = self.at.checked_add(self.after.len())?;
+        if text.get(self.at..end)? != self.after {
+            return None;
+        }
+        let mut out = String::with_capacity(text.len() - self.after.len() + self.before.len());
+        out.push_str(text.get(..self.at)?);
+        out.push_str(&self.before);
+        out.push_str(text.get(end..)?);
+        Some(out)
+    }
+
+    fn inverse(&self) -> Self {
+        Self {
+            at: self.at,
+            before: self.after.clone(),
+            after: self.before.clone(),
+        }
+    }
+
+    fn bytes(&self) -> usize {
+        self.before.len() + self.after.len() + std::mem::size_of::<Self>()
+    }
+}
+
+/// One undo or redo step: the change, and the file that the relative paths of the text it
+/// returns to are relative to (a save-as into another folder rewrites them; see
+/// [`Editor::save_as`]).
+#[derive(Debug, Clone)]
+struct Step {
+    patch: Patch,
+    base: Option<PathBuf>,
+}
+
+/// How the file on disk writes its text: the document itself is kept without a byte-order mark
+/// and with LF line endings.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+struct Style {
+    bom: bool,
+    crlf: bool,
+}
+
+impl Style {
+    /// The style of `text`, and the text as the document keeps it. CRLF is converted only when
+    /// every line ends so; a file with mixed endings is kept byte for byte as it is.
+    fn of(text: &str) -> (Self, String) {
+        let (bom, body) = match text.strip_prefix('\u{feff}') {
+            Some(body) => (true, body),
+            None => (false, text),
+        };
+        let lines = body.matches('\n').count();
+        let crlf = lines > 0 && body.matches("\r\n").count() == lines;
+        let body = if crlf {
+            body.replace("\r\n", "\n")
+        } else {
+            body.to_string()
+        };
+        (Self { bom, crlf }, body)
+    }
+
+    /// The document's text as the file writes it.
+    fn apply(self, text: &str) -> String {
+        let mut out = String::with_capacity(text.len() + text.len() / 32 + 3);
+        if self.bom {
+            out.push('\u{feff}');
+        }
+        if self.crlf {
+            out.push_str(&text.replace('\n', "\r\n"));
+        } else {
+            out.push_str(text);
+        }
+        out
+    }
+}
+
 /// A scenario being edited: its TOML document (comments and layout kept) and the validated
 /// scenario it describes, which always agree.
 #[derive(Debug, Clone)]
 pub struct Editor {
     doc: DocumentMut,
+    /// The document's text, kept in step with `doc`.
+    text: String,
     scenario: Scenario,
     path: Option<PathBuf>,
+    /// The file that the document's relative model and CSV paths are relative to: `path`,
+    /// except after undoing back past a save-as into another folder.
+    base: Option<PathBuf>,
+    style: Style,
     saved_text: String,
     saved_fields: Vec<Field>,
+    /// The file's exact text as last read or written.
     disk_text: Option<String>,
-    undo: Vec<String>,
-    redo: Vec<String>,
+    undo: VecDeque<Step>,
+    redo: Vec<Step>,
+    history_bytes: usize,
+    dropped: usize,
 }
 
 /// The name used for messages and relative paths before a scenario has a file.
@@ -90,7 +230,8 @@ impl Editor {
     /// Syntax or validation errors of the text.
     pub fn from_text(text: &str, path: Option<PathBuf>) -> Result<Self, InputError> {
         let label = path.clone().unwrap_or_else(|| PathBuf::from(UNSAVED_LABEL));
-        let mut scenario = parse_scenario(&label, text)?;
+        let (style, text) = Style::of(text);
+        let mut scenario = parse_scenario_in(&label, &label, &text)?;
         scenario.source.clone_from(&path);
         let doc: DocumentMut =
             text.parse()
@@ -100,15 +241,22 @@ impl Editor {
                     message: e.to_string(),
                 })?;
         let saved_fields = fields(&scenario);
+        // The document's own text is what is compared and saved from now on.
+        let text = doc.to_string();
         Ok(Self {
             doc,
+            saved_text: text.clone(),
+            text,
             scenario,
+            base: path.clone(),
             path,
-            saved_text: text.to_string(),
+            style,
             saved_fields,
             disk_text: None,
-            undo: Vec::new(),
+            undo: VecDeque::new(),
             redo: Vec::new(),
+            history_bytes: 0,
+            dropped: 0,
         })
     }
 
@@ -118,10 +266,16 @@ impl Editor {
         &self.scenario
     }
 
-    /// The document's text, as it would be saved.
+    /// The document's text (LF line endings, no byte-order mark; the file keeps its own).
     #[must_use]
     pub fn text(&self) -> String {
-        self.doc.to_string()
+        self.text.clone()
+    }
+
+    /// The text exactly as saving writes it: with the file's byte-order mark and line endings.
+    #[must_use]
+    pub fn file_text(&self) -> String {
+        self.style.apply(&self.text)
     }
 
     /// Where it saves to, if it has a file.
@@ -133,7 +287,7 @@ impl Editor {
     /// Whether there are unsaved changes.
     #[must_use]
     pub fn dirty(&self) -> bool {
-        self.text() != self.saved_text
+        self.text != self.saved_text
     }
 
     /// The form's fields.
@@ -157,16 +311,49 @@ impl Editor {
         (self.undo.len(), self.redo.len())
     }
 
+    /// Bytes of changed text the undo and redo steps hold.
+    #[must_use]
+    pub fn history_bytes(&self) -> usize {
+        self.history_bytes
+    }
+
+    /// How many of the oldest undo steps were dropped to stay within [`HISTORY_LIMIT`] steps
+    /// and [`HISTORY_BYTES`].
+    #[must_use]
+    pub fn dropped_steps(&self) -> usize {
+        self.dropped
+    }
+
+    /// A sentence for the user once old steps were dropped, else None.
+    #[must_use]
+    pub fn history_note(&self) -> Option<String> {
+        (self.dropped > 0).then(|| {
+            format!(
+                "the oldest {} undo step{} were dropped to keep the history within {} steps and {} MiB",
+                self.dropped,
+                if self.dropped == 1 { "" } else { "s" },
+                HISTORY_LIMIT,
+                HISTORY_BYTES / (1024 * 1024)
+            )
+        })
+    }
+
     fn label(&self) -> PathBuf {
         self.path
             .clone()
             .unwrap_or_else(|| PathBuf::from(UNSAVED_LABEL))
     }
 
-    fn parse(&self, text: &str) -> Result<Scenario, InputError> {
-        let mut s = parse_scenario(&self.label(), text)?;
+    fn parse_at(&self, text: &str, base: Option<&Path>) -> Result<Scenario, InputError> {
+        let label = self.label();
+        let base = base.map_or_else(|| label.clone(), Path::to_path_buf);
+        let mut s = parse_scenario_in(&label, &base, text)?;
         s.source.clone_from(&self.path);
         Ok(s)
+    }
+
+    fn parse(&self, text: &str) -> Result<Scenario, InputError> {
+        self.parse_at(text, self.base.as_deref())
     }
 
     /// Applies a change to the document, keeps it only if the result validates.
@@ -174,24 +361,53 @@ impl Editor {
         &mut self,
         change: impl FnOnce(&mut DocumentMut) -> Result<(), EditError>,
     ) -> Result<(), EditError> {
-        let before = self.text();
         let mut doc = self.doc.clone();
         change(&mut doc)?;
         let after = doc.to_string();
-        if after == before {
+        if after == self.text {
             return Ok(());
         }
         let scenario = self
             .parse(&after)
             .map_err(|e| EditError::Invalid(e.to_string()))?;
-        self.doc = doc;
-        self.scenario = scenario;
-        self.undo.push(before);
-        if self.undo.len() > HISTORY_LIMIT {
-            self.undo.remove(0);
-        }
-        self.redo.clear();
+        self.commit(doc, after, scenario, self.base.clone());
         Ok(())
+    }
+
+    /// Makes `doc` (with its `text` and `scenario`) the current state, as one undo step.
+    fn commit(
+        &mut self,
+        doc: DocumentMut,
+        text: String,
+        scenario: Scenario,
+        base: Option<PathBuf>,
+    ) {
+        let step = Step {
+            patch: Patch::between(&text, &self.text),
+            base: self.base.clone(),
+        };
+        self.doc = doc;
+        self.text = text;
+        self.scenario = scenario;
+        self.base = base;
+        for undone in self.redo.drain(..) {
+            self.history_bytes -= undone.patch.bytes();
+        }
+        self.history_bytes += step.patch.bytes();
+        self.undo.push_back(step);
+        self.trim_history();
+    }
+
+    /// Drops the oldest undo steps past the step or byte budget; the newest is always kept.
+    fn trim_history(&mut self) {
+        while self.undo.len() > 1
+            && (self.undo.len() > HISTORY_LIMIT || self.history_bytes > HISTORY_BYTES)
+        {
+            if let Some(old) = self.undo.pop_front() {
+                self.history_bytes -= old.patch.bytes();
+                self.dropped += 1;
+            }
+        }
     }
 
     /// Goes back one change. Returns false when there is nothing to undo.
@@ -206,28 +422,38 @@ impl Editor {
 
     fn travel(&mut self, back: bool) -> bool {
         let popped = if back {
-            self.undo.pop()
+            self.undo.pop_back()
         } else {
             self.redo.pop()
         };
-        let Some(text) = popped else { return false };
-        let (Ok(doc), Ok(scenario)) = (text.parse::<DocumentMut>(), self.parse(&text)) else {
+        let Some(step) = popped else { return false };
+        let restored = step.patch.revert(&self.text).and_then(|text| {
+            let doc = text.parse::<DocumentMut>().ok()?;
+            let scenario = self.parse_at(&text, step.base.as_deref()).ok()?;
+            Some((doc, text, scenario))
+        });
+        let Some((doc, text, scenario)) = restored else {
             // A referenced file changed since; keep the step so nothing is lost.
             if back {
-                self.undo.push(text)
+                self.undo.push_back(step);
             } else {
-                self.redo.push(text)
+                self.redo.push(step);
             }
             return false;
         };
-        let current = self.doc.to_string();
+        let inverse = Step {
+            patch: step.patch.inverse(),
+            base: self.base.clone(),
+        };
         if back {
-            self.redo.push(current)
+            self.redo.push(inverse);
         } else {
-            self.undo.push(current)
+            self.undo.push_back(inverse);
         }
         self.doc = doc;
+        self.text = text;
         self.scenario = scenario;
+        self.base = step.base;
         true
     }
 
@@ -477,7 +703,7 @@ impl Editor {
             .map(|x| x.name.clone())
             .collect();
         let mut n = names.len() + 1;
-        while names.contains(&format!("robot {n}")) {
+        while names.iter().any(|x| same_name(x, &format!("robot {n}"))) {
             n += 1;
         }
         let new_name = format!("robot {n}");
@@ -550,51 +776,192 @@ impl Editor {
         })
     }
 
-    /// Saves to the scenario's own file.
+    /// Saves to the scenario's own file (through a symbolic link to the real file).
+    ///
+    /// Under a lock on the file's folder (see [`SaveLock`]), the file on disk is compared with
+    /// what was loaded or last saved, so a change by another program or another instance is
+    /// never overwritten without asking, even when both save at the same moment.
     ///
     /// # Errors
-    /// [`SaveError::NoPath`] without a file, [`SaveError::ChangedOnDisk`] when someone else changed
-    /// it (unless `force`), [`SaveError::Io`] when writing fails (the edits are kept).
+    /// [`SaveError::NoPath`] without a file; unless `force`, [`SaveError::Deleted`] when the
+    /// file is gone, [`SaveError::ReadOnly`] when it has no write permission,
+    /// [`SaveError::ChangedOnDisk`] when someone else changed it; [`SaveError::Io`] when writing
+    /// fails (the edits are kept).
     pub fn save(&mut self, force: bool) -> Result<PathBuf, SaveError> {
         let Some(path) = self.path.clone() else {
             return Err(SaveError::NoPath);
         };
+        let real = real_path(&path);
+        let _lock = SaveLock::acquire(&real)?;
         if !force {
-            let on_disk = std::fs::read_to_string(&path).ok();
-            if on_disk != self.disk_text {
-                return Err(SaveError::ChangedOnDisk { file: path });
+            match on_disk(&real) {
+                OnDisk::Missing if self.disk_text.is_some() => {
+                    return Err(SaveError::Deleted { file: path });
+                }
+                OnDisk::Missing => {}
+                OnDisk::File { text, read_only } => {
+                    let changed = text != self.disk_text;
+                    if read_only {
+                        return Err(SaveError::ReadOnly {
+                            file: path,
+                            changed,
+                        });
+                    }
+                    if changed {
+                        return Err(SaveError::ChangedOnDisk { file: path });
+                    }
+                }
             }
         }
         self.write_to(&path)
     }
 
-    /// Saves to a new path, which becomes the scenario's file.
+    /// Saves to a new path, which becomes the scenario's file. Relative model and CSV paths
+    /// are rewritten relative to the new file's folder (absolute when the two folders share
+    /// nothing but the root), so the saved file loads; the rewrite is one undo step.
     ///
     /// # Errors
-    /// [`SaveError::Exists`] for an existing file (unless `force`), [`SaveError::Io`] on failure.
+    /// Unless `force`, [`SaveError::Exists`] for an existing file and [`SaveError::ReadOnly`]
+    /// for a read-only one; [`SaveError::Io`] on failure.
     pub fn save_as(&mut self, path: &Path, force: bool) -> Result<PathBuf, SaveError> {
-        if !force && path.exists() && Some(path) != self.path.as_deref() {
-            return Err(SaveError::Exists {
-                file: path.to_path_buf(),
+        let own = self.path.as_deref().map(real_path);
+        let real = real_path(path);
+        if own.as_deref() == Some(real.as_path()) {
+            let result = self.save(force);
+            if result.is_ok() {
+                self.path = Some(path.to_path_buf());
+            }
+            return result;
+        }
+        let _lock = SaveLock::acquire(&real)?;
+        if !force && let OnDisk::File { read_only, .. } = on_disk(&real) {
+            return Err(if read_only {
+                SaveError::ReadOnly {
+                    file: path.to_path_buf(),
+                    changed: false,
+                }
+            } else {
+                SaveError::Exists {
+                    file: path.to_path_buf(),
+                }
             });
         }
         self.write_to(path)
     }
 
+    /// Writes the document to `path` (relative paths rebased onto it first) and makes `path`
+    /// the scenario's file. The caller holds the lock.
     fn write_to(&mut self, path: &Path) -> Result<PathBuf, SaveError> {
-        let text = self.text();
-        write_atomically(path, &text)?;
+        let rebased = self.rebased_for(path);
+        let text = rebased.as_ref().map_or(&self.text, |(_, text)| text);
+        let file_text = self.style.apply(text);
+        write_atomically(path, &file_text)?;
         self.path = Some(path.to_path_buf());
-        self.saved_text.clone_from(&text);
-        self.disk_text = Some(text);
-        if let Ok(scenario) = self.parse(&self.text()) {
-            self.scenario = scenario;
+        if let Some((doc, text)) = rebased {
+            let scenario = self.parse_at(&text, Some(path)).unwrap_or_else(|_| {
+                let mut s = self.scenario.clone();
+                s.source = Some(path.to_path_buf());
+                s
+            });
+            self.commit(doc, text, scenario, Some(path.to_path_buf()));
         } else {
-            self.scenario.source = Some(path.to_path_buf());
+            self.base = Some(path.to_path_buf());
+            if let Ok(scenario) = self.parse(&self.text) {
+                self.scenario = scenario;
+            } else {
+                self.scenario.source = Some(path.to_path_buf());
+            }
         }
+        self.saved_text.clone_from(&self.text);
+        self.disk_text = Some(file_text);
         self.saved_fields = self.fields();
         Ok(path.to_path_buf())
     }
+
+    /// The document with every relative model and CSV path rewritten for a file at `target`,
+    /// when any changes.
+    fn rebased_for(&self, target: &Path) -> Option<(DocumentMut, String)> {
+        let from = self
+            .base
+            .clone()
+            .unwrap_or_else(|| PathBuf::from(UNSAVED_LABEL));
+        let from_dir = absolute_folder(&from)?;
+        let to_dir = absolute_folder(target)?;
+        if from_dir == to_dir {
+            return None;
+        }
+        let mut doc = self.doc.clone();
+        let mut changed = false;
+        let robots = doc
+            .get_mut("robot")
+            .and_then(Item::as_array_of_tables_mut)?;
+        for robot in robots.iter_mut() {
+            if let Some(item) = robot.get_mut("model")
+                && let Some(model) = item.as_str()
+                && builtin_model(model).is_none()
+                && let Some(new) = rebase(model, &from_dir, &to_dir)
+            {
+                set_item(item, Value::from(new));
+                changed = true;
+            }
+            if let Some(item) = robot
+                .get_mut("motion")
+                .and_then(Item::as_table_like_mut)
+                .and_then(|m| m.get_mut("csv"))
+                && let Some(csv) = item.as_str()
+                && let Some(new) = rebase(csv, &from_dir, &to_dir)
+            {
+                set_item(item, Value::from(new));
+                changed = true;
+            }
+        }
+        if !changed {
+            return None;
+        }
+        let text = doc.to_string();
+        Some((doc, text))
+    }
+}
+
+/// The absolute, symlink-free folder of `file` (its parent must exist).
+fn absolute_folder(file: &Path) -> Option<PathBuf> {
+    let dir = match file.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
+        _ => PathBuf::from("."),
+    };
+    std::fs::canonicalize(dir).ok()
+}
+
+/// `written` (relative to `from_dir`) as a path relative to `to_dir`; absolute when the two
+/// folders share nothing but the root. None when `written` is absolute already.
+fn rebase(written: &str, from_dir: &Path, to_dir: &Path) -> Option<String> {
+    let p = Path::new(written);
+    if p.is_absolute() {
+        return None;
+    }
+    let joined = from_dir.join(p);
+    let target = std::fs::canonicalize(&joined).unwrap_or(joined);
+    let common = target
+        .components()
+        .zip(to_dir.components())
+        .take_while(|(a, b)| a == b)
+        .count();
+    let shares_more_than_root = target
+        .components()
+        .take(common)
+        .any(|c| matches!(c, Component::Normal(_)));
+    if !shares_more_than_root {
+        return target.to_str().map(str::to_string);
+    }
+    let mut out = PathBuf::new();
+    for _ in to_dir.components().skip(common) {
+        out.push("..");
+    }
+    for c in target.components().skip(common) {
+        out.push(c);
+    }
+    // Written with `/` whatever the platform, like the files this crate ships.
+    out.to_str().map(|s| s.replace('\\', "/"))
 }
 
 /// The largest document position of a table and its sub-tables.

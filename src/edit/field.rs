@@ -1,5 +1,6 @@
 //! Every editable field of a scenario, with its unit, steps and place in the file.
 
+use crate::limits::{ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
 use crate::motion::Motion;
 use crate::scenario::Scenario;
 
@@ -82,17 +83,19 @@ pub struct Field {
     pub robot: Option<usize>,
 }
 
+// Every bound is the file's own (`crate::limits`): what the form accepts, the file accepts,
+// and the other way round.
 const ANGLE: FieldKind = FieldKind::Number {
     step: 1.0,
     large: 10.0,
-    min: -720.0,
-    max: 720.0,
+    min: ANGLE_DEG.min,
+    max: ANGLE_DEG.max,
 };
 const POSITION: FieldKind = FieldKind::Number {
     step: 10.0,
     large: 100.0,
-    min: -100_000.0,
-    max: 100_000.0,
+    min: COORDINATE_MM.min,
+    max: COORDINATE_MM.max,
 };
 const COEFFICIENT_STEPS: [(f64, f64); 4] =
     [(1.0, 10.0), (0.1, 1.0), (0.001, 0.01), (0.000_01, 0.000_1)];
@@ -121,8 +124,8 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
             kind: FieldKind::Integer {
                 step: 1,
                 large: 10,
-                min: 1,
-                max: 1_000_000,
+                min: SAMPLES.min,
+                max: SAMPLES.max,
             },
             robot: None,
         },
@@ -133,8 +136,8 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
             kind: FieldKind::Number {
                 step: 10.0,
                 large: 100.0,
-                min: 0.0,
-                max: 100_000.0,
+                min: MARGIN_MM.min,
+                max: MARGIN_MM.max,
             },
             robot: None,
         },
@@ -157,8 +160,8 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
             kind: FieldKind::Integer {
                 step: 1,
                 large: 10,
-                min: 0,
-                max: 10_000_000,
+                min: MAX_DELAY.min,
+                max: MAX_DELAY.max,
             },
             robot: None,
         },
@@ -236,8 +239,8 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
                             FieldKind::Number {
                                 step,
                                 large,
-                                min: -1.0e9,
-                                max: 1.0e9,
+                                min: COEFFICIENT.min,
+                                max: COEFFICIENT.max,
                             },
                         ));
                     }

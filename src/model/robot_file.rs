@@ -9,8 +9,9 @@ use std::path::Path;
 use nalgebra::{Point3, Vector3};
 use serde::Deserialize;
 
-use crate::error::{InputError, KeySeg, invalid};
+use crate::error::{InputError, KeySeg, invalid, quoted};
 use crate::geometry::{Capsule, Segment, Sphere, Volume};
+use crate::limits::{ANGLE_DEG, COORDINATE_MM, RADIUS_MM, RealRange, name_problem};
 use crate::model::dh::{DhJoint, JOINTS};
 use crate::model::robot_model::{LinkSolid, LinkVolume, RobotModel};
 use crate::model::solid::{Solid, SolidDefect};
@@ -32,7 +33,7 @@ struct RawJoint {
     alpha_deg: f64,
     a_mm: f64,
     d_mm: f64,
-    range_deg: [f64; 2],
+    range_deg: Vec<f64>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -40,7 +41,7 @@ struct RawJoint {
 struct RawLink {
     name: String,
     frame: i64,
-    vertices_mm: Vec<[f64; 3]>,
+    vertices_mm: Vec<Vec<f64>>,
     faces: Vec<Vec<i64>>,
 }
 
@@ -50,10 +51,35 @@ struct RawVolume {
     name: String,
     kind: String,
     frame: i64,
-    from_mm: Option<[f64; 3]>,
-    to_mm: Option<[f64; 3]>,
-    centre_mm: Option<[f64; 3]>,
+    from_mm: Option<Vec<f64>>,
+    to_mm: Option<Vec<f64>>,
+    centre_mm: Option<Vec<f64>>,
     radius_mm: f64,
+}
+
+fn fmt_list(v: &[f64]) -> String {
+    let items: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
+    format!("[{}]", items.join(", "))
+}
+
+/// Exactly `N` finite numbers within `range`, or the message saying what is wrong.
+fn fixed<const N: usize>(values: &[f64], what: &str, range: RealRange) -> Result<[f64; N], String> {
+    if values.len() != N {
+        return Err(format!(
+            "needs exactly {N} values ({what}), found {}",
+            values.len()
+        ));
+    }
+    if let Some(v) = values.iter().find(|&&v| !range.contains(v)) {
+        return Err(if v.is_finite() {
+            format!("each value must be {}; {v} is not", range.describe())
+        } else {
+            format!("values must be finite numbers; {v} is not")
+        });
+    }
+    let mut out = [0.0; N];
+    out.copy_from_slice(values);
+    Ok(out)
 }
 
 /// The 1-based face a solid defect is about, if it is about one face.
@@ -71,6 +97,9 @@ fn defect_face(defect: &SolidDefect) -> Option<usize> {
 
 /// Parses and validates a robot model file's text.
 ///
+/// Every bound comes from [`crate::limits`]: lengths and coordinates within ±100 m, radii up to
+/// 10 m, angles within ten turns, names of plain text.
+///
 /// # Errors
 /// TOML syntax and type errors with line and column; semantic errors naming the key and value.
 pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputError> {
@@ -79,14 +108,15 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     let bad = |path: &[KeySeg<'_>], value: String, message: String| {
         invalid(file, source, path, value, message)
     };
+    let check_name = |path: &[KeySeg<'_>], name: &str, what: &str| match name_problem(name) {
+        None => Ok(()),
+        Some(_) if name.trim().is_empty() => {
+            Err(bad(path, "''".into(), format!("a {what} needs a name")))
+        }
+        Some(problem) => Err(bad(path, quoted(name), format!("a {what} name {problem}"))),
+    };
 
-    if raw.name.trim().is_empty() {
-        return Err(bad(
-            &[KeySeg::Key("name")],
-            "''".into(),
-            "a model needs a name".into(),
-        ));
-    }
+    check_name(&[KeySeg::Key("name")], &raw.name, "model")?;
     if raw.joint.len() != JOINTS {
         return Err(bad(
             &[KeySeg::Key("joint")],
@@ -96,28 +126,30 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     }
     let mut joints = Vec::with_capacity(JOINTS);
     for (i, j) in raw.joint.iter().enumerate() {
-        for (key, v) in [
-            ("alpha_deg", j.alpha_deg),
-            ("a_mm", j.a_mm),
-            ("d_mm", j.d_mm),
+        for (key, v, range) in [
+            ("alpha_deg", j.alpha_deg, ANGLE_DEG),
+            ("a_mm", j.a_mm, COORDINATE_MM),
+            ("d_mm", j.d_mm, COORDINATE_MM),
         ] {
-            if !v.is_finite() {
+            if !range.contains(v) {
                 return Err(bad(
                     &[KeySeg::Key("joint"), KeySeg::Index(i), KeySeg::Key(key)],
                     format!("{v}"),
-                    "must be a finite number".into(),
+                    format!("must be {}", range.describe()),
                 ));
             }
         }
-        let [lo, hi] = j.range_deg;
-        if !(lo.is_finite() && hi.is_finite() && lo <= hi) {
+        let at_range = [
+            KeySeg::Key("joint"),
+            KeySeg::Index(i),
+            KeySeg::Key("range_deg"),
+        ];
+        let [lo, hi] = fixed::<2>(&j.range_deg, "min, max", ANGLE_DEG)
+            .map_err(|m| bad(&at_range, fmt_list(&j.range_deg), m))?;
+        if lo > hi {
             return Err(bad(
-                &[
-                    KeySeg::Key("joint"),
-                    KeySeg::Index(i),
-                    KeySeg::Key("range_deg"),
-                ],
-                format!("[{lo}, {hi}]"),
+                &at_range,
+                fmt_list(&j.range_deg),
                 "must be two finite numbers, min <= max".into(),
             ));
         }
@@ -125,7 +157,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             alpha_rad: j.alpha_deg.to_radians(),
             a_mm: j.a_mm,
             d_mm: j.d_mm,
-            range_deg: j.range_deg,
+            range_deg: [lo, hi],
         });
     }
     let joints: [DhJoint; JOINTS] = joints.try_into().map_err(|_| {
@@ -140,6 +172,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     let mut links = Vec::with_capacity(raw.link.len());
     for (i, l) in raw.link.into_iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key(key)];
+        check_name(&at("name"), &l.name, "link")?;
         let frame = frame_ok(l.frame).ok_or_else(|| {
             bad(
                 &at("frame"),
@@ -147,11 +180,30 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                 format!("must be a DH frame from 0 to {JOINTS}"),
             )
         })?;
-        if let Some(v) = l.vertices_mm.iter().flatten().find(|v| !v.is_finite()) {
+        let mut vertices = Vec::with_capacity(l.vertices_mm.len());
+        for (k, v) in l.vertices_mm.iter().enumerate() {
+            let p = fixed::<3>(v, "x, y, z", COORDINATE_MM).map_err(|m| {
+                bad(
+                    &[
+                        KeySeg::Key("link"),
+                        KeySeg::Index(i),
+                        KeySeg::Key("vertices_mm"),
+                        KeySeg::Index(k),
+                    ],
+                    fmt_list(v),
+                    format!("vertex {} of link {}: {m}", k + 1, quoted(&l.name)),
+                )
+            })?;
+            vertices.push(Point3::new(p[0], p[1], p[2]));
+        }
+        if l.faces.is_empty() {
             return Err(bad(
-                &at("vertices_mm"),
-                format!("{v}"),
-                "coordinates must be finite".into(),
+                &at("faces"),
+                "[]".into(),
+                format!(
+                    "link {} has no faces; a solid needs faces that close it",
+                    quoted(&l.name)
+                ),
             ));
         }
         let mut faces = Vec::with_capacity(l.faces.len());
@@ -166,9 +218,9 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                             &[KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key("faces"), KeySeg::Index(f)],
                             format!("{face:?}"),
                             format!(
-                                "face {} of link '{}' names vertex {n}, but vertices are numbered 1 to {}",
+                                "face {} of link {} names vertex {n}, but vertices are numbered 1 to {}",
                                 f + 1,
-                                l.name,
+                                quoted(&l.name),
                                 l.vertices_mm.len()
                             ),
                         )
@@ -177,14 +229,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             }
             faces.push(out);
         }
-        let solid = Solid {
-            vertices: l
-                .vertices_mm
-                .iter()
-                .map(|v| Point3::new(v[0], v[1], v[2]))
-                .collect(),
-            faces,
-        };
+        let solid = Solid { vertices, faces };
         solid.validate().map_err(|defect| {
             // Point at the face the defect names, when it names one.
             let face =
@@ -198,11 +243,18 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                         KeySeg::Index(f - 1),
                     ],
                     format!("{vertices:?}"),
-                    format!("link '{}': {defect}", l.name),
+                    format!("link {}: {defect}", quoted(&l.name)),
+                ),
+                None if defect == SolidDefect::InsideOut && encloses_no_volume(&solid) => bad(
+                    &at("faces"),
+                    format!("link {}", quoted(&l.name)),
+                    "the faces are closed but enclose no volume (a flat solid); \
+                     a link solid needs a volume"
+                        .into(),
                 ),
                 None => bad(
                     &at("faces"),
-                    format!("link '{}'", l.name),
+                    format!("link {}", quoted(&l.name)),
                     defect.to_string(),
                 ),
             }
@@ -217,6 +269,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     let mut volumes = Vec::with_capacity(raw.volume.len());
     for (i, v) in raw.volume.into_iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("volume"), KeySeg::Index(i), KeySeg::Key(key)];
+        check_name(&at("name"), &v.name, "volume")?;
         let frame = frame_ok(v.frame).ok_or_else(|| {
             bad(
                 &at("frame"),
@@ -224,46 +277,68 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                 format!("must be a DH frame from 0 to {JOINTS}"),
             )
         })?;
-        if !(v.radius_mm.is_finite() && v.radius_mm >= 0.0) {
-            return Err(bad(
-                &at("radius_mm"),
-                format!("{}", v.radius_mm),
-                "must be a finite number >= 0".into(),
-            ));
-        }
-        let point = |key: &'static str, p: Option<[f64; 3]>| -> Result<Point3<f64>, InputError> {
-            let p = p.ok_or_else(|| {
-                bad(
-                    &at("kind"),
-                    v.kind.clone(),
-                    format!("a {} volume needs '{key}'", v.kind),
-                )
-            })?;
-            if p.iter().any(|c| !c.is_finite()) {
-                return Err(bad(
-                    &at(key),
-                    format!("{p:?}"),
-                    "coordinates must be finite".into(),
-                ));
-            }
-            Ok(Point3::from(Vector3::from(p)))
-        };
-        let shape = match v.kind.as_str() {
-            "capsule" => Volume::Capsule(Capsule {
-                axis: Segment::new(point("from_mm", v.from_mm)?, point("to_mm", v.to_mm)?),
-                radius: v.radius_mm,
-            }),
-            "sphere" => Volume::Sphere(Sphere {
-                centre: point("centre_mm", v.centre_mm)?,
-                radius: v.radius_mm,
-            }),
+        let uses: &[&str] = match v.kind.as_str() {
+            "capsule" => &["from_mm", "to_mm"],
+            "sphere" => &["centre_mm"],
             other => {
                 return Err(bad(
                     &at("kind"),
-                    format!("'{other}'"),
+                    quoted(other),
                     "unknown volume kind; use 'capsule' or 'sphere'".into(),
                 ));
             }
+        };
+        // Keys that belong to the other kind are refused, as motions refuse theirs.
+        for (key, given) in [
+            ("from_mm", &v.from_mm),
+            ("to_mm", &v.to_mm),
+            ("centre_mm", &v.centre_mm),
+        ] {
+            if let Some(values) = given
+                && !uses.contains(&key)
+            {
+                return Err(bad(
+                    &at(key),
+                    fmt_list(values),
+                    format!(
+                        "is not used by a {} volume; remove it or change 'kind'",
+                        quoted(&v.kind)
+                    ),
+                ));
+            }
+        }
+        if !RADIUS_MM.contains(v.radius_mm) {
+            return Err(bad(
+                &at("radius_mm"),
+                format!("{}", v.radius_mm),
+                format!("must be {}", RADIUS_MM.describe()),
+            ));
+        }
+        let point = |key: &'static str, p: Option<&Vec<f64>>| -> Result<Point3<f64>, InputError> {
+            let p = p.ok_or_else(|| {
+                bad(
+                    &at("kind"),
+                    quoted(&v.kind),
+                    format!("a {} volume needs '{key}'", quoted(&v.kind)),
+                )
+            })?;
+            let c = fixed::<3>(p, "x, y, z", COORDINATE_MM)
+                .map_err(|m| bad(&at(key), fmt_list(p), m))?;
+            Ok(Point3::from(Vector3::from(c)))
+        };
+        let shape = if v.kind == "capsule" {
+            Volume::Capsule(Capsule {
+                axis: Segment::new(
+                    point("from_mm", v.from_mm.as_ref())?,
+                    point("to_mm", v.to_mm.as_ref())?,
+                ),
+                radius: v.radius_mm,
+            })
+        } else {
+            Volume::Sphere(Sphere {
+                centre: point("centre_mm", v.centre_mm.as_ref())?,
+                radius: v.radius_mm,
+            })
         };
         volumes.push(LinkVolume {
             name: v.name,
@@ -274,7 +349,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     if volumes.is_empty() {
         return Err(bad(
             &[KeySeg::Key("name")],
-            format!("'{}'", raw.name),
+            quoted(&raw.name),
             "a model needs at least one [[volume]] to check collisions".into(),
         ));
     }
@@ -284,4 +359,14 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
         links,
         volumes,
     })
+}
+
+/// A closed solid whose signed volume is zero to rounding: flat, not inside out.
+fn encloses_no_volume(solid: &Solid) -> bool {
+    let scale = solid
+        .vertices
+        .iter()
+        .map(|p| p.coords.norm())
+        .fold(1.0_f64, f64::max);
+    solid.signed_volume().abs() <= 1e-9 * scale * scale * scale
 }

@@ -33,7 +33,7 @@ pub enum SolidDefect {
     #[error("face {face} names vertex {vertex} twice")]
     RepeatedVertex { face: usize, vertex: usize },
     /// A face whose vertices do not lie in one plane.
-    #[error("face {face} is not planar: a vertex lies {off_mm:.3} mm off its plane")]
+    #[error("face {face} is not planar: a vertex lies {} mm off its plane", significant(*off_mm))]
     NotPlanar { face: usize, off_mm: f64 },
     /// A face with no area.
     #[error("face {face} has zero area")]
@@ -49,6 +49,20 @@ pub enum SolidDefect {
         "faces are listed clockwise from outside (inside-out solid); list them counter-clockwise"
     )]
     InsideOut,
+}
+
+/// A small distance with its significant digits: `0.25`, `0.0004` or `3.7e-7`, never `0.000`.
+fn significant(x: f64) -> String {
+    if x == 0.0 || !x.is_finite() {
+        return format!("{x}");
+    }
+    if x.abs() >= 0.001 {
+        let s = format!("{x:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        format!("{x:.2e}")
+    }
 }
 
 impl Solid {
@@ -256,6 +270,22 @@ mod tests {
             cube.validate(),
             Err(SolidDefect::NotPlanar { face: 1, .. })
         ));
+    }
+
+    #[test]
+    fn a_tiny_offset_from_the_plane_is_printed_with_its_digits() {
+        let message = SolidDefect::NotPlanar {
+            face: 1,
+            off_mm: 0.000_42,
+        }
+        .to_string();
+        assert!(message.contains("4.20e-4 mm off its plane"), "{message}");
+        let message = SolidDefect::NotPlanar {
+            face: 1,
+            off_mm: 5.0,
+        }
+        .to_string();
+        assert!(message.contains("lies 5 mm off"), "{message}");
     }
 
     #[test]

@@ -1,11 +1,17 @@
 //! Reading a `samples` motion: one row of six joint angles (degrees) per sample.
 //!
-//! Blank lines and lines starting with `#` are skipped. A first row whose fields are all
-//! non-numeric is a header. Every other row must hold exactly six finite numbers.
+//! Read with the `csv` crate: fields may be quoted, lines may end in CRLF, a UTF-8 byte-order
+//! mark at the start is skipped. Lines starting with `#` (after any spaces) and blank lines are
+//! skipped. The first row is a header when none of its cells is a number (`theta1,theta2,…`);
+//! a first row that mixes numbers and text is refused, since it is more likely a sample with a
+//! typo than a header. Every other row must hold exactly six finite angles within
+//! [`ANGLE_DEG`], and there are at most [`MAX_CSV_ROWS`] rows (a motion of at most
+//! [`crate::limits::SAMPLES`] samples).
 
 use std::path::Path;
 
-use crate::error::{InputError, Location, read_text};
+use crate::error::{InputError, Location, quoted, read_text};
+use crate::limits::{ANGLE_DEG, MAX_CSV_ROWS, SAMPLES};
 use crate::model::JOINTS;
 use crate::motion::PoseDeg;
 
@@ -23,66 +29,137 @@ pub fn read_motion_csv(file: &Path) -> Result<Vec<PoseDeg>, InputError> {
 /// # Errors
 /// As [`read_motion_csv`].
 pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputError> {
+    let syntax = |location: Option<Location>, message: String| InputError::Syntax {
+        file: file.to_path_buf(),
+        location,
+        message,
+    };
+    let mut reader = csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes());
     let mut rows = Vec::new();
-    let mut header_allowed = true;
-    for (n, line) in text.lines().enumerate() {
-        let trimmed = line.trim();
-        if trimmed.is_empty() || trimmed.starts_with('#') {
+    let mut first = true;
+    for record in reader.records() {
+        let record = record.map_err(|e| {
+            let location = e.position().map(|p| Location {
+                line: usize::try_from(p.line()).unwrap_or(usize::MAX),
+                column: 1,
+            });
+            syntax(location, e.to_string())
+        })?;
+        let (start, line) = record.position().map_or((0, 1), |p| {
+            (
+                usize::try_from(p.byte()).unwrap_or(usize::MAX),
+                usize::try_from(p.line()).unwrap_or(usize::MAX),
+            )
+        });
+        // Blank lines, and comment lines indented by spaces.
+        if record.len() == 1
+            && record
+                .get(0)
+                .is_some_and(|f| f.is_empty() || f.starts_with('#'))
+        {
             continue;
         }
-        let fields: Vec<&str> = line.split(',').collect();
-        let all_text = fields.iter().all(|f| f.trim().parse::<f64>().is_err());
-        if header_allowed && all_text {
-            header_allowed = false;
-            continue;
+        let numbers: Vec<Option<f64>> = record.iter().map(|f| f.parse::<f64>().ok()).collect();
+        let at = |field: usize| Some(field_location(text, start, line, field));
+        if first {
+            first = false;
+            if numbers.iter().all(Option::is_none) {
+                continue; // a header
+            }
         }
-        header_allowed = false;
-        let err = |column: usize, message: String| InputError::Syntax {
-            file: file.to_path_buf(),
-            location: Some(Location {
-                line: n + 1,
-                column,
-            }),
-            message,
-        };
-        if fields.len() != JOINTS {
-            return Err(err(
-                1,
+        if record.len() != JOINTS {
+            return Err(syntax(
+                at(0),
                 format!(
                     "row has {} columns; each row needs {JOINTS} joint angles θ1..θ6 in degrees",
-                    fields.len()
+                    record.len()
                 ),
             ));
         }
         let mut pose = [0.0; JOINTS];
-        let mut column = 1;
-        for (j, field) in fields.iter().enumerate() {
-            let value = field.trim();
-            match value.parse::<f64>() {
-                Ok(v) if v.is_finite() => pose[j] = v,
-                Ok(_) => {
-                    return Err(err(
-                        column,
-                        format!("θ{} = '{value}' must be a finite number", j + 1),
+        for (j, (cell, value)) in record.iter().zip(&numbers).enumerate() {
+            match *value {
+                Some(v) if ANGLE_DEG.contains(v) => pose[j] = v,
+                Some(v) if v.is_finite() => {
+                    return Err(syntax(
+                        at(j),
+                        format!(
+                            "θ{} = {} must be {}",
+                            j + 1,
+                            quoted(cell),
+                            ANGLE_DEG.describe()
+                        ),
                     ));
                 }
-                Err(_) => {
-                    return Err(err(
-                        column,
-                        format!("θ{} = '{value}' is not a number", j + 1),
+                Some(_) => {
+                    return Err(syntax(
+                        at(j),
+                        format!("θ{} = {} must be a finite number", j + 1, quoted(cell)),
+                    ));
+                }
+                None => {
+                    return Err(syntax(
+                        at(j),
+                        format!("θ{} = {} is not a number", j + 1, quoted(cell)),
                     ));
                 }
             }
-            column += field.chars().count() + 1;
+        }
+        if rows.len() == MAX_CSV_ROWS {
+            return Err(syntax(
+                at(0),
+                format!(
+                    "more than {MAX_CSV_ROWS} sample rows; a motion has at most {} samples \
+                     (T), so at most {MAX_CSV_ROWS} rows",
+                    SAMPLES.max
+                ),
+            ));
         }
         rows.push(pose);
     }
     if rows.is_empty() {
-        return Err(InputError::Syntax {
-            file: file.to_path_buf(),
-            location: None,
-            message: "no sample rows; a motion CSV needs at least one row of 6 joint angles".into(),
-        });
+        return Err(syntax(
+            None,
+            "no sample rows; a motion CSV needs at least one row of 6 joint angles".into(),
+        ));
     }
     Ok(rows)
+}
+
+/// Line and column (in characters) where field `field` of the record starting at byte `start`
+/// (on line `line`) begins, counting the spaces before it as the field's, and following quoted
+/// fields across commas and line breaks.
+fn field_location(text: &str, start: usize, line: usize, field: usize) -> Location {
+    let rest = text.get(start..).unwrap_or("");
+    let rest = if start == 0 {
+        rest.strip_prefix('\u{feff}').unwrap_or(rest)
+    } else {
+        rest
+    };
+    let (mut line, mut column) = (line, 1);
+    let mut index = 0;
+    let mut in_quotes = false;
+    for c in rest.chars() {
+        if index == field {
+            break;
+        }
+        match c {
+            '"' => in_quotes = !in_quotes,
+            ',' if !in_quotes => index += 1,
+            '\n' if !in_quotes => break,
+            _ => {}
+        }
+        if c == '\n' {
+            line += 1;
+            column = 1;
+        } else {
+            column += 1;
+        }
+    }
+    Location { line, column }
 }

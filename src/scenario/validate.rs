@@ -1,16 +1,24 @@
 //! From [`RawScenario`] to a checked [`Scenario`]: every rule, every message.
+//!
+//! Every bound comes from [`crate::limits`]: a scenario that validates is safe for every
+//! command (no coordinate, angle or count that a renderer or a kernel cannot handle).
 
-use std::collections::HashSet;
+use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
 
 use nalgebra::Vector3;
+use unicode_normalization::UnicodeNormalization as _;
 
-use crate::error::{InputError, KeySeg, invalid, read_text};
+use crate::error::{InputError, KeySeg, file_problem, invalid, quoted, read_text, show_path};
+use crate::limits::{
+    ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, ROBOTS, RealRange, SAMPLES,
+    SUBSTEPS, name_problem, polynomial_peak,
+};
 use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::model::robot_file::parse_robot_model;
 use crate::model::{JOINTS, RobotModel};
-use crate::motion::{Motion, PoseDeg};
+use crate::motion::{Motion, PoseDeg, to_f64};
 use crate::scenario::csv::read_motion_csv;
 use crate::scenario::raw::{RawMotion, RawRobot, RawRobotRef, RawScenario};
 use crate::scenario::{Robot, Scenario};
@@ -20,13 +28,38 @@ use crate::scenario::{Robot, Scenario};
 /// # Errors
 /// TOML syntax and type errors with line and column; semantic errors naming key and value.
 pub fn parse_scenario(file: &Path, source: &str) -> Result<Scenario, InputError> {
+    parse_scenario_in(file, file, source)
+}
+
+/// As [`parse_scenario`], with relative model and CSV paths resolved against `base`'s folder
+/// instead of `file`'s (the editor, when the text is relative to another file than the one it
+/// will be saved as).
+///
+/// # Errors
+/// As [`parse_scenario`].
+pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scenario, InputError> {
     let raw: RawScenario =
         toml::from_str(source).map_err(|e| InputError::from_toml(file, source, &e))?;
-    Validator { file, source }.scenario(raw)
+    Validator { file, base, source }.scenario(raw)
+}
+
+/// The form in which two robot names are compared: NFC-normalised and case-folded, so that
+/// `Robot 1`, `robot 1` and `robot 1` written with a decomposed accent are one name.
+#[must_use]
+pub fn name_key(name: &str) -> String {
+    let nfc: String = name.trim().nfc().collect();
+    caseless::default_case_fold_str(&nfc).nfc().collect()
+}
+
+/// Whether two robot names are the same name ([`name_key`]).
+#[must_use]
+pub fn same_name(a: &str, b: &str) -> bool {
+    name_key(a) == name_key(b)
 }
 
 struct Validator<'a> {
     file: &'a Path,
+    base: &'a Path,
     source: &'a str,
 }
 
@@ -45,42 +78,66 @@ impl Validator<'_> {
         invalid(self.file, self.source, path, value, message)
     }
 
-    fn scenario(&self, raw: RawScenario) -> Result<Scenario, InputError> {
-        if raw.name.trim().is_empty() {
-            return Err(self.bad(&[KeySeg::Key("name")], "''", "a scenario needs a name"));
+    fn name(&self, path: &[KeySeg<'_>], name: &str, what: &str) -> Result<(), InputError> {
+        match name_problem(name) {
+            None => Ok(()),
+            Some(_) if name.trim().is_empty() => {
+                Err(self.bad(path, "''", format!("a {what} needs a name")))
+            }
+            Some(problem) => Err(self.bad(path, quoted(name), format!("a {what} name {problem}"))),
         }
-        let samples = usize::try_from(raw.samples)
-            .ok()
-            .filter(|&s| (1..=1_000_000).contains(&s))
-            .ok_or_else(|| {
-                self.bad(
-                    &[KeySeg::Key("samples")],
-                    raw.samples,
-                    "must be a whole number of samples from 1 to 1000000",
-                )
-            })?;
-        if !raw.margin_mm.is_finite() || raw.margin_mm < 0.0 {
+    }
+
+    /// A path written in the file: plain text only.
+    fn path_text(&self, path: &[KeySeg<'_>], text: &str) -> Result<(), InputError> {
+        match text.chars().find(|&c| crate::error::is_hidden_char(c)) {
+            None => Ok(()),
+            Some(c) => Err(self.bad(
+                path,
+                quoted(text),
+                format!(
+                    "holds U+{:04X}, a control or invisible character; paths must be plain text",
+                    u32::from(c)
+                ),
+            )),
+        }
+    }
+
+    fn scenario(&self, raw: RawScenario) -> Result<Scenario, InputError> {
+        self.name(&[KeySeg::Key("name")], &raw.name, "scenario")?;
+        let samples = SAMPLES.to_usize(raw.samples).ok_or_else(|| {
+            self.bad(
+                &[KeySeg::Key("samples")],
+                raw.samples,
+                format!(
+                    "must be a whole number of samples from {} to {}",
+                    SAMPLES.min, SAMPLES.max
+                ),
+            )
+        })?;
+        if !MARGIN_MM.contains(raw.margin_mm) {
             return Err(self.bad(
                 &[KeySeg::Key("margin_mm")],
                 raw.margin_mm,
-                "must be a finite number >= 0",
+                format!("must be {}", MARGIN_MM.describe()),
             ));
         }
         let max_delay = match raw.max_delay {
             None => samples.saturating_mul(3),
-            Some(d) => usize::try_from(d)
-                .ok()
-                .filter(|&d| d <= 10_000_000)
-                .ok_or_else(|| {
-                    self.bad(
-                        &[KeySeg::Key("max_delay")],
-                        d,
-                        "must be a whole number of samples from 0 to 10000000",
-                    )
-                })?,
+            Some(d) => MAX_DELAY.to_usize(d).ok_or_else(|| {
+                self.bad(
+                    &[KeySeg::Key("max_delay")],
+                    d,
+                    format!(
+                        "must be a whole number of samples from {} to {}",
+                        MAX_DELAY.min, MAX_DELAY.max
+                    ),
+                )
+            })?,
         };
-        if raw.robot.len() < 2 {
-            let count = match raw.robot.len() {
+        let count = raw.robot.len();
+        if count < ROBOTS.min_usize() {
+            let count = match count {
                 1 => "1 [[robot]] table".to_string(),
                 n => format!("{n} [[robot]] tables"),
             };
@@ -90,19 +147,43 @@ impl Validator<'_> {
                 "a scenario needs at least two robots",
             ));
         }
-        let mut names = HashSet::new();
-        let mut robots = Vec::with_capacity(raw.robot.len());
+        if count > ROBOTS.max_usize() {
+            return Err(self.bad(
+                &[KeySeg::Key("robot")],
+                format!("{count} [[robot]] tables"),
+                format!("a scenario has at most {} robots", ROBOTS.max),
+            ));
+        }
+        // Names are compared NFC-normalised and case-folded.
+        let mut names: HashMap<String, usize> = HashMap::new();
+        let mut robots = Vec::with_capacity(count);
         for (i, r) in raw.robot.iter().enumerate() {
-            if !names.insert(r.name.trim().to_string()) {
+            let at_name = [KeySeg::Key("robot"), KeySeg::Index(i), KeySeg::Key("name")];
+            self.name(&at_name, &r.name, "robot")?;
+            if let Some(&first) = names.get(&name_key(&r.name)) {
+                let other = raw.robot.get(first).map_or("", |x| x.name.as_str());
+                let how = if other == r.name {
+                    String::new()
+                } else {
+                    format!(
+                        " (robot[{}] is {}: names that differ only in case or Unicode \
+                         normalisation are the same name)",
+                        first + 1,
+                        quoted(other)
+                    )
+                };
                 return Err(self.bad(
-                    &[KeySeg::Key("robot"), KeySeg::Index(i), KeySeg::Key("name")],
-                    format!("'{}'", r.name),
-                    "duplicate robot name; every robot needs its own",
+                    &at_name,
+                    quoted(&r.name),
+                    format!("duplicate robot name; every robot needs its own{how}"),
                 ));
             }
+            names.insert(name_key(&r.name), i);
             robots.push(self.robot(i, r, samples)?);
         }
-        let auto = |name: &str| name == "auto" && !robots.iter().any(|r: &Robot| r.name == "auto");
+        let auto = |name: &str| {
+            name == "auto" && !robots.iter().any(|r: &Robot| same_name(&r.name, "auto"))
+        };
         let choose_waiting_robot = match &raw.delayed_robot {
             None => true,
             Some(RawRobotRef::Name(name)) => auto(name),
@@ -127,20 +208,27 @@ impl Validator<'_> {
                 })?,
             Some(RawRobotRef::Name(name)) => robots
                 .iter()
-                .position(|r: &Robot| r.name == *name)
+                .position(|r: &Robot| same_name(&r.name, name))
                 .ok_or_else(|| {
-                    let known: Vec<&str> = robots.iter().map(|r| r.name.as_str()).collect();
+                    let known: Vec<String> = robots.iter().map(|r| quoted(&r.name)).collect();
                     self.bad(
                         &[KeySeg::Key("delayed_robot")],
-                        format!("'{name}'"),
-                        format!("no robot has that name; robots are {known:?}"),
+                        quoted(name),
+                        format!("no robot has that name; robots are [{}]", known.join(", ")),
                     )
                 })?,
         };
         let substeps = match raw.substeps {
             None => 0,
-            Some(n) => usize::try_from(n).ok().filter(|&n| n <= 100).ok_or_else(|| {
-                self.bad(&[KeySeg::Key("substeps")], n, "must be a whole number of extra instants per sampling period, from 0 to 100")
+            Some(n) => SUBSTEPS.to_usize(n).ok_or_else(|| {
+                self.bad(
+                    &[KeySeg::Key("substeps")],
+                    n,
+                    format!(
+                        "must be a whole number of extra instants per sampling period, from {} to {}",
+                        SUBSTEPS.min, SUBSTEPS.max
+                    ),
+                )
             })?,
         };
         Ok(Scenario {
@@ -156,36 +244,65 @@ impl Validator<'_> {
         })
     }
 
+    /// A fixed-length list of numbers within `range`: exactly `what.len()` values.
+    fn numbers<const N: usize>(
+        &self,
+        path: &[KeySeg<'_>],
+        values: &[f64],
+        what: &str,
+        noun: &str,
+        range: RealRange,
+    ) -> Result<[f64; N], InputError> {
+        if values.len() != N {
+            return Err(self.bad(
+                path,
+                fmt_list(values),
+                format!("needs {N} values ({what}), found {}", values.len()),
+            ));
+        }
+        if values.iter().any(|v| !v.is_finite()) {
+            return Err(self.bad(
+                path,
+                fmt_list(values),
+                format!("{noun} must be finite numbers"),
+            ));
+        }
+        if let Some(v) = values.iter().find(|&&v| !range.contains(v)) {
+            return Err(self.bad(
+                path,
+                fmt_list(values),
+                format!("{noun} must each be {}; {v} is not", range.describe()),
+            ));
+        }
+        let mut out = [0.0; N];
+        out.copy_from_slice(values);
+        Ok(out)
+    }
+
     fn robot(&self, i: usize, r: &RawRobot, samples: usize) -> Result<Robot, InputError> {
         let at = |key: &'static str| [KeySeg::Key("robot"), KeySeg::Index(i), KeySeg::Key(key)];
-        if r.name.trim().is_empty() {
-            return Err(self.bad(&at("name"), "''", "a robot needs a name"));
-        }
         let model = self.model(&at("model"), &r.model)?;
-        if r.base_mm.len() != 3 {
-            return Err(self.bad(
-                &at("base_mm"),
-                fmt_list(&r.base_mm),
-                format!("needs 3 values (x, y, z), found {}", r.base_mm.len()),
-            ));
-        }
-        if r.base_mm.iter().any(|v| !v.is_finite()) {
-            return Err(self.bad(
-                &at("base_mm"),
-                fmt_list(&r.base_mm),
-                "coordinates must be finite numbers",
-            ));
-        }
+        let [x, y, z] = self.numbers::<3>(
+            &at("base_mm"),
+            &r.base_mm,
+            "x, y, z",
+            "coordinates",
+            COORDINATE_MM,
+        )?;
         let base_yaw_deg = r.base_yaw_deg.unwrap_or(0.0);
-        if !base_yaw_deg.is_finite() {
-            return Err(self.bad(&at("base_yaw_deg"), base_yaw_deg, "must be a finite number"));
+        if !ANGLE_DEG.contains(base_yaw_deg) {
+            return Err(self.bad(
+                &at("base_yaw_deg"),
+                base_yaw_deg,
+                format!("must be {}", ANGLE_DEG.describe()),
+            ));
         }
         let motion = self.motion(i, &r.motion, samples)?;
         Ok(Robot {
             name: r.name.clone(),
             model_ref: r.model.clone(),
             model,
-            base_mm: Vector3::new(r.base_mm[0], r.base_mm[1], r.base_mm[2]),
+            base_mm: Vector3::new(x, y, z),
             base_yaw_deg,
             motion,
         })
@@ -195,18 +312,19 @@ impl Validator<'_> {
         if let Some(model) = builtin_model(name) {
             return model.map(Arc::new);
         }
+        self.path_text(path, name)?;
         let looks_like_path = name.ends_with(".toml") || name.contains('/') || name.contains('\\');
         if !looks_like_path {
-            return Err(self.bad(path, format!("'{name}'"), format!(
+            return Err(self.bad(path, quoted(name), format!(
                 "unknown model; built-in models are {BUILTIN_MODELS:?}, or give a path to a model file (relative to this scenario)"
             )));
         }
         let file = self.relative(name);
-        if !file.is_file() {
+        if let Some(problem) = file_problem(&file) {
             return Err(self.bad(
                 path,
-                format!("'{name}'"),
-                format!("model file {} does not exist", file.display()),
+                quoted(name),
+                format!("model file {} {problem}", show_path(&file)),
             ));
         }
         let text = read_text(&file)?;
@@ -218,7 +336,7 @@ impl Validator<'_> {
         if p.is_absolute() {
             return p.to_path_buf();
         }
-        self.file
+        self.base
             .parent()
             .map_or_else(|| p.to_path_buf(), |dir| dir.join(p))
     }
@@ -242,16 +360,7 @@ impl Validator<'_> {
                 ),
             ));
         }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(self.bad(
-                path,
-                fmt_list(values),
-                "joint angles must be finite numbers",
-            ));
-        }
-        let mut pose = [0.0; JOINTS];
-        pose.copy_from_slice(values);
-        Ok(pose)
+        self.numbers::<JOINTS>(path, values, "θ1..θ6", "joint angles", ANGLE_DEG)
     }
 
     fn motion(&self, i: usize, m: &RawMotion, samples: usize) -> Result<Motion, InputError> {
@@ -273,8 +382,8 @@ impl Validator<'_> {
                     &at(key),
                     value,
                     format!(
-                        "is not used by a '{}' motion; remove it or change 'kind'",
-                        m.kind
+                        "is not used by a {} motion; remove it or change 'kind'",
+                        quoted(&m.kind)
                     ),
                 )),
                 None => Ok(()),
@@ -286,7 +395,7 @@ impl Validator<'_> {
             let rows: Vec<String> = rows.iter().map(|r| fmt_list(r)).collect();
             format!("[{}]", rows.join(", "))
         });
-        let csv_given = m.csv.as_ref().map(|c| format!("'{c}'"));
+        let csv_given = m.csv.as_deref().map(quoted);
         match m.kind.as_str() {
             "cubic" => {
                 unused(&[("coefficients", coefficients_given), ("csv", csv_given)])?;
@@ -336,14 +445,47 @@ impl Validator<'_> {
                             ),
                         ));
                     }
-                    if row.iter().any(|v| !v.is_finite()) {
-                        return Err(self.bad(
-                            &path,
-                            fmt_list(row),
-                            "coefficients must be finite numbers",
-                        ));
+                    let c = self.numbers::<4>(
+                        &path,
+                        row,
+                        "c0, c1, c2, c3",
+                        "coefficients",
+                        COEFFICIENT,
+                    )?;
+                    // The angles themselves, over the whole motion (between samples too).
+                    let peak = polynomial_peak(c, to_f64(samples));
+                    match peak {
+                        Some((_, v)) if ANGLE_DEG.contains(v) => {}
+                        Some((t, v)) => {
+                            return Err(self.bad(
+                                &path,
+                                fmt_list(row),
+                                format!(
+                                    "θ{} reaches {} degrees at t = {}; joint angles must stay \
+                                     from {} to {} degrees over the whole motion (t = 0..{samples})",
+                                    j + 1,
+                                    crate::programme::format_number(v),
+                                    crate::programme::format_number((t * 1000.0).round() / 1000.0),
+                                    ANGLE_DEG.min,
+                                    ANGLE_DEG.max,
+                                ),
+                            ));
+                        }
+                        None => {
+                            return Err(self.bad(
+                                &path,
+                                fmt_list(row),
+                                format!(
+                                    "θ{} overflows over t = 0..{samples}; joint angles must stay \
+                                     from {} to {} degrees over the whole motion",
+                                    j + 1,
+                                    ANGLE_DEG.min,
+                                    ANGLE_DEG.max,
+                                ),
+                            ));
+                        }
                     }
-                    coefficients[j].copy_from_slice(row);
+                    coefficients[j] = c;
                 }
                 Ok(Motion::Polynomial {
                     coefficients,
@@ -363,12 +505,13 @@ impl Validator<'_> {
                         "a samples motion needs csv = \"path\"",
                     ));
                 };
+                self.path_text(&at("csv"), csv)?;
                 let file = self.relative(csv);
-                if !file.is_file() {
+                if let Some(problem) = file_problem(&file) {
                     return Err(self.bad(
                         &at("csv"),
-                        format!("'{csv}'"),
-                        format!("CSV file {} does not exist", file.display()),
+                        quoted(csv),
+                        format!("CSV file {} {problem}", show_path(&file)),
                     ));
                 }
                 let rows = read_motion_csv(&file)?;
@@ -379,7 +522,7 @@ impl Validator<'_> {
             }
             other => Err(self.bad(
                 &at("kind"),
-                format!("'{other}'"),
+                quoted(other),
                 "unknown motion kind; use 'cubic', 'polynomial' or 'samples'",
             )),
         }

@@ -814,7 +814,12 @@ impl App {
                 }
             }
             Err(SaveError::NoPath) => self.ask_save_path(),
-            Err(e @ (SaveError::ChangedOnDisk { .. } | SaveError::Exists { .. })) => {
+            Err(
+                e @ (SaveError::ChangedOnDisk { .. }
+                | SaveError::Exists { .. }
+                | SaveError::ReadOnly { .. }
+                | SaveError::Deleted { .. }),
+            ) => {
                 self.mode = Mode::Question(Question::Overwrite {
                     path: target,
                     reason: e.to_string(),

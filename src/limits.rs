@@ -1,0 +1,258 @@
+//! Every bound on what the files, the edit form and the flags accept, written once.
+//!
+//! `workcell check` accepts exactly what every other command can run on: a scenario that loads
+//! is within these limits, so no command downstream meets a coordinate, an angle or a count it
+//! cannot handle (a base at 1e20 mm, an angle whose cubic overflows to NaN, five million CSV
+//! rows). The scenario validator (`scenario::validate`), the model reader
+//! (`model::robot_file`), the CSV reader (`scenario::csv`), the edit form (`edit::field`) and
+//! the command-line flags (`cli::args`) all take their bounds from here.
+//!
+//! The bounds are physical, with room to spare: a work cell fits in a 200 m square, no link or
+//! volume is longer than 100 m, no radius larger than 10 m, and no joint turns more than ten
+//! times either way.
+
+/// Largest scenario, robot model or motion CSV file read, in bytes (64 MiB). A file is checked
+/// before it is read, and reading stops there, so `/dev/zero` or a huge file cannot fill memory.
+pub const MAX_FILE_BYTES: u64 = 64 * 1024 * 1024;
+
+/// A closed range of whole numbers.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct WholeRange {
+    /// Smallest value allowed.
+    pub min: i64,
+    /// Largest value allowed.
+    pub max: i64,
+}
+
+impl WholeRange {
+    /// Whether `v` lies in the range.
+    #[must_use]
+    pub const fn contains(&self, v: i64) -> bool {
+        v >= self.min && v <= self.max
+    }
+
+    /// `v` as a `usize`, when it lies in the range.
+    #[must_use]
+    pub fn to_usize(&self, v: i64) -> Option<usize> {
+        if self.contains(v) {
+            usize::try_from(v).ok()
+        } else {
+            None
+        }
+    }
+
+    /// The smallest value as a `usize` (0 for a negative minimum).
+    #[must_use]
+    pub fn min_usize(&self) -> usize {
+        usize::try_from(self.min).unwrap_or(0)
+    }
+
+    /// The largest value as a `usize` (0 for a negative maximum).
+    #[must_use]
+    pub fn max_usize(&self) -> usize {
+        usize::try_from(self.max).unwrap_or(0)
+    }
+}
+
+/// A closed range of finite real numbers, with the unit it is in.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RealRange {
+    /// Smallest value allowed.
+    pub min: f64,
+    /// Largest value allowed.
+    pub max: f64,
+    /// The unit, for messages ("mm", "degrees").
+    pub unit: &'static str,
+}
+
+impl RealRange {
+    /// Whether `v` is finite and lies in the range.
+    #[must_use]
+    pub fn contains(&self, v: f64) -> bool {
+        v.is_finite() && v >= self.min && v <= self.max
+    }
+
+    /// What a value must be, for messages: `a finite number from -100000 to 100000 (mm)`.
+    #[must_use]
+    pub fn describe(&self) -> String {
+        if self.min == 0.0 {
+            format!(
+                "a finite number >= 0 and <= {} ({})",
+                fmt(self.max),
+                self.unit
+            )
+        } else {
+            format!(
+                "a finite number from {} to {} ({})",
+                fmt(self.min),
+                fmt(self.max),
+                self.unit
+            )
+        }
+    }
+}
+
+fn fmt(x: f64) -> String {
+    crate::programme::format_number(x)
+}
+
+/// `samples` (T), in sampling periods; also the longest CSV motion.
+pub const SAMPLES: WholeRange = WholeRange {
+    min: 1,
+    max: 1_000_000,
+};
+
+/// Most rows a motion CSV may hold: one more than the longest motion, since a motion of
+/// duration T has T + 1 samples.
+pub const MAX_CSV_ROWS: usize = 1_000_001;
+
+/// `max_delay` and `--max-delay`, in samples.
+pub const MAX_DELAY: WholeRange = WholeRange {
+    min: 0,
+    max: 10_000_000,
+};
+
+/// `substeps`: extra instants checked inside each sampling period.
+pub const SUBSTEPS: WholeRange = WholeRange { min: 0, max: 100 };
+
+/// How many `[[robot]]` tables a scenario may have. Planning compares every pair and tries
+/// priority orders; a hundred arms in one cell is already far past any real one.
+pub const ROBOTS: WholeRange = WholeRange { min: 2, max: 100 };
+
+/// Every coordinate and length: base positions, DH link lengths and offsets, vertices,
+/// capsule ends and sphere centres: within ±100 m.
+pub const COORDINATE_MM: RealRange = RealRange {
+    min: -100_000.0,
+    max: 100_000.0,
+    unit: "mm",
+};
+
+/// Volume radii, mm. Zero is allowed (a bare segment or point, still padded by the margin).
+pub const RADIUS_MM: RealRange = RealRange {
+    min: 0.0,
+    max: 10_000.0,
+    unit: "mm",
+};
+
+/// `margin_mm` and `--margin-mm`.
+pub const MARGIN_MM: RealRange = RealRange {
+    min: 0.0,
+    max: 100_000.0,
+    unit: "mm",
+};
+
+/// Every angle: joint angles of a pose at every instant of a motion (cubic ends, polynomial
+/// values over the whole motion, CSV cells), base yaw, DH twist, joint ranges. Ten turns either
+/// way.
+pub const ANGLE_DEG: RealRange = RealRange {
+    min: -3600.0,
+    max: 3600.0,
+    unit: "degrees",
+};
+
+/// A single polynomial coefficient. A cubic that stays within ±A over `0..=T` (T ≥ 1) has
+/// |c_k| ≤ 48·A/T^k (the Chebyshev bound: the cubic of least maximum with leading coefficient
+/// c3 is a scaled Chebyshev polynomial, whose largest coefficient on [0, 1] is 48), so no larger
+/// coefficient can ever pass the angle check; refusing it early gives the clearer message.
+pub const COEFFICIENT: RealRange = RealRange {
+    min: -48.0 * 3600.0,
+    max: 48.0 * 3600.0,
+    unit: "degrees per sample^k",
+};
+
+/// Longest name (scenario, robot, model, link, volume), in characters.
+pub const MAX_NAME_CHARS: usize = 256;
+
+/// What is wrong with a name, if anything: empty, longer than [`MAX_NAME_CHARS`], or holding a
+/// character that does not show as itself (a control character such as the escape that starts a
+/// terminal sequence, a line break, an invisible format character such as a byte-order mark or a
+/// bidirectional override; see [`crate::error::is_hidden_char`]).
+///
+/// Names are refused rather than cleaned, so that what `check` and `plan` print is exactly
+/// what the file says.
+#[must_use]
+pub fn name_problem(name: &str) -> Option<String> {
+    if name.trim().is_empty() {
+        return Some("must not be empty".into());
+    }
+    let chars = name.chars().count();
+    if chars > MAX_NAME_CHARS {
+        return Some(format!(
+            "is {chars} characters long; names have at most {MAX_NAME_CHARS}"
+        ));
+    }
+    name.chars()
+        .find(|&c| crate::error::is_hidden_char(c))
+        .map(|c| {
+            format!(
+                "holds U+{:04X}, a control or invisible character; names must be plain text",
+                u32::from(c)
+            )
+        })
+}
+
+/// The largest |θ(t)| of the cubic `c0 + c1 t + c2 t² + c3 t³` over `t ∈ [0, duration]`, and
+/// where it is reached: at an end or where the derivative vanishes. `None` when the evaluation
+/// overflows (any value not finite), which the caller refuses.
+#[must_use]
+pub fn polynomial_peak(c: [f64; 4], duration: f64) -> Option<(f64, f64)> {
+    let value = |t: f64| c[0] + t * (c[1] + t * (c[2] + t * c[3]));
+    let mut candidates = vec![0.0, duration];
+    // θ'(t) = c1 + 2 c2 t + 3 c3 t².
+    let (a, b, k) = (3.0 * c[3], 2.0 * c[2], c[1]);
+    if a == 0.0 {
+        if b != 0.0 {
+            candidates.push(-k / b);
+        }
+    } else {
+        let disc = b * b - 4.0 * a * k;
+        if disc >= 0.0 {
+            let root = disc.sqrt();
+            candidates.push((-b + root) / (2.0 * a));
+            candidates.push((-b - root) / (2.0 * a));
+        }
+    }
+    let mut peak: Option<(f64, f64)> = None;
+    for t in candidates {
+        if t.is_nan() {
+            return None;
+        }
+        let t = t.clamp(0.0, duration);
+        let v = value(t);
+        if !v.is_finite() {
+            return None;
+        }
+        if peak.is_none_or(|(_, best)| v.abs() > best.abs()) {
+            peak = Some((t, v));
+        }
+    }
+    // The sum of the terms' sizes bounds every intermediate of Horner's evaluation.
+    let size =
+        c[0].abs() + duration * (c[1].abs() + duration * (c[2].abs() + duration * c[3].abs()));
+    if size.is_finite() { peak } else { None }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_peak_of_a_cubic_is_at_a_stationary_point_or_an_end() {
+        // θ = 3t² − t³ on [0, 3]: peak 4 at t = 2.
+        let (t, v) = polynomial_peak([0.0, 0.0, 3.0, -1.0], 3.0).unwrap_or((0.0, 0.0));
+        assert!((t - 2.0).abs() < 1e-12 && (v - 4.0).abs() < 1e-12);
+        // Monotone: the end.
+        let (t, v) = polynomial_peak([1.0, 2.0, 0.0, 0.0], 10.0).unwrap_or((0.0, 0.0));
+        assert!((t - 10.0).abs() < 1e-12 && (v - 21.0).abs() < 1e-12);
+        assert_eq!(polynomial_peak([1.7e308, 1.7e308, 0.0, 0.0], 50.0), None);
+    }
+
+    #[test]
+    fn the_coefficient_bound_is_the_chebyshev_bound() {
+        // 32u³ − 48u² + 18u − 1 stays within ±1 on [0, 1].
+        let c = [-3600.0, 18.0 * 3600.0, -48.0 * 3600.0, 32.0 * 3600.0];
+        assert!(c.iter().all(|&x| COEFFICIENT.contains(x)));
+        let (_, peak) = polynomial_peak(c, 1.0).unwrap_or((0.0, f64::INFINITY));
+        assert!(peak.abs() <= 3600.0 + 1e-6);
+    }
+}
