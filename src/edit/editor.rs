@@ -383,7 +383,7 @@ impl Editor {
         base: Option<PathBuf>,
     ) {
         let step = Step {
-            patch: Patch::between(&text, &self.text),
+            patch: Patch::between(&self.text, &text),
             base: self.base.clone(),
         };
         self.doc = doc;
