@@ -185,27 +185,92 @@ fn plain_type_names(message: &str) -> String {
 
 /// The display path of the key, value or table header whose span is exactly `span`, if any.
 fn key_path_of_span(source: &str, span: std::ops::Range<usize>) -> Option<String> {
-    if let Ok(doc) = toml_edit::Document::parse(source) {
+    let doc = lenient_document(source)?;
+    // A number too large for `toml_edit` was replaced by a `0` where it starts.
+    for span in [span.clone(), span.start..span.start + 1] {
         let mut path = Vec::new();
-        let found = span_in_table(doc.as_table(), None, &span, &mut path);
-        return (found && !path.is_empty()).then(|| key_path_display(&path));
+        if span_in_table(doc.as_table(), None, &span, &mut path) && !path.is_empty() {
+            return Some(key_path_display(&path));
+        }
     }
-    // `toml_edit` refuses the same value (an integer beyond 64 bits): put a 0 of the same
-    // length in its place and find the key of that.
-    let bad = source.get(span.clone())?;
-    if bad.is_empty() || bad.contains('\n') {
-        return None;
+    None
+}
+
+/// The document, for locating keys: when `toml_edit` refuses it only for a number it cannot
+/// hold (a whole number beyond 64 bits, which `toml` reads, or a float that overflows), such
+/// numbers are replaced by a `0` padded with spaces to the same length, so every other span
+/// stays where it was.
+fn lenient_document(source: &str) -> Option<toml_edit::Document<String>> {
+    if let Ok(doc) = toml_edit::Document::parse(source.to_owned()) {
+        return Some(doc);
     }
-    let mut patched = String::with_capacity(source.len());
-    patched.push_str(source.get(..span.start)?);
-    patched.push('0');
-    patched.extend(std::iter::repeat_n(' ', bad.len() - 1));
-    patched.push_str(source.get(span.end..)?);
-    let doc = toml_edit::Document::parse(patched).ok()?;
-    let zero = span.start..span.start + 1;
-    let mut path = Vec::new();
-    let found = span_in_table(doc.as_table(), None, &zero, &mut path);
-    (found && !path.is_empty()).then(|| key_path_display(&path))
+    toml_edit::Document::parse(neutralise_big_numbers(source)).ok()
+}
+
+fn neutralise_big_numbers(source: &str) -> String {
+    let bytes = source.as_bytes();
+    let mut out = bytes.to_vec();
+    let joined = |b: u8| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'.' | b':');
+    let mut i = 0;
+    while i < bytes.len() {
+        let at_start = i == 0 || !(joined(bytes[i - 1]) || matches!(bytes[i - 1], b'-' | b'+'));
+        let sign = usize::from(matches!(bytes[i], b'+' | b'-'));
+        if !(at_start && bytes.get(i + sign).is_some_and(u8::is_ascii_digit)) {
+            i += 1;
+            continue;
+        }
+        // The number-like token: digits, '_', '.', and an exponent with its sign.
+        let mut end = i + sign;
+        while end < bytes.len() {
+            let b = bytes[end];
+            let exponent_sign =
+                matches!(b, b'+' | b'-') && matches!(bytes.get(end - 1), Some(b'e' | b'E'));
+            if b.is_ascii_digit() || matches!(b, b'_' | b'.' | b'e' | b'E') || exponent_sign {
+                end += 1;
+            } else {
+                break;
+            }
+        }
+        let alone = end >= bytes.len() || !(joined(bytes[end]) || matches!(bytes[end], b'-' | b'+'));
+        let token: String = source
+            .get(i..end)
+            .unwrap_or("")
+            .chars()
+            .filter(|c| *c != '_')
+            .collect();
+        let is_float = token.contains(['.', 'e', 'E']);
+        let too_big = if is_float {
+            token.parse::<f64>().is_ok_and(f64::is_infinite)
+        } else {
+            token.parse::<i64>().is_err()
+        };
+        if alone && too_big {
+            out[i] = b'0';
+            for b in out.iter_mut().take(end).skip(i + 1) {
+                *b = b' ';
+            }
+        }
+        i = end.max(i + 1);
+    }
+    String::from_utf8(out).unwrap_or_else(|_| source.to_string())
+}
+
+/// A number for messages: as written for everyday sizes, in exponent form for huge or tiny
+/// ones (`1e308`, not 309 digits).
+#[must_use]
+pub fn fmt_number(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A list of numbers for messages: `[1, 2.5, 1e308]`.
+#[must_use]
+pub fn fmt_numbers(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|&x| fmt_number(x)).collect();
+    format!("[{}]", items.join(", "))
 }
 
 fn span_in_table<'a>(
@@ -434,7 +499,7 @@ pub fn key_path_display(path: &[KeySeg<'_>]) -> String {
 /// The line and column where the value at `path` starts in `source`, if it can be found.
 #[must_use]
 pub fn locate(source: &str, path: &[KeySeg<'_>]) -> Option<Location> {
-    let doc = toml_edit::Document::parse(source).ok()?;
+    let doc = lenient_document(source)?;
     let mut item = doc.as_item();
     let mut span = None;
     for seg in path {

@@ -27,13 +27,13 @@ pub struct WholeRange {
 impl WholeRange {
     /// Whether `v` lies in the range.
     #[must_use]
-    pub const fn contains(&self, v: i64) -> bool {
-        v >= self.min && v <= self.max
+    pub const fn contains(&self, v: i128) -> bool {
+        v >= self.min as i128 && v <= self.max as i128
     }
 
     /// `v` as a `usize`, when it lies in the range.
     #[must_use]
-    pub fn to_usize(&self, v: i64) -> Option<usize> {
+    pub fn to_usize(&self, v: i128) -> Option<usize> {
         if self.contains(v) {
             usize::try_from(v).ok()
         } else {
@@ -189,6 +189,55 @@ pub fn name_problem(name: &str) -> Option<String> {
                 u32::from(c)
             )
         })
+}
+
+/// The numbers of a TOML array, or what is wrong with its first element that is not a number
+/// (`element 5 is a string "junk", not a number`). Arrays are read as plain values first so
+/// that their length can be checked before the types of their elements.
+///
+/// # Errors
+/// The 1-based element and what it is instead.
+pub fn to_numbers(values: &[toml::Value]) -> Result<Vec<f64>, String> {
+    values
+        .iter()
+        .enumerate()
+        .map(|(i, v)| match v {
+            toml::Value::Float(x) => Ok(*x),
+            toml::Value::Integer(n) => Ok(integer_to_f64(*n)),
+            other => Err(format!(
+                "element {} is {} {}, not a number",
+                i + 1,
+                article(other.type_str()),
+                crate::error::escape_text(&other.to_string())
+            )),
+        })
+        .collect()
+}
+
+fn article(kind: &str) -> String {
+    let vowel = kind.starts_with(['a', 'e', 'i', 'o', 'u']);
+    format!("{} {kind}", if vowel { "an" } else { "a" })
+}
+
+/// TOML integers in coordinate and angle lists are small; beyond 2^53 the nearest double.
+#[allow(clippy::cast_precision_loss)]
+fn integer_to_f64(n: i64) -> f64 {
+    n as f64
+}
+
+/// A TOML array for messages: numbers as [`crate::error::fmt_number`] writes them, anything
+/// else as TOML.
+#[must_use]
+pub fn fmt_values(values: &[toml::Value]) -> String {
+    let items: Vec<String> = values
+        .iter()
+        .map(|v| match v {
+            toml::Value::Float(x) => crate::error::fmt_number(*x),
+            toml::Value::Integer(n) => n.to_string(),
+            other => other.to_string(),
+        })
+        .collect();
+    format!("[{}]", items.join(", "))
 }
 
 /// The largest |θ(t)| of the cubic `c0 + c1 t + c2 t² + c3 t³` over `t ∈ [0, duration]`, and

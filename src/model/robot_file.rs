@@ -9,9 +9,11 @@ use std::path::Path;
 use nalgebra::{Point3, Vector3};
 use serde::Deserialize;
 
-use crate::error::{InputError, KeySeg, invalid, quoted};
+use crate::error::{InputError, KeySeg, fmt_number, invalid, quoted};
 use crate::geometry::{Capsule, Segment, Sphere, Volume};
-use crate::limits::{ANGLE_DEG, COORDINATE_MM, RADIUS_MM, RealRange, name_problem};
+use crate::limits::{
+    ANGLE_DEG, COORDINATE_MM, RADIUS_MM, RealRange, fmt_values, name_problem, to_numbers,
+};
 use crate::model::dh::{DhJoint, JOINTS};
 use crate::model::robot_model::{LinkSolid, LinkVolume, RobotModel};
 use crate::model::solid::{Solid, SolidDefect};
@@ -33,7 +35,7 @@ struct RawJoint {
     alpha_deg: f64,
     a_mm: f64,
     d_mm: f64,
-    range_deg: Vec<f64>,
+    range_deg: Vec<toml::Value>,
 }
 
 #[derive(Debug, Deserialize)]
@@ -41,7 +43,7 @@ struct RawJoint {
 struct RawLink {
     name: String,
     frame: i64,
-    vertices_mm: Vec<Vec<f64>>,
+    vertices_mm: Vec<Vec<toml::Value>>,
     faces: Vec<Vec<i64>>,
 }
 
@@ -51,34 +53,39 @@ struct RawVolume {
     name: String,
     kind: String,
     frame: i64,
-    from_mm: Option<Vec<f64>>,
-    to_mm: Option<Vec<f64>>,
-    centre_mm: Option<Vec<f64>>,
+    from_mm: Option<Vec<toml::Value>>,
+    to_mm: Option<Vec<toml::Value>>,
+    centre_mm: Option<Vec<toml::Value>>,
     radius_mm: f64,
 }
 
-fn fmt_list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
-    format!("[{}]", items.join(", "))
-}
-
-/// Exactly `N` finite numbers within `range`, or the message saying what is wrong.
-fn fixed<const N: usize>(values: &[f64], what: &str, range: RealRange) -> Result<[f64; N], String> {
+/// Exactly `N` finite numbers within `range` (length first, then types, then values), or the
+/// message saying what is wrong.
+fn fixed<const N: usize>(
+    values: &[toml::Value],
+    what: &str,
+    range: RealRange,
+) -> Result<[f64; N], String> {
     if values.len() != N {
         return Err(format!(
             "needs exactly {N} values ({what}), found {}",
             values.len()
         ));
     }
-    if let Some(v) = values.iter().find(|&&v| !range.contains(v)) {
+    let numbers = to_numbers(values)?;
+    if let Some(&v) = numbers.iter().find(|&&v| !range.contains(v)) {
         return Err(if v.is_finite() {
-            format!("each value must be {}; {v} is not", range.describe())
+            format!(
+                "each value must be {}; {} is not",
+                range.describe(),
+                fmt_number(v)
+            )
         } else {
             format!("values must be finite numbers; {v} is not")
         });
     }
     let mut out = [0.0; N];
-    out.copy_from_slice(values);
+    out.copy_from_slice(&numbers);
     Ok(out)
 }
 
@@ -134,7 +141,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             if !range.contains(v) {
                 return Err(bad(
                     &[KeySeg::Key("joint"), KeySeg::Index(i), KeySeg::Key(key)],
-                    format!("{v}"),
+                    fmt_number(v),
                     format!("must be {}", range.describe()),
                 ));
             }
@@ -145,11 +152,11 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             KeySeg::Key("range_deg"),
         ];
         let [lo, hi] = fixed::<2>(&j.range_deg, "min, max", ANGLE_DEG)
-            .map_err(|m| bad(&at_range, fmt_list(&j.range_deg), m))?;
+            .map_err(|m| bad(&at_range, fmt_values(&j.range_deg), m))?;
         if lo > hi {
             return Err(bad(
                 &at_range,
-                fmt_list(&j.range_deg),
+                fmt_values(&j.range_deg),
                 "must be two finite numbers, min <= max".into(),
             ));
         }
@@ -190,7 +197,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                         KeySeg::Key("vertices_mm"),
                         KeySeg::Index(k),
                     ],
-                    fmt_list(v),
+                    fmt_values(v),
                     format!("vertex {} of link {}: {m}", k + 1, quoted(&l.name)),
                 )
             })?;
@@ -299,7 +306,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             {
                 return Err(bad(
                     &at(key),
-                    fmt_list(values),
+                    fmt_values(values),
                     format!(
                         "is not used by a {} volume; remove it or change 'kind'",
                         quoted(&v.kind)
@@ -310,11 +317,11 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
         if !RADIUS_MM.contains(v.radius_mm) {
             return Err(bad(
                 &at("radius_mm"),
-                format!("{}", v.radius_mm),
+                fmt_number(v.radius_mm),
                 format!("must be {}", RADIUS_MM.describe()),
             ));
         }
-        let point = |key: &'static str, p: Option<&Vec<f64>>| -> Result<Point3<f64>, InputError> {
+        let point = |key: &'static str, p: Option<&Vec<toml::Value>>| -> Result<Point3<f64>, InputError> {
             let p = p.ok_or_else(|| {
                 bad(
                     &at("kind"),
@@ -323,7 +330,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                 )
             })?;
             let c = fixed::<3>(p, "x, y, z", COORDINATE_MM)
-                .map_err(|m| bad(&at(key), fmt_list(p), m))?;
+                .map_err(|m| bad(&at(key), fmt_values(p), m))?;
             Ok(Point3::from(Vector3::from(c)))
         };
         let shape = if v.kind == "capsule" {

@@ -66,6 +66,7 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
         }
         let numbers: Vec<Option<f64>> = record.iter().map(|f| f.parse::<f64>().ok()).collect();
         let at = |field: usize| Some(field_location(text, start, line, field));
+        let first_data_row = first;
         if first {
             first = false;
             if numbers.iter().all(Option::is_none) {
@@ -103,9 +104,14 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
                     ));
                 }
                 None => {
+                    let hint = if rows.is_empty() && first_data_row {
+                        " (a first row is a header only when none of its cells is a number)"
+                    } else {
+                        ""
+                    };
                     return Err(syntax(
                         at(j),
-                        format!("θ{} = {} is not a number", j + 1, quoted(cell)),
+                        format!("θ{} = {} is not a number{hint}", j + 1, quoted(cell)),
                     ));
                 }
             }
@@ -141,7 +147,22 @@ fn field_location(text: &str, start: usize, line: usize, field: usize) -> Locati
     } else {
         rest
     };
-    let (mut line, mut column) = (line, 1);
+    // The reader's position can be that of comment or blank lines it skipped before the
+    // record: step over them.
+    let mut line = line;
+    let mut rest = rest;
+    loop {
+        let trimmed = rest.trim_start_matches([' ', '\t']);
+        let skip = trimmed.starts_with('#') || trimmed.starts_with('\n') || trimmed.starts_with("\r\n");
+        match rest.find('\n') {
+            Some(end) if skip => {
+                rest = rest.get(end + 1..).unwrap_or("");
+                line += 1;
+            }
+            _ => break,
+        }
+    }
+    let mut column = 1;
     let mut index = 0;
     let mut in_quotes = false;
     for c in rest.chars() {

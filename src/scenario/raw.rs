@@ -7,11 +7,13 @@ use serde::{Deserialize, Serialize};
 #[serde(deny_unknown_fields)]
 pub struct RawScenario {
     pub name: String,
-    pub samples: i64,
+    /// Wider than any TOML integer, so that every whole number reaches the range check and
+    /// its message (18446744073709551615 included).
+    pub samples: i128,
     pub margin_mm: f64,
     pub delayed_robot: Option<RawRobotRef>,
-    pub max_delay: Option<i64>,
-    pub substeps: Option<i64>,
+    pub max_delay: Option<i128>,
+    pub substeps: Option<i128>,
     pub robot: Vec<RawRobot>,
 }
 
@@ -19,7 +21,7 @@ pub struct RawScenario {
 #[derive(Debug, Clone, Serialize)]
 #[serde(untagged)]
 pub enum RawRobotRef {
-    Index(i64),
+    Index(i128),
     Name(String),
 }
 
@@ -37,13 +39,11 @@ impl<'de> Deserialize<'de> for RawRobotRef {
             }
 
             fn visit_i64<E: serde::de::Error>(self, v: i64) -> Result<RawRobotRef, E> {
-                Ok(RawRobotRef::Index(v))
+                Ok(RawRobotRef::Index(i128::from(v)))
             }
 
             fn visit_u64<E: serde::de::Error>(self, v: u64) -> Result<RawRobotRef, E> {
-                i64::try_from(v)
-                    .map(RawRobotRef::Index)
-                    .map_err(|_| E::invalid_value(serde::de::Unexpected::Unsigned(v), &self))
+                Ok(RawRobotRef::Index(i128::from(v)))
             }
 
             fn visit_str<E: serde::de::Error>(self, v: &str) -> Result<RawRobotRef, E> {
@@ -61,7 +61,8 @@ impl<'de> Deserialize<'de> for RawRobotRef {
 pub struct RawRobot {
     pub name: String,
     pub model: String,
-    pub base_mm: Vec<f64>,
+    /// Fixed-length lists are read as plain values, so that their length is checked first.
+    pub base_mm: Vec<toml::Value>,
     pub base_yaw_deg: Option<f64>,
     pub motion: RawMotion,
 }
@@ -71,8 +72,8 @@ pub struct RawRobot {
 #[serde(deny_unknown_fields)]
 pub struct RawMotion {
     pub kind: String,
-    pub from_deg: Option<Vec<f64>>,
-    pub to_deg: Option<Vec<f64>>,
-    pub coefficients: Option<Vec<Vec<f64>>>,
+    pub from_deg: Option<Vec<toml::Value>>,
+    pub to_deg: Option<Vec<toml::Value>>,
+    pub coefficients: Option<Vec<Vec<toml::Value>>>,
     pub csv: Option<String>,
 }

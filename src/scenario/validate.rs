@@ -10,10 +10,12 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use unicode_normalization::UnicodeNormalization as _;
 
-use crate::error::{InputError, KeySeg, file_problem, invalid, quoted, read_text, show_path};
+use crate::error::{
+    InputError, KeySeg, file_problem, fmt_number, invalid, quoted, read_text, show_path,
+};
 use crate::limits::{
     ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, ROBOTS, RealRange, SAMPLES,
-    SUBSTEPS, name_problem, polynomial_peak,
+    SUBSTEPS, fmt_values, name_problem, polynomial_peak, to_numbers,
 };
 use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::model::robot_file::parse_robot_model;
@@ -61,11 +63,6 @@ struct Validator<'a> {
     file: &'a Path,
     base: &'a Path,
     source: &'a str,
-}
-
-fn fmt_list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| format!("{x}")).collect();
-    format!("[{}]", items.join(", "))
 }
 
 impl Validator<'_> {
@@ -118,7 +115,7 @@ impl Validator<'_> {
         if !MARGIN_MM.contains(raw.margin_mm) {
             return Err(self.bad(
                 &[KeySeg::Key("margin_mm")],
-                raw.margin_mm,
+                fmt_number(raw.margin_mm),
                 format!("must be {}", MARGIN_MM.describe()),
             ));
         }
@@ -244,38 +241,41 @@ impl Validator<'_> {
         })
     }
 
-    /// A fixed-length list of numbers within `range`: exactly `what.len()` values.
+    /// A fixed-length list of numbers within `range`: exactly `N` values, all numbers, all
+    /// finite, all in range, checked in that order.
     fn numbers<const N: usize>(
         &self,
         path: &[KeySeg<'_>],
-        values: &[f64],
+        values: &[toml::Value],
         what: &str,
         noun: &str,
         range: RealRange,
     ) -> Result<[f64; N], InputError> {
+        let shown = fmt_values(values);
         if values.len() != N {
             return Err(self.bad(
                 path,
-                fmt_list(values),
+                shown,
                 format!("needs {N} values ({what}), found {}", values.len()),
             ));
         }
-        if values.iter().any(|v| !v.is_finite()) {
-            return Err(self.bad(
-                path,
-                fmt_list(values),
-                format!("{noun} must be finite numbers"),
-            ));
+        let numbers = to_numbers(values).map_err(|m| self.bad(path, &shown, m))?;
+        if numbers.iter().any(|v| !v.is_finite()) {
+            return Err(self.bad(path, shown, format!("{noun} must be finite numbers")));
         }
-        if let Some(v) = values.iter().find(|&&v| !range.contains(v)) {
+        if let Some(&v) = numbers.iter().find(|&&v| !range.contains(v)) {
             return Err(self.bad(
                 path,
-                fmt_list(values),
-                format!("{noun} must each be {}; {v} is not", range.describe()),
+                shown,
+                format!(
+                    "{noun} must each be {}; {} is not",
+                    range.describe(),
+                    fmt_number(v)
+                ),
             ));
         }
         let mut out = [0.0; N];
-        out.copy_from_slice(values);
+        out.copy_from_slice(&numbers);
         Ok(out)
     }
 
@@ -293,7 +293,7 @@ impl Validator<'_> {
         if !ANGLE_DEG.contains(base_yaw_deg) {
             return Err(self.bad(
                 &at("base_yaw_deg"),
-                base_yaw_deg,
+                fmt_number(base_yaw_deg),
                 format!("must be {}", ANGLE_DEG.describe()),
             ));
         }
@@ -344,7 +344,7 @@ impl Validator<'_> {
     fn pose(
         &self,
         path: &[KeySeg<'_>],
-        values: Option<&Vec<f64>>,
+        values: Option<&Vec<toml::Value>>,
         kind: &str,
     ) -> Result<PoseDeg, InputError> {
         let Some(values) = values else {
@@ -353,7 +353,7 @@ impl Validator<'_> {
         if values.len() != JOINTS {
             return Err(self.bad(
                 path,
-                fmt_list(values),
+                fmt_values(values),
                 format!(
                     "needs {JOINTS} joint angles (θ1..θ6), found {}",
                     values.len()
@@ -389,10 +389,10 @@ impl Validator<'_> {
                 None => Ok(()),
             }
         };
-        let from_given = m.from_deg.as_deref().map(fmt_list);
-        let to_given = m.to_deg.as_deref().map(fmt_list);
+        let from_given = m.from_deg.as_deref().map(fmt_values);
+        let to_given = m.to_deg.as_deref().map(fmt_values);
         let coefficients_given = m.coefficients.as_ref().map(|rows| {
-            let rows: Vec<String> = rows.iter().map(|r| fmt_list(r)).collect();
+            let rows: Vec<String> = rows.iter().map(|r| fmt_values(r)).collect();
             format!("[{}]", rows.join(", "))
         });
         let csv_given = m.csv.as_deref().map(quoted);
@@ -437,7 +437,7 @@ impl Validator<'_> {
                     if row.len() != 4 {
                         return Err(self.bad(
                             &path,
-                            fmt_list(row),
+                            fmt_values(row),
                             format!(
                                 "joint {} needs 4 coefficients [c0, c1, c2, c3], found {}",
                                 j + 1,
@@ -459,12 +459,12 @@ impl Validator<'_> {
                         Some((t, v)) => {
                             return Err(self.bad(
                                 &path,
-                                fmt_list(row),
+                                fmt_values(row),
                                 format!(
                                     "θ{} reaches {} degrees at t = {}; joint angles must stay \
                                      from {} to {} degrees over the whole motion (t = 0..{samples})",
                                     j + 1,
-                                    crate::programme::format_number(v),
+                                    fmt_number(v),
                                     crate::programme::format_number((t * 1000.0).round() / 1000.0),
                                     ANGLE_DEG.min,
                                     ANGLE_DEG.max,
@@ -474,7 +474,7 @@ impl Validator<'_> {
                         None => {
                             return Err(self.bad(
                                 &path,
-                                fmt_list(row),
+                                fmt_values(row),
                                 format!(
                                     "θ{} overflows over t = 0..{samples}; joint angles must stay \
                                      from {} to {} degrees over the whole motion",
