@@ -169,6 +169,7 @@ impl InputError {
 fn plain_type_names(message: &str) -> String {
     let mut out = message
         .replace("expected i64", "expected an integer")
+        .replace("expected i128", "expected an integer")
         .replace("expected f64", "expected a number")
         .replace("expected a sequence", "expected an array");
     // `expected struct RawMotion` and the like: a table was wanted.
@@ -231,7 +232,8 @@ fn neutralise_big_numbers(source: &str) -> String {
                 break;
             }
         }
-        let alone = end >= bytes.len() || !(joined(bytes[end]) || matches!(bytes[end], b'-' | b'+'));
+        let alone =
+            end >= bytes.len() || !(joined(bytes[end]) || matches!(bytes[end], b'-' | b'+'));
         let token: String = source
             .get(i..end)
             .unwrap_or("")

@@ -434,6 +434,27 @@ fn every_invalid_fixture_is_rejected_and_has_a_header_comment() {
         "unknown-top-level-key.toml",
         "wrong-type-samples.toml",
         "zero-samples.toml",
+        "csv-bom-in-cell.toml",
+        "csv-first-row-mixed.toml",
+        "duplicate-names-by-case.toml",
+        "duplicate-names-by-normalisation.toml",
+        "empty-faces.toml",
+        "extra-array-element.toml",
+        "extra-range-element.toml",
+        "huge-base.toml",
+        "huge-capsule-end.toml",
+        "huge-coefficient.toml",
+        "huge-cubic-angle.toml",
+        "huge-dh-length.toml",
+        "huge-margin.toml",
+        "huge-radius.toml",
+        "model-is-a-folder.toml",
+        "model-name-with-escape.toml",
+        "polynomial-leaves-angle-range.toml",
+        "robot-name-with-escape.toml",
+        "samples-beyond-64-bits.toml",
+        "scenario-name-with-newline.toml",
+        "sphere-with-from-mm.toml",
     ];
     expected.sort_unstable();
     let mut found = Vec::new();
@@ -478,6 +499,759 @@ fn negative_margin_flag_exits_2() {
     let stderr = String::from_utf8(out.stderr).unwrap();
     assert_eq!(stderr.lines().count(), 1, "{stderr}");
     assert!(stderr.starts_with("error: --margin-mm '-1'"), "{stderr}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// Trustworthy under any input: what `check` accepts, every command can run
+// ---------------------------------------------------------------------------------------------
+
+/// `assert_rejected`, and the message carries no raw control character.
+fn assert_refused_plainly(fixture: &str, expect: &Expect<'_>) {
+    assert_rejected(fixture, expect);
+    let message = Scenario::load(&invalid(fixture)).unwrap_err().to_string();
+    assert!(
+        !message.chars().any(|c| c.is_control()),
+        "{fixture}: raw control character in {message:?}"
+    );
+}
+
+/// Runs the binary with `args`, killing it after `secs` seconds; returns (status code, stderr).
+fn run_within(args: &[&std::ffi::OsStr], secs: u64) -> (Option<i32>, String) {
+    use std::io::Read as _;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_workcell"))
+        .args(args)
+        .stdin(std::process::Stdio::null())
+        .stdout(std::process::Stdio::null())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let deadline = std::time::Instant::now() + std::time::Duration::from_secs(secs);
+    loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            let mut stderr = String::new();
+            child
+                .stderr
+                .take()
+                .unwrap()
+                .read_to_string(&mut stderr)
+                .unwrap();
+            return (status.code(), stderr);
+        }
+        if std::time::Instant::now() > deadline {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("workcell {args:?} still running after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+}
+
+/// A fresh folder under the target directory.
+fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR"))
+        .join(format!("invalid-inputs-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A valid two-robot scenario whose robot 2 uses `model` and robot 1 follows `csv`.
+fn scenario_naming(model: &str, csv: &str) -> String {
+    format!(
+        "name = \"refs\"\nsamples = 4\nmargin_mm = 100.0\n\n\
+         [[robot]]\nname = \"a\"\nmodel = \"puma560\"\nbase_mm = [0.0, -750.0, 0.0]\n\
+         [robot.motion]\nkind = \"samples\"\ncsv = \"{csv}\"\n\n\
+         [[robot]]\nname = \"b\"\nmodel = \"{model}\"\nbase_mm = [0.0, 750.0, 0.0]\n\
+         [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\nto_deg = [10, 0, 0, 0, 0, 0]\n"
+    )
+}
+
+fn mkfifo(path: &Path) -> bool {
+    Command::new("mkfifo")
+        .arg(path)
+        .status()
+        .is_ok_and(|s| s.success())
+}
+
+#[test]
+fn a_base_beyond_100_m_is_refused() {
+    assert_refused_plainly(
+        "huge-base.toml",
+        &Expect {
+            file: "huge-base.toml",
+            at: Some((9, 11)),
+            says: &[
+                "'robot[1].base_mm' = [10000000000, -750, 0]",
+                "from -100000 to 100000 (mm)",
+            ],
+        },
+    );
+}
+
+#[test]
+fn a_volume_radius_of_1e308_is_refused() {
+    assert_refused_plainly(
+        "huge-radius.toml",
+        &Expect {
+            file: "huge-radius.robot.toml",
+            at: Some((69, 13)),
+            says: &["'volume[2].radius_mm' = 1e308", ">= 0 and <= 10000 (mm)"],
+        },
+    );
+}
+
+#[test]
+fn a_capsule_end_at_1e308_is_refused() {
+    assert_refused_plainly(
+        "huge-capsule-end.toml",
+        &Expect {
+            file: "huge-capsule-end.robot.toml",
+            at: Some((61, 9)),
+            says: &[
+                "'volume[1].to_mm' = [0, 0, 1e308]",
+                "from -100000 to 100000",
+            ],
+        },
+    );
+}
+
+#[test]
+fn a_dh_length_of_1_7e308_is_refused() {
+    assert_refused_plainly(
+        "huge-dh-length.toml",
+        &Expect {
+            file: "huge-dh-length.robot.toml",
+            at: Some((13, 8)),
+            says: &["'joint[2].a_mm' = 1.7e308", "from -100000 to 100000"],
+        },
+    );
+}
+
+#[test]
+fn cubic_angles_of_1_797e308_are_refused_instead_of_planned_as_nan() {
+    assert_refused_plainly(
+        "huge-cubic-angle.toml",
+        &Expect {
+            file: "huge-cubic-angle.toml",
+            at: Some((13, 12)),
+            says: &[
+                "'robot[1].motion.from_deg' = [1.797e308, -90, 90, 0, 0, 0]",
+                "from -3600 to 3600 (degrees)",
+            ],
+        },
+    );
+}
+
+#[test]
+fn a_polynomial_coefficient_of_1_7e308_is_refused() {
+    assert_refused_plainly(
+        "huge-coefficient.toml",
+        &Expect {
+            file: "huge-coefficient.toml",
+            at: Some((14, 3)),
+            says: &["'robot[1].motion.coefficients[1]' = [1.7e308, 0, 0, 0]"],
+        },
+    );
+}
+
+#[test]
+fn a_polynomial_whose_angle_leaves_the_bound_during_the_motion_is_refused() {
+    // Every coefficient is small; the evaluated angle is not.
+    assert_refused_plainly(
+        "polynomial-leaves-angle-range.toml",
+        &Expect {
+            file: "polynomial-leaves-angle-range.toml",
+            at: Some((14, 3)),
+            says: &[
+                "'robot[1].motion.coefficients[1]' = [0, 0, 0, 0.1]",
+                "θ1 reaches 12500 degrees at t = 50",
+                "over the whole motion",
+            ],
+        },
+    );
+}
+
+#[test]
+fn a_margin_of_1e308_is_refused() {
+    assert_refused_plainly(
+        "huge-margin.toml",
+        &Expect {
+            file: "huge-margin.toml",
+            at: Some((4, 13)),
+            says: &["'margin_mm' = 1e308", ">= 0 and <= 100000"],
+        },
+    );
+}
+
+#[test]
+fn samples_beyond_64_bits_names_the_key() {
+    assert_refused_plainly(
+        "samples-beyond-64-bits.toml",
+        &Expect {
+            file: "samples-beyond-64-bits.toml",
+            at: Some((3, 11)),
+            says: &[
+                "'samples' = 9223372036854775808",
+                "must be a whole number of samples from 1 to 1000000",
+            ],
+        },
+    );
+}
+
+#[test]
+fn huge_coordinates_are_refused_before_render_or_plan_runs() {
+    // They used to take seconds and gigabytes (a base at 1e10 mm), abort (1e20) or hang (1e308).
+    for fixture in [
+        "huge-base.toml",
+        "huge-radius.toml",
+        "huge-capsule-end.toml",
+        "huge-dh-length.toml",
+        "huge-cubic-angle.toml",
+        "huge-coefficient.toml",
+    ] {
+        let path = invalid(fixture);
+        for command in ["render", "plan", "distances", "map"] {
+            let (code, stderr) = run_within(&[command.as_ref(), path.as_os_str()], 20);
+            assert_eq!(code, Some(2), "{command} {fixture}: {stderr}");
+            assert_eq!(stderr.lines().count(), 1, "{command} {fixture}: {stderr}");
+        }
+    }
+}
+
+#[test]
+fn a_base_at_1e20_is_refused_too() {
+    let text = std::fs::read_to_string(invalid("huge-base.toml"))
+        .unwrap()
+        .replace("1e10", "1e20");
+    let err = parse_scenario(&invalid("huge-base.toml"), &text).unwrap_err();
+    assert!(
+        err.to_string()
+            .contains("'robot[1].base_mm' = [1e20, -750, 0]"),
+        "{err}"
+    );
+}
+
+#[test]
+fn a_csv_longer_than_the_samples_limit_is_refused() {
+    // One row more than a motion of 1,000,000 samples has. It used to pass `check`.
+    let row = "1,2,3,4,5,6\n";
+    let ok = row.repeat(1_000_001);
+    assert_eq!(
+        parse_motion_csv(Path::new("long.csv"), &ok).unwrap().len(),
+        1_000_001
+    );
+    let too_long = row.repeat(1_000_002);
+    let message = parse_motion_csv(Path::new("long.csv"), &too_long)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.starts_with("long.csv:1000002:1: more than 1000001 sample rows"),
+        "{message}"
+    );
+    assert!(message.contains("at most 1000000 samples"), "{message}");
+}
+
+#[test]
+fn files_over_64_mib_are_refused_before_they_are_read() {
+    let dir = scratch("big");
+    let big = |name: &str| {
+        let path = dir.join(name);
+        let f = std::fs::File::create(&path).unwrap();
+        // Sparse: no disk space, but 65 MiB long.
+        f.set_len(65 * 1024 * 1024).unwrap();
+        path
+    };
+    let scenario = big("big.toml");
+    let message = Scenario::load(&scenario).unwrap_err().to_string();
+    assert!(
+        message.contains("cannot read file: is 68157440 bytes"),
+        "{message}"
+    );
+    assert!(
+        message.contains("larger than 64 MiB are not read"),
+        "{message}"
+    );
+
+    big("big.robot.toml");
+    big("big.csv");
+    let refs = dir.join("refs.toml");
+    std::fs::write(
+        &refs,
+        scenario_naming(
+            "big.robot.toml",
+            &tests_dir()
+                .join("valid/csv-motion.csv")
+                .display()
+                .to_string(),
+        ),
+    )
+    .unwrap();
+    let message = Scenario::load(&refs).unwrap_err().to_string();
+    assert!(
+        message.contains("'robot[2].model' = 'big.robot.toml'"),
+        "{message}"
+    );
+    assert!(message.contains("larger than 64 MiB"), "{message}");
+    std::fs::write(&refs, scenario_naming("puma560", "big.csv")).unwrap();
+    let message = Scenario::load(&refs).unwrap_err().to_string();
+    assert!(
+        message.contains("'robot[1].motion.csv' = 'big.csv'"),
+        "{message}"
+    );
+    assert!(message.contains("larger than 64 MiB"), "{message}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_fifo_as_scenario_path_is_refused_without_blocking() {
+    let dir = scratch("fifo");
+    let fifo = dir.join("pipe.toml");
+    if !mkfifo(&fifo) {
+        eprintln!("a_fifo_as_scenario_path_is_refused_without_blocking: no mkfifo here");
+        return;
+    }
+    // Nobody ever writes to it: opening it for reading would block forever.
+    for command in ["check", "plan"] {
+        let (code, stderr) = run_within(&[command.as_ref(), fifo.as_os_str()], 10);
+        assert_eq!(code, Some(2), "{stderr}");
+        assert_eq!(
+            stderr,
+            format!(
+                "error: {}: cannot read file: is a FIFO (named pipe), not a regular file\n",
+                fifo.display()
+            )
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn dev_zero_as_scenario_path_is_refused_at_once() {
+    // It used to read 2 GB of zeros.
+    let (code, stderr) = run_within(&["check".as_ref(), "/dev/zero".as_ref()], 10);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert_eq!(
+        stderr,
+        "error: /dev/zero: cannot read file: is a character device, not a regular file\n"
+    );
+}
+
+#[test]
+fn a_directory_as_model_path_says_it_is_a_directory() {
+    assert_refused_plainly(
+        "model-is-a-folder.toml",
+        &Expect {
+            file: "model-is-a-folder.toml",
+            at: Some((18, 9)),
+            says: &[
+                "'robot[2].model' = '../valid/'",
+                "is a directory, not a file",
+            ],
+        },
+    );
+    let message = Scenario::load(&invalid("model-is-a-folder.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(!message.contains("does not exist"), "{message}");
+}
+
+#[test]
+fn a_fifo_as_model_or_csv_path_says_it_is_not_a_regular_file() {
+    let dir = scratch("fifo-refs");
+    if !mkfifo(&dir.join("arm.robot.toml")) || !mkfifo(&dir.join("motion.csv")) {
+        eprintln!("a_fifo_as_model_or_csv_path_says_it_is_not_a_regular_file: no mkfifo here");
+        return;
+    }
+    std::fs::copy(tests_dir().join("valid/csv-motion.csv"), dir.join("ok.csv")).unwrap();
+    let refs = dir.join("refs.toml");
+    std::fs::write(&refs, scenario_naming("arm.robot.toml", "ok.csv")).unwrap();
+    let (code, stderr) = run_within(&["check".as_ref(), refs.as_os_str()], 10);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("'robot[2].model' = 'arm.robot.toml': model file")
+            && stderr.contains("is a FIFO (named pipe), not a regular file"),
+        "{stderr}"
+    );
+    std::fs::write(&refs, scenario_naming("puma560", "motion.csv")).unwrap();
+    let (code, stderr) = run_within(&["check".as_ref(), refs.as_os_str()], 10);
+    assert_eq!(code, Some(2), "{stderr}");
+    assert!(
+        stderr.contains("'robot[1].motion.csv' = 'motion.csv': CSV file")
+            && stderr.contains("is a FIFO (named pipe), not a regular file"),
+        "{stderr}"
+    );
+    // A dangling symbolic link says so, too.
+    #[cfg(unix)]
+    {
+        std::os::unix::fs::symlink(dir.join("gone.csv"), dir.join("link.csv")).unwrap();
+        std::fs::write(&refs, scenario_naming("puma560", "link.csv")).unwrap();
+        let message = Scenario::load(&refs).unwrap_err().to_string();
+        assert!(
+            message.contains("is a symbolic link to a file that does not exist"),
+            "{message}"
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_path_with_a_newline_gives_a_one_line_error() {
+    let dir = scratch("newline");
+    let path = dir.join("two\nlines.toml");
+    let (code, stderr) = run_within(&["check".as_ref(), path.as_os_str()], 10);
+    assert_eq!(code, Some(2));
+    assert_eq!(stderr.lines().count(), 1, "{stderr:?}");
+    let quoted = format!("\"{}\"", path.display().to_string().replace('\n', "\\n"));
+    assert!(
+        stderr.starts_with(&format!("error: {quoted}: cannot read file")),
+        "{stderr:?}"
+    );
+    // An escape in a path is escaped too.
+    let path = dir.join("esc\u{1b}[2J.toml");
+    let (_, stderr) = run_within(&["plan".as_ref(), path.as_os_str()], 10);
+    assert!(
+        !stderr.contains('\u{1b}') && stderr.contains("\\u{1b}[2J"),
+        "{stderr:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn control_characters_in_names_are_refused() {
+    // check and plan print names; an escape sequence in one would reach the terminal.
+    assert_refused_plainly(
+        "robot-name-with-escape.toml",
+        &Expect {
+            file: "robot-name-with-escape.toml",
+            at: Some((7, 8)),
+            says: &[
+                "'robot[1].name' = 'robot \\u{1b}[2J1'",
+                "holds U+001B, a control or invisible character",
+            ],
+        },
+    );
+    assert_refused_plainly(
+        "scenario-name-with-newline.toml",
+        &Expect {
+            file: "scenario-name-with-newline.toml",
+            at: Some((2, 8)),
+            says: &["'name' = 'two\\nlines'", "holds U+000A"],
+        },
+    );
+    assert_refused_plainly(
+        "model-name-with-escape.toml",
+        &Expect {
+            file: "model-name-with-escape.robot.toml",
+            at: Some((3, 8)),
+            says: &[
+                "'name' = 'cube\\u{1b}]0;pwned\\u{7} arm'",
+                "a model name holds U+001B",
+            ],
+        },
+    );
+    // Invisible characters too: a bidirectional override, a zero-width space, a BOM.
+    let text = std::fs::read_to_string(tests_dir().join("valid/custom-model.toml")).unwrap();
+    for hidden in ['\u{202e}', '\u{200b}', '\u{feff}', '\u{a0}', '\t'] {
+        let bad = text.replacen(
+            "name = \"robot 1\"",
+            &format!("name = \"robot{hidden}1\""),
+            1,
+        );
+        assert_ne!(bad, text);
+        let message = parse_scenario(&tests_dir().join("valid/custom-model.toml"), &bad)
+            .unwrap_err()
+            .to_string();
+        assert!(message.contains("a robot name holds U+"), "{message}");
+        assert!(!message.contains(hidden), "{message:?}");
+    }
+}
+
+#[test]
+fn extra_elements_in_a_fixed_length_array_are_refused() {
+    assert_refused_plainly(
+        "extra-array-element.toml",
+        &Expect {
+            file: "extra-array-element.robot.toml",
+            at: Some((68, 13)),
+            says: &[
+                "'volume[2].centre_mm' = [0, 0, 58, 99999, \"junk\"]",
+                "needs exactly 3 values (x, y, z), found 5",
+            ],
+        },
+    );
+    assert_refused_plainly(
+        "extra-range-element.toml",
+        &Expect {
+            file: "extra-range-element.robot.toml",
+            at: Some((9, 13)),
+            says: &["'joint[1].range_deg' = [-160, 160, 5]", "found 3"],
+        },
+    );
+    // In scenarios too: a base with a fourth coordinate, a pose with a seventh angle, a
+    // coefficient row with a fifth coefficient.
+    let path = tests_dir().join("valid/csv-motion.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    for (from, to, says) in [
+        (
+            "base_mm = [0.0, -750.0, 0.0]",
+            "base_mm = [0.0, -750.0, 0.0, 5]",
+            "'robot[1].base_mm' = [0, -750, 0, 5]: needs 3 values (x, y, z), found 4",
+        ),
+        (
+            "to_deg = [30.0, 0.0, 120.0, 0.0, 0.0, 0.0]",
+            "to_deg = [30.0, 0.0, 120.0, 0.0, 0.0, 0.0, \"junk\"]",
+            "'robot[1].motion.to_deg' = [30, 0, 120, 0, 0, 0, \"junk\"]: needs 6 joint angles (θ1..θ6), found 7",
+        ),
+        (
+            "base_mm = [0.0, -750.0, 0.0]",
+            "base_mm = [0.0, \"x\", 0.0]",
+            "'robot[1].base_mm' = [0, \"x\", 0]: element 2 is a string \"x\", not a number",
+        ),
+    ] {
+        let bad = text.replacen(from, to, 1);
+        assert_ne!(bad, text);
+        let message = parse_scenario(&path, &bad).unwrap_err().to_string();
+        assert!(message.contains(says), "{message}");
+    }
+}
+
+#[test]
+fn a_sphere_with_a_from_mm_key_is_refused() {
+    assert_refused_plainly(
+        "sphere-with-from-mm.toml",
+        &Expect {
+            file: "sphere-with-from-mm.robot.toml",
+            at: Some((69, 11)),
+            says: &[
+                "'volume[2].from_mm' = [0, 0, 0]",
+                "is not used by a 'sphere' volume; remove it or change 'kind'",
+            ],
+        },
+    );
+}
+
+#[test]
+fn robot_names_differing_only_in_case_are_duplicates() {
+    assert_refused_plainly(
+        "duplicate-names-by-case.toml",
+        &Expect {
+            file: "duplicate-names-by-case.toml",
+            at: Some((17, 8)),
+            says: &[
+                "'robot[2].name' = 'robot 1'",
+                "duplicate robot name",
+                "robot[1] is 'Robot 1'",
+            ],
+        },
+    );
+}
+
+#[test]
+fn robot_names_differing_only_in_unicode_normalisation_are_duplicates() {
+    assert_refused_plainly(
+        "duplicate-names-by-normalisation.toml",
+        &Expect {
+            file: "duplicate-names-by-normalisation.toml",
+            at: Some((17, 8)),
+            says: &[
+                "'robot[2].name'",
+                "duplicate robot name",
+                "Unicode normalisation",
+            ],
+        },
+    );
+    assert!(workcell::scenario::validate::same_name("Straße", "STRASSE"));
+    assert!(!workcell::scenario::validate::same_name(
+        "robot 1", "robot 2"
+    ));
+}
+
+#[test]
+fn delayed_robot_by_name_ignores_case_and_normalisation() {
+    let path = tests_dir().join("valid/delayed-robot-by-folded-name.toml");
+    let s = Scenario::load(&path).unwrap();
+    assert_eq!(s.delayed_robot, 0);
+    assert!(!s.choose_waiting_robot);
+    // The flag resolves names the same way.
+    let out = Command::new(env!("CARGO_BIN_EXE_workcell"))
+        .args(["plan", "--json", "--delayed-robot", "ROBOT 2"])
+        .arg(&path)
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(v["delayed_robot"], 2, "{v}");
+}
+
+#[test]
+fn empty_faces_are_not_called_clockwise() {
+    assert_refused_plainly(
+        "empty-faces.toml",
+        &Expect {
+            file: "empty-faces.robot.toml",
+            at: Some((54, 9)),
+            says: &["'link[1].faces' = []", "link 'cube' has no faces"],
+        },
+    );
+    let message = Scenario::load(&invalid("empty-faces.toml"))
+        .unwrap_err()
+        .to_string();
+    assert!(!message.contains("clockwise"), "{message}");
+    // A closed but flat solid (a triangle and its back) encloses no volume: said so.
+    let model = std::fs::read_to_string(tests_dir().join("valid/cube-arm.robot.toml")).unwrap();
+    let flat = model.replace(
+        "faces = [[1, 2, 3, 4], [5, 8, 7, 6], [1, 4, 8, 5], [3, 7, 8, 4], [2, 6, 7, 3], [1, 5, 6, 2]]",
+        "faces = [[1, 2, 3], [3, 2, 1]]",
+    );
+    assert_ne!(flat, model);
+    let message = parse_robot_model(Path::new("flat.robot.toml"), &flat)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("enclose no volume"), "{message}");
+    assert!(!message.contains("clockwise"), "{message}");
+}
+
+#[test]
+fn a_small_off_plane_distance_is_printed_with_its_digits() {
+    let model = std::fs::read_to_string(tests_dir().join("valid/cube-arm.robot.toml")).unwrap();
+    let bent = model.replace("[100.0, 0.0, 0.0],    # 1", "[100.0, 0.0, 0.001],    # 1");
+    assert_ne!(bent, model);
+    let message = parse_robot_model(Path::new("bent.robot.toml"), &bent)
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("not planar"), "{message}");
+    assert!(!message.contains("0.000 mm"), "{message}");
+    assert!(message.contains("e-4 mm off its plane"), "{message}");
+}
+
+#[test]
+fn an_unknown_command_says_no_such_command_or_file() {
+    let (code, stderr) = run_within(&["frobnicate".as_ref()], 10);
+    assert_eq!(code, Some(2));
+    assert_eq!(stderr.lines().count(), 1, "{stderr}");
+    assert!(
+        stderr.starts_with(
+            "error: 'frobnicate': no such command or file; the commands are run, new,"
+        ),
+        "{stderr}"
+    );
+    assert!(
+        stderr.contains("plan") && stderr.contains("check"),
+        "{stderr}"
+    );
+    assert!(!stderr.contains("cannot read file"), "{stderr}");
+}
+
+// ---------------------------------------------------------------------------------------------
+// The CSV reader
+// ---------------------------------------------------------------------------------------------
+
+#[test]
+fn a_csv_with_a_bom_crlf_quotes_and_comments_reads_like_the_plain_one() {
+    let plain = Scenario::load(&tests_dir().join("valid/csv-motion.toml")).unwrap();
+    let exported = Scenario::load(&tests_dir().join("valid/csv-quoted-bom-crlf.toml")).unwrap();
+    let rows = |s: &Scenario| match &s.robots[1].motion {
+        workcell::motion::Motion::Samples { rows, .. } => rows.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(rows(&exported), rows(&plain));
+}
+
+#[test]
+fn a_first_row_of_quoted_numbers_is_a_sample_not_a_header() {
+    // It used to be taken as the header ("no sample rows" for a one-row CSV).
+    let s = Scenario::load(&tests_dir().join("valid/csv-quoted-no-header.toml")).unwrap();
+    assert_eq!(s.robots[1].motion.duration(), 4);
+    assert_eq!(
+        s.robots[1].motion.start_deg(),
+        [30.0, -45.0, 135.0, 30.0, 0.0, 30.0]
+    );
+    let one = parse_motion_csv(
+        Path::new("one.csv"),
+        "\"1\",\"2\",\"3\",\"4\",\"5\",\"6\"\n",
+    )
+    .unwrap();
+    assert_eq!(one, vec![[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]]);
+}
+
+#[test]
+fn a_first_row_mixing_numbers_and_text_is_refused_not_skipped() {
+    assert_refused_plainly(
+        "csv-first-row-mixed.toml",
+        &Expect {
+            file: "csv-first-row-mixed.csv",
+            at: Some((2, 8)),
+            says: &[
+                "θ3 = 'l35' is not a number",
+                "a header only when none of its cells is a number",
+            ],
+        },
+    );
+}
+
+#[test]
+fn an_invisible_character_in_a_csv_cell_is_quoted_visibly() {
+    assert_refused_plainly(
+        "csv-bom-in-cell.toml",
+        &Expect {
+            file: "csv-bom-in-cell.csv",
+            at: Some((4, 1)),
+            says: &["θ1 = '\\u{feff}20' is not a number"],
+        },
+    );
+    let message = parse_motion_csv(Path::new("zw.csv"), "1,2,3,4,5,6\n1,2,3\u{200b},4,5,6\n")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(message, "zw.csv:2:5: θ3 = '3\\u{200b}' is not a number");
+}
+
+#[test]
+fn ragged_csv_rows_are_reported_with_their_line_numbers() {
+    let text = "# motion\r\nj1,j2,j3,j4,j5,j6\r\n1,2,3,4,5,6\r\n\r\n1,2,3,4,5\r\n";
+    let message = parse_motion_csv(Path::new("r.csv"), text)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        message,
+        "r.csv:5:1: row has 5 columns; each row needs 6 joint angles θ1..θ6 in degrees"
+    );
+    // A quoted cell across a line break counts its lines (and its spaces are trimmed).
+    let text = "\"1\n\",2,3,4,5,6\n7,8\n";
+    let message = parse_motion_csv(Path::new("q.csv"), text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.starts_with("q.csv:3:1: row has 2 columns"),
+        "{message}"
+    );
+    let text = "1,2,3,4,5,6\n1,\"x\ny\",3,4,5,6\n";
+    let message = parse_motion_csv(Path::new("q.csv"), text)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(message, "q.csv:2:3: θ2 = 'x\\ny' is not a number");
+    let text = "1,2,3,4,5,6\n\"7\n\",8\n";
+    let message = parse_motion_csv(Path::new("q.csv"), text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.starts_with("q.csv:2:1: row has 2 columns"),
+        "{message}"
+    );
+}
+
+#[test]
+fn csv_angles_beyond_ten_turns_are_refused() {
+    let message = parse_motion_csv(Path::new("a.csv"), "1,2,3,4,5,3601\n")
+        .unwrap_err()
+        .to_string();
+    assert_eq!(
+        message,
+        "a.csv:1:11: θ6 = '3601' must be a finite number from -3600 to 3600 (degrees)"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -546,6 +1320,18 @@ const SNIPPETS: &[&str] = &[
     "base_mm = []\n",
     "from_deg = [1, 2, 3, 4, 5, 6, 7]\n",
     "name = \"\"\n",
+    // Finite numbers far outside every limit, and names that are not plain text.
+    "1e10",
+    "1e308",
+    "-1.797e308",
+    "1.7e308",
+    "100001",
+    "3601",
+    "0.1",
+    "name = \"\\u001b[2J\"\n",
+    "name = \"ROBOT 1\"\n",
+    "radius_mm = 1e308\n",
+    "centre_mm = [0, 0, 58, 1]\n",
 ];
 
 #[derive(Debug, Clone)]
@@ -675,4 +1461,127 @@ proptest! {
             prop_assert!(!e.to_string().contains('\n'), "multi-line message: {}", e);
         }
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Whatever loads is within the limits
+// ---------------------------------------------------------------------------------------------
+
+/// Every value of a loaded scenario lies within `workcell::limits`, at every sample and between
+/// samples: what `check` accepts, every command can run on.
+fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
+    use workcell::geometry::Volume;
+    use workcell::limits::{
+        ANGLE_DEG, COORDINATE_MM, MARGIN_MM, MAX_CSV_ROWS, MAX_DELAY, RADIUS_MM, ROBOTS, SAMPLES,
+        SUBSTEPS, name_problem,
+    };
+    let whole = |n: usize| i128::try_from(n).unwrap();
+    prop_assert!(SAMPLES.contains(whole(s.samples)));
+    prop_assert!(MARGIN_MM.contains(s.margin_mm));
+    prop_assert!(MAX_DELAY.contains(whole(s.max_delay)));
+    prop_assert!(SUBSTEPS.contains(whole(s.substeps)));
+    prop_assert!(ROBOTS.contains(whole(s.robots.len())));
+    prop_assert!(name_problem(&s.name).is_none(), "{:?}", s.name);
+    let point = |p: &nalgebra::Point3<f64>| p.iter().all(|&c| COORDINATE_MM.contains(c));
+    for (i, r) in s.robots.iter().enumerate() {
+        prop_assert!(name_problem(&r.name).is_none(), "{:?}", r.name);
+        for other in &s.robots[..i] {
+            prop_assert!(!workcell::scenario::validate::same_name(
+                &r.name,
+                &other.name
+            ));
+        }
+        prop_assert!(r.base_mm.iter().all(|&c| COORDINATE_MM.contains(c)));
+        prop_assert!(ANGLE_DEG.contains(r.base_yaw_deg));
+        let duration = r.motion.duration();
+        prop_assert!(duration <= SAMPLES.max_usize());
+        if let workcell::motion::Motion::Samples { rows, .. } = &r.motion {
+            prop_assert!(rows.len() <= MAX_CSV_ROWS);
+        }
+        for k in 0..=duration {
+            let t = workcell::motion::to_f64(k);
+            for pose in [r.motion.pose_deg(k), r.motion.pose_at_time(t + 0.5)] {
+                prop_assert!(
+                    pose.iter().all(|&a| ANGLE_DEG.contains(a)),
+                    "{}: {pose:?} at {k}",
+                    r.name
+                );
+            }
+        }
+        let m = &r.model;
+        prop_assert!(name_problem(&m.name).is_none());
+        for j in &m.joints {
+            prop_assert!(COORDINATE_MM.contains(j.a_mm) && COORDINATE_MM.contains(j.d_mm));
+            prop_assert!(ANGLE_DEG.contains(j.alpha_rad.to_degrees().round()));
+            prop_assert!(j.range_deg.iter().all(|&a| ANGLE_DEG.contains(a)));
+        }
+        for l in &m.links {
+            prop_assert!(l.solid.vertices.iter().all(point));
+        }
+        for v in &m.volumes {
+            match &v.shape {
+                Volume::Capsule(c) => {
+                    prop_assert!(RADIUS_MM.contains(c.radius));
+                    prop_assert!(point(&c.axis.start) && point(&c.axis.end));
+                }
+                Volume::Sphere(sp) => {
+                    prop_assert!(RADIUS_MM.contains(sp.radius));
+                    prop_assert!(point(&sp.centre));
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(256))]
+
+    #[test]
+    fn mutated_scenarios_either_fail_with_an_input_error_or_load_within_the_limits(
+        seed in 0_usize..4,
+        edits in proptest::collection::vec(edit(), 1..6),
+    ) {
+        let (path, text) = &seeds()[seed];
+        let mutated = apply(text, &edits);
+        match parse_scenario(path, &mutated) {
+            // An input error is exit status 2 (`CliError::Input`), one line.
+            Err(e) => prop_assert!(!e.to_string().contains('\n')),
+            Ok(scenario) => within_limits(&scenario)?,
+        }
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// The same through the binary: `check` exits 0 exactly when the scenario loads, else 2
+    /// with one line; never anything else (no panic, no abort, no hang).
+    #[test]
+    fn mutated_scenarios_make_check_exit_0_or_2(
+        seed in 0_usize..2,
+        edits in proptest::collection::vec(edit(), 1..6),
+    ) {
+        let (_, text) = &seeds()[seed];
+        let mutated = apply(text, &edits);
+        let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("mutated-check");
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join(format!("m-{}-{}.toml", std::process::id(), rand_suffix(&mutated)));
+        std::fs::write(&path, &mutated).unwrap();
+        let (code, stderr) = run_within(&["check".as_ref(), path.as_os_str()], 60);
+        let loads = parse_scenario(&path, &mutated).is_ok();
+        let _ = std::fs::remove_file(&path);
+        prop_assert_eq!(code, Some(if loads { 0 } else { 2 }), "{}", stderr);
+        if !loads {
+            prop_assert_eq!(stderr.lines().count(), 1, "{}", stderr);
+        }
+    }
+}
+
+/// A file name part that differs between cases.
+fn rand_suffix(text: &str) -> u64 {
+    use std::hash::{Hash as _, Hasher as _};
+    let mut h = std::collections::hash_map::DefaultHasher::new();
+    text.hash(&mut h);
+    h.finish()
 }

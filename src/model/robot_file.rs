@@ -321,18 +321,19 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                 format!("must be {}", RADIUS_MM.describe()),
             ));
         }
-        let point = |key: &'static str, p: Option<&Vec<toml::Value>>| -> Result<Point3<f64>, InputError> {
-            let p = p.ok_or_else(|| {
-                bad(
-                    &at("kind"),
-                    quoted(&v.kind),
-                    format!("a {} volume needs '{key}'", quoted(&v.kind)),
-                )
-            })?;
-            let c = fixed::<3>(p, "x, y, z", COORDINATE_MM)
-                .map_err(|m| bad(&at(key), fmt_values(p), m))?;
-            Ok(Point3::from(Vector3::from(c)))
-        };
+        let point =
+            |key: &'static str, p: Option<&Vec<toml::Value>>| -> Result<Point3<f64>, InputError> {
+                let p = p.ok_or_else(|| {
+                    bad(
+                        &at("kind"),
+                        quoted(&v.kind),
+                        format!("a {} volume needs '{key}'", quoted(&v.kind)),
+                    )
+                })?;
+                let c = fixed::<3>(p, "x, y, z", COORDINATE_MM)
+                    .map_err(|m| bad(&at(key), fmt_values(p), m))?;
+                Ok(Point3::from(Vector3::from(c)))
+            };
         let shape = if v.kind == "capsule" {
             Volume::Capsule(Capsule {
                 axis: Segment::new(

@@ -44,18 +44,16 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
     let mut first = true;
     for record in reader.records() {
         let record = record.map_err(|e| {
-            let location = e.position().map(|p| Location {
-                line: usize::try_from(p.line()).unwrap_or(usize::MAX),
-                column: 1,
-            });
+            let location = e
+                .position()
+                .map(|p| field_location(text, usize::try_from(p.byte()).unwrap_or(usize::MAX), 0));
             syntax(location, e.to_string())
         })?;
-        let (start, line) = record.position().map_or((0, 1), |p| {
-            (
-                usize::try_from(p.byte()).unwrap_or(usize::MAX),
-                usize::try_from(p.line()).unwrap_or(usize::MAX),
-            )
-        });
+        // The reader's own line numbers miscount CRLF files; lines are counted from the
+        // byte offset instead, when a message needs one.
+        let start = record
+            .position()
+            .map_or(0, |p| usize::try_from(p.byte()).unwrap_or(usize::MAX));
         // Blank lines, and comment lines indented by spaces.
         if record.len() == 1
             && record
@@ -65,7 +63,7 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
             continue;
         }
         let numbers: Vec<Option<f64>> = record.iter().map(|f| f.parse::<f64>().ok()).collect();
-        let at = |field: usize| Some(field_location(text, start, line, field));
+        let at = |field: usize| Some(field_location(text, start, field));
         let first_data_row = first;
         if first {
             first = false;
@@ -137,10 +135,16 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
     Ok(rows)
 }
 
-/// Line and column (in characters) where field `field` of the record starting at byte `start`
-/// (on line `line`) begins, counting the spaces before it as the field's, and following quoted
-/// fields across commas and line breaks.
-fn field_location(text: &str, start: usize, line: usize, field: usize) -> Location {
+/// Line and column (in characters) where field `field` of the record the reader placed at byte
+/// `start` begins, counting the spaces before it as the field's, and following quoted fields
+/// across commas and line breaks.
+fn field_location(text: &str, start: usize, field: usize) -> Location {
+    let start = start.min(text.len());
+    let line = text
+        .as_bytes()
+        .get(..start)
+        .map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
+        + 1;
     let rest = text.get(start..).unwrap_or("");
     let rest = if start == 0 {
         rest.strip_prefix('\u{feff}').unwrap_or(rest)
@@ -153,7 +157,8 @@ fn field_location(text: &str, start: usize, line: usize, field: usize) -> Locati
     let mut rest = rest;
     loop {
         let trimmed = rest.trim_start_matches([' ', '\t']);
-        let skip = trimmed.starts_with('#') || trimmed.starts_with('\n') || trimmed.starts_with("\r\n");
+        let skip =
+            trimmed.starts_with('#') || trimmed.starts_with('\n') || trimmed.starts_with("\r\n");
         match rest.find('\n') {
             Some(end) if skip => {
                 rest = rest.get(end + 1..).unwrap_or("");
