@@ -98,6 +98,9 @@ pub fn main() -> ExitCode {
 /// # Errors
 /// Bad input, bad flags, or failed output.
 pub fn run(cli: Cli) -> Result<(), CliError> {
+    if let Some(command) = &cli.command {
+        args::check_flag_limits(command)?;
+    }
     // Standard output is locked only to write a command's output: the app's signal handler
     // (`crate::tui::run`) writes to it to restore the terminal.
     let text = match cli.command {

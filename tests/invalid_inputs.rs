@@ -1585,3 +1585,47 @@ fn rand_suffix(text: &str) -> u64 {
     text.hash(&mut h);
     h.finish()
 }
+
+#[test]
+fn flags_beyond_the_limits_exit_2_with_one_line() {
+    // `--delay 18446744073709551615` used to panic with an overflow in the planner.
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1.toml");
+    let file = file.as_os_str();
+    for (args, says) in [
+        (
+            &["render", "--delay", "18446744073709551615"][..],
+            "--delay '18446744073709551615': must be a whole number of samples from 0 to 10000000",
+        ),
+        (
+            &["distances", "--delay", "10000001"][..],
+            "--delay '10000001'",
+        ),
+        (
+            &["programme", "--delay", "18446744073709551615"][..],
+            "--delay '18446744073709551615'",
+        ),
+        (
+            &["render", "--sample", "18446744073709551615"][..],
+            "--sample '18446744073709551615'",
+        ),
+        (
+            &["plan", "--max-delay", "10000001"][..],
+            "--max-delay '10000001'",
+        ),
+        (&["plan", "--margin-mm", "1e308"][..], "--margin-mm '1e308'"),
+        (
+            &["sweep", "--from", "0", "--to", "1e12", "--step", "1e7"][..],
+            "--to '1000000000000': base distances are at most 200000 mm",
+        ),
+    ] {
+        let mut all: Vec<&std::ffi::OsStr> = vec![args[0].as_ref(), file];
+        all.extend(args[1..].iter().map(|a| std::ffi::OsStr::new(*a)));
+        let (code, stderr) = run_within(&all, 20);
+        assert_eq!(code, Some(2), "{args:?}: {stderr}");
+        assert_eq!(stderr.lines().count(), 1, "{args:?}: {stderr}");
+        assert!(
+            stderr.starts_with(&format!("error: {says}")),
+            "{args:?}: {stderr}"
+        );
+    }
+}

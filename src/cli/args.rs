@@ -5,7 +5,8 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::cli::CliError;
-use crate::limits::{MARGIN_MM, MAX_DELAY};
+use crate::error::fmt_number;
+use crate::limits::{COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
 use crate::projection::ViewPreset;
 use crate::scenario::Scenario;
 use crate::scenario::validate::same_name;
@@ -241,7 +242,8 @@ impl Overrides {
         if let Some(m) = self.margin_mm {
             if !MARGIN_MM.contains(m) {
                 return Err(CliError::Flag(format!(
-                    "--margin-mm '{m}': must be {}",
+                    "--margin-mm '{}': must be {}",
+                    fmt_number(m),
                     MARGIN_MM.describe()
                 )));
             }
@@ -277,4 +279,68 @@ pub fn resolve_robot(scenario: &Scenario, text: &str) -> Option<usize> {
                 .iter()
                 .position(|r| same_name(&r.name, text))
         })
+}
+
+/// Checks a command's number flags against [`crate::limits`], so that no flag takes a command
+/// where no file can: a delay beyond `max_delay`'s limit, a sample past the longest horizon, a
+/// base distance wider than the cell, a margin beyond the margin's limit.
+///
+/// # Errors
+/// The first flag out of range, in one line.
+pub fn check_flag_limits(command: &Command) -> Result<(), CliError> {
+    let delay = |d: Option<usize>| match d {
+        Some(d) if d > MAX_DELAY.max_usize() => Err(CliError::Flag(format!(
+            "--delay '{d}': must be a whole number of samples from {} to {}",
+            MAX_DELAY.min, MAX_DELAY.max
+        ))),
+        _ => Ok(()),
+    };
+    match command {
+        Command::Render {
+            sample, delay: d, ..
+        } => {
+            delay(*d)?;
+            let horizon = SAMPLES.max_usize() + MAX_DELAY.max_usize();
+            if *sample > horizon {
+                return Err(CliError::Flag(format!(
+                    "--sample '{sample}': must be a global sample from 0 to {horizon}"
+                )));
+            }
+            Ok(())
+        }
+        Command::Distances { delay: d, .. } => delay(Some(*d)),
+        Command::Programme { delay: d, .. } => delay(*d),
+        Command::Sweep {
+            from,
+            to,
+            margin_from,
+            margin_to,
+            ..
+        } => {
+            // Two bases at opposite edges of the cell are at most this far apart.
+            let widest = 2.0 * COORDINATE_MM.max;
+            for (flag, v) in [("--from", *from), ("--to", *to)] {
+                if v.is_finite() && v.abs() > widest {
+                    return Err(CliError::Flag(format!(
+                        "{flag} '{}': base distances are at most {widest} mm",
+                        fmt_number(v)
+                    )));
+                }
+            }
+            for (flag, v) in [("--margin-from", *margin_from), ("--margin-to", *margin_to)] {
+                if let Some(v) = v
+                    && v.is_finite()
+                    && v > MARGIN_MM.max
+                {
+                    return Err(CliError::Flag(format!(
+                        "{flag} '{}': must be {}",
+                        fmt_number(v),
+                        MARGIN_MM.describe()
+                    )));
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
 }
