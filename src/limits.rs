@@ -119,6 +119,11 @@ pub const SUBSTEPS: WholeRange = WholeRange { min: 0, max: 100 };
 /// priority orders; a hundred arms in one cell is already far past any real one.
 pub const ROBOTS: WholeRange = WholeRange { min: 2, max: 100 };
 
+/// The samples of every robot's motion (T + 1 each) summed over the robots. Planning keeps
+/// every robot's volumes at every sample (about 640 bytes a sample), so this bounds its memory
+/// near 2.6 GB: four arms at the longest motion, or a hundred at 40,000 samples.
+pub const MAX_ROBOT_SAMPLES: usize = 4 * (1_000_000 + 1);
+
 /// Every coordinate and length: base positions, DH link lengths and offsets, vertices,
 /// capsule ends and sphere centres: within ±100 m.
 pub const COORDINATE_MM: RealRange = RealRange {

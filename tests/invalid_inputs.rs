@@ -1629,3 +1629,50 @@ fn flags_beyond_the_limits_exit_2_with_one_line() {
         );
     }
 }
+
+/// `n` robots on a line, each with a cubic motion, as scenario text.
+fn many_robots(n: usize, samples: usize, model: &str) -> String {
+    let mut text = format!("name = \"many\"\nsamples = {samples}\nmargin_mm = 100.0\n");
+    for i in 0..n {
+        text.push_str(&format!(
+            "\n[[robot]]\nname = \"r{i}\"\nmodel = \"{model}\"\nbase_mm = [0.0, {}.0, 0.0]\n\
+             [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\nto_deg = [10, 0, 0, 0, 0, 0]\n",
+            i * 1500
+        ));
+    }
+    text
+}
+
+#[test]
+fn robots_times_samples_beyond_the_memory_budget_are_refused() {
+    // Planning holds every robot's volumes at every sample: five arms at a million samples
+    // would need more memory than the machine has.
+    let path = invalid("many.toml");
+    let four = parse_scenario(&path, &many_robots(4, 1_000_000, "puma560"));
+    assert!(four.is_ok(), "{four:?}");
+    let message = parse_scenario(&path, &many_robots(5, 1_000_000, "puma560"))
+        .unwrap_err()
+        .to_string();
+    assert!(message.contains("'robot[5]' = robot 5 of 5"), "{message}");
+    assert!(
+        message.contains("at most 4000004 samples together"),
+        "{message}"
+    );
+    let message = parse_scenario(&path, &many_robots(101, 50, "puma560"))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        message.contains("a scenario has at most 100 robots"),
+        "{message}"
+    );
+}
+
+#[test]
+fn robots_naming_one_model_file_share_one_model() {
+    let path = tests_dir().join("valid/many-on-one-model.toml");
+    let s = parse_scenario(&path, &many_robots(3, 50, "cube-arm.robot.toml")).unwrap();
+    assert!(std::sync::Arc::ptr_eq(
+        &s.robots[0].model,
+        &s.robots[2].model
+    ));
+}

@@ -14,8 +14,8 @@ use crate::error::{
     InputError, KeySeg, file_problem, fmt_number, invalid, quoted, read_text, show_path,
 };
 use crate::limits::{
-    ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, ROBOTS, RealRange, SAMPLES,
-    SUBSTEPS, fmt_values, name_problem, polynomial_peak, to_numbers,
+    ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MAX_ROBOT_SAMPLES, ROBOTS,
+    RealRange, SAMPLES, SUBSTEPS, fmt_values, name_problem, polynomial_peak, to_numbers,
 };
 use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::model::robot_file::parse_robot_model;
@@ -42,7 +42,13 @@ pub fn parse_scenario(file: &Path, source: &str) -> Result<Scenario, InputError>
 pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scenario, InputError> {
     let raw: RawScenario =
         toml::from_str(source).map_err(|e| InputError::from_toml(file, source, &e))?;
-    Validator { file, base, source }.scenario(raw)
+    Validator {
+        file,
+        base,
+        source,
+        models: std::cell::RefCell::default(),
+    }
+    .scenario(raw)
 }
 
 /// The form in which two robot names are compared: NFC-normalised and case-folded, so that
@@ -63,6 +69,9 @@ struct Validator<'a> {
     file: &'a Path,
     base: &'a Path,
     source: &'a str,
+    /// Model files already read, by resolved path: robots naming one file share one model
+    /// (a hundred robots on one large model file read and hold it once).
+    models: std::cell::RefCell<HashMap<std::path::PathBuf, Arc<RobotModel>>>,
 }
 
 impl Validator<'_> {
@@ -154,6 +163,7 @@ impl Validator<'_> {
         // Names are compared NFC-normalised and case-folded.
         let mut names: HashMap<String, usize> = HashMap::new();
         let mut robots = Vec::with_capacity(count);
+        let mut robot_samples = 0_usize;
         for (i, r) in raw.robot.iter().enumerate() {
             let at_name = [KeySeg::Key("robot"), KeySeg::Index(i), KeySeg::Key("name")];
             self.name(&at_name, &r.name, "robot")?;
@@ -176,7 +186,23 @@ impl Validator<'_> {
                 ));
             }
             names.insert(name_key(&r.name), i);
-            robots.push(self.robot(i, r, samples)?);
+            let robot = self.robot(i, r, samples)?;
+            // Counted as the robots are read, so that a hundred long CSVs are refused before
+            // they are all held.
+            robot_samples += robot.motion.duration() + 1;
+            if robot_samples > MAX_ROBOT_SAMPLES {
+                return Err(self.bad(
+                    &[KeySeg::Key("robot"), KeySeg::Index(i)],
+                    format!("robot {} of {count}", i + 1),
+                    format!(
+                        "the robots' motions may have at most {MAX_ROBOT_SAMPLES} samples \
+                         together (four arms at the longest motion), and robots 1 to {} have \
+                         {robot_samples}; use fewer robots or shorter motions",
+                        i + 1
+                    ),
+                ));
+            }
+            robots.push(robot);
         }
         let auto = |name: &str| {
             name == "auto" && !robots.iter().any(|r: &Robot| same_name(&r.name, "auto"))
@@ -309,8 +335,16 @@ impl Validator<'_> {
     }
 
     fn model(&self, path: &[KeySeg<'_>], name: &str) -> Result<Arc<RobotModel>, InputError> {
+        if let Some(model) = self.models.borrow().get(Path::new(name)) {
+            return Ok(Arc::clone(model));
+        }
         if let Some(model) = builtin_model(name) {
-            return model.map(Arc::new);
+            let model = Arc::new(model?);
+            // Keyed by its name, which no path resolved against the scenario's folder equals.
+            self.models
+                .borrow_mut()
+                .insert(std::path::PathBuf::from(name), Arc::clone(&model));
+            return Ok(model);
         }
         self.path_text(path, name)?;
         let looks_like_path = name.ends_with(".toml") || name.contains('/') || name.contains('\\');
@@ -327,8 +361,13 @@ impl Validator<'_> {
                 format!("model file {} {problem}", show_path(&file)),
             ));
         }
+        if let Some(model) = self.models.borrow().get(&file) {
+            return Ok(Arc::clone(model));
+        }
         let text = read_text(&file)?;
-        parse_robot_model(&file, &text).map(Arc::new)
+        let model = Arc::new(parse_robot_model(&file, &text)?);
+        self.models.borrow_mut().insert(file, Arc::clone(&model));
+        Ok(model)
     }
 
     fn relative(&self, p: &str) -> std::path::PathBuf {
