@@ -439,7 +439,9 @@ fn undo_drops_the_oldest_steps_past_its_limit_and_says_so() {
     assert_eq!(editor.dropped_steps(), 1);
     let note = editor.history_note().unwrap();
     assert!(
-        note.contains("the oldest 1 undo step were dropped"),
+        note.contains(
+            "the oldest undo step was dropped to keep the history within 500 steps and 64 MiB"
+        ),
         "{note}"
     );
     assert!(editor.history_bytes() < 1024 * 1024);

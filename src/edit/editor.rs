@@ -191,6 +191,7 @@ pub struct Editor {
     redo: Vec<Step>,
     history_bytes: usize,
     dropped: usize,
+    dropped_reported: usize,
 }
 
 /// The name used for messages and relative paths before a scenario has a file.
@@ -257,6 +258,7 @@ impl Editor {
             redo: Vec::new(),
             history_bytes: 0,
             dropped: 0,
+            dropped_reported: 0,
         })
     }
 
@@ -324,15 +326,27 @@ impl Editor {
         self.dropped
     }
 
+    /// [`Editor::history_note`] once per change of it: Some right after steps were dropped,
+    /// None until more are. For the app to show after an edit.
+    pub fn take_history_note(&mut self) -> Option<String> {
+        if self.dropped == self.dropped_reported {
+            return None;
+        }
+        self.dropped_reported = self.dropped;
+        self.history_note()
+    }
+
     /// A sentence for the user once old steps were dropped, else None.
     #[must_use]
     pub fn history_note(&self) -> Option<String> {
         (self.dropped > 0).then(|| {
+            let what = if self.dropped == 1 {
+                "the oldest undo step was dropped".to_string()
+            } else {
+                format!("the oldest {} undo steps were dropped", self.dropped)
+            };
             format!(
-                "the oldest {} undo step{} were dropped to keep the history within {} steps and {} MiB",
-                self.dropped,
-                if self.dropped == 1 { "" } else { "s" },
-                HISTORY_LIMIT,
+                "{what} to keep the history within {HISTORY_LIMIT} steps and {} MiB",
                 HISTORY_BYTES / (1024 * 1024)
             )
         })
