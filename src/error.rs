@@ -537,3 +537,56 @@ pub fn invalid(
         message: message.into(),
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hidden_characters_are_escaped_and_the_rest_is_kept() {
+        for c in [
+            '\u{1b}', '\n', '\u{7f}', '\u{9b}', '\u{feff}', '\u{200b}', '\u{202e}', '\u{a0}',
+        ] {
+            assert!(is_hidden_char(c), "{c:?}");
+        }
+        for c in ['a', ' ', 'é', 'θ', '→', '🤖', '\'', '"', '\\', '\u{301}'] {
+            assert!(!is_hidden_char(c), "{c:?}");
+        }
+        assert_eq!(escape_text("a\u{1b}[2Jb\n"), "a\\u{1b}[2Jb\\n");
+        assert_eq!(escape_text("Re\u{301}ne"), "Re\u{301}ne");
+        assert_eq!(quoted("x\ty"), "'x\\ty'");
+    }
+
+    #[test]
+    fn paths_are_quoted_only_when_they_hold_hidden_characters() {
+        assert_eq!(show_path(Path::new("tests/a b.toml")), "tests/a b.toml");
+        assert_eq!(show_path(Path::new("a\nb.toml")), "\"a\\nb.toml\"");
+    }
+
+    #[test]
+    fn numbers_beyond_64_bits_are_neutralised_for_locating_keys() {
+        let source = "a = 99999999999999999999\nb = [1.0, 1e999]\nc = 1979-05-27\nd = \"12345678901234567890\"\n";
+        let patched = neutralise_big_numbers(source);
+        assert_eq!(patched.len(), source.len());
+        assert!(patched.starts_with("a = 0                   \n"));
+        assert!(patched.contains("b = [1.0, 0    ]"));
+        assert!(patched.contains("c = 1979-05-27"));
+        assert_eq!(
+            locate(source, &[KeySeg::Key("b"), KeySeg::Index(1)]),
+            Some(Location {
+                line: 2,
+                column: 11
+            })
+        );
+    }
+
+    #[test]
+    fn huge_and_tiny_numbers_print_in_exponent_form() {
+        assert_eq!(fmt_number(1e308), "1e308");
+        assert_eq!(fmt_number(-1.797e308), "-1.797e308");
+        assert_eq!(fmt_number(100_000.0), "100000");
+        assert_eq!(fmt_number(-0.5), "-0.5");
+        assert_eq!(fmt_number(1e-9), "1e-9");
+        assert_eq!(fmt_numbers(&[0.0, f64::NEG_INFINITY]), "[0, -inf]");
+    }
+}
