@@ -56,9 +56,6 @@ impl CliError {
     }
 }
 
-/// The largest delay a flag may give, samples (the largest `max_delay` a file may).
-pub const MAX_FLAG_DELAY: usize = 10_000_000;
-
 /// Loads the scenario at `file`, or the built-in default when there is none.
 ///
 /// # Errors
@@ -96,7 +93,9 @@ pub fn main() -> ExitCode {
         Ok(code) => ExitCode::from(code),
         Err(CliError::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
-            let _ = writeln!(std::io::stderr(), "error: {e}");
+            // One line, whatever the message quotes (a flag value, a path).
+            let message = crate::error::escape_text(&e.to_string());
+            let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::from(e.exit_code())
         }
     }
@@ -108,10 +107,19 @@ pub fn main() -> ExitCode {
 /// # Errors
 /// Bad input, bad flags, or failed output.
 pub fn run(cli: Cli) -> Result<u8, CliError> {
-    let mut out = std::io::stdout().lock();
+    if let Some(command) = &cli.command {
+        args::check_flag_limits(command)?;
+    }
+    // Standard output is locked only to write a command's output: the app's signal handler
+    // (`crate::tui::run`) writes to it to restore the terminal.
     let mut code = 0;
     let text = match cli.command {
-        None => return open_terminal(cli.file.as_deref(), cli.marker).map(|()| 0),
+        None => {
+            if let Some(file) = &cli.file {
+                not_a_command(file)?;
+            }
+            return open_terminal(cli.file.as_deref(), cli.marker).map(|()| 0);
+        }
         Some(Command::Run { file, marker }) => {
             return open_terminal(file.as_deref(), marker).map(|()| 0);
         }
@@ -129,7 +137,6 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             ansi,
             overrides,
         }) => {
-            check_delay(delay)?;
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             let options = render::RenderOptions {
                 sample,
@@ -168,7 +175,6 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             csv,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            check_delay(Some(delay))?;
             if delay > scenario.max_delay {
                 let _ = writeln!(
                     std::io::stderr(),
@@ -177,6 +183,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 );
             }
             let robot = delayed_robot(&scenario);
+            let mut out = std::io::stdout().lock();
             report::distances(
                 &scenario,
                 robot,
@@ -236,6 +243,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             let robot = delayed_robot(&scenario);
+            let mut out = std::io::stdout().lock();
             map::map(
                 &scenario,
                 robot,
@@ -251,25 +259,14 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             overrides,
             json,
         }) => {
-            check_delay(delay)?;
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
             report::programme(&Analysis::new(&scenario), delay, json)
         }
     };
+    let mut out = std::io::stdout().lock();
     out.write_all(text.as_bytes())?;
     out.flush()?;
     Ok(code)
-}
-
-/// Refuses a `--delay` beyond [`MAX_FLAG_DELAY`] (arithmetic on it would overflow long
-/// before anything useful came of it).
-fn check_delay(delay: Option<usize>) -> Result<(), CliError> {
-    match delay {
-        Some(d) if d > MAX_FLAG_DELAY => Err(CliError::Flag(format!(
-            "--delay {d}: must be a whole number of samples from 0 to {MAX_FLAG_DELAY}"
-        ))),
-        _ => Ok(()),
-    }
 }
 
 /// The exit status of a verdict, unless `--exit-zero`.
@@ -283,20 +280,52 @@ fn verdict_code(analysis: &Analysis, flags: args::VerdictFlags) -> u8 {
 
 /// `workcell new FILE`: the template, written atomically, never over an existing file.
 fn new_scenario(file: &Path) -> Result<String, CliError> {
-    if file.exists() {
-        return Err(CliError::Flag(format!(
-            "{}: already exists; choose another name or edit it with `workcell {}`",
-            file.display(),
-            file.display()
-        )));
+    let shown = crate::error::show_path(file);
+    let exists = || {
+        CliError::Flag(format!(
+            "{shown}: already exists; choose another name or edit it with `workcell {shown}`"
+        ))
+    };
+    if std::fs::symlink_metadata(file).is_ok() {
+        return Err(exists());
     }
-    crate::edit::write_atomically(file, crate::edit::template::TEMPLATE_TOML)
-        .map_err(|e| CliError::Flag(e.to_string()))?;
+    match crate::edit::save::write_new(file, crate::edit::template::TEMPLATE_TOML) {
+        Ok(()) => {}
+        Err(crate::edit::SaveError::Exists { .. }) => return Err(exists()),
+        Err(e) => {
+            return Err(CliError::Flag(format!(
+                "{shown}: could not write the new scenario: {}; nothing was written",
+                e.reason()
+            )));
+        }
+    }
     Ok(format!(
-        "wrote {} (a new scenario from the template); open it with `workcell {}`\n",
-        file.display(),
-        file.display()
+        "wrote {shown} (a new scenario from the template); open it with `workcell {shown}`\n"
     ))
+}
+
+/// `workcell WORD` where WORD is no file and looks like a mistyped command, not a path: say so,
+/// and list the commands, instead of "cannot read file".
+fn not_a_command(file: &Path) -> Result<(), CliError> {
+    let text = file.to_string_lossy();
+    let word = !text.is_empty()
+        && text
+            .chars()
+            .all(|c| c.is_alphanumeric() || c == '-' || c == '_');
+    if !word || std::fs::symlink_metadata(file).is_ok() {
+        return Ok(());
+    }
+    let command = <Cli as clap::CommandFactory>::command();
+    let names: Vec<&str> = command
+        .get_subcommands()
+        .map(clap::Command::get_name)
+        .filter(|n| *n != "help")
+        .collect();
+    Err(CliError::Flag(format!(
+        "'{}': no such command or file; the commands are {} (see `workcell --help`), or give a scenario file",
+        crate::error::escape_text(&text),
+        names.join(", ")
+    )))
 }
 
 /// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.

@@ -6,6 +6,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use crate::limits::MAX_FILE_BYTES;
+
 /// A position in a text file, 1-based.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Location {
@@ -28,21 +30,26 @@ impl Location {
 }
 
 /// Something wrong with an input file.
+///
+/// Every message is one line: paths with control or invisible characters are quoted with those
+/// characters escaped ([`show_path`]), and so is every other piece of text taken from a file
+/// ([`escape_text`]), so no input can break a message over lines or reach the terminal as an
+/// escape sequence.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[non_exhaustive]
 pub enum InputError {
     /// The file could not be read.
-    #[error("{}: cannot read file: {reason}", file.display())]
+    #[error("{}: cannot read file: {}", show_path(file), escape_text(reason))]
     Unreadable { file: PathBuf, reason: String },
     /// TOML syntax or a value of the wrong type.
-    #[error("{}{}: {message}", file.display(), At(*location))]
+    #[error("{}{}: {}", show_path(file), At(*location), escape_text(message))]
     Syntax {
         file: PathBuf,
         location: Option<Location>,
         message: String,
     },
     /// A well-formed value that makes no sense (a negative radius, an unknown model).
-    #[error("{}{}: '{key}' = {value}: {message}", file.display(), At(*location))]
+    #[error("{}{}: '{}' = {}: {}", show_path(file), At(*location), escape_text(key), escape_text(value), escape_text(message))]
     Invalid {
         file: PathBuf,
         location: Option<Location>,
@@ -50,6 +57,68 @@ pub enum InputError {
         value: String,
         message: String,
     },
+}
+
+/// Whether `c` would not show as itself in a terminal line: a control character (C0, DEL, C1,
+/// so every escape sequence), any space but the plain one (a tab, a no-break space, a line or
+/// paragraph separator), or an invisible format character
+/// (a byte-order mark, a zero-width space, a bidirectional override). Decided by the standard
+/// library's own tables (`str::escape_debug` for what prints, `char::is_whitespace` for spaces
+/// other than the plain one, such as a no-break space).
+#[must_use]
+pub fn is_hidden_char(c: char) -> bool {
+    match c {
+        ' ' | '\'' | '"' | '\\' => false,
+        _ => {
+            // `str::escape_debug` escapes what does not print, but leaves combining marks
+            // after a base character alone (a name in NFD is not hidden text).
+            let mut pair = String::with_capacity(8);
+            pair.push('a');
+            pair.push(c);
+            c.is_control() || c.is_whitespace() || pair.escape_debug().nth(2).is_some()
+        }
+    }
+}
+
+/// `text` with every hidden character ([`is_hidden_char`]) written as a visible escape
+/// (`\n`, `\u{1b}`, `\u{feff}`); other text unchanged.
+#[must_use]
+pub fn escape_text(text: &str) -> String {
+    if !text.chars().any(is_hidden_char) {
+        return text.to_string();
+    }
+    let mut out = String::with_capacity(text.len() + 8);
+    for c in text.chars() {
+        if is_hidden_char(c) {
+            match c {
+                '\n' => out.push_str("\\n"),
+                '\r' => out.push_str("\\r"),
+                '\t' => out.push_str("\\t"),
+                _ => out.push_str(&format!("\\u{{{:x}}}", u32::from(c))),
+            }
+        } else {
+            out.push(c);
+        }
+    }
+    out
+}
+
+/// `text` in single quotes, hidden characters escaped: how messages quote a value.
+#[must_use]
+pub fn quoted(text: &str) -> String {
+    format!("'{}'", escape_text(text))
+}
+
+/// A path for messages: as it is when it shows as itself, else in double quotes with its hidden
+/// characters escaped (a path with a newline stays on one line).
+#[must_use]
+pub fn show_path(path: &Path) -> String {
+    let text = path.to_string_lossy();
+    if text.chars().any(is_hidden_char) || text.contains('\u{fffd}') {
+        format!("\"{}\"", escape_text(&text))
+    } else {
+        text.into_owned()
+    }
 }
 
 /// Formats an optional location as `:line:column`.
@@ -100,6 +169,7 @@ impl InputError {
 fn plain_type_names(message: &str) -> String {
     let mut out = message
         .replace("expected i64", "expected an integer")
+        .replace("expected i128", "expected an integer")
         .replace("expected f64", "expected a number")
         .replace("expected a sequence", "expected an array");
     // `expected struct RawMotion` and the like: a table was wanted.
@@ -116,10 +186,93 @@ fn plain_type_names(message: &str) -> String {
 
 /// The display path of the key, value or table header whose span is exactly `span`, if any.
 fn key_path_of_span(source: &str, span: std::ops::Range<usize>) -> Option<String> {
-    let doc = toml_edit::Document::parse(source).ok()?;
-    let mut path = Vec::new();
-    let found = span_in_table(doc.as_table(), None, &span, &mut path);
-    (found && !path.is_empty()).then(|| key_path_display(&path))
+    let doc = lenient_document(source)?;
+    // A number too large for `toml_edit` was replaced by a `0` where it starts.
+    for span in [span.clone(), span.start..span.start + 1] {
+        let mut path = Vec::new();
+        if span_in_table(doc.as_table(), None, &span, &mut path) && !path.is_empty() {
+            return Some(key_path_display(&path));
+        }
+    }
+    None
+}
+
+/// The document, for locating keys: when `toml_edit` refuses it only for a number it cannot
+/// hold (a whole number beyond 64 bits, which `toml` reads, or a float that overflows), such
+/// numbers are replaced by a `0` padded with spaces to the same length, so every other span
+/// stays where it was.
+fn lenient_document(source: &str) -> Option<toml_edit::Document<String>> {
+    if let Ok(doc) = toml_edit::Document::parse(source.to_owned()) {
+        return Some(doc);
+    }
+    toml_edit::Document::parse(neutralise_big_numbers(source)).ok()
+}
+
+fn neutralise_big_numbers(source: &str) -> String {
+    let bytes = source.as_bytes();
+    let mut out = bytes.to_vec();
+    let joined = |b: u8| b.is_ascii_alphanumeric() || matches!(b, b'_' | b'.' | b':');
+    let mut i = 0;
+    while i < bytes.len() {
+        let at_start = i == 0 || !(joined(bytes[i - 1]) || matches!(bytes[i - 1], b'-' | b'+'));
+        let sign = usize::from(matches!(bytes[i], b'+' | b'-'));
+        if !(at_start && bytes.get(i + sign).is_some_and(u8::is_ascii_digit)) {
+            i += 1;
+            continue;
+        }
+        // The number-like token: digits, '_', '.', and an exponent with its sign.
+        let mut end = i + sign;
+        while end < bytes.len() {
+            let b = bytes[end];
+            let exponent_sign =
+                matches!(b, b'+' | b'-') && matches!(bytes.get(end - 1), Some(b'e' | b'E'));
+            if b.is_ascii_digit() || matches!(b, b'_' | b'.' | b'e' | b'E') || exponent_sign {
+                end += 1;
+            } else {
+                break;
+            }
+        }
+        let alone =
+            end >= bytes.len() || !(joined(bytes[end]) || matches!(bytes[end], b'-' | b'+'));
+        let token: String = source
+            .get(i..end)
+            .unwrap_or("")
+            .chars()
+            .filter(|c| *c != '_')
+            .collect();
+        let is_float = token.contains(['.', 'e', 'E']);
+        let too_big = if is_float {
+            token.parse::<f64>().is_ok_and(f64::is_infinite)
+        } else {
+            token.parse::<i64>().is_err()
+        };
+        if alone && too_big {
+            out[i] = b'0';
+            for b in out.iter_mut().take(end).skip(i + 1) {
+                *b = b' ';
+            }
+        }
+        i = end.max(i + 1);
+    }
+    String::from_utf8(out).unwrap_or_else(|_| source.to_string())
+}
+
+/// A number for messages: as written for everyday sizes, in exponent form for huge or tiny
+/// ones (`1e308`, not 309 digits).
+#[must_use]
+pub fn fmt_number(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e16).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
+/// A list of numbers for messages: `[1, 2.5, 1e308]`.
+#[must_use]
+pub fn fmt_numbers(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|&x| fmt_number(x)).collect();
+    format!("[{}]", items.join(", "))
 }
 
 fn span_in_table<'a>(
@@ -184,15 +337,138 @@ fn span_in_value<'a>(
     }
 }
 
+/// What is wrong with `file` as something to read, if anything: missing, a broken symbolic
+/// link, a directory, a FIFO, a device or a socket (only regular files are read, after
+/// following symbolic links), or larger than [`MAX_FILE_BYTES`]. Never opens the file, so a
+/// FIFO cannot block.
+#[must_use]
+pub fn file_problem(file: &Path) -> Option<String> {
+    match std::fs::metadata(file) {
+        Ok(meta) => kind_problem(&meta).or_else(|| size_problem(meta.len())),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => {
+            if std::fs::symlink_metadata(file).is_ok() {
+                Some("is a symbolic link to a file that does not exist".into())
+            } else {
+                Some("does not exist".into())
+            }
+        }
+        Err(e) => Some(e.to_string()),
+    }
+}
+
+/// Why a file of this type is not read, or None for a regular file.
+fn kind_problem(meta: &std::fs::Metadata) -> Option<String> {
+    let kind = meta.file_type();
+    if kind.is_file() {
+        return None;
+    }
+    if kind.is_dir() {
+        return Some("is a directory, not a file".into());
+    }
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        let what = if kind.is_fifo() {
+            "a FIFO (named pipe)"
+        } else if kind.is_char_device() {
+            "a character device"
+        } else if kind.is_block_device() {
+            "a block device"
+        } else if kind.is_socket() {
+            "a socket"
+        } else {
+            "not a regular file"
+        };
+        if what != "not a regular file" {
+            return Some(format!("is {what}, not a regular file"));
+        }
+    }
+    Some("is not a regular file".into())
+}
+
+fn size_problem(len: u64) -> Option<String> {
+    (len > MAX_FILE_BYTES).then(|| {
+        format!(
+            "is {len} bytes; files larger than {} MiB are not read",
+            MAX_FILE_BYTES / (1024 * 1024)
+        )
+    })
+}
+
 /// Reads a whole text file, mapping failure to [`InputError::Unreadable`].
 ///
+/// Only a regular file is read (after following symbolic links), and at most
+/// [`MAX_FILE_BYTES`] of it: a FIFO, a directory or a device is refused before it is opened,
+/// the file is opened without blocking and checked again once open (in case it was swapped), and
+/// reading stops past the limit.
+///
 /// # Errors
-/// When the file is missing, unreadable or not UTF-8.
+/// When the file is missing, not a regular file, too large, unreadable or not UTF-8.
 pub fn read_text(file: &Path) -> Result<String, InputError> {
-    std::fs::read_to_string(file).map_err(|e| InputError::Unreadable {
+    let fail = |reason: String| InputError::Unreadable {
         file: file.to_path_buf(),
-        reason: e.to_string(),
+        reason,
+    };
+    match std::fs::metadata(file) {
+        Ok(meta) => {
+            if let Some(problem) = kind_problem(&meta).or_else(|| size_problem(meta.len())) {
+                return Err(fail(problem));
+            }
+        }
+        Err(e) => {
+            let dangling =
+                e.kind() == std::io::ErrorKind::NotFound && std::fs::symlink_metadata(file).is_ok();
+            return Err(fail(if dangling {
+                "is a symbolic link to a file that does not exist".into()
+            } else {
+                e.to_string()
+            }));
+        }
+    }
+    let bytes = read_limited(file).map_err(|e| fail(e.to_string()))?;
+    let bytes = match bytes {
+        Ok(bytes) => bytes,
+        Err(problem) => return Err(fail(problem)),
+    };
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(bytes.get(..at).unwrap_or_default());
+        let l = Location::of_offset(&before, before.len());
+        fail(format!(
+            "not UTF-8 text: byte 0x{:02x} at line {}, column {} is not valid UTF-8",
+            bytes.get(at).copied().unwrap_or(0),
+            l.line,
+            l.column
+        ))
     })
+}
+
+/// Opens without blocking (a FIFO swapped in after the check cannot hang), re-checks the type
+/// of what was opened, and reads at most [`MAX_FILE_BYTES`].
+fn read_limited(file: &Path) -> std::io::Result<Result<Vec<u8>, String>> {
+    use std::io::Read as _;
+    let mut options = std::fs::OpenOptions::new();
+    options.read(true);
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::OpenOptionsExt as _;
+        options.custom_flags(libc::O_NONBLOCK);
+    }
+    let f = options.open(file)?;
+    let meta = f.metadata()?;
+    if let Some(problem) = kind_problem(&meta).or_else(|| size_problem(meta.len())) {
+        return Ok(Err(problem));
+    }
+    let mut bytes = Vec::with_capacity(usize::try_from(meta.len()).unwrap_or(0));
+    f.take(MAX_FILE_BYTES + 1).read_to_end(&mut bytes)?;
+    if u64::try_from(bytes.len()).unwrap_or(u64::MAX) > MAX_FILE_BYTES {
+        return Ok(Err(format!(
+            "grew past {} MiB while it was read; files larger than that are not read",
+            MAX_FILE_BYTES / (1024 * 1024)
+        )));
+    }
+    Ok(Ok(bytes))
 }
 
 /// One step of a key path inside a TOML document.
@@ -225,7 +501,7 @@ pub fn key_path_display(path: &[KeySeg<'_>]) -> String {
 /// The line and column where the value at `path` starts in `source`, if it can be found.
 #[must_use]
 pub fn locate(source: &str, path: &[KeySeg<'_>]) -> Option<Location> {
-    let doc = toml_edit::Document::parse(source).ok()?;
+    let doc = lenient_document(source)?;
     let mut item = doc.as_item();
     let mut span = None;
     for seg in path {
@@ -259,5 +535,58 @@ pub fn invalid(
         key: key_path_display(path),
         value: value.to_string(),
         message: message.into(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn hidden_characters_are_escaped_and_the_rest_is_kept() {
+        for c in [
+            '\u{1b}', '\n', '\u{7f}', '\u{9b}', '\u{feff}', '\u{200b}', '\u{202e}', '\u{a0}',
+        ] {
+            assert!(is_hidden_char(c), "{c:?}");
+        }
+        for c in ['a', ' ', 'é', 'θ', '→', '🤖', '\'', '"', '\\', '\u{301}'] {
+            assert!(!is_hidden_char(c), "{c:?}");
+        }
+        assert_eq!(escape_text("a\u{1b}[2Jb\n"), "a\\u{1b}[2Jb\\n");
+        assert_eq!(escape_text("Re\u{301}ne"), "Re\u{301}ne");
+        assert_eq!(quoted("x\ty"), "'x\\ty'");
+    }
+
+    #[test]
+    fn paths_are_quoted_only_when_they_hold_hidden_characters() {
+        assert_eq!(show_path(Path::new("tests/a b.toml")), "tests/a b.toml");
+        assert_eq!(show_path(Path::new("a\nb.toml")), "\"a\\nb.toml\"");
+    }
+
+    #[test]
+    fn numbers_beyond_64_bits_are_neutralised_for_locating_keys() {
+        let source = "a = 99999999999999999999\nb = [1.0, 1e999]\nc = 1979-05-27\nd = \"12345678901234567890\"\n";
+        let patched = neutralise_big_numbers(source);
+        assert_eq!(patched.len(), source.len());
+        assert!(patched.starts_with("a = 0                   \n"));
+        assert!(patched.contains("b = [1.0, 0    ]"));
+        assert!(patched.contains("c = 1979-05-27"));
+        assert_eq!(
+            locate(source, &[KeySeg::Key("b"), KeySeg::Index(1)]),
+            Some(Location {
+                line: 2,
+                column: 11
+            })
+        );
+    }
+
+    #[test]
+    fn huge_and_tiny_numbers_print_in_exponent_form() {
+        assert_eq!(fmt_number(1e308), "1e308");
+        assert_eq!(fmt_number(-1.797e308), "-1.797e308");
+        assert_eq!(fmt_number(100_000.0), "100000");
+        assert_eq!(fmt_number(-0.5), "-0.5");
+        assert_eq!(fmt_number(1e-9), "1e-9");
+        assert_eq!(fmt_numbers(&[0.0, f64::NEG_INFINITY]), "[0, -inf]");
     }
 }

@@ -24,6 +24,8 @@
 //! - [`simd`]: eight-lane f64 vectors for the hot kernels, one build per instruction set,
 //!   chosen at run time.
 //! - [`error`]: input errors with file, line and key.
+//! - [`format`]: numbers as text.
+//! - [`limits`]: every bound on what files, the edit form and the flags accept.
 //! - [`cli`]: the command-line front end.
 //! - [`tui`]: the terminal simulator (the only module that names ratatui or crossterm).
 
@@ -35,7 +37,9 @@ pub mod collision_map;
 pub mod delays;
 pub mod edit;
 pub mod error;
+pub mod format;
 pub mod geometry;
+pub mod limits;
 pub mod model;
 pub mod motion;
 pub mod programme;

@@ -6,6 +6,8 @@
 //! [`format_number`] and intervals by [`format_intervals`], with one range syntax, `a..=b`
 //! (both ends included), everywhere.
 
+pub use crate::format::format_number;
+
 use crate::certify::Certification;
 use crate::collision::{PairDistance, VolumeId};
 use crate::scenario::{RangeWarning, Scenario};
@@ -15,18 +17,6 @@ use crate::search::priority::{BlockCause, Blocked, OrderResult, ScheduleNote};
 
 /// The one range syntax: both ends included.
 pub const RANGE: &str = "..=";
-
-/// Formats a number compactly: at most 9 decimals, trailing zeros trimmed, never `-0`.
-#[must_use]
-pub fn format_number(x: f64) -> String {
-    let s = format!("{x:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
-    } else {
-        s.to_string()
-    }
-}
 
 /// Closed intervals as text, `2, 5..=9` style.
 #[must_use]

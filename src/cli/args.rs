@@ -5,8 +5,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::cli::CliError;
+use crate::error::fmt_number;
+use crate::limits::{COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
 use crate::projection::ViewPreset;
 use crate::scenario::Scenario;
+use crate::scenario::validate::same_name;
 use crate::tui::MarkerKind;
 
 /// Parses `120x40`.
@@ -261,18 +264,20 @@ impl Overrides {
             scenario.delayed_robot = crate::scenario::DelayedRobot::Fixed(robot);
         }
         if let Some(m) = self.margin_mm {
-            if !m.is_finite() || m < 0.0 {
+            if !MARGIN_MM.contains(m) {
                 return Err(CliError::Flag(format!(
-                    "--margin-mm '{m}': must be a finite number >= 0"
+                    "--margin-mm '{}': must be {}",
+                    fmt_number(m),
+                    MARGIN_MM.describe()
                 )));
             }
             scenario.margin_mm = m;
         }
         if let Some(d) = self.max_delay {
-            if d > crate::cli::MAX_FLAG_DELAY {
+            if d > MAX_DELAY.max_usize() {
                 return Err(CliError::Flag(format!(
-                    "--max-delay {d}: must be a whole number of samples from 0 to {}",
-                    crate::cli::MAX_FLAG_DELAY
+                    "--max-delay '{d}': must be a whole number of samples from {} to {}",
+                    MAX_DELAY.min, MAX_DELAY.max
                 )));
             }
             scenario.max_delay = d;
@@ -281,11 +286,85 @@ impl Overrides {
     }
 }
 
-/// A robot by 1-based number or by name.
+/// A robot by 1-based number or by name (compared as the scenario compares names: NFC
+/// normalised and case-folded, see [`crate::scenario::validate::name_key`]).
 #[must_use]
 pub fn resolve_robot(scenario: &Scenario, text: &str) -> Option<usize> {
     if let Ok(n) = text.trim().parse::<usize>() {
         return (1..=scenario.robots.len()).contains(&n).then(|| n - 1);
     }
-    scenario.robots.iter().position(|r| r.name == text)
+    scenario
+        .robots
+        .iter()
+        .position(|r| r.name == text)
+        .or_else(|| {
+            scenario
+                .robots
+                .iter()
+                .position(|r| same_name(&r.name, text))
+        })
+}
+
+/// Checks a command's number flags against [`crate::limits`], so that no flag takes a command
+/// where no file can: a delay beyond `max_delay`'s limit, a sample past the longest horizon, a
+/// base distance wider than the cell, a margin beyond the margin's limit.
+///
+/// # Errors
+/// The first flag out of range, in one line.
+pub fn check_flag_limits(command: &Command) -> Result<(), CliError> {
+    let delay = |d: Option<usize>| match d {
+        Some(d) if d > MAX_DELAY.max_usize() => Err(CliError::Flag(format!(
+            "--delay '{d}': must be a whole number of samples from {} to {}",
+            MAX_DELAY.min, MAX_DELAY.max
+        ))),
+        _ => Ok(()),
+    };
+    match command {
+        Command::Render {
+            sample, delay: d, ..
+        } => {
+            delay(*d)?;
+            let horizon = SAMPLES.max_usize() + MAX_DELAY.max_usize();
+            if *sample > horizon {
+                return Err(CliError::Flag(format!(
+                    "--sample '{sample}': must be a global sample from 0 to {horizon}"
+                )));
+            }
+            Ok(())
+        }
+        Command::Distances { delay: d, .. } => delay(Some(*d)),
+        Command::Programme { delay: d, .. } => delay(*d),
+        Command::Sweep {
+            from,
+            to,
+            margin_from,
+            margin_to,
+            ..
+        } => {
+            // Two bases at opposite edges of the cell are at most this far apart.
+            let widest = 2.0 * COORDINATE_MM.max;
+            for (flag, v) in [("--from", *from), ("--to", *to)] {
+                if v.is_finite() && v.abs() > widest {
+                    return Err(CliError::Flag(format!(
+                        "{flag} '{}': base distances are at most {widest} mm",
+                        fmt_number(v)
+                    )));
+                }
+            }
+            for (flag, v) in [("--margin-from", *margin_from), ("--margin-to", *margin_to)] {
+                if let Some(v) = v
+                    && v.is_finite()
+                    && v > MARGIN_MM.max
+                {
+                    return Err(CliError::Flag(format!(
+                        "{flag} '{}': must be {}",
+                        fmt_number(v),
+                        MARGIN_MM.describe()
+                    )));
+                }
+            }
+            Ok(())
+        }
+        _ => Ok(()),
+    }
 }

@@ -10,7 +10,6 @@ use crate::tui::app::{App, MainView, Mode, PlayState, Question, Typing};
 use crate::tui::keymap::{BINDINGS, EDIT_BINDINGS};
 use crate::tui::{form, map_view, panes, sweep_view, timeline, view3d};
 
-
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
 
