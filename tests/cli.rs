@@ -725,7 +725,7 @@ fn a_delay_near_the_top_of_the_integers_is_refused_not_wrapped() {
     for cmd in ["distances", "render", "programme"] {
         let line = fails_with_2(&[cmd, &file, "--delay", "18446744073709551615"]);
         assert!(
-            line.contains("--delay 18446744073709551615"),
+            line.contains("--delay '18446744073709551615'"),
             "{cmd}: {line}"
         );
     }
