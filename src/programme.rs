@@ -37,7 +37,7 @@ pub fn schedule(scenario: &Scenario, delays: &[usize]) -> Vec<ScheduledRobot> {
                 name: robot.name.clone(),
                 delay,
                 from: delay,
-                to: delay + robot.motion.duration(),
+                to: delay.saturating_add(robot.motion.duration()),
                 motion: robot.motion.clone(),
             }
         })

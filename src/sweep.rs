@@ -28,6 +28,15 @@ pub enum SweepError {
     /// The two bases coincide, so there is no line between them.
     #[error("the two bases are at the same point, so there is no line to move them along")]
     SameBase,
+    /// Moving the bases that far apart would put one outside the cell's coordinates.
+    #[error(
+        "at {distance_mm} mm apart a base would leave the cell (coordinates within ±{} mm)",
+        crate::limits::COORDINATE_MM.max
+    )]
+    OutsideCell {
+        /// The base distance asked for, mm.
+        distance_mm: f64,
+    },
     /// from/to/step make no range.
     #[error("from {from} to {to} in steps of {step}: {problem}")]
     BadRange {
@@ -58,7 +67,13 @@ pub enum RangeProblem {
     /// Too many points.
     #[error("more than {MAX_POINTS} points")]
     TooMany,
+    /// Beyond the cell: two bases at opposite edges are at most this far apart.
+    #[error("base distances are at most {MAX_BASE_DISTANCE_MM} mm")]
+    TooFar,
 }
+
+/// Two bases at opposite edges of the largest cell are at most this far apart, mm.
+pub const MAX_BASE_DISTANCE_MM: f64 = 2.0 * crate::limits::COORDINATE_MM.max;
 
 /// The most points one range may have.
 pub const MAX_POINTS: usize = 100_000;
@@ -82,6 +97,9 @@ pub fn distances(from: f64, to: f64, step: f64) -> Result<Vec<f64>, SweepError> 
     }
     if from < 0.0 || to < from {
         return Err(bad(RangeProblem::Backwards));
+    }
+    if to > MAX_BASE_DISTANCE_MM {
+        return Err(bad(RangeProblem::TooFar));
     }
     let count = ((to - from) / step + 1e-9).floor();
     if count >= crate::motion::to_f64(MAX_POINTS) {
@@ -110,9 +128,17 @@ pub fn with_base_distance(scenario: &Scenario, distance_mm: f64) -> Result<Scena
         return Err(SweepError::SameBase);
     }
     let half = along / norm * (distance_mm / 2.0);
+    let (first, second) = (mid - half, mid + half);
+    if !first
+        .iter()
+        .chain(second.iter())
+        .all(|&x| crate::limits::COORDINATE_MM.contains(x))
+    {
+        return Err(SweepError::OutsideCell { distance_mm });
+    }
     let mut out = scenario.clone();
-    out.robots[0].base_mm = mid - half;
-    out.robots[1].base_mm = mid + half;
+    out.robots[0].base_mm = first;
+    out.robots[1].base_mm = second;
     Ok(out)
 }
 

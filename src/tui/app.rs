@@ -699,7 +699,11 @@ impl App {
         };
         match change(editor) {
             Ok(()) => {
+                let note = editor.take_history_note();
                 self.sync_from_editor();
+                if let Some(note) = note {
+                    self.message = Some(note);
+                }
                 true
             }
             Err(e) => {
