@@ -1073,7 +1073,13 @@ fn delayed_robot_by_name_ignores_case_and_normalisation() {
     assert_eq!(s.delayed_robot, workcell::scenario::DelayedRobot::Fixed(0));
     // The flag resolves names the same way.
     let out = Command::new(env!("CARGO_BIN_EXE_workcell"))
-        .args(["plan", "--json", "--delayed-robot", "ROBOT 2"])
+        .args([
+            "plan",
+            "--json",
+            "--exit-zero",
+            "--delayed-robot",
+            "ROBOT 2",
+        ])
         .arg(&path)
         .output()
         .unwrap();
@@ -1083,7 +1089,7 @@ fn delayed_robot_by_name_ignores_case_and_normalisation() {
         String::from_utf8_lossy(&out.stderr)
     );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    assert_eq!(v["delayed_robot"], 2, "{v}");
+    assert_eq!(v["delayed_robot"]["index"], 2, "{v}");
 }
 
 #[test]
@@ -1554,7 +1560,7 @@ proptest! {
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(40))]
 
-    /// The same through the binary: `check` exits 0 exactly when the scenario loads, else 2
+    /// The same through the binary: `check --exit-zero` exits 0 exactly when the scenario loads, else 2
     /// with one line; never anything else (no panic, no abort, no hang).
     #[test]
     fn mutated_scenarios_make_check_exit_0_or_2(
@@ -1567,7 +1573,8 @@ proptest! {
         std::fs::create_dir_all(&dir).unwrap();
         let path = dir.join(format!("m-{}-{}.toml", std::process::id(), rand_suffix(&mutated)));
         std::fs::write(&path, &mutated).unwrap();
-        let (code, stderr) = run_within(&["check".as_ref(), path.as_os_str()], 60);
+        let (code, stderr) =
+            run_within(&["check".as_ref(), path.as_os_str(), "--exit-zero".as_ref()], 60);
         let loads = parse_scenario(&path, &mutated).is_ok();
         let _ = std::fs::remove_file(&path);
         prop_assert_eq!(code, Some(if loads { 0 } else { 2 }), "{}", stderr);
