@@ -1,17 +1,20 @@
 //! Robot models: what an arm is made of.
 //!
-//! - [`dh`]: one joint's standard Denavit–Hartenberg parameters and range, and forward kinematics.
+//! - [`dh`]: one joint's standard Denavit–Hartenberg parameters and range.
+//! - [`chain`]: the prepared kinematic chain: frames from joint values, one way for every caller.
 //! - [`solid`]: a link's wireframe solid (the paper's vertex and face tables, Fig. 2.1) and its checks.
 //! - [`robot_model`]: a whole arm: joints, link solids and collision volumes.
 //! - [`robot_file`]: reading a robot model from TOML (raw serde structs, then validated types).
 //! - [`builtin`]: the models embedded in the binary (the PUMA560).
 
 pub mod builtin;
+pub mod chain;
 pub mod dh;
 pub mod robot_file;
 pub mod robot_model;
 pub mod solid;
 
+pub use chain::Chain;
 pub use dh::{DhJoint, JOINTS};
 pub use robot_model::{LinkSolid, LinkVolume, RobotModel};
 pub use solid::{Solid, SolidDefect};

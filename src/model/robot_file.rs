@@ -361,12 +361,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             "a model needs at least one [[volume]] to check collisions".into(),
         ));
     }
-    Ok(RobotModel {
-        name: raw.name,
-        joints,
-        links,
-        volumes,
-    })
+    Ok(RobotModel::new(raw.name, joints, links, volumes))
 }
 
 /// A closed solid whose signed volume is zero to rounding: flat, not inside out.

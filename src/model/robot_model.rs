@@ -3,7 +3,8 @@
 use nalgebra::Isometry3;
 
 use crate::geometry::Volume;
-use crate::model::dh::{DhJoint, JOINTS, forward_kinematics};
+use crate::model::chain::Chain;
+use crate::model::dh::{DhJoint, JOINTS};
 use crate::model::solid::Solid;
 
 /// A wireframe solid rigidly attached to one DH frame.
@@ -39,13 +40,69 @@ pub struct RobotModel {
     pub links: Vec<LinkSolid>,
     /// Volumes for collision checks.
     pub volumes: Vec<LinkVolume>,
+    /// The joints, prepared for forward kinematics.
+    chain: Chain,
 }
 
 impl RobotModel {
+    /// A model of these joints, solids and volumes.
+    #[must_use]
+    pub fn new(
+        name: String,
+        joints: [DhJoint; JOINTS],
+        links: Vec<LinkSolid>,
+        volumes: Vec<LinkVolume>,
+    ) -> Self {
+        let chain = Chain::standard_dh(&joints);
+        Self {
+            name,
+            joints,
+            links,
+            volumes,
+            chain,
+        }
+    }
+
+    /// The prepared kinematic chain (the one forward kinematics of the crate).
+    #[must_use]
+    pub fn chain(&self) -> &Chain {
+        &self.chain
+    }
+
     /// `base_from_frame[i]` for i = 0..=6 at joint angles in degrees.
     #[must_use]
     pub fn frames_deg(&self, q_deg: &[f64; JOINTS]) -> [Isometry3<f64>; JOINTS + 1] {
-        forward_kinematics(&self.joints, &q_deg.map(f64::to_radians))
+        let mut frames = [Isometry3::identity(); JOINTS + 1];
+        self.chain.frames_into(&q_deg.map(f64::to_radians), &mut frames);
+        frames
+    }
+
+    /// The highest frame any collision volume is attached to: the frames past it are never
+    /// needed for collision checks.
+    #[must_use]
+    pub fn last_volume_frame(&self) -> usize {
+        self.volumes.iter().map(|v| v.frame).max().unwrap_or(0)
+    }
+
+    /// Writes the collision volumes at `q_deg` (placed by `world_from_base`) into `out`, one
+    /// slot per model volume, with the frames computed into `frames` (reused by the caller; at
+    /// least [`Self::last_volume_frame`] + 1 long).
+    pub fn write_world_volumes(
+        &self,
+        world_from_base: &Isometry3<f64>,
+        q_deg: &[f64; JOINTS],
+        frames: &mut [Isometry3<f64>],
+        out: &mut [Volume],
+    ) {
+        self.chain.frames_into(&q_deg.map(f64::to_radians), frames);
+        for (slot, v) in out.iter_mut().zip(&self.volumes) {
+            let world_from_frame = world_from_base
+                * frames
+                    .get(v.frame)
+                    .copied()
+                    .unwrap_or_else(Isometry3::identity);
+            *slot = v.shape.transformed(&world_from_frame);
+        }
     }
 
     /// Collision volumes in the world at joint angles `q_deg` with the base at `world_from_base`.
@@ -55,17 +112,9 @@ impl RobotModel {
         world_from_base: &Isometry3<f64>,
         q_deg: &[f64; JOINTS],
     ) -> Vec<Volume> {
-        let frames = self.frames_deg(q_deg);
-        self.volumes
-            .iter()
-            .map(|v| {
-                let world_from_frame = world_from_base
-                    * frames
-                        .get(v.frame)
-                        .copied()
-                        .unwrap_or_else(Isometry3::identity);
-                v.shape.transformed(&world_from_frame)
-            })
-            .collect()
+        let mut frames = [Isometry3::identity(); JOINTS + 1];
+        let mut out: Vec<Volume> = self.volumes.iter().map(|v| v.shape).collect();
+        self.write_world_volumes(world_from_base, q_deg, &mut frames, &mut out);
+        out
     }
 }
