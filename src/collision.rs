@@ -2,8 +2,12 @@
 //!
 //! - [`track`]: every robot's collision volumes in the world at every one of its samples,
 //!   computed once; delays only change which sample is read. Also the scalar reference checks.
-//! - `soa`: the same volumes as structure-of-arrays, with per-sample reciprocals, for SIMD.
-//! - `kernel`: the SIMD cell kernel (squared distances, exact decisions with an f64 re-check).
+//! - `soa`: the same volumes as structure-of-arrays in blocks of eight samples, with per-sample
+//!   reciprocals: the one layout the SIMD kernels read.
+//! - `rules`: each volume pair's threshold and band, and the SIMD kernels that decide, bound and
+//!   measure eight cells at a time with them (exact decisions with an f64 re-check), on every
+//!   instruction set.
+//! - `dense`: every cell's clearance over blocks of rows, fused and software-pipelined.
 //! - `bounds`: hierarchical bounds over blocks of samples (representative core, deviation).
 //! - `path`: one robot pair along one delay's global samples: first collision, minimum.
 //! - [`PairDistance`]: one volume pair's distance, threshold, clearance and closest points.
@@ -13,8 +17,8 @@
 
 pub(crate) mod bounds;
 pub(crate) mod dense;
-pub(crate) mod kernel;
 pub(crate) mod path;
+pub(crate) mod rules;
 pub(crate) mod soa;
 pub mod track;
 

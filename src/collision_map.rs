@@ -45,11 +45,13 @@ use std::sync::Arc;
 
 use crate::collision::dense::{DenseRows, Robots};
 use crate::collision::path::PairPath;
+use crate::collision::rules::{Fetch, Rules};
+use crate::collision::soa::{LEAF, VolumeTrack};
 use crate::collision::track::TrackData;
 use crate::collision::{PairDistance, Tracks};
 use crate::collision_map::build::{Kind, MapCore};
 use crate::collision_map::cells::TileIndex;
-use crate::simd::{self, Isa};
+use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 pub use build::MapStats;
 
@@ -315,7 +317,7 @@ impl CollisionMap {
         out: &mut Vec<f64>,
     ) {
         if self.dense_grid(isa, rows, cols, out).is_none() {
-            self.gathered_grid(rows, cols, out);
+            self.gathered_grid(isa, rows, cols, out);
         }
     }
 
@@ -360,9 +362,9 @@ impl CollisionMap {
         done.then_some(())
     }
 
-    /// The gathering kernel's grid: any rows and columns.
-    fn gathered_grid(&self, rows: &[usize], cols: &[usize], out: &mut Vec<f64>) {
-        use crate::collision::kernel::{Fetch, LANES};
+    /// The gathering kernel's grid: any rows and columns, eight cells to a kernel call
+    /// (runs and broadcasts where the columns allow).
+    fn gathered_grid(&self, isa: Isa, rows: &[usize], cols: &[usize], out: &mut Vec<f64>) {
         out.clear();
         let data = &self.data;
         let (lo, hi) = (self.core.lo, self.core.hi);
@@ -370,31 +372,25 @@ impl CollisionMap {
         let (Some(s_lo), Some(s_hi)) = (data.soa.get(lo), data.soa.get(hi)) else {
             return;
         };
-        let last = (self.rows() - 1, self.cols() - 1);
-        out.reserve(rows.len() * cols.len());
-        for &i in rows {
-            let i = i.min(last.0);
-            for group in cols.chunks(LANES) {
-                let idx: [usize; LANES] = std::array::from_fn(|l| {
-                    group.get(l).or(group.last()).map_or(0, |&j| j.min(last.1))
-                });
-                let (lo_fetch, hi_fetch) = if self.transposed {
-                    (Fetch::of(idx), Fetch::Splat(i))
-                } else {
-                    (Fetch::Splat(i), Fetch::of(idx))
-                };
-                if !rules.fast {
-                    for &j in &idx[..group.len()] {
-                        out.push(self.clearance(i, j));
-                    }
-                    continue;
-                }
-                let c = rules
-                    .clearance_at(&s_lo.volumes, lo_fetch, &s_hi.volumes, hi_fetch)
-                    .to_array();
-                out.extend_from_slice(&c[..group.len()]);
+        if !rules.fast {
+            for &i in rows {
+                out.extend(cols.iter().map(|&j| self.clearance(i, j)));
             }
+            return;
         }
+        simd::dispatch_on(
+            isa,
+            Gathered {
+                rules: &rules,
+                lo: &s_lo.volumes,
+                hi: &s_hi.volumes,
+                transposed: self.transposed,
+                last: (self.rows() - 1, self.cols() - 1),
+                rows,
+                cols,
+                out,
+            },
+        );
     }
 
     /// Cheap bounds on cell `(i, j)`'s clearance: those of the block that decided it, O(1).
@@ -429,7 +425,7 @@ impl CollisionMap {
         };
         let decided = &self.core.decided;
         let tiles = self.tiles();
-        let leaf = crate::collision::soa::LEAF;
+        let leaf = LEAF;
         for ti in ri.start / leaf..ri.end.div_ceil(leaf) {
             for tj in rj.start / leaf..rj.end.div_ceil(leaf) {
                 let Some(d) = tiles.at(decided, ti * leaf, tj * leaf) else {
@@ -452,5 +448,58 @@ impl CollisionMap {
             }
         }
         false
+    }
+}
+
+/// The clearance of every cell `(rows[r], cols[c])`, row-major, through [`Rules::clearance`].
+struct Gathered<'a> {
+    rules: &'a Rules,
+    lo: &'a [VolumeTrack],
+    hi: &'a [VolumeTrack],
+    /// Whether the public rows are `hi`'s samples.
+    transposed: bool,
+    /// The last public row and column.
+    last: (usize, usize),
+    rows: &'a [usize],
+    cols: &'a [usize],
+    out: &'a mut Vec<f64>,
+}
+
+impl Op for Gathered<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) {
+        let Self {
+            rules,
+            lo,
+            hi,
+            transposed,
+            last,
+            rows,
+            cols,
+            out,
+        } = self;
+        out.reserve(rows.len() * cols.len());
+        for &i in rows {
+            let i = i.min(last.0);
+            for group in cols.chunks(LANES) {
+                let mut idx = [0; LANES];
+                for (slot, &j) in idx.iter_mut().zip(
+                    group
+                        .iter()
+                        .chain(std::iter::repeat(group.last().unwrap_or(&0))),
+                ) {
+                    *slot = j.min(last.1);
+                }
+                let (lo_fetch, hi_fetch) = if transposed {
+                    (Fetch::of(idx), Fetch::Splat(i))
+                } else {
+                    (Fetch::Splat(i), Fetch::of(idx))
+                };
+                let c = rules.clearance_at(l, lo, lo_fetch, hi, hi_fetch);
+                out.extend_from_slice(c.get(..group.len()).unwrap_or_default());
+            }
+        }
     }
 }

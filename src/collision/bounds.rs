@@ -51,22 +51,23 @@ pub(crate) struct Hierarchy {
 
 /// How far volume `track`'s core at sample `s` lies from its core at sample `m`, squared.
 pub(crate) fn deviation2(track: &VolumeTrack, s: usize, m: usize) -> f64 {
-    let at = |v: &Vec<f64>, i: usize| v.get(i).copied().unwrap_or(f64::NAN);
     match track {
         VolumeTrack::Capsule(c) => {
             let mut start = 0.0;
             let mut end = 0.0;
-            for k in 0..3 {
-                let ds = at(&c.start[k], s) - at(&c.start[k], m);
-                let de = ds + (at(&c.dir[k], s) - at(&c.dir[k], m));
+            for (p, d) in c.start.iter().zip(&c.dir) {
+                let ds = p.at(s) - p.at(m);
+                let de = ds + (d.at(s) - d.at(m));
                 start += ds * ds;
                 end += de * de;
             }
             start.max(end)
         }
-        VolumeTrack::Sphere(sp) => (0..3)
-            .map(|k| {
-                let d = at(&sp.centre[k], s) - at(&sp.centre[k], m);
+        VolumeTrack::Sphere(sp) => sp
+            .centre
+            .iter()
+            .map(|c| {
+                let d = c.at(s) - c.at(m);
                 d * d
             })
             .sum(),

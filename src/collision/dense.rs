@@ -7,8 +7,8 @@
 //! distance's one division ([`crate::geometry::lanes`]). This kernel is built so that those
 //! square roots and divisions are nearly all the cost:
 //!
-//! - *Eight consecutive samples per vector*, read from the tracks' blocks of eight (no bounds
-//!   check, no gather), with the fixed sample's data in registers.
+//! - *Eight consecutive samples per vector*, each an aligned block of the tracks' columns
+//!   ([`crate::collision::soa`]; no gather), with the fixed sample's data in registers.
 //! - *Fused*: for the usual pair (one capsule and one sphere each) all four volume pairs are
 //!   computed in one pass, software-pipelined so that the division and the square roots, which
 //!   share one unit, always have ready work; any other set of volumes goes rule by rule.
@@ -16,23 +16,21 @@
 //!
 //! # Error
 //!
-//! Axes more than `1e-6` rad from parallel take the stationary point, whose error is about
-//! `ε·|r|/sinθ` ([`crate::geometry::lanes`]): rounding-level for axes at ordinary angles (the
-//! paper scenarios agree with the f64 reference to ~5e-13 mm), ~3e-7 mm just above the
-//! threshold at PUMA scale. Closer to parallel `s* = 0` is used, which overestimates the
-//! distance by at most `min(|da|, |db|)·θ`, below 1e-3 mm for axes under 1 m. Either way a
-//! clearance is within [`Rules::band_mm`] of the reference's, the same promise as the map's
-//! other kernels, and what the tests hold it to.
+//! The segment–segment and its one near-parallel rule are [`crate::geometry::lanes`]'s, as
+//! for every other kernel. Axes more than `1e-6` rad from parallel take the stationary point,
+//! whose error is rounding-level at ordinary angles (the paper scenarios agree with the f64
+//! reference to ~5e-13 mm) and about 1.5e-6 mm at worst just above the threshold at PUMA
+//! scale: within [`Rules::band_mm`] of the reference's, the same promise as the map's other
+//! kernels, and what the tests hold it to. Closer to parallel `s* = 0` is used, which
+//! overestimates the distance by at most `min(|da|, |db|)·θ`, below 1e-3 mm for axes under
+//! 1 m.
 
-use crate::collision::kernel::{Rule, Rules};
-use crate::collision::soa::{CapsuleBlock, CapsuleTrack, PointBlock, SphereTrack, VolumeTrack};
+use crate::collision::rules::{Block, Rule, Rules, Splat, point, seg};
+use crate::collision::soa::{CapsuleTrack, SphereTrack, VolumeTrack};
 use crate::geometry::lanes::{
-    Line, SegL, dot3, point_seg2, seg_seg_from_line, seg_seg_line, seg_seg2, sub3,
+    Line, SegL, point_point2, point_seg2, seg_seg_from_line, seg_seg_line, seg_seg2,
 };
 use crate::simd::{LANES, Lanes, Op};
-
-/// Below this `(a·e − b²)/(a·e)` (sin² of the angle between the axes) `s* = 0` is used.
-const PARALLEL_SIN2: f64 = 1e-12;
 
 /// Clearances of a block of cells, row-major: for every `fixed` sample, the cells against the
 /// swept samples `first..first + width`. Returns `false` (with `out` unspecified) when a
@@ -221,15 +219,15 @@ impl<'a> Fused<'a> {
     ) -> bool {
         let (fc, fs) = self.fixed;
         let (sc, ss) = self.swept;
-        let (Some(p), Some(c), Some(caps), Some(spheres)) = (
-            splat_seg(l, fc, fixed),
-            splat_point(l, fs, fixed),
-            sc.blocks.get(blocks.clone()),
-            ss.blocks.get(blocks),
-        ) else {
+        let held = capsule_has(sc, &blocks) && sphere_has(ss, &blocks);
+        if !(held
+            && fc.len2.flat().get(fixed).is_some()
+            && fs.centre[0].flat().get(fixed).is_some())
+        {
             return false;
-        };
-        let k = l.splat(PARALLEL_SIN2);
+        }
+        let p = seg(l, fc, Splat(fixed));
+        let c = point(l, fs, Splat(fixed));
         let [t_cc, t_cs, t_sc, t_ss] = self.thresholds;
         let [t_cc, t_cs, t_sc, t_ss] = [l.splat(t_cc), l.splat(t_cs), l.splat(t_sc), l.splat(t_ss)];
         // Software-pipelined in three stages, so that the square-root unit always has work
@@ -239,26 +237,21 @@ impl<'a> Fused<'a> {
         // neither waits for the long dependent chain between them (measured: 10–20 % faster
         // than one block per step).
         let thresholds = [t_cc, t_cs, t_sc, t_ss];
-        type Stage<'s, L> = (
-            &'s CapsuleBlock,
-            &'s PointBlock,
-            &'s mut [f64; LANES],
-            Line<L>,
-        );
+        type Stage<'s, L> = (usize, &'s mut [f64; LANES], Line<L>);
         let mut divided: Option<Stage<'_, L>> = None;
         let mut squared: Option<(&mut [f64; LANES], [L::V; 4])> = None;
-        for ((qc, qs), o) in caps.iter().zip(spheres).zip(out.iter_mut()) {
+        for (q, o) in blocks.zip(out.iter_mut()) {
             if let Some((done, d)) = squared.take() {
                 *done = finish(l, d, thresholds);
             }
-            let line = seg_seg_line(l, &p, &block_seg(l, qc), k);
-            if let Some((pc, ps, po, pline)) = divided.take() {
-                squared = Some((po, four_d2(l, &p, c, pc, ps, &pline)));
+            let line = seg_seg_line(l, &p, &seg(l, sc, Block(q)));
+            if let Some((pq, po, pline)) = divided.take() {
+                squared = Some((po, four_d2(l, &p, c, sc, ss, pq, &pline)));
             }
-            divided = Some((qc, qs, o, line));
+            divided = Some((q, o, line));
         }
-        if let Some((pc, ps, po, pline)) = divided {
-            let d2 = four_d2(l, &p, c, pc, ps, &pline);
+        if let Some((pq, po, pline)) = divided {
+            let d2 = four_d2(l, &p, c, sc, ss, pq, &pline);
             if let Some((done, d)) = squared.take() {
                 *done = finish(l, d, thresholds);
             }
@@ -271,7 +264,26 @@ impl<'a> Fused<'a> {
     }
 }
 
-/// The four volume pairs' squared distances for one swept block, given its segment–segment
+/// Whether a capsule's columns hold the blocks `range`.
+fn capsule_has(c: &CapsuleTrack, range: &std::ops::Range<usize>) -> bool {
+    c.len2.blocks(range.clone()).is_some()
+}
+
+/// Whether a sphere's columns hold the blocks `range`.
+fn sphere_has(s: &SphereTrack, range: &std::ops::Range<usize>) -> bool {
+    s.centre[0].blocks(range.clone()).is_some()
+}
+
+/// Whether a volume's columns hold the blocks `range` (every column of a track has the same
+/// number of blocks, so one check covers the loads of a whole sweep).
+fn has_blocks(v: &VolumeTrack, range: &std::ops::Range<usize>) -> bool {
+    match v {
+        VolumeTrack::Capsule(c) => capsule_has(c, range),
+        VolumeTrack::Sphere(s) => sphere_has(s, range),
+    }
+}
+
+/// The four volume pairs' squared distances for swept block `q`, given its segment–segment
 /// first half: capsule–capsule, fixed capsule–swept sphere, fixed sphere–swept capsule,
 /// sphere–sphere.
 #[inline(always)]
@@ -279,18 +291,18 @@ fn four_d2<L: Lanes>(
     l: L,
     p: &SegL<L>,
     c: [L::V; 3],
-    qc: &CapsuleBlock,
-    qs: &PointBlock,
+    sc: &CapsuleTrack,
+    ss: &SphereTrack,
+    q: usize,
     line: &Line<L>,
 ) -> [L::V; 4] {
-    let q = block_seg(l, qc);
-    let centre = block_point(l, qs);
-    let g = sub3(l, centre, c);
+    let qc = seg(l, sc, Block(q));
+    let centre = point(l, ss, Block(q));
     [
-        seg_seg_from_line(l, p, &q, line),
+        seg_seg_from_line(l, p, &qc, line),
         point_seg2(l, centre, p),
-        point_seg2(l, c, &q),
-        dot3(l, g, g),
+        point_seg2(l, c, &qc),
+        point_point2(l, c, centre),
     ]
 }
 
@@ -331,40 +343,38 @@ fn sweep<L: Lanes>(
     blocks: std::ops::Range<usize>,
     out: &mut [[f64; LANES]],
 ) -> bool {
+    let fixed_held = match at_fixed {
+        VolumeTrack::Capsule(c) => c.len2.flat().get(fixed).is_some(),
+        VolumeTrack::Sphere(c) => c.centre[0].flat().get(fixed).is_some(),
+    };
+    if !(fixed_held && has_blocks(swept, &blocks)) {
+        return false;
+    }
     let threshold = l.splat(rule.threshold);
+    let f = Splat(fixed);
     match (at_fixed, swept) {
-        (VolumeTrack::Capsule(f), VolumeTrack::Capsule(s)) => {
-            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.blocks.get(blocks)) else {
-                return false;
-            };
-            let k = l.splat(PARALLEL_SIN2);
-            each(l, threshold, qs, out, |q| {
-                seg_seg2(l, &p, &block_seg(l, q), k)
+        (VolumeTrack::Capsule(a), VolumeTrack::Capsule(b)) => {
+            let p = seg(l, a, f);
+            each(l, threshold, blocks, out, |q| {
+                seg_seg2(l, &p, &seg(l, b, Block(q))).0
             });
         }
-        (VolumeTrack::Capsule(f), VolumeTrack::Sphere(s)) => {
-            let (Some(p), Some(qs)) = (splat_seg(l, f, fixed), s.blocks.get(blocks)) else {
-                return false;
-            };
-            each(l, threshold, qs, out, |q| {
-                point_seg2(l, block_point(l, q), &p)
+        (VolumeTrack::Capsule(a), VolumeTrack::Sphere(b)) => {
+            let p = seg(l, a, f);
+            each(l, threshold, blocks, out, |q| {
+                point_seg2(l, point(l, b, Block(q)), &p)
             });
         }
-        (VolumeTrack::Sphere(f), VolumeTrack::Capsule(s)) => {
-            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.blocks.get(blocks)) else {
-                return false;
-            };
-            each(l, threshold, qs, out, |q| {
-                point_seg2(l, c, &block_seg(l, q))
+        (VolumeTrack::Sphere(a), VolumeTrack::Capsule(b)) => {
+            let c = point(l, a, f);
+            each(l, threshold, blocks, out, |q| {
+                point_seg2(l, c, &seg(l, b, Block(q)))
             });
         }
-        (VolumeTrack::Sphere(f), VolumeTrack::Sphere(s)) => {
-            let (Some(c), Some(qs)) = (splat_point(l, f, fixed), s.blocks.get(blocks)) else {
-                return false;
-            };
-            each(l, threshold, qs, out, |q| {
-                let g = sub3(l, block_point(l, q), c);
-                dot3(l, g, g)
+        (VolumeTrack::Sphere(a), VolumeTrack::Sphere(b)) => {
+            let c = point(l, a, f);
+            each(l, threshold, blocks, out, |q| {
+                point_point2(l, c, point(l, b, Block(q)))
             });
         }
     }
@@ -373,62 +383,17 @@ fn sweep<L: Lanes>(
 
 /// `out[q] = min(out[q], sqrt(d2(block q)) − threshold)` for every block.
 #[inline(always)]
-fn each<L: Lanes, T, F: Fn(&T) -> L::V>(
+fn each<L: Lanes, F: Fn(usize) -> L::V>(
     l: L,
     threshold: L::V,
-    blocks: &[T],
+    blocks: std::ops::Range<usize>,
     out: &mut [[f64; LANES]],
     d2: F,
 ) {
-    for (q, o) in blocks.iter().zip(out.iter_mut()) {
+    for (q, o) in blocks.zip(out.iter_mut()) {
         let c = l.sub(l.sqrt(d2(q)), threshold);
         *o = l.to_array(l.min(c, l.load(*o)));
     }
-}
-
-/// One sample of a capsule in every lane.
-#[inline(always)]
-fn splat_seg<L: Lanes>(l: L, c: &CapsuleTrack, s: usize) -> Option<SegL<L>> {
-    let at = |v: &[f64]| v.get(s).map(|&x| l.splat(x));
-    let [sx, sy, sz] = &c.start;
-    let [dx, dy, dz] = &c.dir;
-    Some(SegL {
-        start: [at(sx)?, at(sy)?, at(sz)?],
-        dir: [at(dx)?, at(dy)?, at(dz)?],
-        len2: at(&c.len2)?,
-        inv_len2: at(&c.inv_len2)?,
-    })
-}
-
-/// One sample of a sphere's centre in every lane.
-#[inline(always)]
-fn splat_point<L: Lanes>(l: L, c: &SphereTrack, s: usize) -> Option<[L::V; 3]> {
-    let at = |v: &[f64]| v.get(s).map(|&x| l.splat(x));
-    let [x, y, z] = &c.centre;
-    Some([at(x)?, at(y)?, at(z)?])
-}
-
-#[inline(always)]
-fn block_seg<L: Lanes>(l: L, q: &CapsuleBlock) -> SegL<L> {
-    SegL {
-        start: three(l, &q.start),
-        dir: three(l, &q.dir),
-        len2: l.load(q.len2),
-        inv_len2: l.load(q.inv_len2),
-    }
-}
-
-/// Three coordinates' lanes. (Written out: `array::map` with a closure may stay out of line,
-/// and code out of line is compiled for the baseline instruction set only.)
-#[inline(always)]
-fn three<L: Lanes>(l: L, v: &[[f64; LANES]; 3]) -> [L::V; 3] {
-    let [x, y, z] = v;
-    [l.load(*x), l.load(*y), l.load(*z)]
-}
-
-#[inline(always)]
-fn block_point<L: Lanes>(l: L, q: &PointBlock) -> [L::V; 3] {
-    three(l, &q.centre)
 }
 
 #[cfg(test)]

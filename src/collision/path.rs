@@ -1,16 +1,18 @@
 //! One robot pair's cells along the global samples under fixed start delays, checked fast.
 //!
 //! A start delay turns the pair's motion into a *path* of cells (sample of A, sample of B), one
-//! per global sample `k`. These scans run the SIMD kernel over four consecutive `k` at a time
-//! (contiguous loads where both robots move, broadcasts where one waits or rests), without a
-//! collision map: what one delay check costs.
-
-use wide::f64x4;
+//! per global sample `k`. These scans run the kernels of [`crate::collision::rules`] over eight
+//! consecutive `k` at a time (runs of consecutive samples where a robot moves, broadcasts where
+//! it waits or rests, gathers where it starts or stops within the eight), without a collision
+//! map: what one delay check costs. Each scan is dispatched ([`crate::simd::dispatch_on`]) to
+//! the best instruction set this CPU has, or to the one an `_on` variant names.
 
 use crate::collision::PairDistance;
 use crate::collision::bounds::spread;
-use crate::collision::kernel::{Fetch, Gather, LANES, Side};
+use crate::collision::rules::{Fetch, Gather, Rules, Side};
+use crate::collision::soa::RobotSoa;
 use crate::collision::track::TrackData;
+use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Global samples per chunk when bounding a path's clearance.
 const CHUNK: usize = 16;
@@ -50,35 +52,37 @@ impl PairPath {
         )
     }
 
+    /// The cells of global samples `k0..k0 + LANES` (past the horizon, the horizon's).
     fn lanes(&self, data: &TrackData, k0: usize) -> ([usize; LANES], [usize; LANES]) {
-        let ks: [usize; LANES] = std::array::from_fn(|l| (k0 + l).min(self.horizon));
-        (
-            ks.map(|k| data.local_sample(self.ra, self.da, k)),
-            ks.map(|k| data.local_sample(self.rb, self.db, k)),
-        )
+        let mut ia = [0; LANES];
+        let mut ib = [0; LANES];
+        for (l, (a, b)) in ia.iter_mut().zip(&mut ib).enumerate() {
+            (*a, *b) = self.cell(data, (k0 + l).min(self.horizon));
+        }
+        (ia, ib)
     }
 
     /// The first global sample where the pair collides, decided exactly as the reference does.
     pub fn first_collision(&self, data: &TrackData) -> Option<usize> {
+        self.first_collision_on(Isa::best(), data)
+    }
+
+    /// [`Self::first_collision`] compiled for `isa` (the baseline when this CPU lacks it).
+    pub fn first_collision_on(&self, isa: Isa, data: &TrackData) -> Option<usize> {
         let (Some(sa), Some(sb)) = (data.soa.get(self.ra), data.soa.get(self.rb)) else {
             return None;
         };
         let rules = data.rules(self.ra, self.rb);
-        for k0 in (0..=self.horizon).step_by(LANES) {
-            let (ia, ib) = self.lanes(data, k0);
-            let (mut hits, unsure) =
-                rules.decide_at(&sa.volumes, Fetch::of(ia), &sb.volumes, Fetch::of(ib));
-            for (l, (&i, &j)) in ia.iter().zip(&ib).enumerate() {
-                if unsure & (1 << l) != 0 && data.cell_collides(self.ra, i, self.rb, j) {
-                    hits |= 1 << l;
-                }
-            }
-            if hits != 0 {
-                // Lanes past the horizon repeat its cell, so the lowest set lane is the first.
-                return Some(k0 + hits.trailing_zeros() as usize);
-            }
-        }
-        None
+        simd::dispatch_on(
+            isa,
+            FirstCollision {
+                path: self,
+                data,
+                sa,
+                sb,
+                rules: &rules,
+            },
+        )
     }
 
     /// The smallest clearance along the path: its global sample and pair, measured by the
@@ -88,6 +92,12 @@ impl PairPath {
     /// representative cores and deviation radii (see [`crate::collision::bounds`]); chunks are
     /// measured exactly in order of that bound until the bound exceeds the best found.
     pub fn minimum(&self, data: &TrackData) -> Option<(usize, PairDistance)> {
+        self.minimum_on(Isa::best(), data)
+    }
+
+    /// [`Self::minimum`] with the chunks bounded on `isa` (the baseline when this CPU lacks
+    /// it); the answer is the reference's either way.
+    pub fn minimum_on(&self, isa: Isa, data: &TrackData) -> Option<(usize, PairDistance)> {
         let (Some(sa), Some(sb)) = (data.soa.get(self.ra), data.soa.get(self.rb)) else {
             return None;
         };
@@ -96,54 +106,17 @@ impl PairPath {
             return None;
         }
         let chunks = (self.horizon + 1).div_ceil(CHUNK);
-        let mut lower = vec![f64::NEG_INFINITY; chunks];
-        let (mut rho_a, mut rho_b) = (Vec::new(), Vec::new());
-        for c0 in (0..chunks).step_by(LANES) {
-            let mut rep_a = [0; LANES];
-            let mut rep_b = [0; LANES];
-            let mut ra_lanes = vec![[0.0; LANES]; sa.volumes.len()];
-            let mut rb_lanes = vec![[0.0; LANES]; sb.volumes.len()];
-            for l in 0..LANES {
-                let c = (c0 + l).min(chunks - 1);
-                let k0 = c * CHUNK;
-                let k1 = (k0 + CHUNK - 1).min(self.horizon);
-                let (a0, b0) = self.cell(data, k0);
-                let (a1, b1) = self.cell(data, k1);
-                rep_a[l] = usize::midpoint(a0, a1);
-                rep_b[l] = usize::midpoint(b0, b1);
-                spread(sa, a0, a1 + 1, rep_a[l], &mut rho_a);
-                spread(sb, b0, b1 + 1, rep_b[l], &mut rho_b);
-                for (v, r) in rho_a.iter().enumerate() {
-                    if let Some(x) = ra_lanes.get_mut(v) {
-                        x[l] = *r;
-                    }
-                }
-                for (v, r) in rho_b.iter().enumerate() {
-                    if let Some(x) = rb_lanes.get_mut(v) {
-                        x[l] = *r;
-                    }
-                }
-            }
-            let ra4: Vec<f64x4> = ra_lanes.into_iter().map(f64x4::new).collect();
-            let rb4: Vec<f64x4> = rb_lanes.into_iter().map(f64x4::new).collect();
-            let bounds = rules.bound(
-                Side {
-                    tracks: &sa.volumes,
-                    fetch: Gather(rep_a),
-                },
-                &ra4,
-                Side {
-                    tracks: &sb.volumes,
-                    fetch: Gather(rep_b),
-                },
-                &rb4,
-            );
-            for (l, x) in bounds.lower.to_array().into_iter().enumerate() {
-                if let Some(slot) = lower.get_mut(c0 + l) {
-                    *slot = x;
-                }
-            }
-        }
+        let lower = simd::dispatch_on(
+            isa,
+            ChunkBounds {
+                path: self,
+                data,
+                sa,
+                sb,
+                rules: &rules,
+                chunks,
+            },
+        );
         let mut order: Vec<usize> = (0..chunks).collect();
         order.sort_by(|&x, &y| lower[x].total_cmp(&lower[y]));
         let mut best: Option<(usize, PairDistance)> = None;
@@ -169,5 +142,117 @@ impl PairPath {
             }
         }
         best
+    }
+}
+
+/// [`PairPath::first_collision`]'s scan, eight global samples to a kernel call.
+struct FirstCollision<'a> {
+    path: &'a PairPath,
+    data: &'a TrackData,
+    sa: &'a RobotSoa,
+    sb: &'a RobotSoa,
+    rules: &'a Rules,
+}
+
+impl Op for FirstCollision<'_> {
+    type Output = Option<usize>;
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> Option<usize> {
+        let Self {
+            path,
+            data,
+            sa,
+            sb,
+            rules,
+        } = self;
+        for k0 in (0..=path.horizon).step_by(LANES) {
+            let (ia, ib) = path.lanes(data, k0);
+            let (mut hits, mut unsure) =
+                rules.decide_at(l, &sa.volumes, Fetch::of(ia), &sb.volumes, Fetch::of(ib));
+            while unsure != 0 {
+                let lane = unsure.trailing_zeros() as usize;
+                unsure &= unsure - 1;
+                if let (Some(&i), Some(&j)) = (ia.get(lane), ib.get(lane))
+                    && data.cell_collides(path.ra, i, path.rb, j)
+                {
+                    hits |= 1 << lane;
+                }
+            }
+            if hits != 0 {
+                // Lanes past the horizon repeat its cell, so the lowest set lane is the first.
+                return Some(k0 + hits.trailing_zeros() as usize);
+            }
+        }
+        None
+    }
+}
+
+/// [`PairPath::minimum`]'s lower bound on every chunk's clearance, eight chunks to a call.
+struct ChunkBounds<'a> {
+    path: &'a PairPath,
+    data: &'a TrackData,
+    sa: &'a RobotSoa,
+    sb: &'a RobotSoa,
+    rules: &'a Rules,
+    chunks: usize,
+}
+
+impl Op for ChunkBounds<'_> {
+    type Output = Vec<f64>;
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> Vec<f64> {
+        let Self {
+            path,
+            data,
+            sa,
+            sb,
+            rules,
+            chunks,
+        } = self;
+        let mut lower = vec![f64::NEG_INFINITY; chunks];
+        let (mut rho_a, mut rho_b) = (Vec::new(), Vec::new());
+        let mut ra_lanes = vec![[0.0; LANES]; sa.volumes.len()];
+        let mut rb_lanes = vec![[0.0; LANES]; sb.volumes.len()];
+        for c0 in (0..chunks).step_by(LANES) {
+            let mut rep_a = [0; LANES];
+            let mut rep_b = [0; LANES];
+            for lane in 0..LANES {
+                let c = (c0 + lane).min(chunks - 1);
+                let k0 = c * CHUNK;
+                let k1 = (k0 + CHUNK - 1).min(path.horizon);
+                let (a0, b0) = path.cell(data, k0);
+                let (a1, b1) = path.cell(data, k1);
+                let (ma, mb) = (usize::midpoint(a0, a1), usize::midpoint(b0, b1));
+                rep_a[lane] = ma;
+                rep_b[lane] = mb;
+                spread(sa, a0, a1 + 1, ma, &mut rho_a);
+                spread(sb, b0, b1 + 1, mb, &mut rho_b);
+                for (x, r) in ra_lanes.iter_mut().zip(&rho_a) {
+                    x[lane] = *r;
+                }
+                for (x, r) in rb_lanes.iter_mut().zip(&rho_b) {
+                    x[lane] = *r;
+                }
+            }
+            let bounds = rules.bound(
+                l,
+                Side {
+                    tracks: &sa.volumes,
+                    fetch: Gather(rep_a),
+                },
+                &ra_lanes,
+                Side {
+                    tracks: &sb.volumes,
+                    fetch: Gather(rep_b),
+                },
+                &rb_lanes,
+            );
+            for (slot, &x) in lower.iter_mut().skip(c0).zip(&bounds.lower) {
+                *slot = x;
+            }
+        }
+        lower
     }
 }

@@ -1,18 +1,79 @@
-//! Every robot's collision volumes at every sample as structure-of-arrays, for the SIMD kernels.
+//! Every robot's collision volumes at every sample as structure-of-arrays in blocks of
+//! [`LANES`], the one layout every SIMD kernel reads.
 //!
 //! [`Tracks`](crate::collision::Tracks) keeps the volumes as `Volume` values per sample (what the
 //! scalar reference and the drawing code read). The kernels want the opposite layout: for one
-//! volume, one array per coordinate over all samples, so that four consecutive samples load as
-//! one vector and a fixed sample broadcasts. The derived quantities every cell needs
-//! (`end − start`, its squared length, reciprocal and length) are computed here once per sample
-//! instead of once per cell.
+//! volume, one [`Column`] per quantity over all samples, stored as blocks of [`LANES`]
+//! consecutive samples (padded with NaN to whole blocks). That one layout gives every access a
+//! kernel makes:
+//!
+//! - an aligned block of consecutive samples, one vector load ([`Column::block`]): the leaves
+//!   of the map and the dense clearance rows;
+//! - a run of consecutive samples from any sample, one unaligned load ([`Column::run`]): the
+//!   path scans along a delay's diagonal;
+//! - one sample broadcast to every lane ([`Column::at`]): the fixed sample of a row;
+//! - a gather of any samples: block representatives, path transitions.
+//!
+//! The derived quantities every cell needs (`end − start`, its squared length and reciprocal)
+//! are computed here once per sample instead of once per cell.
 
 use crate::collision::track::RobotVolumes;
 use crate::geometry::Volume;
 use crate::simd::LANES;
 
-/// Samples per leaf block of the map; arrays are padded to a multiple of it.
-pub(crate) const LEAF: usize = 8;
+/// Samples per leaf block of the map (a leaf is `LEAF × LEAF` cells): one vector, so that one
+/// kernel call decides one row of a leaf and a leaf's columns are one aligned block.
+pub(crate) const LEAF: usize = LANES;
+
+/// One quantity of one volume at every sample, in blocks of [`LANES`] consecutive samples
+/// (samples `LANES·q..LANES·q + LANES` in block `q`); past the last sample, NaN.
+#[derive(Debug, Clone, Default)]
+pub(crate) struct Column(Vec<[f64; LANES]>);
+
+impl Column {
+    /// The column of `values`, padded with NaN to whole blocks (at least one).
+    fn new(values: &[f64]) -> Self {
+        let blocks = values.len().div_ceil(LANES).max(1);
+        Self(
+            (0..blocks)
+                .map(|q| {
+                    std::array::from_fn(|l| values.get(LANES * q + l).copied().unwrap_or(f64::NAN))
+                })
+                .collect(),
+        )
+    }
+
+    /// Every sample in order, the padding included.
+    #[inline(always)]
+    pub fn flat(&self) -> &[f64] {
+        self.0.as_flattened()
+    }
+
+    /// Block `q`: samples `LANES·q..LANES·q + LANES`.
+    #[inline(always)]
+    pub fn block(&self, q: usize) -> Option<&[f64; LANES]> {
+        self.0.get(q)
+    }
+
+    /// The blocks `range`.
+    #[inline(always)]
+    pub fn blocks(&self, range: std::ops::Range<usize>) -> Option<&[[f64; LANES]]> {
+        self.0.get(range)
+    }
+
+    /// Samples `s..s + LANES`, from any `s`.
+    #[inline(always)]
+    pub fn run(&self, s: usize) -> Option<[f64; LANES]> {
+        let run: &[f64; LANES] = self.flat().get(s..s + LANES)?.try_into().ok()?;
+        Some(*run)
+    }
+
+    /// Sample `s`, or NaN past the padding (which the kernels leave undecided).
+    #[inline(always)]
+    pub fn at(&self, s: usize) -> f64 {
+        self.flat().get(s).copied().unwrap_or(f64::NAN)
+    }
+}
 
 /// One capsule volume of one robot at every sample: its axis, `start + u·dir`, `u ∈ [0, 1]`.
 #[derive(Debug, Clone, Default)]
@@ -20,56 +81,16 @@ pub(crate) struct CapsuleTrack {
     /// Radius, mm (the same at every sample).
     pub radius: f64,
     /// Axis start, x, y, z.
-    pub start: [Vec<f64>; 3],
+    pub start: [Column; 3],
     /// Axis direction `end − start`, x, y, z.
-    pub dir: [Vec<f64>; 3],
+    pub dir: [Column; 3],
     /// `|dir|²`.
-    pub len2: Vec<f64>,
+    pub len2: Column,
     /// `1 / |dir|²`, or 0 for a zero-length axis (the projection then stays at the start).
-    pub inv_len2: Vec<f64>,
-    /// `|dir|`.
-    pub len: Vec<f64>,
-    /// The same samples eight at a time (samples `8q..8q + 8` in block `q`), for kernels that
-    /// sweep consecutive samples.
-    pub blocks: Vec<CapsuleBlock>,
-}
-
-/// Eight consecutive samples of one capsule, lane by lane.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct CapsuleBlock {
-    /// Axis start, x, y, z.
-    pub start: [[f64; LANES]; 3],
-    /// Axis direction `end − start`.
-    pub dir: [[f64; LANES]; 3],
-    /// `|dir|²`.
-    pub len2: [f64; LANES],
-    /// `1 / |dir|²`, or 0.
-    pub inv_len2: [f64; LANES],
-}
-
-/// Eight consecutive samples of one sphere's centre, lane by lane.
-#[derive(Debug, Clone, Copy, Default)]
-pub(crate) struct PointBlock {
-    /// Centre, x, y, z.
-    pub centre: [[f64; LANES]; 3],
-}
-
-/// Samples `8q..8q + 8` of `v` (NaN past its end).
-fn block(v: &[f64], q: usize) -> [f64; LANES] {
-    std::array::from_fn(|l| v.get(LANES * q + l).copied().unwrap_or(f64::NAN))
-}
-
-impl CapsuleTrack {
-    fn fill_blocks(&mut self) {
-        self.blocks = (0..self.len2.len().div_ceil(LANES))
-            .map(|q| CapsuleBlock {
-                start: [0, 1, 2].map(|k| block(&self.start[k], q)),
-                dir: [0, 1, 2].map(|k| block(&self.dir[k], q)),
-                len2: block(&self.len2, q),
-                inv_len2: block(&self.inv_len2, q),
-            })
-            .collect();
-    }
+    pub inv_len2: Column,
+    /// The longest `|dir|` at any sample, mm (NaN if any is NaN): what the near-parallel rule's
+    /// slack is proportional to.
+    pub max_len: f64,
 }
 
 /// One sphere volume of one robot at every sample.
@@ -78,19 +99,7 @@ pub(crate) struct SphereTrack {
     /// Radius, mm.
     pub radius: f64,
     /// Centre, x, y, z.
-    pub centre: [Vec<f64>; 3],
-    /// The same samples eight at a time.
-    pub blocks: Vec<PointBlock>,
-}
-
-impl SphereTrack {
-    fn fill_blocks(&mut self) {
-        self.blocks = (0..self.centre[0].len().div_ceil(LANES))
-            .map(|q| PointBlock {
-                centre: [0, 1, 2].map(|k| block(&self.centre[k], q)),
-            })
-            .collect();
-    }
+    pub centre: [Column; 3],
 }
 
 /// One volume of one robot at every sample.
@@ -110,9 +119,17 @@ impl VolumeTrack {
             Self::Sphere(s) => s.radius,
         }
     }
+
+    /// The longest core axis at any sample, mm (0 for a sphere).
+    pub fn max_len(&self) -> f64 {
+        match self {
+            Self::Capsule(c) => c.max_len,
+            Self::Sphere(_) => 0.0,
+        }
+    }
 }
 
-/// One robot's volumes at every local sample `0..samples`, padded to a multiple of [`LEAF`].
+/// One robot's volumes at every local sample `0..samples`, padded to whole blocks of [`LANES`].
 #[derive(Debug, Clone)]
 pub(crate) struct RobotSoa {
     /// Number of real samples, `T + 1`.
@@ -123,6 +140,12 @@ pub(crate) struct RobotSoa {
     pub extent_mm: f64,
 }
 
+/// Three columns from three per-coordinate vectors.
+fn columns(v: &[Vec<f64>; 3]) -> [Column; 3] {
+    let [x, y, z] = v;
+    [Column::new(x), Column::new(y), Column::new(z)]
+}
+
 impl RobotSoa {
     /// Transposes one robot's volumes (sample-major) into one track per volume.
     ///
@@ -130,58 +153,64 @@ impl RobotSoa {
     /// which the kernels treat as "undecided" and send to the scalar reference.
     pub fn new(robot: &RobotVolumes) -> Self {
         let samples = robot.samples;
-        let padded = samples.div_ceil(LEAF).max(1) * LEAF;
-        let at = |s: usize| Some(robot.at(s));
         let kinds = robot.at(0);
         let mut extent_mm = 0.0_f64;
+        let nan = nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN);
         let volumes = kinds
             .iter()
             .enumerate()
             .map(|(v, kind)| match kind {
                 Volume::Capsule(first) => {
-                    let mut t = CapsuleTrack {
-                        radius: first.radius,
-                        ..CapsuleTrack::default()
-                    };
-                    for s in 0..padded {
-                        let (start, end) = match at(s).and_then(|vs| vs.get(v)) {
+                    let mut start: [Vec<f64>; 3] = Default::default();
+                    let mut dir: [Vec<f64>; 3] = Default::default();
+                    let (mut len2s, mut inv) = (Vec::new(), Vec::new());
+                    let mut max_len = 0.0_f64;
+                    for s in 0..samples {
+                        let (a, b) = match robot.at(s).get(v) {
                             Some(Volume::Capsule(c)) => (c.axis.start, c.axis.end),
-                            _ => (
-                                nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN),
-                                nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN),
-                            ),
+                            _ => (nan, nan),
                         };
-                        let dir = end - start;
-                        let len2 = dir.norm_squared();
+                        let d = b - a;
+                        let len2 = d.norm_squared();
                         for k in 0..3 {
-                            t.start[k].push(start[k]);
-                            t.dir[k].push(dir[k]);
-                            extent_mm = extent_mm.max(start[k].abs()).max(end[k].abs());
+                            start[k].push(a[k]);
+                            dir[k].push(d[k]);
+                            extent_mm = extent_mm.max(a[k].abs()).max(b[k].abs());
                         }
-                        t.len2.push(len2);
-                        t.inv_len2.push(if len2 > 0.0 { 1.0 / len2 } else { 0.0 });
-                        t.len.push(len2.sqrt());
+                        len2s.push(len2);
+                        inv.push(if len2 > 0.0 { 1.0 / len2 } else { 0.0 });
+                        let len = len2.sqrt();
+                        max_len = if len > max_len || len.is_nan() {
+                            len
+                        } else {
+                            max_len
+                        };
                     }
-                    t.fill_blocks();
-                    VolumeTrack::Capsule(t)
+                    VolumeTrack::Capsule(CapsuleTrack {
+                        radius: first.radius,
+                        start: columns(&start),
+                        dir: columns(&dir),
+                        len2: Column::new(&len2s),
+                        inv_len2: Column::new(&inv),
+                        max_len,
+                    })
                 }
                 Volume::Sphere(first) => {
-                    let mut t = SphereTrack {
-                        radius: first.radius,
-                        ..SphereTrack::default()
-                    };
-                    for s in 0..padded {
-                        let c = match at(s).and_then(|vs| vs.get(v)) {
+                    let mut centre: [Vec<f64>; 3] = Default::default();
+                    for s in 0..samples {
+                        let c = match robot.at(s).get(v) {
                             Some(Volume::Sphere(sp)) => sp.centre,
-                            _ => nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN),
+                            _ => nan,
                         };
                         for k in 0..3 {
-                            t.centre[k].push(c[k]);
+                            centre[k].push(c[k]);
                             extent_mm = extent_mm.max(c[k].abs());
                         }
                     }
-                    t.fill_blocks();
-                    VolumeTrack::Sphere(t)
+                    VolumeTrack::Sphere(SphereTrack {
+                        radius: first.radius,
+                        centre: columns(&centre),
+                    })
                 }
             })
             .collect();

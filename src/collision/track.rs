@@ -15,7 +15,7 @@ use std::sync::{Arc, OnceLock};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::collision::bounds::Hierarchy;
-use crate::collision::kernel::Rules;
+use crate::collision::rules::Rules;
 use crate::collision::soa::RobotSoa;
 use crate::collision::{PairDistance, VolumeId};
 use crate::collision_map::build::MapCore;

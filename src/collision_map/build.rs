@@ -3,23 +3,29 @@
 //! The map of robots `lo < hi` has a row per sample of `lo` and a column per sample of `hi`
 //! (the lower robot index comes first so that every decision uses the reference's argument
 //! order). The root block pair covers the whole map; a block pair that its bounds
-//! ([`crate::collision::bounds`]) cannot decide splits into the four pairs of its halves, down
-//! to leaves of 8 × 8 cells, where the kernel decides each cell from squared distances and
+//! ([`crate::collision::bounds`], [`Rules::bound`]) cannot decide splits into the four pairs of
+//! its halves, down to leaves of [`LEAF`] × [`LEAF`] cells, where the kernel
+//! ([`Rules::decide`], one call per leaf row) decides each cell from squared distances and
 //! sends the few cells within `band_mm` of a threshold to the scalar reference. Most of a map
 //! is far from any threshold, so most cells are decided a block at a time and never pay for a
-//! distance, let alone a square root. The top of the tree is cut into a frontier of independent
-//! subtrees that rayon spreads over the cores.
+//! distance, let alone a square root.
+//!
+//! The walk runs inside [`simd::dispatch_on`], compiled for the chosen instruction set: it is
+//! a loop over an explicit stack (a recursive function could not be inlined into the
+//! dispatched one, and code out of line is compiled for the baseline only), and it bounds the
+//! children of two block pairs at once, eight lanes. The top of the tree is cut into a
+//! frontier of independent subtrees that rayon spreads over the cores, each dispatched again
+//! on its worker.
 
 use std::sync::OnceLock;
 
-use wide::f64x4;
-
 use crate::collision::bounds::Hierarchy;
-use crate::collision::kernel::{Gather, LANES, Rules, Run, Side, Splat};
+use crate::collision::rules::{Block, Gather, Rules, Side, Splat};
 use crate::collision::soa::{LEAF, RobotSoa};
 use crate::collision::track::TrackData;
 use crate::collision_map::cells::TileIndex;
 use crate::collision_map::delays::Summary;
+use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Maps with fewer cells than this are built on one core: spreading costs more than it saves.
 const PARALLEL_CELLS: usize = 1 << 18;
@@ -144,11 +150,17 @@ struct Node {
     upper: f64,
 }
 
+impl Node {
+    fn is_leaf(&self) -> bool {
+        self.la == 0 && self.lb == 0
+    }
+}
+
 /// Reused buffers of one worker.
 #[derive(Default)]
 struct Scratch {
-    rho_a: Vec<f64x4>,
-    rho_b: Vec<f64x4>,
+    rho_a: Vec<[f64; LANES]>,
+    rho_b: Vec<[f64; LANES]>,
     stats: MapStats,
 }
 
@@ -164,8 +176,15 @@ struct Builder<'a> {
 }
 
 impl MapCore {
-    /// Builds the map of robots `lo < hi` from precomputed tracks.
+    /// Builds the map of robots `lo < hi` from precomputed tracks, on the best instruction set
+    /// this CPU has.
     pub fn build(data: &TrackData, lo: usize, hi: usize) -> Self {
+        Self::build_on(Isa::best(), data, lo, hi)
+    }
+
+    /// [`Self::build`] compiled for `isa` (the baseline when this CPU lacks it). Every
+    /// instruction set decides every cell as the reference does, so the maps are equal.
+    pub fn build_on(isa: Isa, data: &TrackData, lo: usize, hi: usize) -> Self {
         let rows = data.duration(lo) + 1;
         let cols = data.duration(hi) + 1;
         let (Some(sa), Some(sb), Some(ha), Some(hb)) = (
@@ -186,7 +205,7 @@ impl MapCore {
             hb,
             rules: data.rules(lo, hi),
         };
-        let (decided, stats) = builder.run();
+        let (decided, stats) = builder.run(isa);
         Self::assemble(lo, hi, rows, cols, decided, stats)
     }
 
@@ -227,6 +246,54 @@ impl MapCore {
     }
 }
 
+/// One subtree, decided on one worker.
+struct Subtree<'a> {
+    builder: &'a Builder<'a>,
+    node: Node,
+}
+
+impl Op for Subtree<'_> {
+    type Output = (Vec<Decided>, MapStats);
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> Self::Output {
+        let mut scratch = Scratch::default();
+        let mut out = Vec::new();
+        self.builder.refine(l, self.node, &mut scratch, &mut out);
+        (out, scratch.stats)
+    }
+}
+
+/// The top of the tree, breadth first, down to a frontier of independent subtrees.
+struct Frontier<'a> {
+    builder: &'a Builder<'a>,
+}
+
+impl Op for Frontier<'_> {
+    type Output = (Vec<Node>, Vec<Decided>, MapStats);
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> Self::Output {
+        let b = self.builder;
+        let mut scratch = Scratch::default();
+        let mut out = Vec::new();
+        let mut frontier = vec![b.root()];
+        while frontier.len() < FRONTIER && frontier.iter().any(|n| !n.is_leaf()) {
+            let mut next = Vec::new();
+            for node in frontier {
+                if node.is_leaf() {
+                    next.push(node);
+                } else {
+                    let (kids, count) = b.expand(l, &[node], &mut scratch, &mut out);
+                    next.extend(kids.iter().take(count));
+                }
+            }
+            frontier = next;
+        }
+        (frontier, out, scratch.stats)
+    }
+}
+
 impl Builder<'_> {
     fn root(&self) -> Node {
         Node {
@@ -239,38 +306,33 @@ impl Builder<'_> {
         }
     }
 
-    fn run(&self) -> (Vec<Decided>, MapStats) {
-        let mut scratch = Scratch::default();
-        let mut out = Vec::new();
+    fn run(&self, isa: Isa) -> (Vec<Decided>, MapStats) {
         let cells = self.ha.samples * self.hb.samples;
         if cells < PARALLEL_CELLS {
-            self.refine(self.root(), &mut scratch, &mut out);
-            return (out, scratch.stats);
+            return simd::dispatch_on(
+                isa,
+                Subtree {
+                    builder: self,
+                    node: self.root(),
+                },
+            );
         }
-        // Breadth first down to a frontier of independent subtrees, then one task each.
-        let mut frontier = vec![self.root()];
-        while frontier.len() < FRONTIER && frontier.iter().any(|n| n.la > 0 || n.lb > 0) {
-            let mut next = Vec::new();
-            for node in frontier {
-                if node.la == 0 && node.lb == 0 {
-                    next.push(node);
-                } else {
-                    self.expand(node, &mut scratch, &mut out, &mut |child| next.push(child));
-                }
-            }
-            frontier = next;
-        }
+        let (frontier, mut out, mut stats) = simd::dispatch_on(isa, Frontier { builder: self });
+        // Each subtree is dispatched again on its worker: the closure rayon runs is compiled
+        // out of line, for the baseline.
         use rayon::prelude::*;
         let parts: Vec<(Vec<Decided>, MapStats)> = frontier
             .par_iter()
             .map(|&node| {
-                let mut scratch = Scratch::default();
-                let mut part = Vec::new();
-                self.refine(node, &mut scratch, &mut part);
-                (part, scratch.stats)
+                simd::dispatch_on(
+                    isa,
+                    Subtree {
+                        builder: self,
+                        node,
+                    },
+                )
             })
             .collect();
-        let mut stats = scratch.stats;
         for (part, s) in parts {
             out.extend(part);
             stats.add(&s);
@@ -278,61 +340,78 @@ impl Builder<'_> {
         (out, stats)
     }
 
-    fn refine(&self, node: Node, scratch: &mut Scratch, out: &mut Vec<Decided>) {
-        if node.la == 0 && node.lb == 0 {
-            let leaf = self.leaf(node, scratch);
-            out.push(leaf);
-            return;
-        }
-        let mut undecided = [node; LANES];
-        let mut count = 0;
-        self.expand(node, scratch, out, &mut |child| {
-            if let Some(slot) = undecided.get_mut(count) {
-                *slot = child;
-                count += 1;
+    /// Decides every cell under `root`, depth first: a loop over an explicit stack, so that
+    /// the whole walk is inlined into the dispatched function.
+    #[inline(always)]
+    fn refine<L: Lanes>(&self, l: L, root: Node, scratch: &mut Scratch, out: &mut Vec<Decided>) {
+        let mut stack = vec![root];
+        while let Some(node) = stack.pop() {
+            if node.is_leaf() {
+                let leaf = self.leaf(l, node, scratch);
+                out.push(leaf);
+                continue;
             }
-        });
-        for &child in undecided.iter().take(count) {
-            self.refine(child, scratch, out);
+            // Two block pairs' children (up to four each) fill the eight lanes of one bound.
+            let second = match stack.last() {
+                Some(next) if !next.is_leaf() => stack.pop(),
+                _ => None,
+            };
+            let (kids, count) = match second {
+                Some(next) => self.expand(l, &[node, next], scratch, out),
+                None => self.expand(l, &[node], scratch, out),
+            };
+            // Reversed, so that the first child is refined first.
+            stack.extend(kids.iter().take(count).rev());
         }
     }
 
-    /// Bounds the (up to four) children of `node`; decided ones go to `out`, the rest to `more`.
-    fn expand(
+    /// Bounds the children (up to four each) of one or two block pairs in one call; decided
+    /// ones go to `out`, the rest are returned, in order.
+    #[inline(always)]
+    fn expand<L: Lanes>(
         &self,
-        node: Node,
+        l: L,
+        parents: &[Node],
         scratch: &mut Scratch,
         out: &mut Vec<Decided>,
-        more: &mut impl FnMut(Node),
-    ) {
-        let (ca, na) = self.ha.children(node.la, node.ka);
-        let (cb, nb) = self.hb.children(node.lb, node.kb);
-        let mut combos = [((0, 0), (0, 0)); LANES];
+    ) -> ([Node; LANES], usize) {
+        let mut combos = [(0, (0, 0), (0, 0)); LANES];
         let mut count = 0;
-        for &a in ca.iter().take(na) {
-            for &b in cb.iter().take(nb) {
-                if let Some(slot) = combos.get_mut(count) {
-                    *slot = (a, b);
-                    count += 1;
+        for (p, node) in parents.iter().enumerate() {
+            let (ca, na) = self.ha.children(node.la, node.ka);
+            let (cb, nb) = self.hb.children(node.lb, node.kb);
+            for &a in ca.iter().take(na) {
+                for &b in cb.iter().take(nb) {
+                    if let Some(slot) = combos.get_mut(count) {
+                        *slot = (p, a, b);
+                        count += 1;
+                    }
                 }
             }
         }
-        for l in count..LANES {
-            combos[l] = combos[0];
+        // Unused lanes repeat the first block pair (their answers are ignored).
+        let mut rep_a = [0; LANES];
+        let mut rep_b = [0; LANES];
+        for (k, &(_, (la, ka), (lb, kb))) in combos.iter().enumerate() {
+            let (ia, ib) = if k < count {
+                (self.ha.rep(la, ka), self.hb.rep(lb, kb))
+            } else {
+                (rep_a[0], rep_b[0])
+            };
+            rep_a[k] = ia;
+            rep_b[k] = ib;
         }
-        let rep_a = combos.map(|((l, k), _)| self.ha.rep(l, k));
-        let rep_b = combos.map(|(_, (l, k))| self.hb.rep(l, k));
-        scratch.rho_a.clear();
-        scratch.rho_a.extend(
-            (0..self.sa.volumes.len())
-                .map(|v| f64x4::new(combos.map(|((l, k), _)| self.ha.rho(l, k, v)))),
-        );
-        scratch.rho_b.clear();
-        scratch.rho_b.extend(
-            (0..self.sb.volumes.len())
-                .map(|v| f64x4::new(combos.map(|(_, (l, k))| self.hb.rho(l, k, v)))),
-        );
+        let used = |k: usize| if k < count { k } else { 0 };
+        fill_rho(&mut scratch.rho_a, self.sa.volumes.len(), |v, k| {
+            let (_, (la, ka), _) = combos[used(k)];
+            self.ha.rho(la, ka, v)
+        });
+        fill_rho(&mut scratch.rho_b, self.sb.volumes.len(), |v, k| {
+            let (_, _, (lb, kb)) = combos[used(k)];
+            self.hb.rho(lb, kb, v)
+        });
         let bounds = self.rules.bound(
+            l,
             Side {
                 tracks: &self.sa.volumes,
                 fetch: Gather(rep_a),
@@ -345,24 +424,30 @@ impl Builder<'_> {
             &scratch.rho_b,
         );
         scratch.stats.blocks_bounded += count;
-        let lower = bounds.lower.to_array();
-        let upper = bounds.upper.to_array();
-        for (l, &((la, ka), (lb, kb))) in combos.iter().enumerate().take(count) {
+        let mut more = [self.root(); LANES];
+        let mut undecided = 0;
+        for (k, &(p, (la, ka), (lb, kb))) in combos.iter().enumerate().take(count) {
+            let Some(parent) = parents.get(p) else {
+                continue;
+            };
             let child = Node {
                 la,
                 ka,
                 lb,
                 kb,
-                lower: lower[l].max(node.lower),
-                upper: upper[l].min(node.upper),
+                lower: bounds.lower[k].max(parent.lower),
+                upper: bounds.upper[k].min(parent.upper),
             };
-            let bit = 1 << l;
+            let bit = 1 << k;
             let kind = if bounds.free & bit != 0 {
                 Kind::Free
             } else if bounds.collide & bit != 0 {
                 Kind::Collide
             } else {
-                more(child);
+                if let Some(slot) = more.get_mut(undecided) {
+                    *slot = child;
+                    undecided += 1;
+                }
                 continue;
             };
             let (i0, i1) = self.ha.range(la, ka);
@@ -383,41 +468,38 @@ impl Builder<'_> {
                 upper: child.upper,
             });
         }
+        (more, undecided)
     }
 
-    /// Decides the cells of a leaf block pair one by one.
-    fn leaf(&self, node: Node, scratch: &mut Scratch) -> Decided {
+    /// Decides the cells of a leaf block pair one by one: one kernel call per row, the row's
+    /// sample broadcast against the column block (one aligned block of [`LANES`] samples).
+    #[inline(always)]
+    fn leaf<L: Lanes>(&self, l: L, node: Node, scratch: &mut Scratch) -> Decided {
         let (i0, i1) = self.ha.range(0, node.ka);
         let (j0, j1) = self.hb.range(0, node.kb);
+        let valid = (1_u32 << (j1 - j0).min(LANES)) - 1;
+        let b = Side {
+            tracks: &self.sb.volumes,
+            fetch: Block(node.kb),
+        };
         let mut mask = 0_u64;
         for i in i0..i1 {
             let a = Side {
                 tracks: &self.sa.volumes,
                 fetch: Splat(i),
             };
-            for g in 0..LEAF / LANES {
-                let jg = j0 + g * LANES;
-                if jg >= j1 {
-                    break;
+            let (collide, unsure) = self.rules.decide(l, a, b);
+            let mut hits = collide & valid;
+            let mut unsure = unsure & valid;
+            while unsure != 0 {
+                let lane = unsure.trailing_zeros() as usize;
+                unsure &= unsure - 1;
+                scratch.stats.by_reference += 1;
+                if self.data.cell_collides(self.lo, i, self.hi, j0 + lane) {
+                    hits |= 1 << lane;
                 }
-                let valid = (1_u32 << (j1 - jg).min(LANES)) - 1;
-                let b = Side {
-                    tracks: &self.sb.volumes,
-                    fetch: Run(jg),
-                };
-                let (collide, unsure) = self.rules.decide(a, b);
-                let mut hits = collide & valid;
-                let unsure = unsure & valid;
-                for l in 0..LANES {
-                    if unsure & (1 << l) != 0 {
-                        scratch.stats.by_reference += 1;
-                        if self.data.cell_collides(self.lo, i, self.hi, jg + l) {
-                            hits |= 1 << l;
-                        }
-                    }
-                }
-                mask |= u64::from(hits) << ((i - i0) * LEAF + g * LANES);
             }
+            mask |= u64::from(hits) << ((i - i0) * LEAF);
         }
         scratch.stats.by_kernel += (i1 - i0) * (j1 - j0);
         Decided {
@@ -429,5 +511,18 @@ impl Builder<'_> {
             lower: node.lower,
             upper: node.upper,
         }
+    }
+}
+
+/// `rho[v][k] = at(v, k)` for every volume `v` and lane `k`.
+#[inline(always)]
+fn fill_rho(rho: &mut Vec<[f64; LANES]>, volumes: usize, at: impl Fn(usize, usize) -> f64) {
+    rho.clear();
+    for v in 0..volumes {
+        let mut lanes = [0.0; LANES];
+        for (k, x) in lanes.iter_mut().enumerate() {
+            *x = at(v, k);
+        }
+        rho.push(lanes);
     }
 }

@@ -2,11 +2,14 @@
 //! set this CPU has ([`crate::simd`]), with the exact scalar query for the pairs a vector
 //! cannot promise.
 //!
-//! Each lane runs the arithmetic of [`crate::geometry::lanes`] with the parallel threshold
-//! `sin²θ > 1e-6`, where its error is below 1e-9 mm for coordinates up to a few metres (see
-//! there). A lane falls back to [`distance_segment_segment`] when that cannot be promised: axes
-//! closer to parallel (or of zero length), coordinates outside `[2⁻¹⁰⁰, 2¹⁰⁰]` in magnitude
-//! (the scalar query rescales them exactly), or a result that is not finite. For the shared
+//! Each lane runs the segment–segment of [`crate::geometry::lanes`], the one every vector
+//! kernel uses, with its one near-parallel rule. The batch promises more than the map's
+//! kernels need (1e-9 mm), so it reads the lanes' second mask,
+//! [`Line::accurate`](super::lanes::Line::accurate): `sin²θ > 1e-6`, where the error is below
+//! 1e-9 mm for coordinates up to a few metres (see there). A lane falls back to
+//! [`distance_segment_segment`] when that cannot be promised: axes closer to parallel (or of
+//! zero length), coordinates outside `[2⁻¹⁰⁰, 2¹⁰⁰]` in magnitude (the scalar query rescales
+//! them exactly), or a result that is not finite. For the shared
 //! test set of `tests/segment_pairs_accuracy.rs` that is about one pair in eight, and the
 //! answers stay within 1e-9 mm of brute force.
 
@@ -14,9 +17,6 @@ use super::Segment;
 use super::distance_segment_segment;
 use super::lanes::{SegL, dot3, seg_seg_from_line, seg_seg_line, sub3};
 use crate::simd::{self, Isa, LANES, Lanes, Op};
-
-/// Lanes whose axes are closer to parallel than this (sin²θ) take the scalar query.
-const PARALLEL_SIN2: f64 = 1e-6;
 
 /// Returns the shortest distance between the segments of each pair, in order.
 ///
@@ -60,7 +60,6 @@ impl Op for Batch<'_> {
     fn run<L: Lanes>(self, l: L) {
         let (groups, tail) = self.pairs.as_chunks::<LANES>();
         let (outs, tail_out) = self.out.as_chunks_mut::<LANES>();
-        let k = l.splat(PARALLEL_SIN2);
         let (low, high) = (
             l.splat(f64::from_bits(0x39B0_0000_0000_0000)),
             l.splat(f64::from_bits(0x4630_0000_0000_0000)),
@@ -73,13 +72,16 @@ impl Op for Batch<'_> {
                 l.max(largest(l, p.start), largest(l, end(l, &p))),
                 l.max(largest(l, q.start), largest(l, end(l, &q))),
             );
-            let line = seg_seg_line(l, &p, &q, k);
+            let line = seg_seg_line(l, &p, &q);
             let d2 = seg_seg_from_line(l, &p, &q, &line);
             let in_range = l.or(
                 l.and(l.le(low, big), l.le(big, high)),
                 l.le(big, l.splat(0.0)),
             );
-            let sure = l.and(l.and(in_range, line.well), l.lt(d2, l.splat(f64::INFINITY)));
+            let sure = l.and(
+                l.and(in_range, line.accurate),
+                l.lt(d2, l.splat(f64::INFINITY)),
+            );
             *out = l.to_array(l.sqrt(d2));
             let unsure = !l.bits(sure) & ((1 << LANES) - 1);
             if unsure != 0 {

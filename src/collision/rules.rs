@@ -1,0 +1,518 @@
+//! The rules of two robots (each volume pair's collision threshold, and the band around it)
+//! and the kernels that decide, bound and measure cells with them, eight cells to a vector on
+//! any instruction set ([`crate::simd::Lanes`]).
+//!
+//! A *cell* is one sample of robot A against one sample of robot B. Its volume pairs collide
+//! when the core distance is strictly below `r_a + r_b + margin` (paper §3.2). Three kernels:
+//!
+//! - [`Rules::decide`]: whether each of eight cells collides. No square root: squared
+//!   distances against squared thresholds widened by a band, and only the cells inside the
+//!   band (distance within `band_mm` of a threshold), or whose lane is NaN, are left
+//!   undecided, for the caller to send to the scalar f64 reference
+//!   ([`TrackData::cell_collides`](crate::collision::track::TrackData::cell_collides)). So
+//!   every decision equals the reference bit for bit.
+//! - [`Rules::bound`]: bounds over eight *block pairs* of the map's quadtree (a representative
+//!   cell and deviation radii, [`crate::collision::bounds`]): whether every cell of a block
+//!   pair is certainly free or certainly collides, and bounds on its clearance.
+//! - [`Rules::clearance`]: the clearance of eight cells, one square root per volume pair.
+//!
+//! Each is `#[inline(always)]`, written once over [`Lanes`], and runs inside an
+//! [`Op`](crate::simd::Op) that its caller dispatches ([`crate::simd::dispatch_on`]). The
+//! lanes read the volumes' [`Column`]s in one of four ways ([`Load`]): one sample broadcast,
+//! an aligned block, a run from any sample, or a gather.
+//!
+//! # Distances, and why the band is safe
+//!
+//! Every volume pair's distance comes from [`crate::geometry::lanes`]: the one segment–segment
+//! of the vector kernels (Ericson's stationary point, then two clamped projections, one
+//! division), point–segment and point–point. Its error analysis is there; in short, where
+//! the stationary point was used ([`Line::well`](crate::geometry::lanes::Line::well)) the
+//! distance is within about `2.2e-10·|r| + 1.1e-9·|d|` of the truth, and on the other lanes
+//! (axes within `sin²θ ≤ 1e-12` of parallel, or of zero length) it may be over by up to
+//! `min(|da|, |db|)·θ` and is never under beyond rounding.
+//!
+//! The band is `1e-6·(1 + scene scale)` mm, more than a thousand times the first error at any
+//! scale and far above the reference's own (≤ 1e-9 mm, see `tests/segment_pairs_accuracy.rs`).
+//! On the near-parallel lanes, the "certainly free" side is widened further by a *slack* of
+//! [`PARALLEL_SLACK`]` · (|da| + |db|)` (with each axis's longest length over the motion: one
+//! value per volume pair), which covers the overestimate about twice over. The "certainly
+//! colliding" side needs none, since no lane underestimates. A cell is therefore decided by
+//! the kernel only where the reference's comparison cannot come out the other way.
+
+use crate::collision::soa::{CapsuleTrack, Column, SphereTrack, VolumeTrack};
+use crate::geometry::lanes::{PARALLEL_SLACK, SegL, point_point2, point_seg2, seg_seg2};
+use crate::simd::{LANES, Lanes};
+
+/// Every lane's bit.
+pub(crate) const ALL: u32 = (1 << LANES) - 1;
+
+/// How the lanes read one [`Column`]: one type per access pattern, so that each kernel is
+/// compiled for its pattern with no branch per load.
+pub(crate) trait Load: Copy {
+    /// The lanes' values (NaN where a sample is out of range: undecided, never wrong).
+    fn load<L: Lanes>(self, l: L, c: &Column) -> L::V;
+}
+
+/// Every lane reads this sample.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Splat(pub usize);
+
+/// Lanes read the aligned block `q`: samples `LANES·q..LANES·q + LANES`.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Block(pub usize);
+
+/// Lanes read [`LANES`] consecutive samples from this one.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Run(pub usize);
+
+/// Lanes read these samples.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Gather(pub [usize; LANES]);
+
+impl Load for Splat {
+    #[inline(always)]
+    fn load<L: Lanes>(self, l: L, c: &Column) -> L::V {
+        l.splat(c.at(self.0))
+    }
+}
+
+impl Load for Block {
+    #[inline(always)]
+    fn load<L: Lanes>(self, l: L, c: &Column) -> L::V {
+        match c.block(self.0) {
+            Some(&v) => l.load(v),
+            None => l.splat(f64::NAN),
+        }
+    }
+}
+
+impl Load for Run {
+    #[inline(always)]
+    fn load<L: Lanes>(self, l: L, c: &Column) -> L::V {
+        match c.run(self.0) {
+            Some(v) => l.load(v),
+            None => l.splat(f64::NAN),
+        }
+    }
+}
+
+impl Load for Gather {
+    #[inline(always)]
+    fn load<L: Lanes>(self, l: L, c: &Column) -> L::V {
+        // Written out: a closure over the lanes may stay out of line, and code out of line is
+        // compiled for the baseline instruction set only.
+        let [a, b, d, e, f, g, h, i] = self.0;
+        l.load([
+            c.at(a),
+            c.at(b),
+            c.at(d),
+            c.at(e),
+            c.at(f),
+            c.at(g),
+            c.at(h),
+            c.at(i),
+        ])
+    }
+}
+
+/// Which samples the lanes read, chosen at run time (see [`Rules::decide_at`]).
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Fetch {
+    /// All lanes read one sample.
+    Splat(usize),
+    /// Lanes read consecutive samples from this one.
+    Run(usize),
+    /// Lanes read these samples.
+    Gather([usize; LANES]),
+}
+
+impl Fetch {
+    /// The cheapest way to read these sample indices.
+    #[inline(always)]
+    pub fn of(idx: [usize; LANES]) -> Self {
+        let first = idx[0];
+        let mut same = true;
+        let mut run = true;
+        for (l, &s) in idx.iter().enumerate() {
+            same &= s == first;
+            run &= s == first + l;
+        }
+        if same {
+            Self::Splat(first)
+        } else if run {
+            Self::Run(first)
+        } else {
+            Self::Gather(idx)
+        }
+    }
+}
+
+/// One robot's volumes, read at the samples `fetch` names (eight cells' worth).
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Side<'a, F> {
+    /// The robot's volume tracks.
+    pub tracks: &'a [VolumeTrack],
+    /// Which samples the lanes read.
+    pub fetch: F,
+}
+
+/// Three coordinates' lanes.
+#[inline(always)]
+fn three<L: Lanes, F: Load>(l: L, c: &[Column; 3], f: F) -> [L::V; 3] {
+    let [x, y, z] = c;
+    [f.load(l, x), f.load(l, y), f.load(l, z)]
+}
+
+/// A capsule's axes in the lanes.
+#[inline(always)]
+pub(crate) fn seg<L: Lanes, F: Load>(l: L, c: &CapsuleTrack, f: F) -> SegL<L> {
+    SegL {
+        start: three(l, &c.start, f),
+        dir: three(l, &c.dir, f),
+        len2: f.load(l, &c.len2),
+        inv_len2: f.load(l, &c.inv_len2),
+    }
+}
+
+/// A sphere's centres in the lanes.
+#[inline(always)]
+pub(crate) fn point<L: Lanes, F: Load>(l: L, s: &SphereTrack, f: F) -> [L::V; 3] {
+    three(l, &s.centre, f)
+}
+
+/// Squared core distance of one volume pair over eight cells, and for a capsule pair the
+/// lanes where the stationary point was used (elsewhere the slack applies).
+#[inline(always)]
+fn pair_distance2<L: Lanes, A: Load, B: Load>(
+    l: L,
+    x: &VolumeTrack,
+    fa: A,
+    y: &VolumeTrack,
+    fb: B,
+) -> (L::V, Option<L::M>) {
+    match (x, y) {
+        (VolumeTrack::Capsule(p), VolumeTrack::Capsule(q)) => {
+            let (d2, well) = seg_seg2(l, &seg(l, p, fa), &seg(l, q, fb));
+            (d2, Some(well))
+        }
+        (VolumeTrack::Capsule(p), VolumeTrack::Sphere(q)) => {
+            (point_seg2(l, point(l, q, fb), &seg(l, p, fa)), None)
+        }
+        (VolumeTrack::Sphere(p), VolumeTrack::Capsule(q)) => {
+            (point_seg2(l, point(l, p, fa), &seg(l, q, fb)), None)
+        }
+        (VolumeTrack::Sphere(p), VolumeTrack::Sphere(q)) => {
+            (point_point2(l, point(l, p, fa), point(l, q, fb)), None)
+        }
+    }
+}
+
+/// One volume pair's collision threshold and the band around it.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct Rule {
+    /// A's volume index.
+    pub va: usize,
+    /// B's volume index.
+    pub vb: usize,
+    /// `r_a + r_b + margin`, summed in the reference's order.
+    pub threshold: f64,
+    /// Squared distances below this certainly collide (−1 when none can).
+    low2: f64,
+    /// Squared distances at or above this are certainly free.
+    free2: f64,
+    /// The same on the near-parallel lanes: the band widened by the slack.
+    free2_parallel: f64,
+    /// The near-parallel lanes' slack, mm.
+    slack: f64,
+}
+
+/// The volume-pair rules of two robots, in the reference's order (A's volumes outer).
+#[derive(Clone, Debug)]
+pub(crate) struct Rules {
+    /// One per volume pair.
+    pub pairs: Vec<Rule>,
+    /// Half-width of the band around each threshold where the reference decides, mm.
+    pub band_mm: f64,
+    /// Whether the fast path may decide at all (false for absurd coordinates: then every cell
+    /// goes to the reference).
+    pub fast: bool,
+}
+
+/// What [`Rules::bound`] says about eight block pairs.
+#[derive(Clone, Copy, Debug)]
+pub(crate) struct BlockBounds {
+    /// Lanes whose every cell is certainly free.
+    pub free: u32,
+    /// Lanes whose every cell certainly collides.
+    pub collide: u32,
+    /// Per lane, a lower bound on every cell's clearance, mm.
+    pub lower: [f64; LANES],
+    /// Per lane, an upper bound on every cell's clearance, mm.
+    pub upper: [f64; LANES],
+}
+
+impl BlockBounds {
+    /// Nothing known.
+    const UNKNOWN: Self = Self {
+        free: 0,
+        collide: 0,
+        lower: [f64::NEG_INFINITY; LANES],
+        upper: [f64::INFINITY; LANES],
+    };
+}
+
+/// Calls `$body` with `$a`, `$b` bound to the [`Load`] types that `$fa`, `$fb` name.
+macro_rules! with_loads {
+    ($fa:expr, $fb:expr, |$a:ident, $b:ident| $body:expr) => {
+        match ($fa, $fb) {
+            (Fetch::Splat(x), Fetch::Splat(y)) => {
+                let ($a, $b) = (Splat(x), Splat(y));
+                $body
+            }
+            (Fetch::Splat(x), Fetch::Run(y)) => {
+                let ($a, $b) = (Splat(x), Run(y));
+                $body
+            }
+            (Fetch::Splat(x), Fetch::Gather(y)) => {
+                let ($a, $b) = (Splat(x), Gather(y));
+                $body
+            }
+            (Fetch::Run(x), Fetch::Splat(y)) => {
+                let ($a, $b) = (Run(x), Splat(y));
+                $body
+            }
+            (Fetch::Run(x), Fetch::Run(y)) => {
+                let ($a, $b) = (Run(x), Run(y));
+                $body
+            }
+            (Fetch::Run(x), Fetch::Gather(y)) => {
+                let ($a, $b) = (Run(x), Gather(y));
+                $body
+            }
+            (Fetch::Gather(x), Fetch::Splat(y)) => {
+                let ($a, $b) = (Gather(x), Splat(y));
+                $body
+            }
+            (Fetch::Gather(x), Fetch::Run(y)) => {
+                let ($a, $b) = (Gather(x), Run(y));
+                $body
+            }
+            (Fetch::Gather(x), Fetch::Gather(y)) => {
+                let ($a, $b) = (Gather(x), Gather(y));
+                $body
+            }
+        }
+    };
+}
+
+impl Rules {
+    /// The rules for volumes `a` of one robot against `b` of another.
+    pub fn new(
+        a: &[VolumeTrack],
+        b: &[VolumeTrack],
+        margin_mm: f64,
+        band_mm: f64,
+        fast: bool,
+    ) -> Self {
+        let mut pairs = Vec::with_capacity(a.len() * b.len());
+        for (va, x) in a.iter().enumerate() {
+            for (vb, y) in b.iter().enumerate() {
+                // The reference sums the radii first, then the margin.
+                let threshold = x.radius() + y.radius() + margin_mm;
+                let low = threshold - band_mm;
+                let high = threshold + band_mm;
+                // Only a capsule pair has near-parallel lanes; NaN lengths leave them undecided.
+                let slack = match (x, y) {
+                    (VolumeTrack::Capsule(_), VolumeTrack::Capsule(_)) => {
+                        PARALLEL_SLACK * (x.max_len() + y.max_len())
+                    }
+                    _ => 0.0,
+                };
+                let wide = high + slack;
+                pairs.push(Rule {
+                    va,
+                    vb,
+                    threshold,
+                    low2: if low > 0.0 { low * low } else { -1.0 },
+                    free2: high * high,
+                    free2_parallel: wide * wide,
+                    slack,
+                });
+            }
+        }
+        Self {
+            pairs,
+            band_mm,
+            fast,
+        }
+    }
+
+    /// Decides eight cells: bit `l` of the first mask is set when lane `l` certainly collides,
+    /// of the second when it is neither certainly colliding nor certainly free (in the band,
+    /// or NaN), for the reference to decide.
+    #[inline(always)]
+    pub fn decide<L: Lanes, A: Load, B: Load>(
+        &self,
+        l: L,
+        a: Side<'_, A>,
+        b: Side<'_, B>,
+    ) -> (u32, u32) {
+        if !self.fast {
+            return (0, ALL);
+        }
+        let mut collide = 0_u32;
+        let mut unsure = 0_u32;
+        for rule in &self.pairs {
+            let (Some(x), Some(y)) = (a.tracks.get(rule.va), b.tracks.get(rule.vb)) else {
+                return (0, ALL);
+            };
+            let (d2, well) = pair_distance2(l, x, a.fetch, y, b.fetch);
+            let free2 = match well {
+                Some(well) => l.select(well, l.splat(rule.free2), l.splat(rule.free2_parallel)),
+                None => l.splat(rule.free2),
+            };
+            let certain_collide = l.lt(d2, l.splat(rule.low2));
+            let certain_free = l.le(free2, d2);
+            collide |= l.bits(certain_collide);
+            // NaN fails both comparisons and so lands here too.
+            unsure |= !l.bits(l.or(certain_collide, certain_free)) & ALL;
+            if collide == ALL {
+                // Every lane collides whatever the other pairs say.
+                return (ALL, 0);
+            }
+        }
+        (collide, unsure & !collide)
+    }
+
+    /// [`Self::decide`] for samples named at run time: one compiled kernel per access pattern.
+    #[inline(always)]
+    pub fn decide_at<L: Lanes>(
+        &self,
+        l: L,
+        ta: &[VolumeTrack],
+        fa: Fetch,
+        tb: &[VolumeTrack],
+        fb: Fetch,
+    ) -> (u32, u32) {
+        with_loads!(fa, fb, |x, y| self.decide(
+            l,
+            Side {
+                tracks: ta,
+                fetch: x
+            },
+            Side {
+                tracks: tb,
+                fetch: y
+            }
+        ))
+    }
+
+    /// The clearance of eight cells (the minimum over volume pairs of distance − threshold),
+    /// with one square root per volume pair; within `band_mm` of the reference's value where
+    /// no axes are near parallel (see the module doc).
+    #[inline(always)]
+    pub fn clearance<L: Lanes, A: Load, B: Load>(
+        &self,
+        l: L,
+        a: Side<'_, A>,
+        b: Side<'_, B>,
+    ) -> [f64; LANES] {
+        let mut out = l.splat(f64::INFINITY);
+        for rule in &self.pairs {
+            let (Some(x), Some(y)) = (a.tracks.get(rule.va), b.tracks.get(rule.vb)) else {
+                return [f64::NAN; LANES];
+            };
+            let (d2, _) = pair_distance2(l, x, a.fetch, y, b.fetch);
+            out = l.min(out, l.sub(l.sqrt(d2), l.splat(rule.threshold)));
+        }
+        l.to_array(out)
+    }
+
+    /// [`Self::clearance`] for samples named at run time.
+    #[inline(always)]
+    pub fn clearance_at<L: Lanes>(
+        &self,
+        l: L,
+        ta: &[VolumeTrack],
+        fa: Fetch,
+        tb: &[VolumeTrack],
+        fb: Fetch,
+    ) -> [f64; LANES] {
+        with_loads!(fa, fb, |x, y| self.clearance(
+            l,
+            Side {
+                tracks: ta,
+                fetch: x
+            },
+            Side {
+                tracks: tb,
+                fetch: y
+            }
+        ))
+    }
+
+    /// Bounds over eight *block pairs*: lane `l` stands for every cell whose cores lie within
+    /// `rho_a[v][l]` and `rho_b[w][l]` of the representative cores `a` and `b` read.
+    ///
+    /// Returns per lane: certainly free everywhere, certainly colliding everywhere, and a lower
+    /// and an upper bound on the clearance of every cell.
+    #[inline(always)]
+    pub fn bound<L: Lanes>(
+        &self,
+        l: L,
+        a: Side<'_, Gather>,
+        rho_a: &[[f64; LANES]],
+        b: Side<'_, Gather>,
+        rho_b: &[[f64; LANES]],
+    ) -> BlockBounds {
+        if !self.fast {
+            return BlockBounds::UNKNOWN;
+        }
+        let (zero, band) = (l.splat(0.0), l.splat(self.band_mm));
+        let mut free = ALL;
+        let mut collide = 0_u32;
+        let mut nan = 0_u32;
+        let mut lower = l.splat(f64::INFINITY);
+        let mut upper = l.splat(f64::INFINITY);
+        for rule in &self.pairs {
+            let (Some(x), Some(y), Some(&ra), Some(&rb)) = (
+                a.tracks.get(rule.va),
+                b.tracks.get(rule.vb),
+                rho_a.get(rule.va),
+                rho_b.get(rule.vb),
+            ) else {
+                return BlockBounds::UNKNOWN;
+            };
+            let (d2, well) = pair_distance2(l, x, a.fetch, y, b.fetch);
+            let d = l.sqrt(d2);
+            let slack = match well {
+                Some(well) => l.select(well, zero, l.splat(rule.slack)),
+                None => zero,
+            };
+            let spread = l.add(l.load(ra), l.load(rb));
+            let threshold = l.splat(rule.threshold);
+            let low = l.sub(l.sub(l.sub(l.sub(d, slack), spread), threshold), band);
+            let high = l.add(l.sub(l.add(d, spread), threshold), band);
+            free &= l.bits(l.le(zero, low));
+            collide |= l.bits(l.lt(high, zero));
+            // x ≤ x fails only for NaN.
+            nan |= !l.bits(l.and(l.le(low, low), l.le(high, high))) & ALL;
+            lower = l.min(lower, low);
+            upper = l.min(upper, high);
+        }
+        // NaN anywhere leaves a lane undecided with unbounded clearance.
+        let mut out = BlockBounds {
+            free: free & !nan & !collide,
+            collide: collide & !nan,
+            lower: l.to_array(lower),
+            upper: l.to_array(upper),
+        };
+        for (k, (lo, hi)) in out.lower.iter_mut().zip(&mut out.upper).enumerate() {
+            if nan & (1 << k) != 0 {
+                *lo = f64::NEG_INFINITY;
+                *hi = f64::INFINITY;
+            }
+        }
+        out
+    }
+}
