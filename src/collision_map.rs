@@ -39,6 +39,8 @@
 pub(crate) mod build;
 pub(crate) mod cells;
 pub(crate) mod delays;
+#[cfg(test)]
+mod tests;
 
 use std::ops::Range;
 use std::sync::Arc;

@@ -490,76 +490,13 @@ fn absurd_coordinates_fall_back_to_the_reference() {
 // Random scenarios
 // ---------------------------------------------------------------------------------------------
 
-const RANGES: [(f64, f64); 6] = [
-    (-160.0, 160.0),
-    (-225.0, 45.0),
-    (-45.0, 225.0),
-    (-110.0, 170.0),
-    (-100.0, 100.0),
-    (-266.0, 266.0),
-];
+#[path = "common/random_scenario.rs"]
+mod random_scenario;
 
-fn pose() -> impl Strategy<Value = [f64; 6]> {
-    RANGES.map(|(lo, hi)| lo..=hi)
-}
-
-fn list(v: &[f64]) -> String {
-    let items: Vec<String> = v.iter().map(|x| format!("{x:?}")).collect();
-    format!("[{}]", items.join(", "))
-}
-
-#[derive(Debug, Clone)]
-struct Cell {
-    samples: [usize; 2],
-    margin_mm: f64,
-    distance_mm: f64,
-    yaw_deg: [f64; 2],
-    from: [[f64; 6]; 2],
-    to: [[f64; 6]; 2],
-    delayed_robot: usize,
-}
-
-fn cell() -> impl Strategy<Value = Cell> {
-    (
-        [2_usize..=24, 2_usize..=24],
-        0.0..150.0_f64,
-        500.0..1600.0_f64,
-        [-180.0..180.0_f64, -180.0..180.0_f64],
-        [pose(), pose()],
-        [pose(), pose()],
-        1_usize..=2,
-    )
-        .prop_map(
-            |(samples, margin_mm, distance_mm, yaw_deg, from, to, delayed_robot)| Cell {
-                samples,
-                margin_mm,
-                distance_mm,
-                yaw_deg,
-                from,
-                to,
-                delayed_robot,
-            },
-        )
-}
+use random_scenario::{Cell, cell};
 
 fn scenario(c: &Cell) -> Scenario {
-    let mut text = format!(
-        "name = \"random\"\nsamples = {}\nmargin_mm = {:?}\ndelayed_robot = {}\n",
-        c.samples[0], c.margin_mm, c.delayed_robot
-    );
-    for r in 0..2 {
-        let base = [0.0, if r == 0 { 0.0 } else { c.distance_mm }, 0.0];
-        text.push_str(&format!(
-            "\n[[robot]]\nname = \"robot {}\"\nmodel = \"puma560\"\nbase_mm = {}\n\
-             base_yaw_deg = {:?}\n[robot.motion]\nkind = \"cubic\"\nfrom_deg = {}\nto_deg = {}\n",
-            r + 1,
-            list(&base),
-            c.yaw_deg[r],
-            list(&c.from[r]),
-            list(&c.to[r]),
-        ));
-    }
-    let mut s = parse_scenario(Path::new("random.toml"), &text).unwrap();
+    let mut s = parse_scenario(Path::new("random.toml"), &random_scenario::toml(c)).unwrap();
     retime(&mut s, &c.samples);
     s
 }
