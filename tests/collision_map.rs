@@ -54,8 +54,9 @@ fn brute_collides(tracks: &Tracks, a: usize, i: usize, b: usize, j: usize) -> bo
     tracks.robots_collide(lo, si, hi, sj)
 }
 
-/// Every cell of the map against brute force; returns how many collide.
-fn check_cells(tracks: &Tracks, map: &CollisionMap) -> usize {
+/// Every cell of the map against brute force, and the clearance grids within `grid_mm` of it
+/// (`None`: the grids are not checked); returns how many cells collide.
+fn check_cells(tracks: &Tracks, map: &CollisionMap, grid_mm: Option<f64>) -> usize {
     let (a, b) = map.robots();
     assert_eq!(map.dims(), (tracks.duration(a) + 1, tracks.duration(b) + 1));
     let mut colliding = 0;
@@ -78,6 +79,9 @@ fn check_cells(tracks: &Tracks, map: &CollisionMap) -> usize {
             colliding += usize::from(want);
         }
     }
+    let Some(tolerance) = grid_mm else {
+        return colliding;
+    };
     // The SIMD clearance grid (for drawing) agrees with the reference to far below 1e-3 mm.
     let rows: Vec<usize> = (0..map.rows()).collect();
     let cols: Vec<usize> = (0..map.cols()).rev().collect();
@@ -86,7 +90,10 @@ fn check_cells(tracks: &Tracks, map: &CollisionMap) -> usize {
     for (n, g) in grid.iter().enumerate() {
         let (i, j) = (rows[n / cols.len()], cols[n % cols.len()]);
         let c = map.clearance(i, j);
-        assert!((g - c).abs() <= 1e-3, "grid ({i}, {j}): {g} against {c}");
+        assert!(
+            (g - c).abs() <= tolerance,
+            "grid ({i}, {j}): {g} against {c}"
+        );
     }
     // The dense kernel (consecutive columns), on every instruction set this CPU has, for the
     // whole map and for a run that starts off the vector boundary and ends inside a vector.
@@ -100,7 +107,7 @@ fn check_cells(tracks: &Tracks, map: &CollisionMap) -> usize {
                 let (i, j) = (rows[n / cols.len()], cols[n % cols.len()]);
                 let c = map.clearance(i, j);
                 assert!(
-                    (g - c).abs() <= 1e-3,
+                    (g - c).abs() <= tolerance,
                     "{isa:?} dense grid ({i}, {j}): {g} against {c}"
                 );
             }
@@ -222,20 +229,20 @@ fn brute_path_minimum(tracks: &Tracks, map: &CollisionMap, d: usize) -> (usize, 
     best
 }
 
-/// Everything above for one scenario.
-fn check_scenario(scenario: &Scenario) {
-    let tracks = Tracks::new(scenario);
+/// Every map of `tracks` in both orientations: its cells, free delays and path scans against
+/// brute force, the grids within `grid_mm` (see [`check_cells`]).
+fn check_maps(tracks: &Tracks, max_delay: usize, samples: usize, grid_mm: Option<f64>) {
     for a in 0..tracks.robots() {
         for b in 0..tracks.robots() {
             if a == b {
                 continue;
             }
-            let map = CollisionMap::new(&tracks, a, b).unwrap();
-            check_cells(&tracks, &map);
+            let map = CollisionMap::new(tracks, a, b).unwrap();
+            check_cells(tracks, &map, grid_mm);
             let horizon = tracks.duration(a) + tracks.duration(b) + 2;
-            check_free_delays(&tracks, &map, scenario.max_delay.max(horizon));
-            for d in [0, 1, scenario.samples / 2, scenario.max_delay] {
-                let want = brute_path_minimum(&tracks, &map, d);
+            check_free_delays(tracks, &map, max_delay.max(horizon));
+            for d in [0, 1, samples / 2, max_delay] {
+                let want = brute_path_minimum(tracks, &map, d);
                 let got = map.path_min_clearance(d).unwrap();
                 assert_eq!((got.k, got.pair.clearance_mm()), want, "path of delay {d}");
                 assert_eq!(got.cell, map.path_cell(d, got.k));
@@ -244,6 +251,12 @@ fn check_scenario(scenario: &Scenario) {
             }
         }
     }
+}
+
+/// Everything above for one scenario.
+fn check_scenario(scenario: &Scenario) {
+    let tracks = Tracks::new(scenario);
+    check_maps(&tracks, scenario.max_delay, scenario.samples, Some(1e-3));
     for delayed in 0..tracks.robots() {
         let mut s = scenario.clone();
         s.delayed_robot = delayed;
@@ -628,4 +641,70 @@ fn map_with_robots_by_name_and_bad_robots_exit_2() {
         let err = String::from_utf8_lossy(&out.stderr);
         assert!(err.contains("--robots"), "--robots {bad}: {err}");
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Hand-made hard cases for the vector kernels
+// ---------------------------------------------------------------------------------------------
+
+#[path = "common/synthetic.rs"]
+mod synthetic;
+
+fn synthetic_tracks(
+    a: &[Vec<synthetic::Shape>],
+    b: &[Vec<synthetic::Shape>],
+    margin_mm: f64,
+) -> Tracks {
+    use workcell::geometry::{Capsule, Segment, Sphere, Volume};
+    let p = nalgebra::Point3::from;
+    let volumes = |r: &[Vec<synthetic::Shape>]| -> Vec<Vec<Volume>> {
+        r.iter()
+            .map(|sample| {
+                sample
+                    .iter()
+                    .map(|&s| match s {
+                        synthetic::Shape::Capsule(x, y, r) => {
+                            Capsule::new(Segment::new(p(x), p(y)), r).into()
+                        }
+                        synthetic::Shape::Sphere(c, r) => Sphere::new(p(c), r).into(),
+                    })
+                    .collect()
+            })
+            .collect()
+    };
+    Tracks::from_volumes(vec![volumes(a), volumes(b)], margin_mm)
+}
+
+#[test]
+fn near_parallel_and_zero_length_axes_on_the_threshold_equal_brute_force() {
+    // Axes within 1e-6 rad of parallel on both sides of the kernels' near-parallel rule,
+    // parallel and anti-parallel, zero-length, at offsets in and around the band; then with a
+    // margin that puts one near-parallel cell exactly on its threshold, and one ulp above.
+    let (a, b) = (synthetic::robot_a(), synthetic::robot_b());
+    let nominal = synthetic_tracks(&a, &b, 0.0);
+    let (i, j) = (6, 16);
+    let pair = nominal.pairs_between(0, i, 1, j).next().unwrap();
+    let touching = synthetic::touching_margin(pair.distance_mm, 20.0).unwrap();
+    let exact = synthetic_tracks(&a, &b, touching);
+    let on = exact.pairs_between(0, i, 1, j).next().unwrap();
+    assert_eq!(on.distance_mm, on.threshold_mm, "set-up: the pair touches");
+    for margin in [0.0, touching, touching.next_up(), touching.next_down()] {
+        let tracks = synthetic_tracks(&a, &b, margin);
+        // The near-parallel clearances may be over by up to 800 mm·1e-6 rad: the grid is held
+        // to 1e-3 mm as everywhere else.
+        check_maps(&tracks, 60, 27, Some(1e-3));
+    }
+}
+
+#[test]
+fn coordinates_near_the_fast_path_limit_equal_brute_force() {
+    // The same scene scaled by 1e46 and moved 2e49 mm out: below the fast path's 1e50 mm, so
+    // the vector kernels decide, with a band that scales with the scene. (The grids' error
+    // scales too, so only the decisions are checked.)
+    let a = synthetic::scaled(&synthetic::robot_a(), 1e46, 2e49);
+    let b = synthetic::scaled(&synthetic::robot_b(), 1e46, 2e49);
+    let tracks = synthetic_tracks(&a, &b, 0.0);
+    let map = CollisionMap::new(&tracks, 0, 1).unwrap();
+    assert!(map.stats().by_kernel > 0, "{:?}", map.stats());
+    check_maps(&tracks, 60, 27, None);
 }

@@ -450,3 +450,46 @@ fn batch_distances_fall_back_for_huge_tiny_and_degenerate_coordinates() {
         }
     }
 }
+
+#[test]
+fn batch_distances_hold_their_tolerance_on_both_sides_of_each_parallel_threshold() {
+    // The lanes use the stationary point above sin²θ = 1e-12 and promise 1e-9 mm above
+    // sin²θ = 1e-6 (their accuracy mask); below that the pair takes the scalar query. Pairs at
+    // angles 1 % and 0.1 % either side of both thresholds (θ = 1e-3 and 1e-6 rad), converging
+    // so that the closest points are at the far end, crossing, or skew, each within
+    // 1e-9 mm of brute force on every instruction set.
+    let mut pairs: Vec<Pair> = Vec::new();
+    for base in [1e-3_f64, 1e-6] {
+        for f in [0.99, 0.999, 1.0, 1.001, 1.01] {
+            let a = base * f;
+            let (s, c) = (a.sin(), a.cos());
+            for (gap, z) in [(7.0, 0.0), (0.3, 0.0), (5.0, 2.0), (-40.0, 0.0)] {
+                pairs.push([
+                    [-300.0, 0.0, 0.0],
+                    [-300.0 + 600.0 * c, 600.0 * s, 600.0 * s * z],
+                    [-250.0, gap + 600.0 * s, z],
+                    [310.0, gap + 600.0 * s, z],
+                ]);
+            }
+        }
+    }
+    let segments: Vec<(Segment, Segment)> = pairs
+        .iter()
+        .map(|pair| {
+            let [a0, a1, b0, b1] = pair.map(Point3::from);
+            (Segment::new(a0, a1), Segment::new(b0, b1))
+        })
+        .collect();
+    for isa in Isa::available() {
+        let mut out = Vec::new();
+        distances_segment_segment_into(isa, &segments, &mut out);
+        for (i, (d, pair)) in out.iter().zip(&pairs).enumerate() {
+            let (truth, _) = reference(pair);
+            assert!(
+                (d - truth).abs() <= TOLERANCE_MM,
+                "{isa:?} pair {i}: {d} against {truth} ({:e} rad)",
+                line_angle(pair)
+            );
+        }
+    }
+}

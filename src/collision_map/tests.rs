@@ -80,7 +80,7 @@ fn check_core(data: &TrackData, lo: usize, hi: usize, isa: Isa, every: usize) ->
             for j in d.j0..d.j1 {
                 covered[i * cols + j] += 1;
                 n += 1;
-                if !leaf && n % every != 0 && i != d.i0 && j != d.j0 {
+                if !leaf && !n.is_multiple_of(every) && i != d.i0 && j != d.j0 {
                     continue;
                 }
                 let want = data.cell_collides(lo, i, hi, j);
