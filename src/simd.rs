@@ -10,7 +10,15 @@
 //! `V3` and `V4` tokens can only exist after the CPU was checked, so no `unsafe` is needed.
 //!
 //! Everything an [`Op`] calls on the hot path must be `#[inline(always)]`: code that is not
-//! inlined into the dispatched function is compiled for the baseline only.
+//! inlined into the dispatched function is compiled for the baseline only. That rules out
+//! recursion (the map's quadtree walks an explicit stack), closures handed to `array::map`
+//! (they may stay out of line) and work handed to other threads (each rayon task dispatches
+//! again).
+//!
+//! The kernels written this way: the map's decisions and bounds, the path scans and the
+//! gathered clearance grid (`collision::rules`), the dense clearance grid (`collision::dense`)
+//! and the batch distance query (`geometry::batch`), all on one segment–segment
+//! (`geometry::lanes`) and one data layout (`collision::soa`: columns in blocks of [`LANES`]).
 
 mod portable;
 mod probe;
@@ -21,7 +29,8 @@ mod avx2;
 pub(crate) use portable::Portable;
 pub use probe::{Probe, probe};
 
-/// Lanes per vector.
+/// Lanes per vector; also the samples per block of the kernels' data layout and per side of
+/// the map's leaves.
 pub(crate) const LANES: usize = 8;
 
 /// An instruction set's eight-lane f64 vector and its operations.

@@ -316,7 +316,8 @@ impl Tracks {
             }
             Volume::Sphere(s) => s.centre.iter().all(|x| x.is_finite()) && s.radius.is_finite(),
         });
-        // Below 1e50 mm no product in the kernels can overflow (the largest is (r·n)², ~ scale⁶).
+        // Below 1e50 mm no product in the kernels can overflow: the largest, the segment–segment's
+        // |d1|²·|d2|² and b·f, are ~ scale⁴ < 1e201.
         let fast = finite && margin_mm.is_finite() && scale < 1e50;
         let robots = volumes.len();
         Self {
