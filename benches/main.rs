@@ -38,7 +38,8 @@
 //!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
 //!   edit at T = 5,000: `Planned::new` (tracks, plan, view bounds) then the frame.
 //!
-//! Results (median of criterion's estimate, one full `cargo bench --bench main` run):
+//! Results (median of criterion's estimate, one full `cargo bench --bench main` run; rows
+//! marked † re-measured after the port of the deciding kernel, see below):
 //!
 //! Machine: AMD EPYC (family 25, model 17, Zen 4), 2 cores under KVM, 24 GiB, 2.6 GHz; rustc
 //! 1.95.0, baseline x86-64 build (no `-C target-cpu`; AVX2 and AVX-512 paths chosen at run time
@@ -71,36 +72,36 @@
 //! | throughput/sqrt/avx512/4096                  | 2.280 µs  | 0.557 ns  |
 //! | throughput/div/avx512/4096                   | 1.305 µs  | 0.319 ns  |
 //! | throughput/cell_4sqrt_1div/avx512/4096       | 10.38 µs  | 2.533 ns  |
-//! | delay_check/free/50 (d = 2)                  | 1.512 µs  |           |
-//! | delay_check/colliding/50 (d = 0)             | 1.087 µs  |           |
+//! | delay_check/free/50 (d = 2) †                | 1.329 µs  |           |
+//! | delay_check/colliding/50 (d = 0) †           | 639.0 ns  |           |
 //! | delay_check/reference_free/50                | 4.380 µs  |           |
-//! | delay_check/free/1000 (d = 40)               | 26.49 µs  |           |
-//! | delay_check/colliding/1000                   | 15.58 µs  |           |
+//! | delay_check/free/1000 (d = 40) †             | 12.72 µs  |           |
+//! | delay_check/colliding/1000 †                 | 5.989 µs  |           |
 //! | delay_check/reference_free/1000              | 91.08 µs  |           |
-//! | delay_check/free/5000 (d = 197)              | 137.6 µs  |           |
-//! | delay_check/colliding/5000                   | 88.18 µs  |           |
-//! | map/build/50                                 | 16.59 µs  | 6.38 ns   |
+//! | delay_check/free/5000 (d = 197) †            | 49.46 µs  |           |
+//! | delay_check/colliding/5000 †                 | 28.67 µs  |           |
+//! | map/build/50 †                               | 7.884 µs  | 3.03 ns   |
 //! | map/clearance_grid/portable/50               | 48.00 µs  | 18.5 ns   |
 //! | map/clearance_grid/avx2+fma/50               | 18.42 µs  | 7.08 ns   |
 //! | map/clearance_grid/avx512/50                 | 11.71 µs  | 4.50 ns   |
-//! | map/clearance_grid/gathered/50               | 80.82 µs  | 31.1 ns   |
-//! | map/build/1000                               | 264.1 µs  | 0.264 ns  |
+//! | map/clearance_grid/gathered/50 †             | 45.75 µs  | 17.6 ns   |
+//! | map/build/1000 †                             | 139.2 µs  | 0.139 ns  |
 //! | map/clearance_grid/portable/1000             | 14.08 ms  | 14.1 ns   |
 //! | map/clearance_grid/avx2+fma/1000             | 6.187 ms  | 6.17 ns   |
 //! | map/clearance_grid/avx512/1000               | 3.253 ms  | 3.25 ns   |
-//! | map/clearance_grid/gathered/1000             | 30.87 ms  | 30.8 ns   |
-//! | map/build/5000                               | 1.218 ms  | 0.049 ns  |
-//! | exact/exact_search/50                        | 19.12 µs  |           |
+//! | map/clearance_grid/gathered/1000 †           | 15.71 ms  | 15.7 ns   |
+//! | map/build/5000 †                             | 505.6 µs  | 0.020 ns  |
+//! | exact/exact_search/50 †                      | 8.649 µs  |           |
 //! | exact/reference/50                           | 1.743 ms  |           |
-//! | exact/exact_search/1000                      | 315.5 µs  |           |
-//! | exact/exact_search/5000                      | 1.227 ms  |           |
-//! | plan/plan_new/50                             | 55.31 µs  |           |
-//! | plan/plan_new/1000                           | 874.8 µs  |           |
-//! | plan/plan_new/5000                           | 3.742 ms  |           |
+//! | exact/exact_search/1000 †                    | 146.6 µs  |           |
+//! | exact/exact_search/5000 †                    | 678.7 µs  |           |
+//! | plan/plan_new/50 †                           | 49.20 µs  |           |
+//! | plan/plan_new/1000 †                         | 680.6 µs  |           |
+//! | plan/plan_new/5000 †                         | 3.196 ms  |           |
 //! | sweep/base_distance/13                       | 420.2 µs  |           |
 //! | frame/render/160x50                          | 470.5 µs  |           |
 //! | frame/terminal_draw/160x50 (rerun, see below)| 530.4 µs  |           |
-//! | frame/replan_redraw/5000                     | 6.107 ms  |           |
+//! | frame/replan_redraw/5000 †                   | 5.913 ms  |           |
 //!
 //! After writing the dense kernel's whole blocks straight into the output,
 //! `map/clearance_grid/avx512/1000` re-measured 3.159 ms (3.15 ns a cell) against a bound of
@@ -109,11 +110,42 @@
 //! bounds of 2.525 and 2.532 ns (78 % and 76 %). `frame/terminal_draw` was added after the
 //! full run and measured on its own (`render` 455 µs in that rerun).
 //!
+//! † The decision kernel's port to the dispatched eight-lane stack (2026-12-15; map build,
+//! path scans and gathered grid on `collision::rules`, one call per 8 × 8 leaf row, the
+//! children of two block pairs bounded per call). Measured on the same machine while another
+//! tenant's builds held both cores (the throughput probes ran 1.7 × slower than in the full
+//! run above, so every row is pessimistic): the smallest criterion median over 1–4 runs of the
+//! groups it touches, with the build before the port run alternately in the same session.
+//! The sweep's row above is kept from the full run, which was quieter than the contended
+//! session's after (692 µs) and before (848 µs).
+//!
+//! | benchmark (same session, contended)     | before    | after     | after / before |
+//! |-----------------------------------------|-----------|-----------|----------------|
+//! | delay_check/free/50 / 1000 / 5000       | 1.464 / 34.85 / 119.7 µs | 1.329 / 12.72 / 49.46 µs | 0.91 / 0.37 / 0.41 |
+//! | delay_check/colliding/50 / 1000 / 5000  | 0.823 / 19.17 / 99.94 µs | 0.639 / 5.989 / 28.67 µs | 0.78 / 0.31 / 0.29 |
+//! | map/build/50 / 1000 / 5000              | 12.48 / 283.0 / 1291 µs  | 7.884 / 139.2 / 505.6 µs | 0.63 / 0.49 / 0.39 |
+//! | map/clearance_grid/gathered/50 / 1000   | 74.79 µs / 23.04 ms      | 45.75 µs / 15.71 ms      | 0.61 / 0.68 |
+//! | exact/exact_search/50 / 1000 / 5000     | 16.23 / 316.9 / 1389 µs  | 8.649 / 146.6 / 678.7 µs | 0.53 / 0.46 / 0.49 |
+//! | plan/plan_new/50 / 1000 / 5000          | 54.69 / 1041 / 3845 µs   | 49.20 / 680.6 / 3196 µs  | 0.90 / 0.65 / 0.83 |
+//! | sweep/base_distance/13                  | 847.7 µs  | 692.4 µs  | 0.82 |
+//! | frame/replan_redraw/5000                | 8.701 ms  | 5.913 ms  | 0.68 |
+//! | map/clearance_grid/avx512/1000 (dense)  | 4.647 ms  | 4.693 ms  | 1.01 |
+//! | throughput/cell_4sqrt_1div/avx512       | 17.04 µs  | 17.34 µs  | 1.02 |
+//! | distance/segment_segment_batch/avx512   | 47.45 µs  | 44.14 µs  | 0.93 |
+//! | distance/segment_segment_batch/portable | 55.07 µs  | 51.64 µs  | 0.94 (five alternations) |
+//! | parry/segment_segment                   | 261.4 µs  | 255.3 µs  | 0.98 |
+//!
+//! The dense kernel and the batch query changed only in their data layout (columns in blocks
+//! of eight) and where their near-parallel rule lives, and measure the same; their rows above
+//! are kept from the full run. In the contended session the dense kernel ran at 90 % of the
+//! bound measured beside it, before and after alike (the probe suffers more from the other
+//! tenant than the kernel does), so the full run's 78 % stands.
+//!
 //! Against the targets of issue 6:
 //!
-//! - Exact all-delay analysis: 1.23 ms at T = 5,000 (target 50 ms), 0.32 ms at T = 1,000
-//!   (target 2 ms). `Plan::new` at T = 50: 55 µs (target 100 µs). Edit, re-plan and redraw at
-//!   T = 5,000: 6.1 ms (target 16 ms). One frame at 160×50: 0.47 ms into a buffer, 0.53 ms
+//! - Exact all-delay analysis: 0.68 ms at T = 5,000 (target 50 ms), 0.15 ms at T = 1,000
+//!   (target 2 ms), after the port (1.23 and 0.32 ms before). `Plan::new` at T = 50: 49 µs
+//!   (target 100 µs). Edit, re-plan and redraw at T = 5,000: 5.9 ms (target 16 ms). One frame at 160×50: 0.47 ms into a buffer, 0.53 ms
 //!   through a `TestBackend` terminal (target 2 ms).
 //! - Square-root/divide bound: this CPU's best is AVX-512, 4 × 0.557 + 0.319 ns, measured
 //!   together as 2.533 ns a cell (395 M cells/s); AVX2 gives 2.719 ns and SSE2 5.471 ns. The
@@ -125,8 +157,8 @@
 //!   fills and the probe does not). At T = 50 (seven blocks a row) it is 56 %: each row fills
 //!   and drains the pipeline. The AVX2 build reaches 44 % of its own bound and the SSE2 build
 //!   39 %. The map build needs no square root for most cells (only cells near a threshold
-//!   reach its kernel, which compares squared distances): 20.5 G cells/s at T = 5,000, 52 ×
-//!   the bound.
+//!   reach its kernel, which compares squared distances): 49 G cells/s at T = 5,000 after the
+//!   port (20.5 G before), 125 × the bound.
 //! - Segment–segment: the batch query is 0.191 × parry's analytic segment–segment and
 //!   0.0091 × its capsule–capsule on the same 4,096 pairs (targets 0.5 × and 0.03 ×); the
 //!   one-pair-at-a-time query with closest points is 0.63 × and 0.030 ×. Accuracy against

@@ -294,7 +294,8 @@ impl CollisionMap {
     /// Consecutive columns (`cols[k] = cols[0] + k`) take the dense kernel (eight cells to a
     /// vector, fused and software-pipelined): for two PUMA560s about 3.2 ns a cell with
     /// AVX-512, 6 ns with AVX2 and 14 ns on baseline x86-64, on one core. Any other column list
-    /// takes the gathering kernel, about 30 ns a cell.
+    /// takes the gathering kernel (eight cells to a call of `Rules::clearance`, on the same
+    /// instruction set), about 16 ns a cell.
     #[must_use]
     pub fn clearance_grid(&self, rows: &[usize], cols: &[usize]) -> Vec<f64> {
         self.clearance_grid_on(Isa::best(), rows, cols)
