@@ -31,11 +31,12 @@
 //! (axes within `sin²θ ≤ 1e-12` of parallel, or of zero length) it may be over by up to
 //! `min(|da|, |db|)·θ` and is never under beyond rounding.
 //!
-//! The band is `1e-6·(1 + scene scale)` mm, more than a thousand times the first error at any
-//! scale and far above the reference's own (≤ 1e-9 mm, see `tests/segment_pairs_accuracy.rs`).
-//! On the near-parallel lanes, the "certainly free" side is widened further by a *slack* of
-//! [`PARALLEL_SLACK`]` · (|da| + |db|)` (with each axis's longest length over the motion: one
-//! value per volume pair), which covers the overestimate about twice over. The "certainly
+//! The band is `1e-6·(1 + scene scale)` mm, more than 300 times the first error at any scale
+//! (over a thousand times at PUMA scale) and far above the reference's own (≤ 1e-9 mm, see
+//! `tests/segment_pairs_accuracy.rs`). On the near-parallel lanes, the "certainly free" side
+//! is widened further by a *slack* of [`PARALLEL_SLACK`]` · (|da| + |db|)` (with each axis's
+//! longest length over the motion: one value per volume pair), which covers the overestimate
+//! about twice over. The "certainly
 //! colliding" side needs none, since no lane underestimates. A cell is therefore decided by
 //! the kernel only where the reference's comparison cannot come out the other way.
 

@@ -1,7 +1,8 @@
 //! The map build and the path scans on every instruction set this CPU has, against the scalar
 //! f64 reference, cell by cell: `TrackData::cell_collides` for every decision,
 //! `TrackData::cell_clearance` inside every block's bounds, a plain scan for the path scans'
-//! first collision and minimum, and `Tracks::collides` for whole delays.
+//! first collision and minimum and for every delay's answer from the map's summaries (what the
+//! searches read), and `Tracks::collides` for whole delays.
 //!
 //! Scenes: the paper scenarios, motions of different durations, random scenarios (the
 //! strategy of `tests/common/random_scenario.rs`), a long motion whose dense rows span two
@@ -64,7 +65,7 @@ fn retime(s: &mut Scenario, samples: &[usize]) {
 /// exactly once, every decision is the reference's, and every clearance lies inside its
 /// block's bounds. `every` > 1 checks only every `every`-th cell of blocks decided whole (the
 /// kernel's leaves are always checked in full).
-fn check_core(data: &TrackData, lo: usize, hi: usize, isa: Isa, every: usize) -> MapStats {
+fn check_core(data: &TrackData, lo: usize, hi: usize, isa: Isa, every: usize) -> MapCore {
     let core = MapCore::build_on(isa, data, lo, hi);
     let (rows, cols) = (core.rows, core.cols);
     assert_eq!((rows, cols), (data.duration(lo) + 1, data.duration(hi) + 1));
@@ -98,7 +99,7 @@ fn check_core(data: &TrackData, lo: usize, hi: usize, isa: Isa, every: usize) ->
         }
     }
     assert!(covered.iter().all(|&c| c == 1), "{isa:?}: not a tiling");
-    core.stats
+    core
 }
 
 /// The reference's first colliding global sample of a path.
@@ -168,20 +169,41 @@ fn delays(tracks: &Tracks) -> Vec<usize> {
     d
 }
 
-/// Every map and every path scan of `tracks` on every instruction set; the summed stats of
-/// the maps on the best one.
+/// Every map and every path scan of `tracks` on every instruction set, and every delay's
+/// answer from each map's summaries against the reference scan of that delay's path (what the
+/// searches read); the summed stats of the maps on the best instruction set.
 fn check_everywhere(tracks: &Tracks) -> MapStats {
     let data = tracks.data();
     let mut total = MapStats::default();
+    // Per robot pair, whether delaying the second (then the first) by d is free, by the
+    // reference: no colliding cell along the path.
+    let mut free = Vec::new();
+    for lo in 0..data.robots() {
+        for hi in lo + 1..data.robots() {
+            let max = 2 * (data.duration(lo) + data.duration(hi)) + 2;
+            let by = |da: usize, db: usize| {
+                brute_first(data, &PairPath::new(data, lo, da, hi, db)).is_none()
+            };
+            let column: Vec<bool> = (0..=max).map(|d| by(0, d)).collect();
+            let row: Vec<bool> = (0..=max).map(|d| by(d, 0)).collect();
+            free.push((lo, hi, column, row));
+        }
+    }
     for isa in Isa::available() {
-        for lo in 0..data.robots() {
-            for hi in lo + 1..data.robots() {
-                let s = check_core(data, lo, hi, isa, 1);
-                if isa == Isa::best() {
-                    total.cells += s.cells;
-                    total.by_kernel += s.by_kernel;
-                    total.by_reference += s.by_reference;
-                }
+        for (lo, hi, column, row) in &free {
+            let core = check_core(data, *lo, *hi, isa, 1);
+            for (d, (&c, &r)) in column.iter().zip(row).enumerate() {
+                assert_eq!(
+                    core.summary.column_delay_free(d),
+                    c,
+                    "{isa:?} {lo}-{hi} d {d}"
+                );
+                assert_eq!(core.summary.row_delay_free(d), r, "{isa:?} {hi}-{lo} d {d}");
+            }
+            if isa == Isa::best() {
+                total.cells += core.stats.cells;
+                total.by_kernel += core.stats.by_kernel;
+                total.by_reference += core.stats.by_reference;
             }
         }
         check_paths(tracks, isa, &delays(tracks));
@@ -238,9 +260,9 @@ fn long_motion_across_two_tiles_on_every_instruction_set() {
     let data = tracks.data();
     let mut free = Vec::new();
     for isa in Isa::available() {
-        let stats = check_core(data, 0, 1, isa, 4_099);
+        let core = check_core(data, 0, 1, isa, 4_099);
+        let stats = core.stats;
         assert!(stats.by_kernel > 0 && stats.free_by_bounds > 0, "{stats:?}");
-        let core = MapCore::build_on(isa, data, 0, 1);
         free.push(free_intervals(27_000, |d| {
             core.summary.column_delay_free(d)
         }));

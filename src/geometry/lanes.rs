@@ -42,9 +42,10 @@
 //! What the consumers do with it:
 //!
 //! - The map's decisions ([`crate::collision::rules`]) compare against thresholds widened by a
-//!   band of `1e-6·(1 + scene scale)` mm, four orders of magnitude above the well-conditioned
-//!   error at any scale, and give the near-parallel lanes [`PARALLEL_SLACK`]` · (|d1| + |d2|)`
-//!   more on the "certainly free" side, which covers `min(|d1|, |d2|)·θ` twice over. Lanes
+//!   band of `1e-6·(1 + scene scale)` mm, above the well-conditioned error by more than 300
+//!   times at any scale (`|r|` and `|d1|` are at most twice the scale; over a thousand times
+//!   at PUMA scale), and give the near-parallel lanes [`PARALLEL_SLACK`]` · (|d1| + |d2|)`
+//!   more on the "certainly free" side, which covers `min(|d1|, |d2|)·θ` about twice over. Lanes
 //!   that fall in the band go to the scalar reference.
 //! - The clearance grids take the distance as it is: within `band_mm` of the reference where
 //!   the stationary point was used, within `min(|d1|, |d2|)·θ` (below 1e-3 mm for axes under
