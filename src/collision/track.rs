@@ -15,7 +15,7 @@ use std::sync::{Arc, OnceLock};
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
 use crate::collision::bounds::Hierarchy;
-use crate::collision::kernel::Rules;
+use crate::collision::rules::Rules;
 use crate::collision::soa::RobotSoa;
 use crate::collision::{PairDistance, VolumeId};
 use crate::collision_map::build::MapCore;
@@ -316,7 +316,8 @@ impl Tracks {
             }
             Volume::Sphere(s) => s.centre.iter().all(|x| x.is_finite()) && s.radius.is_finite(),
         });
-        // Below 1e50 mm no product in the kernels can overflow (the largest is (r·n)², ~ scale⁶).
+        // Below 1e50 mm no product in the kernels can overflow: the largest, the segment–segment's
+        // |d1|²·|d2|² and b·f, are ~ scale⁴ < 1e201.
         let fast = finite && margin_mm.is_finite() && scale < 1e50;
         let robots = volumes.len();
         Self {
