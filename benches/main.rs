@@ -177,7 +177,7 @@ use std::hint::black_box;
 use std::path::Path;
 use std::time::Duration;
 
-use criterion::{BatchSize, BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
+use criterion::{BenchmarkId, Criterion, Throughput, criterion_group, criterion_main};
 use nalgebra::{Isometry3, Point3, Translation3};
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
@@ -185,7 +185,7 @@ use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use workcell::analysis::Analysis;
 use workcell::collision::Tracks;
-use workcell::collision_map::CollisionMap;
+use workcell::collision::map::CollisionMap;
 use workcell::geometry::{
     Capsule, Segment, Sphere, Volume, axis_distance, distance_point_segment,
     distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
@@ -466,16 +466,9 @@ fn map(c: &mut Criterion) {
         if t > 1_000 {
             group.sample_size(20);
         }
+        // Tracks keep no maps: every iteration builds the whole map.
         group.bench_with_input(BenchmarkId::new("build", t), &tracks, |b, tracks| {
-            b.iter_batched(
-                || {
-                    let mut fresh = tracks.clone();
-                    fresh.clear_cache();
-                    fresh
-                },
-                |fresh| CollisionMap::new(&fresh, 0, 1).map(|m| m.is_free(0)),
-                BatchSize::SmallInput,
-            );
+            b.iter(|| CollisionMap::new(black_box(tracks), 0, 1).map(|m| m.is_free(0)));
         });
         if t <= 1_000 {
             // Every cell's clearance through the SIMD kernel: 4 square roots and 1 division per
@@ -510,22 +503,15 @@ fn exact(c: &mut Criterion) {
         if t > 1_000 {
             group.sample_size(20);
         }
+        // The search builds its maps (tracks keep none), then reads every delay.
         group.bench_with_input(BenchmarkId::new("exact_search", t), &(3 * t), |b, &max| {
-            b.iter_batched(
-                || {
-                    let mut fresh = tracks.clone();
-                    fresh.clear_cache();
-                    fresh
-                },
-                |fresh| {
-                    let problem = DelayProblem {
-                        tracks: &fresh,
-                        delayed_robot: SIM1_DELAYED,
-                    };
-                    exact_search(&problem, black_box(max))
-                },
-                BatchSize::SmallInput,
-            );
+            b.iter(|| {
+                let problem = DelayProblem {
+                    tracks: black_box(&tracks),
+                    delayed_robot: SIM1_DELAYED,
+                };
+                exact_search(&problem, black_box(max))
+            });
         });
         if t == 50 {
             let problem = DelayProblem {

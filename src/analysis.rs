@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use crate::certify::{Certification, Certifier};
 use crate::collision::path::PairPath;
-use crate::collision::{PairDistance, Tracks};
+use crate::collision::{CollisionMap, MapCache, MapError, PairDistance, Tracks};
 use crate::delays::Delays;
 use crate::scenario::{DelayedRobot, RangeWarning, Scenario};
 use crate::search::heuristic::{HeuristicWarning, heuristic_by, judge};
@@ -90,7 +90,11 @@ pub struct Certifications {
 pub struct Analysis {
     scenario: Arc<Scenario>,
     tracks: Tracks,
+    /// The collision maps of `tracks`, built on first use.
+    maps: Arc<MapCache>,
     substeps: Option<Substeps>,
+    /// The collision maps of the substeps' fine tracks.
+    fine_maps: Arc<MapCache>,
     /// Which robot waits.
     pub waiting: Waiting,
     /// The plan as programmed.
@@ -125,6 +129,29 @@ pub trait Observer {
     fn cancelled(&self) -> bool;
 }
 
+/// What a new analysis can take over from a previous one of the same robots: the tracks (at
+/// the new margin) and their maps, and the substeps' fine tracks when their count is the same.
+/// Nothing here depends on the margin but the maps' keys, so a margin change re-runs no
+/// forward kinematics and a margin seen before finds its maps.
+#[derive(Debug, Clone)]
+pub struct Reuse {
+    tracks: Tracks,
+    maps: Arc<MapCache>,
+    substeps: Option<(Substeps, Arc<MapCache>)>,
+}
+
+impl Reuse {
+    /// Fresh tracks of `scenario`'s robots, to be analysed with an empty cache.
+    #[must_use]
+    pub fn tracks(tracks: Tracks) -> Self {
+        Self {
+            tracks,
+            maps: Arc::new(MapCache::new()),
+            substeps: None,
+        }
+    }
+}
+
 impl Analysis {
     /// Analyses `scenario` as given.
     #[must_use]
@@ -135,28 +162,52 @@ impl Analysis {
     /// Analyses `scenario` with its precomputed tracks (they must belong to it).
     #[must_use]
     pub fn with_tracks(scenario: &Scenario, tracks: Tracks) -> Self {
+        Self::reusing(scenario, Some(Reuse::tracks(tracks)))
+    }
+
+    /// Analyses `scenario`, taking over what `reuse` holds.
+    #[must_use]
+    pub fn reusing(scenario: &Scenario, reuse: Option<Reuse>) -> Self {
         let mut never = |_: f64| Ok::<(), std::convert::Infallible>(());
-        match Self::compute(scenario, Some(tracks), &mut never) {
+        match Self::compute(scenario, reuse, &mut never) {
             Ok(a) => a,
             Err(never) => match never {},
         }
     }
 
-    /// The tracks of `previous` when they still describe `scenario` (the same robots, models,
-    /// bases, motions and margin), so that a change of anything else re-runs no kinematics.
+    /// What an analysis of `scenario` can take over from `previous`: everything geometric,
+    /// when the robots (models, bases, motions) are the same.
     #[must_use]
-    pub fn reusable_tracks(previous: &Self, scenario: &Scenario) -> Option<Tracks> {
-        let p = previous.scenario();
-        (p.robots == scenario.robots && p.margin_mm == scenario.margin_mm)
-            .then(|| previous.tracks.clone())
+    pub fn reusable(previous: &Self, scenario: &Scenario) -> Option<Reuse> {
+        if previous.scenario().robots != scenario.robots {
+            return None;
+        }
+        let substeps = previous
+            .substeps
+            .as_ref()
+            .filter(|_| previous.scenario().substeps == scenario.substeps)
+            .map(|s| {
+                (
+                    Substeps {
+                        tracks: s.tracks.with_margin(scenario.margin_mm),
+                        parts: s.parts,
+                    },
+                    Arc::clone(&previous.fine_maps),
+                )
+            });
+        Some(Reuse {
+            tracks: previous.tracks.with_margin(scenario.margin_mm),
+            maps: Arc::clone(&previous.maps),
+            substeps,
+        })
     }
 
-    /// Analyses `scenario` (with its tracks, when they are already made), reporting progress
-    /// to `observer` and stopping with `None` as soon as it asks to cancel.
+    /// Analyses `scenario` (taking over what `reuse` holds), reporting progress to `observer`
+    /// and stopping with `None` as soon as it asks to cancel.
     #[must_use]
     pub fn observed(
         scenario: &Scenario,
-        tracks: Option<Tracks>,
+        reuse: Option<Reuse>,
         observer: &dyn Observer,
     ) -> Option<Self> {
         let mut check = |fraction: f64| {
@@ -167,30 +218,37 @@ impl Analysis {
                 Ok(())
             }
         };
-        Self::compute(scenario, tracks, &mut check).ok()
+        Self::compute(scenario, reuse, &mut check).ok()
     }
 
     /// The analysis itself; `check` is told the fraction done at each step and stops the work
     /// by returning an error.
     fn compute<E>(
         scenario: &Scenario,
-        tracks: Option<Tracks>,
+        reuse: Option<Reuse>,
         check: &mut dyn FnMut(f64) -> Result<(), E>,
     ) -> Result<Self, E> {
         let scenario = Arc::new(scenario.clone());
-        let tracks = match tracks {
-            Some(t) => t,
-            None => Tracks::new(&scenario),
+        let (tracks, maps, reused_substeps) = match reuse {
+            Some(r) => (r.tracks, r.maps, r.substeps),
+            None => (Tracks::new(&scenario), Arc::new(MapCache::new()), None),
         };
         check(0.2)?;
-        let substeps = Substeps::new(&scenario, scenario.substeps);
+        let (substeps, fine_maps) = match reused_substeps {
+            Some((s, m)) => (Some(s), m),
+            None => (
+                Substeps::new(&scenario, scenario.substeps),
+                Arc::new(MapCache::new()),
+            ),
+        };
+        let fine = substeps.as_ref().map(|s| (s, fine_maps.as_ref()));
         check(0.3)?;
         let max_delay = scenario.max_delay;
         let n = tracks.robots();
         // Every robot's freedom and exact answer: the waiting robot's choice and the
         // comparison with the others come from the same predicate as the searches.
         let freedoms: Vec<DelayFreedom> = (0..n)
-            .map(|r| DelayFreedom::new(&tracks, substeps.as_ref(), r))
+            .map(|r| DelayFreedom::new(&tracks, &maps, fine, r))
             .collect();
         let exacts: Vec<ExactResult> = freedoms
             .iter()
@@ -245,8 +303,8 @@ impl Analysis {
             ),
             worst,
         };
-        let schedule = (n >= 3)
-            .then(|| best_order_with(&PairFreedom::new(&tracks, substeps.as_ref()), max_delay));
+        let schedule =
+            (n >= 3).then(|| best_order_with(&PairFreedom::new(&tracks, &maps, fine), max_delay));
         check(0.7)?;
         let certifier = Certifier::new(&scenario, &tracks);
         let only = |d: usize| Delays::only(n, r, d);
@@ -271,7 +329,9 @@ impl Analysis {
         Ok(Self {
             scenario,
             tracks,
+            maps,
             substeps,
+            fine_maps,
             waiting,
             as_programmed,
             blind,
@@ -297,6 +357,20 @@ impl Analysis {
     #[must_use]
     pub fn tracks(&self) -> &Tracks {
         &self.tracks
+    }
+
+    /// The collision maps of the tracks (kept; built on first use).
+    #[must_use]
+    pub fn maps(&self) -> &MapCache {
+        &self.maps
+    }
+
+    /// The collision map of robots `a` (rows) and `b` (columns, delayed), from the kept ones.
+    ///
+    /// # Errors
+    /// A robot that does not exist, or `a == b`.
+    pub fn map(&self, a: usize, b: usize) -> Result<CollisionMap, MapError> {
+        self.maps.map(&self.tracks, a, b)
     }
 
     /// The tracks between samples, when the scenario asks for substeps.
@@ -471,7 +545,7 @@ fn smallest_certified<E>(
 /// would find it. Each pair's minimum comes from a branch-and-bound over its path, which
 /// measures only the chunks whose bounds could beat the best so far.
 fn worst_without_delay(tracks: &Tracks) -> Option<(usize, PairDistance)> {
-    let data = tracks.data();
+    let data = tracks;
     let n = tracks.robots();
     let mut worst: Option<(usize, PairDistance)> = None;
     for ra in 0..n {

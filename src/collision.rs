@@ -1,30 +1,40 @@
 //! Collision detection between robots (paper §3.2).
 //!
-//! - [`track`]: every robot's collision volumes in the world at every one of its samples,
-//!   computed once; delays only change which sample is read. Also the scalar reference checks.
+//! - [`tracks`]: every robot's collision volumes in the world at every one of its samples,
+//!   computed once, margin-free; delays only change which sample is read.
+//! - `volumes`: one robot's volumes per sample, as the model's kinematics gives them.
 //! - `soa`: the same volumes as structure-of-arrays in blocks of eight samples, with per-sample
 //!   reciprocals: the one layout the SIMD kernels read.
+//! - `bounds`: hierarchical bounds over blocks of samples (representative core, deviation).
 //! - `rules`: each volume pair's threshold and band, and the SIMD kernels that decide, bound and
 //!   measure eight cells at a time with them (exact decisions with an f64 re-check), on every
 //!   instruction set.
-//! - `dense`: every cell's clearance over blocks of rows, fused and software-pipelined.
-//! - `bounds`: hierarchical bounds over blocks of samples (representative core, deviation).
+//! - [`reference`]: the plain scalar checks every fast path is held to.
 //! - `path`: one robot pair along one delay's global samples: first collision, minimum.
+//! - `dense`: every cell's clearance over blocks of rows, fused and software-pipelined.
+//! - [`map`]: the collision map of two robots, which answers every delay in O(1); and
+//!   [`MapCache`], the maps of one set of tracks, built on first use.
 //! - [`PairDistance`]: one volume pair's distance, threshold, clearance and closest points.
 //!
 //! A pair collides when the distance between the core shapes (capsule axes, sphere centres)
-//! is strictly below `r_a + r_b + margin`.
+//! is strictly below `r_a + r_b + margin`; a NaN distance is never clear.
 
 pub(crate) mod bounds;
+mod cache;
 pub(crate) mod dense;
+pub mod map;
 pub(crate) mod path;
+pub mod reference;
 pub(crate) mod rules;
 pub(crate) mod soa;
-pub mod track;
+pub mod tracks;
+pub(crate) mod volumes;
 
 use crate::geometry::{ClosestPoints, Volume, axis_distance};
 
-pub use track::Tracks;
+pub use cache::MapCache;
+pub use map::{CollisionMap, MapError};
+pub use tracks::Tracks;
 
 /// Identifies one collision volume of one robot (0-based indices).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
@@ -70,9 +80,18 @@ impl PairDistance {
         self.distance_mm - self.threshold_mm
     }
 
-    /// Whether the pair collides (strict `<`, as in the paper).
+    /// Whether the pair collides (strict `<`, as in the paper; a NaN distance collides).
     #[must_use]
     pub fn collided(&self) -> bool {
-        self.distance_mm < self.threshold_mm
+        collides(self.distance_mm, self.threshold_mm)
     }
+}
+
+/// The paper's test, `distance < threshold`, except that a distance that is not comparable
+/// (NaN) never counts as clear: only `distance >= threshold` does.
+pub(crate) fn collides(distance_mm: f64, threshold_mm: f64) -> bool {
+    !matches!(
+        distance_mm.partial_cmp(&threshold_mm),
+        Some(std::cmp::Ordering::Greater | std::cmp::Ordering::Equal)
+    )
 }

@@ -44,7 +44,7 @@ impl Delays {
     /// Robot `r`'s delay (0 when the list does not reach it).
     #[must_use]
     pub fn of(&self, r: usize) -> usize {
-        self.0.get(r).copied().unwrap_or(0)
+        of(&self.0, r)
     }
 
     /// Sets robot `r`'s delay, growing the list with zeros where needed.
@@ -79,7 +79,7 @@ impl Delays {
     /// it waits, then `k − d`, then `duration` once it has finished.
     #[must_use]
     pub fn local_sample(&self, r: usize, k: usize, duration: usize) -> usize {
-        k.saturating_sub(self.of(r)).min(duration)
+        local_sample(self.of(r), k, duration)
     }
 
     /// The global sample at which the last robot finishes, `max_r(d_r + T_r)`, for the robots'
@@ -87,12 +87,37 @@ impl Delays {
     /// refused long before it gets here, but arithmetic on it must not wrap).
     #[must_use]
     pub fn horizon(&self, durations: impl IntoIterator<Item = usize>) -> usize {
-        durations
-            .into_iter()
-            .enumerate()
-            .map(|(r, t)| t.saturating_add(self.of(r)))
-            .max()
-            .unwrap_or(0)
+        horizon(&self.0, durations)
+    }
+}
+
+/// Robot `r`'s delay in a plain list of delays: 0 when the list does not reach it.
+#[must_use]
+pub fn of(delays: &[usize], r: usize) -> usize {
+    delays.get(r).copied().unwrap_or(0)
+}
+
+/// A robot's own sample at global sample `k` when it starts `delay` late and runs for
+/// `duration` samples.
+#[must_use]
+pub fn local_sample(delay: usize, k: usize, duration: usize) -> usize {
+    k.saturating_sub(delay).min(duration)
+}
+
+/// `max_r(d_r + T_r)` for a plain list of delays and the robots' durations, saturating.
+#[must_use]
+pub fn horizon(delays: &[usize], durations: impl IntoIterator<Item = usize>) -> usize {
+    durations
+        .into_iter()
+        .enumerate()
+        .map(|(r, t)| t.saturating_add(of(delays, r)))
+        .max()
+        .unwrap_or(0)
+}
+
+impl AsRef<[usize]> for Delays {
+    fn as_ref(&self) -> &[usize] {
+        &self.0
     }
 }
 

@@ -7,9 +7,9 @@
 //! - [`motion`]: joint angles at each sample.
 //! - [`scenario`]: scenario files, validated.
 //! - [`geometry`]: segments, capsules, spheres and exact distances.
-//! - [`collision`]: volumes of every robot at every sample, and pair tests.
+//! - [`collision`]: volumes of every robot at every sample, pair tests, and the collision map
+//!   of two robots (the clearance of every sample pair; it answers every delay).
 //! - [`delays`]: per-robot start delays, local samples and the horizon.
-//! - [`collision_map`]: the clearance of every (sample of A, sample of B) cell; answers every delay.
 //! - [`search`]: blind, heuristic and exact start-delay searches, the waiting robot, and the
 //!   prioritized schedule of three or more robots.
 //! - [`analysis`]: everything one scenario's check produces, made in one place: the searches,
@@ -33,7 +33,6 @@ pub mod analysis;
 pub mod certify;
 pub mod cli;
 pub mod collision;
-pub mod collision_map;
 pub mod delays;
 pub mod edit;
 pub mod error;

@@ -171,7 +171,7 @@ pub const MAX_NAME_CHARS: usize = 256;
 /// What is wrong with a name, if anything: empty, longer than [`MAX_NAME_CHARS`], or holding a
 /// character that does not show as itself (a control character such as the escape that starts a
 /// terminal sequence, a line break, an invisible format character such as a byte-order mark or a
-/// bidirectional override; see [`crate::error::is_hidden_char`]).
+/// bidirectional override; see [`crate::format::is_hidden_char`]).
 ///
 /// Names are refused rather than cleaned, so that what `check` and `plan` print is exactly
 /// what the file says.
@@ -187,7 +187,7 @@ pub fn name_problem(name: &str) -> Option<String> {
         ));
     }
     name.chars()
-        .find(|&c| crate::error::is_hidden_char(c))
+        .find(|&c| crate::format::is_hidden_char(c))
         .map(|c| {
             format!(
                 "holds U+{:04X}, a control or invisible character; names must be plain text",
@@ -213,7 +213,7 @@ pub fn to_numbers(values: &[toml::Value]) -> Result<Vec<f64>, String> {
                 "element {} is {} {}, not a number",
                 i + 1,
                 article(other.type_str()),
-                crate::error::escape_text(&other.to_string())
+                crate::format::escape_text(&other.to_string())
             )),
         })
         .collect()
@@ -230,14 +230,14 @@ fn integer_to_f64(n: i64) -> f64 {
     n as f64
 }
 
-/// A TOML array for messages: numbers as [`crate::error::fmt_number`] writes them, anything
+/// A TOML array for messages: numbers as [`crate::format::fmt_number`] writes them, anything
 /// else as TOML.
 #[must_use]
 pub fn fmt_values(values: &[toml::Value]) -> String {
     let items: Vec<String> = values
         .iter()
         .map(|v| match v {
-            toml::Value::Float(x) => crate::error::fmt_number(*x),
+            toml::Value::Float(x) => crate::format::fmt_number(*x),
             toml::Value::Integer(n) => n.to_string(),
             other => other.to_string(),
         })

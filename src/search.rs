@@ -14,7 +14,7 @@
 //! The delayed robot waits at its start pose for `d` samples; the others start at 0 and hold
 //! their end poses once finished. A delay is *free* when no pair collides at any global sample.
 //!
-//! Every check here is answered from the [collision maps](crate::collision_map) of the delayed
+//! Every check here is answered from the [collision maps](crate::collision::map) of the delayed
 //! robot against each other robot (built once, on the first check, and cached in the
 //! [`Tracks`]): a delay is free when it is free in every one of those maps and the robots that
 //! do not wait never collide with each other (which no delay changes, so it is checked once).
@@ -32,10 +32,9 @@ use std::sync::{Arc, OnceLock};
 
 use serde::Serialize;
 
-use crate::collision::Tracks;
+use crate::collision::map::build::MapCore;
 use crate::collision::path::PairPath;
-use crate::collision_map::CollisionMap;
-use crate::collision_map::build::MapCore;
+use crate::collision::{CollisionMap, MapCache, Tracks};
 use crate::substeps::Substeps;
 
 pub use blind::{BlindResult, blind_search};
@@ -110,14 +109,16 @@ impl DelayProblem<'_> {
     }
 
     /// Whether the robots that do not wait stay clear of each other (true for every delay or
-    /// for none).
+    /// for none): one fast scan of each such pair's path.
     #[must_use]
     pub fn others_clear(&self) -> bool {
         let n = self.tracks.robots();
         (0..n).filter(|&p| p != self.delayed_robot).all(|p| {
-            (p + 1..n)
-                .filter(|&q| q != self.delayed_robot)
-                .all(|q| self.tracks.undelayed_free(p, q))
+            (p + 1..n).filter(|&q| q != self.delayed_robot).all(|q| {
+                PairPath::new(self.tracks, p, 0, q, 0)
+                    .first_collision(self.tracks)
+                    .is_none()
+            })
         })
     }
 
@@ -127,22 +128,29 @@ impl DelayProblem<'_> {
         self.checker().is_free(d)
     }
 
-    /// The maps this problem reads, fetched (built on first use) once for many checks.
+    /// The maps this problem reads, built now (none kept): see [`Self::checker_in`].
     pub(crate) fn checker(&self) -> Checker {
+        self.checker_in(&MapCache::new())
+    }
+
+    /// The maps this problem reads, from `maps` (built there on first use), fetched once for
+    /// many checks.
+    pub(crate) fn checker_in(&self, maps: &MapCache) -> Checker {
         let n = self.tracks.robots();
         let r = self.delayed_robot;
-        let mut missing = false;
-        let maps = (0..n)
-            .filter(|&o| o != r && r < n)
-            .filter_map(|o| {
-                let map = self.tracks.map_core(o.min(r), o.max(r));
-                missing |= map.is_none();
-                map.map(|core| (core, r > o))
-            })
+        if r >= n {
+            return Checker {
+                maps: Vec::new(),
+                clear: false,
+            };
+        }
+        let cores = (0..n)
+            .filter(|&o| o != r)
+            .map(|o| (maps.core(self.tracks, o.min(r), o.max(r)), r > o))
             .collect();
         Checker {
-            maps,
-            clear: !missing && self.others_clear(),
+            maps: cores,
+            clear: self.others_clear(),
         }
     }
 
@@ -161,12 +169,14 @@ impl DelayProblem<'_> {
     #[must_use]
     pub fn is_free_direct(&self, d: usize) -> bool {
         let delays = self.delays(d);
-        let data = self.tracks.data();
+        let data = self.tracks;
         let n = self.tracks.robots();
         (0..n).all(|ra| {
             (ra + 1..n).all(|rb| {
-                let da = delays.get(ra).copied().unwrap_or(0);
-                let db = delays.get(rb).copied().unwrap_or(0);
+                let (da, db) = (
+                    crate::delays::of(&delays, ra),
+                    crate::delays::of(&delays, rb),
+                );
                 PairPath::new(data, ra, da, rb, db)
                     .first_collision(data)
                     .is_none()
@@ -193,20 +203,26 @@ pub struct DelayFreedom {
 }
 
 impl DelayFreedom {
-    /// The predicate for delaying `robot` (0-based).
+    /// The predicate for delaying `robot` (0-based), with the maps from `maps` (and, with
+    /// substeps, the fine tracks' maps from theirs).
     #[must_use]
-    pub fn new(tracks: &Tracks, substeps: Option<&Substeps>, robot: usize) -> Self {
+    pub fn new(
+        tracks: &Tracks,
+        maps: &MapCache,
+        substeps: Option<(&Substeps, &MapCache)>,
+        robot: usize,
+    ) -> Self {
         let coarse = DelayProblem {
             tracks,
             delayed_robot: robot,
         }
-        .checker();
-        let fine = substeps.map(|s| {
+        .checker_in(maps);
+        let fine = substeps.map(|(s, fine_maps)| {
             let checker = DelayProblem {
                 tracks: &s.tracks,
                 delayed_robot: robot,
             }
-            .checker();
+            .checker_in(fine_maps);
             (checker, s.parts)
         });
         Self { coarse, fine }
@@ -244,18 +260,25 @@ type PairMaps = (CollisionMap, Option<CollisionMap>);
 /// start poses (see [`priority`]). With substeps the pair must also be clear between samples.
 pub struct PairFreedom<'a> {
     tracks: &'a Tracks,
-    substeps: Option<&'a Substeps>,
+    cache: &'a MapCache,
+    substeps: Option<(&'a Substeps, &'a MapCache)>,
     /// `maps[a * n + b]`: rows `a` (at 0), columns `b` (delayed); with the fine maps beside.
     maps: Vec<OnceLock<Option<PairMaps>>>,
 }
 
 impl<'a> PairFreedom<'a> {
-    /// The freedom of every pair of `tracks`' robots (and between samples, with `substeps`).
+    /// The freedom of every pair of `tracks`' robots, with their maps from `cache` (and
+    /// between samples, with `substeps` and their maps).
     #[must_use]
-    pub fn new(tracks: &'a Tracks, substeps: Option<&'a Substeps>) -> Self {
+    pub fn new(
+        tracks: &'a Tracks,
+        cache: &'a MapCache,
+        substeps: Option<(&'a Substeps, &'a MapCache)>,
+    ) -> Self {
         let n = tracks.robots();
         Self {
             tracks,
+            cache,
             substeps,
             maps: (0..n * n).map(|_| OnceLock::new()).collect(),
         }
@@ -272,9 +295,9 @@ impl<'a> PairFreedom<'a> {
         self.maps
             .get(a.checked_mul(n)?.checked_add(b)?)?
             .get_or_init(|| {
-                let coarse = CollisionMap::new(self.tracks, a, b).ok()?;
+                let coarse = self.cache.map(self.tracks, a, b).ok()?;
                 let fine = match self.substeps {
-                    Some(s) => Some(CollisionMap::new(&s.tracks, a, b).ok()?),
+                    Some((s, maps)) => Some(maps.map(&s.tracks, a, b).ok()?),
                     None => None,
                 };
                 Some((coarse, fine))
@@ -303,7 +326,7 @@ impl<'a> PairFreedom<'a> {
         };
         coarse.is_free(offset)
             && match (fine, self.substeps) {
-                (Some(fine), Some(sub)) => fine.is_free(offset.saturating_mul(sub.parts)),
+                (Some(fine), Some((sub, _))) => fine.is_free(offset.saturating_mul(sub.parts)),
                 _ => true,
             }
     }

@@ -3,7 +3,7 @@
 //! The two bases move apart along the line between them, keeping their midpoint; at every
 //! distance the plan is searched again.
 
-use crate::collision::Tracks;
+use crate::collision::{MapCache, Tracks};
 use crate::scenario::Scenario;
 use crate::search::DelayFreedom;
 use crate::search::blind::blind_by;
@@ -175,7 +175,13 @@ pub fn sweep(
 pub fn delay_at(scenario: &Scenario, robot: usize) -> Option<usize> {
     let tracks = Tracks::new(scenario);
     let substeps = Substeps::new(scenario, scenario.substeps);
-    let freedom = DelayFreedom::new(&tracks, substeps.as_ref(), robot);
+    let fine_maps = MapCache::new();
+    let freedom = DelayFreedom::new(
+        &tracks,
+        &MapCache::new(),
+        substeps.as_ref().map(|s| (s, &fine_maps)),
+        robot,
+    );
     blind_by(scenario.max_delay, |d| freedom.is_free(d)).delay
 }
 

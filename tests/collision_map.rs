@@ -17,8 +17,8 @@ use std::process::Command;
 use proptest::prelude::*;
 
 use workcell::analysis::Analysis;
+use workcell::collision::map::{CollisionMap, MapError};
 use workcell::collision::{PairDistance, Tracks};
-use workcell::collision_map::{CollisionMap, MapError};
 use workcell::scenario::DelayedRobot;
 use workcell::scenario::{Scenario, parse_scenario};
 use workcell::search::{self, DelayProblem, reference};

@@ -20,7 +20,7 @@ use serde_json::json;
 use crate::cli::CliError;
 use crate::cli::args::resolve_robot;
 use crate::collision::Tracks;
-use crate::collision_map::CollisionMap;
+use crate::collision::map::CollisionMap;
 use crate::scenario::Scenario;
 use crate::simd::Isa;
 

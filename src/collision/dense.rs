@@ -426,9 +426,9 @@ mod tests {
         transposed: bool,
         fuse: bool,
     ) -> Result<Vec<f64>, String> {
-        let data = tracks.data();
+        let data = &tracks;
         let rules = data.rules(0, 1);
-        let (Some(lo), Some(hi)) = (data.soa.first(), data.soa.get(1)) else {
+        let (Some(lo), Some(hi)) = (data.geometry.soa.first(), data.geometry.soa.get(1)) else {
             return Err("two robots expected".into());
         };
         let mut out = vec![0.0; fixed.len() * width];
@@ -457,9 +457,9 @@ mod tests {
     #[test]
     fn fused_and_rule_by_rule_passes_agree_and_equal_the_reference() -> Result<(), String> {
         let tracks = Tracks::new(&default_scenario().map_err(|e| e.to_string())?);
-        let data = tracks.data();
+        let data = &tracks;
         let band = data.rules(0, 1).band_mm;
-        let n = data.soa.first().map_or(0, |s| s.samples);
+        let n = data.geometry.soa.first().map_or(0, |s| s.samples);
         for isa in Isa::available() {
             for transposed in [false, true] {
                 // Start off the block boundary and stop inside a block.

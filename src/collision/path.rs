@@ -8,10 +8,10 @@
 //! the best instruction set this CPU has, or to the one an `_on` variant names.
 
 use crate::collision::PairDistance;
+use crate::collision::Tracks;
 use crate::collision::bounds::spread;
 use crate::collision::rules::{Fetch, Gather, Rules, Side};
 use crate::collision::soa::RobotSoa;
-use crate::collision::track::TrackData;
 use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Global samples per chunk when bounding a path's clearance.
@@ -34,7 +34,7 @@ pub(crate) struct PairPath {
 
 impl PairPath {
     /// The path of robots `ra`, `rb` with their delays; the horizon is the later finish.
-    pub fn new(data: &TrackData, ra: usize, da: usize, rb: usize, db: usize) -> Self {
+    pub fn new(data: &Tracks, ra: usize, da: usize, rb: usize, db: usize) -> Self {
         Self {
             ra,
             da,
@@ -45,7 +45,7 @@ impl PairPath {
     }
 
     /// The cell at global sample `k`.
-    pub fn cell(&self, data: &TrackData, k: usize) -> (usize, usize) {
+    pub fn cell(&self, data: &Tracks, k: usize) -> (usize, usize) {
         (
             data.local_sample(self.ra, self.da, k),
             data.local_sample(self.rb, self.db, k),
@@ -53,7 +53,7 @@ impl PairPath {
     }
 
     /// The cells of global samples `k0..k0 + LANES` (past the horizon, the horizon's).
-    fn lanes(&self, data: &TrackData, k0: usize) -> ([usize; LANES], [usize; LANES]) {
+    fn lanes(&self, data: &Tracks, k0: usize) -> ([usize; LANES], [usize; LANES]) {
         let mut ia = [0; LANES];
         let mut ib = [0; LANES];
         for (l, (a, b)) in ia.iter_mut().zip(&mut ib).enumerate() {
@@ -63,13 +63,16 @@ impl PairPath {
     }
 
     /// The first global sample where the pair collides, decided exactly as the reference does.
-    pub fn first_collision(&self, data: &TrackData) -> Option<usize> {
+    pub fn first_collision(&self, data: &Tracks) -> Option<usize> {
         self.first_collision_on(Isa::best(), data)
     }
 
     /// [`Self::first_collision`] compiled for `isa` (the baseline when this CPU lacks it).
-    pub fn first_collision_on(&self, isa: Isa, data: &TrackData) -> Option<usize> {
-        let (Some(sa), Some(sb)) = (data.soa.get(self.ra), data.soa.get(self.rb)) else {
+    pub fn first_collision_on(&self, isa: Isa, data: &Tracks) -> Option<usize> {
+        let (Some(sa), Some(sb)) = (
+            data.geometry.soa.get(self.ra),
+            data.geometry.soa.get(self.rb),
+        ) else {
             return None;
         };
         let rules = data.rules(self.ra, self.rb);
@@ -91,14 +94,17 @@ impl PairPath {
     /// Branch and bound: chunks of [`CHUNK`] samples get a lower bound from their
     /// representative cores and deviation radii (see [`crate::collision::bounds`]); chunks are
     /// measured exactly in order of that bound until the bound exceeds the best found.
-    pub fn minimum(&self, data: &TrackData) -> Option<(usize, PairDistance)> {
+    pub fn minimum(&self, data: &Tracks) -> Option<(usize, PairDistance)> {
         self.minimum_on(Isa::best(), data)
     }
 
     /// [`Self::minimum`] with the chunks bounded on `isa` (the baseline when this CPU lacks
     /// it); the answer is the reference's either way.
-    pub fn minimum_on(&self, isa: Isa, data: &TrackData) -> Option<(usize, PairDistance)> {
-        let (Some(sa), Some(sb)) = (data.soa.get(self.ra), data.soa.get(self.rb)) else {
+    pub fn minimum_on(&self, isa: Isa, data: &Tracks) -> Option<(usize, PairDistance)> {
+        let (Some(sa), Some(sb)) = (
+            data.geometry.soa.get(self.ra),
+            data.geometry.soa.get(self.rb),
+        ) else {
             return None;
         };
         let rules = data.rules(self.ra, self.rb);
@@ -148,7 +154,7 @@ impl PairPath {
 /// [`PairPath::first_collision`]'s scan, eight global samples to a kernel call.
 struct FirstCollision<'a> {
     path: &'a PairPath,
-    data: &'a TrackData,
+    data: &'a Tracks,
     sa: &'a RobotSoa,
     sb: &'a RobotSoa,
     rules: &'a Rules,
@@ -191,7 +197,7 @@ impl Op for FirstCollision<'_> {
 /// [`PairPath::minimum`]'s lower bound on every chunk's clearance, eight chunks to a call.
 struct ChunkBounds<'a> {
     path: &'a PairPath,
-    data: &'a TrackData,
+    data: &'a Tracks,
     sa: &'a RobotSoa,
     sb: &'a RobotSoa,
     rules: &'a Rules,

@@ -9,7 +9,7 @@
 //!   distances against squared thresholds widened by a band, and only the cells inside the
 //!   band (distance within `band_mm` of a threshold), or whose lane is NaN, are left
 //!   undecided, for the caller to send to the scalar f64 reference
-//!   ([`TrackData::cell_collides`](crate::collision::track::TrackData::cell_collides)). So
+//!   ([`TrackData::cell_collides`](crate::collision::tracks::TrackData::cell_collides)). So
 //!   every decision equals the reference bit for bit.
 //! - [`Rules::bound`]: bounds over eight *block pairs* of the map's quadtree (a representative
 //!   cell and deviation radii, [`crate::collision::bounds`]): whether every cell of a block

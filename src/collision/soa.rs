@@ -17,7 +17,7 @@
 //! The derived quantities every cell needs (`end − start`, its squared length and reciprocal)
 //! are computed here once per sample instead of once per cell.
 
-use crate::collision::track::RobotVolumes;
+use crate::collision::volumes::RobotVolumes;
 use crate::geometry::Volume;
 use crate::simd::LANES;
 

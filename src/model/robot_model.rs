@@ -73,7 +73,8 @@ impl RobotModel {
     #[must_use]
     pub fn frames_deg(&self, q_deg: &[f64; JOINTS]) -> [Isometry3<f64>; JOINTS + 1] {
         let mut frames = [Isometry3::identity(); JOINTS + 1];
-        self.chain.frames_into(&q_deg.map(f64::to_radians), &mut frames);
+        self.chain
+            .frames_into(&q_deg.map(f64::to_radians), &mut frames);
         frames
     }
 

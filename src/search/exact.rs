@@ -13,21 +13,7 @@ pub struct ExactResult {
     pub free_delays: Vec<(usize, usize)>,
 }
 
-/// Builds closed intervals from a per-delay free flag.
-#[must_use]
-pub fn intervals(free: impl IntoIterator<Item = bool>) -> Vec<(usize, usize)> {
-    let mut out: Vec<(usize, usize)> = Vec::new();
-    for (d, is_free) in free.into_iter().enumerate() {
-        if !is_free {
-            continue;
-        }
-        match out.last_mut() {
-            Some((_, to)) if *to + 1 == d => *to = d,
-            _ => out.push((d, d)),
-        }
-    }
-    out
-}
+pub use crate::collision::map::summary::intervals;
 
 /// Every free delay from 0 to `max_delay`, read from the collision maps in one pass.
 #[must_use]

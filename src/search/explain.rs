@@ -85,13 +85,12 @@ pub fn explain_no_delay(problem: &DelayProblem<'_>, max_delay: usize) -> Option<
 /// [`Tracks::first_collision`] with each pair's path scanned by the SIMD kernel: the same
 /// global sample (decisions are exact) and the same pair (measured there by the reference).
 pub(crate) fn first_collision(tracks: &Tracks, delays: &[usize]) -> Option<(usize, PairDistance)> {
-    let data = tracks.data();
+    let data = tracks;
     let n = tracks.robots();
     let k = (0..n)
         .flat_map(|ra| (ra + 1..n).map(move |rb| (ra, rb)))
         .filter_map(|(ra, rb)| {
-            let da = delays.get(ra).copied().unwrap_or(0);
-            let db = delays.get(rb).copied().unwrap_or(0);
+            let (da, db) = (crate::delays::of(delays, ra), crate::delays::of(delays, rb));
             PairPath::new(data, ra, da, rb, db).first_collision(data)
         })
         .min()?;

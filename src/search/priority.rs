@@ -22,7 +22,7 @@
 //! while `a` rests), so once a robot's delay reaches `d_s + T_s` for every scheduled robot `s`,
 //! larger delays cannot change any answer and the scan stops there.
 
-use crate::collision::{PairDistance, Tracks};
+use crate::collision::{MapCache, PairDistance, Tracks};
 use crate::delays::Delays;
 use crate::scenario::Scenario;
 use crate::search::PairFreedom;
@@ -165,14 +165,21 @@ pub struct Schedule {
 /// and `blocked` says why. `tracks` must belong to `scenario`.
 #[must_use]
 pub fn schedule_in_order(scenario: &Scenario, tracks: &Tracks, order: &[usize]) -> OrderResult {
-    schedule_with(&PairFreedom::new(tracks, None), scenario.max_delay, order)
+    schedule_with(
+        &PairFreedom::new(tracks, &MapCache::new(), None),
+        scenario.max_delay,
+        order,
+    )
 }
 
 /// Tries every priority order (up to [`MAX_EXHAUSTIVE_ROBOTS`] robots; beyond that only the
 /// index order) and picks the best.
 #[must_use]
 pub fn best_order(scenario: &Scenario, tracks: &Tracks) -> Schedule {
-    best_order_with(&PairFreedom::new(tracks, None), scenario.max_delay)
+    best_order_with(
+        &PairFreedom::new(tracks, &MapCache::new(), None),
+        scenario.max_delay,
+    )
 }
 
 /// [`best_order`] over any pair freedom (with substeps, for one).

@@ -431,29 +431,26 @@ impl App {
         match self.runner {
             Runner::Inline => {
                 self.pending = None;
-                let tracks = self.reusable_tracks();
-                let analysis = match tracks {
-                    Some(t) => Analysis::with_tracks(&self.scenario, t),
-                    None => Analysis::new(&self.scenario),
-                };
-                self.install(Planned::of(analysis));
+                let reuse = self.reusable();
+                self.install(Planned::of(Analysis::reusing(&self.scenario, reuse)));
             }
             Runner::Background => {
                 let scenario = self.scenario.clone();
-                let tracks = self.reusable_tracks();
+                let reuse = self.reusable();
                 self.pending = Some(Job::spawn(move |progress| {
-                    Analysis::observed(&scenario, tracks, progress).map(Planned::of)
+                    Analysis::observed(&scenario, reuse, progress).map(Planned::of)
                 }));
                 self.planned = None;
             }
         }
     }
 
-    /// The current analysis's tracks, when the scenario's change leaves them valid.
-    fn reusable_tracks(&self) -> Option<crate::collision::Tracks> {
+    /// What the last analysis can lend the next: its tracks and maps, when the scenario's
+    /// change leaves the robots as they were (a margin change re-runs no kinematics).
+    fn reusable(&self) -> Option<crate::analysis::Reuse> {
         self.last_analysis
             .as_deref()
-            .and_then(|a| Analysis::reusable_tracks(a, &self.scenario))
+            .and_then(|a| Analysis::reusable(a, &self.scenario))
     }
 
     /// Computes the sweep chart's rows for the current scenario (inline, or as a job).

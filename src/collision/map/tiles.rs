@@ -5,8 +5,8 @@
 //! first use in O(tiles): every rectangle's corners are multiples of the tile size, so each tile
 //! belongs to exactly one rectangle.
 
+use crate::collision::map::decided::Decided;
 use crate::collision::soa::LEAF;
-use crate::collision_map::build::Decided;
 
 /// Tile → index of its rectangle in the decided list.
 #[derive(Clone, Debug)]

@@ -17,8 +17,8 @@
 //! O(cells) pass (Lee & Lee's collision map; O'Donnell & Lozano-Pérez's coordination diagram,
 //! where a delay is a straight path through the diagram).
 
+use crate::collision::map::decided::{Decided, Kind};
 use crate::collision::soa::LEAF;
-use crate::collision_map::build::{Decided, Kind};
 
 /// What every delay's answer needs from one map (internal orientation).
 #[derive(Clone, Debug, Default, PartialEq, Eq)]
@@ -150,5 +150,21 @@ pub(crate) fn free_intervals(
     max_delay: usize,
     free: impl Fn(usize) -> bool,
 ) -> Vec<(usize, usize)> {
-    crate::search::exact::intervals((0..=max_delay).map(free))
+    intervals((0..=max_delay).map(free))
+}
+
+/// Closed ascending intervals of the indices for which `free` yields true.
+#[must_use]
+pub fn intervals(free: impl IntoIterator<Item = bool>) -> Vec<(usize, usize)> {
+    let mut out: Vec<(usize, usize)> = Vec::new();
+    for (d, is_free) in free.into_iter().enumerate() {
+        if !is_free {
+            continue;
+        }
+        match out.last_mut() {
+            Some((_, to)) if *to + 1 == d => *to = d,
+            _ => out.push((d, d)),
+        }
+    }
+    out
 }

@@ -1,6 +1,6 @@
 //! The map build and the path scans on every instruction set this CPU has, against the scalar
-//! f64 reference, cell by cell: `TrackData::cell_collides` for every decision,
-//! `TrackData::cell_clearance` inside every block's bounds, a plain scan for the path scans'
+//! f64 reference, cell by cell: `Tracks::cell_collides` for every decision,
+//! `Tracks::cell_clearance` inside every block's bounds, a plain scan for the path scans'
 //! first collision and minimum and for every delay's answer from the map's summaries (what the
 //! searches read), and `Tracks::collides` for whole delays.
 //!
@@ -10,22 +10,22 @@
 //! both sides of the near-parallel rule, zero-length axes, cells exactly on a threshold, and
 //! coordinates near the fast path's limit), with a regression test for the rule's slack.
 
-#[path = "../../tests/common/random_scenario.rs"]
+#[path = "../../../tests/common/random_scenario.rs"]
 mod random_scenario;
-#[path = "../../tests/common/synthetic.rs"]
+#[path = "../../../tests/common/synthetic.rs"]
 mod synthetic;
 
 use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
+use crate::collision::map::build::{MapCore, MapStats};
+use crate::collision::map::decided::Kind;
+use crate::collision::map::summary::free_intervals;
 use crate::collision::path::PairPath;
 use crate::collision::rules::{Rules, Side, Splat, seg};
 use crate::collision::soa::VolumeTrack;
-use crate::collision::track::TrackData;
 use crate::collision::{PairDistance, Tracks};
-use crate::collision_map::build::{Kind, MapCore, MapStats};
-use crate::collision_map::delays::free_intervals;
 use crate::geometry::lanes::seg_seg_line;
 use crate::geometry::{Capsule, Segment, Sphere, Volume, axis_distance};
 use crate::scenario::{Scenario, parse_scenario};
@@ -65,7 +65,7 @@ fn retime(s: &mut Scenario, samples: &[usize]) {
 /// exactly once, every decision is the reference's, and every clearance lies inside its
 /// block's bounds. `every` > 1 checks only every `every`-th cell of blocks decided whole (the
 /// kernel's leaves are always checked in full).
-fn check_core(data: &TrackData, lo: usize, hi: usize, isa: Isa, every: usize) -> MapCore {
+fn check_core(data: &Tracks, lo: usize, hi: usize, isa: Isa, every: usize) -> MapCore {
     let core = MapCore::build_on(isa, data, lo, hi);
     let (rows, cols) = (core.rows, core.cols);
     assert_eq!((rows, cols), (data.duration(lo) + 1, data.duration(hi) + 1));
@@ -103,7 +103,7 @@ fn check_core(data: &TrackData, lo: usize, hi: usize, isa: Isa, every: usize) ->
 }
 
 /// The reference's first colliding global sample of a path.
-fn brute_first(data: &TrackData, p: &PairPath) -> Option<usize> {
+fn brute_first(data: &Tracks, p: &PairPath) -> Option<usize> {
     (0..=p.horizon).find(|&k| {
         let (i, j) = p.cell(data, k);
         data.cell_collides(p.ra, i, p.rb, j)
@@ -111,7 +111,7 @@ fn brute_first(data: &TrackData, p: &PairPath) -> Option<usize> {
 }
 
 /// The reference's minimum along a path: earliest sample, then first pair, win ties.
-fn brute_minimum(data: &TrackData, p: &PairPath) -> Option<(usize, PairDistance)> {
+fn brute_minimum(data: &Tracks, p: &PairPath) -> Option<(usize, PairDistance)> {
     let mut best: Option<(usize, PairDistance)> = None;
     for k in 0..=p.horizon {
         let (i, j) = p.cell(data, k);
@@ -126,7 +126,7 @@ fn brute_minimum(data: &TrackData, p: &PairPath) -> Option<(usize, PairDistance)
 
 /// The path scans of every robot pair (in both orders) under each pair of delays, on `isa`.
 fn check_paths(tracks: &Tracks, isa: Isa, delays: &[usize]) {
-    let data = tracks.data();
+    let data = &tracks;
     for ra in 0..data.robots() {
         for rb in 0..data.robots() {
             if ra == rb {
@@ -173,7 +173,7 @@ fn delays(tracks: &Tracks) -> Vec<usize> {
 /// answer from each map's summaries against the reference scan of that delay's path (what the
 /// searches read); the summed stats of the maps on the best instruction set.
 fn check_everywhere(tracks: &Tracks) -> MapStats {
-    let data = tracks.data();
+    let data = &tracks;
     let mut total = MapStats::default();
     // Per robot pair, whether delaying the second (then the first) by d is free, by the
     // reference: no colliding cell along the path.
@@ -257,7 +257,7 @@ fn long_motion_across_two_tiles_on_every_instruction_set() {
     let mut s = load("sim1.toml");
     retime(&mut s, &[9_000, 8_500]);
     let tracks = Tracks::new(&s);
-    let data = tracks.data();
+    let data = &tracks;
     let mut free = Vec::new();
     for isa in Isa::available() {
         let core = check_core(data, 0, 1, isa, 4_099);
@@ -316,7 +316,7 @@ fn near_parallel_zero_length_and_far_out_axes_on_every_instruction_set() {
             ),
         ),
     ] {
-        assert!(tracks.data().fast, "{name}: the fast path must be on");
+        assert!(tracks.fast(), "{name}: the fast path must be on");
         let stats = check_everywhere(&tracks);
         // The cases sit on the thresholds: the reference decides a good share of the cells.
         assert!(stats.by_reference > stats.cells / 20, "{name}: {stats:?}");
@@ -329,7 +329,7 @@ fn near_parallel_zero_length_and_far_out_axes_on_every_instruction_set() {
     let exact = tracks_of(&a, &b, touching);
     let (d, threshold) = pair(&exact).unwrap();
     assert_eq!(d, threshold, "set-up: cell ({i}, {j}) touches");
-    assert!(!exact.data().cell_collides(0, i, 1, j));
+    assert!(!exact.cell_collides(0, i, 1, j));
 }
 
 /// One cell as the vector kernel sees it on `isa`: its clearance, decision (collides,
@@ -374,9 +374,9 @@ impl Op for LaneCell<'_> {
 #[test]
 fn the_near_parallel_slack_keeps_decisions_exact() {
     let tracks = tracks_of(&synthetic::robot_a(), &synthetic::robot_b(), 0.0);
-    let data = tracks.data();
+    let data = &tracks;
     let rules = data.rules(0, 1);
-    let (sa, sb) = (&data.soa[0].volumes, &data.soa[1].volumes);
+    let (sa, sb) = (&data.geometry.soa[0].volumes, &data.geometry.soa[1].volumes);
     let band = rules.band_mm;
     assert!((4.1e-4..4.3e-4).contains(&band), "band {band}");
     let mut needed = 0;

@@ -23,7 +23,7 @@
 //!
 //! ```
 //! use workcell::collision::Tracks;
-//! use workcell::collision_map::CollisionMap;
+//! use workcell::collision::map::CollisionMap;
 //! use workcell::scenario::builtin::default_scenario;
 //!
 //! let scenario = default_scenario().unwrap();
@@ -37,22 +37,23 @@
 //! ```
 
 pub(crate) mod build;
-pub(crate) mod cells;
-pub(crate) mod delays;
+pub(crate) mod decided;
+pub mod summary;
 #[cfg(test)]
 mod tests;
+pub(crate) mod tiles;
 
 use std::ops::Range;
 use std::sync::Arc;
 
 use crate::collision::dense::{DenseRows, Robots};
+use crate::collision::map::build::MapCore;
+use crate::collision::map::decided::Kind;
+use crate::collision::map::tiles::TileIndex;
 use crate::collision::path::PairPath;
 use crate::collision::rules::{Fetch, Rules};
 use crate::collision::soa::{LEAF, VolumeTrack};
-use crate::collision::track::TrackData;
 use crate::collision::{PairDistance, Tracks};
-use crate::collision_map::build::{Kind, MapCore};
-use crate::collision_map::cells::TileIndex;
 use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 pub use build::MapStats;
@@ -102,19 +103,38 @@ pub struct PathMinimum {
 #[derive(Clone, Debug)]
 pub struct CollisionMap {
     core: Arc<MapCore>,
-    data: Arc<TrackData>,
+    data: Tracks,
     /// A is the higher robot index: public `(i, j)` is internal `(j, i)`.
     transposed: bool,
 }
 
 impl CollisionMap {
-    /// The map of robots `a` (rows) and `b` (columns, the delayed one), 0-based.
-    ///
-    /// Built on first use and cached in `tracks` (per unordered pair, so `(b, a)` is free).
+    /// The map of robots `a` (rows) and `b` (columns, the delayed one), 0-based, built now.
+    /// ([`crate::collision::MapCache::map`] keeps the maps it builds.)
     ///
     /// # Errors
     /// A robot that does not exist, or `a == b`.
     pub fn new(tracks: &Tracks, a: usize, b: usize) -> Result<Self, MapError> {
+        Self::check(tracks, a, b)?;
+        let (lo, hi) = (a.min(b), a.max(b));
+        Ok(Self::from_core(
+            Arc::new(MapCore::build(tracks, lo, hi)),
+            tracks,
+            a > b,
+        ))
+    }
+
+    /// The map made of a built core.
+    pub(crate) fn from_core(core: Arc<MapCore>, tracks: &Tracks, transposed: bool) -> Self {
+        Self {
+            core,
+            data: tracks.clone(),
+            transposed,
+        }
+    }
+
+    /// Whether `a` and `b` make a map of `tracks`.
+    pub(crate) fn check(tracks: &Tracks, a: usize, b: usize) -> Result<(), MapError> {
         let robots = tracks.robots();
         for r in [a, b] {
             if r >= robots {
@@ -127,13 +147,7 @@ impl CollisionMap {
         if a == b {
             return Err(MapError::SameRobot(a + 1));
         }
-        let (lo, hi) = (a.min(b), a.max(b));
-        let core = tracks.map_core(lo, hi).ok_or(MapError::SameRobot(a + 1))?;
-        Ok(Self {
-            core,
-            data: tracks.data().clone(),
-            transposed: a > b,
-        })
+        Ok(())
     }
 
     /// The same map with A and B exchanged (rows become columns): delaying A instead.
@@ -200,7 +214,7 @@ impl CollisionMap {
     /// Every free delay of B in `0..=max_delay`, as closed ascending intervals.
     #[must_use]
     pub fn free_delays(&self, max_delay: usize) -> Vec<(usize, usize)> {
-        delays::free_intervals(max_delay, |d| self.is_free(d))
+        summary::free_intervals(max_delay, |d| self.is_free(d))
     }
 
     /// The last global sample of delay `d`'s path: `max(T_A, T_B + d)`.
@@ -342,7 +356,7 @@ impl CollisionMap {
         if !consecutive || last_col > last.1 || !rules.fast {
             return None;
         }
-        let (s_lo, s_hi) = (data.soa.get(lo)?, data.soa.get(hi)?);
+        let (s_lo, s_hi) = (data.geometry.soa.get(lo)?, data.geometry.soa.get(hi)?);
         let fixed: Vec<usize> = rows.iter().map(|&i| i.min(last.0)).collect();
         out.clear();
         out.resize(rows.len() * cols.len(), 0.0);
@@ -372,7 +386,8 @@ impl CollisionMap {
         let data = &self.data;
         let (lo, hi) = (self.core.lo, self.core.hi);
         let rules = data.rules(lo, hi);
-        let (Some(s_lo), Some(s_hi)) = (data.soa.get(lo), data.soa.get(hi)) else {
+        let (Some(s_lo), Some(s_hi)) = (data.geometry.soa.get(lo), data.geometry.soa.get(hi))
+        else {
             return;
         };
         if !rules.fast {

@@ -19,12 +19,13 @@
 
 use std::sync::OnceLock;
 
+use crate::collision::Tracks;
 use crate::collision::bounds::Hierarchy;
+use crate::collision::map::decided::{Decided, Kind};
+use crate::collision::map::summary::Summary;
+use crate::collision::map::tiles::TileIndex;
 use crate::collision::rules::{Block, Gather, Rules, Side, Splat};
 use crate::collision::soa::{LEAF, RobotSoa};
-use crate::collision::track::TrackData;
-use crate::collision_map::cells::TileIndex;
-use crate::collision_map::delays::Summary;
 use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Maps with fewer cells than this are built on one core: spreading costs more than it saves.
@@ -32,51 +33,6 @@ const PARALLEL_CELLS: usize = 1 << 18;
 
 /// Subtrees handed to rayon when building in parallel.
 const FRONTIER: usize = 32;
-
-/// What a decided block of cells is.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum Kind {
-    /// Every cell is free (decided by the block's bounds).
-    Free,
-    /// Every cell collides (decided by the block's bounds).
-    Collide,
-    /// A leaf whose cells were decided one by one: bit `8·r + c` set when cell
-    /// `(i0 + r, j0 + c)` collides.
-    Leaf(u64),
-}
-
-/// A rectangle of cells `i0..i1` × `j0..j1` (internal orientation) and what it is.
-#[derive(Clone, Copy, Debug)]
-pub(crate) struct Decided {
-    /// First row.
-    pub i0: usize,
-    /// One past the last row.
-    pub i1: usize,
-    /// First column.
-    pub j0: usize,
-    /// One past the last column.
-    pub j1: usize,
-    /// Free, colliding, or a leaf mask.
-    pub kind: Kind,
-    /// A lower bound on every cell's clearance, mm.
-    pub lower: f64,
-    /// An upper bound on every cell's clearance, mm.
-    pub upper: f64,
-}
-
-impl Decided {
-    /// Whether cell `(i, j)` (inside the rectangle) collides.
-    pub fn collides(&self, i: usize, j: usize) -> bool {
-        match self.kind {
-            Kind::Free => false,
-            Kind::Collide => true,
-            Kind::Leaf(mask) => {
-                let bit = (i - self.i0) * LEAF + (j - self.j0);
-                bit < 64 && mask & (1 << bit) != 0
-            }
-        }
-    }
-}
 
 /// Counts that say where the work went.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -165,7 +121,7 @@ struct Scratch {
 }
 
 struct Builder<'a> {
-    data: &'a TrackData,
+    data: &'a Tracks,
     lo: usize,
     hi: usize,
     sa: &'a RobotSoa,
@@ -178,20 +134,20 @@ struct Builder<'a> {
 impl MapCore {
     /// Builds the map of robots `lo < hi` from precomputed tracks, on the best instruction set
     /// this CPU has.
-    pub fn build(data: &TrackData, lo: usize, hi: usize) -> Self {
+    pub fn build(data: &Tracks, lo: usize, hi: usize) -> Self {
         Self::build_on(Isa::best(), data, lo, hi)
     }
 
     /// [`Self::build`] compiled for `isa` (the baseline when this CPU lacks it). Every
     /// instruction set decides every cell as the reference does, so the maps are equal.
-    pub fn build_on(isa: Isa, data: &TrackData, lo: usize, hi: usize) -> Self {
+    pub fn build_on(isa: Isa, data: &Tracks, lo: usize, hi: usize) -> Self {
         let rows = data.duration(lo) + 1;
         let cols = data.duration(hi) + 1;
         let (Some(sa), Some(sb), Some(ha), Some(hb)) = (
-            data.soa.get(lo),
-            data.soa.get(hi),
-            data.hierarchy.get(lo),
-            data.hierarchy.get(hi),
+            data.geometry.soa.get(lo),
+            data.geometry.soa.get(hi),
+            data.geometry.hierarchy.get(lo),
+            data.geometry.hierarchy.get(hi),
         ) else {
             return Self::empty(lo, hi, rows, cols);
         };

@@ -1,0 +1,140 @@
+//! The plain scalar reference checks: one `axis_distance` per volume pair per cell, with no
+//! shortcut. Every fast path (the SIMD kernels, the collision map, the path scans) is held to
+//! these by the tests, and decides the cells within its band by calling them.
+//!
+//! The methods that take a delay vector ([`Tracks::collides`], [`Tracks::first_collision`],
+//! [`Tracks::pairs_at`], [`Tracks::clearance_timeline`]) walk every global sample of the plan;
+//! a robot without an entry in the vector starts at once.
+
+use crate::collision::{PairDistance, Tracks, VolumeId, collides};
+use crate::delays;
+use crate::geometry::axis_distance;
+
+impl Tracks {
+    /// Every volume pair of `ra` at `sa` against `rb` at `sb`, measured by the reference.
+    pub fn pairs_between(
+        &self,
+        ra: usize,
+        sa: usize,
+        rb: usize,
+        sb: usize,
+    ) -> impl Iterator<Item = PairDistance> + '_ {
+        let va = self.volumes_at(ra, sa);
+        let vb = self.volumes_at(rb, sb);
+        let margin = self.margin_mm();
+        va.iter().enumerate().flat_map(move |(i, a)| {
+            vb.iter().enumerate().map(move |(j, b)| {
+                PairDistance::measure(
+                    VolumeId {
+                        robot: ra,
+                        volume: i,
+                    },
+                    a,
+                    VolumeId {
+                        robot: rb,
+                        volume: j,
+                    },
+                    b,
+                    margin,
+                )
+            })
+        })
+    }
+
+    /// The reference decision for one cell: does any volume pair collide?
+    ///
+    /// The same arithmetic as [`PairDistance::collided`], without building the pairs.
+    pub fn cell_collides(&self, ra: usize, sa: usize, rb: usize, sb: usize) -> bool {
+        let va = self.volumes_at(ra, sa);
+        let vb = self.volumes_at(rb, sb);
+        let margin = self.margin_mm();
+        va.iter().any(|a| {
+            vb.iter().any(|b| {
+                collides(
+                    axis_distance(a, b).distance,
+                    a.radius() + b.radius() + margin,
+                )
+            })
+        })
+    }
+
+    /// The reference clearance of one cell: the minimum over volume pairs of distance − threshold.
+    pub fn cell_clearance(&self, ra: usize, sa: usize, rb: usize, sb: usize) -> f64 {
+        self.pairs_between(ra, sa, rb, sb)
+            .map(|p| p.clearance_mm())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Every volume pair between different robots at global sample `k`.
+    #[must_use]
+    pub fn pairs_at(&self, delays: &[usize], k: usize) -> Vec<PairDistance> {
+        let mut out = Vec::new();
+        for ra in 0..self.robots() {
+            for rb in ra + 1..self.robots() {
+                let sa = self.local_sample(ra, delays::of(delays, ra), k);
+                let sb = self.local_sample(rb, delays::of(delays, rb), k);
+                out.extend(self.pairs_between(ra, sa, rb, sb));
+            }
+        }
+        out
+    }
+
+    /// Whether robots `ra` at `sa` and `rb` at `sb` collide anywhere.
+    #[must_use]
+    pub fn robots_collide(&self, ra: usize, sa: usize, rb: usize, sb: usize) -> bool {
+        self.pairs_between(ra, sa, rb, sb).any(|p| p.collided())
+    }
+
+    /// The first global sample with a collision, and its worst pair, under `delays`.
+    #[must_use]
+    pub fn first_collision(&self, delays: &[usize]) -> Option<(usize, PairDistance)> {
+        (0..=self.horizon(delays)).find_map(|k| self.worst_collided_at(delays, k))
+    }
+
+    /// The worst colliding pair at global sample `k` (the first of equal ones), if any collides.
+    pub(crate) fn worst_collided_at(
+        &self,
+        delays: &[usize],
+        k: usize,
+    ) -> Option<(usize, PairDistance)> {
+        self.pairs_at(delays, k)
+            .into_iter()
+            .filter(PairDistance::collided)
+            .min_by(|p, q| p.clearance_mm().total_cmp(&q.clearance_mm()))
+            .map(|p| (k, p))
+    }
+
+    /// Whether any pair collides at any global sample under `delays`.
+    #[must_use]
+    pub fn collides(&self, delays: &[usize]) -> bool {
+        let horizon = self.horizon(delays);
+        (0..=horizon).any(|k| {
+            (0..self.robots()).any(|ra| {
+                (ra + 1..self.robots()).any(|rb| {
+                    let sa = self.local_sample(ra, delays::of(delays, ra), k);
+                    let sb = self.local_sample(rb, delays::of(delays, rb), k);
+                    self.robots_collide(ra, sa, rb, sb)
+                })
+            })
+        })
+    }
+
+    /// Minimum clearance at each global sample `0..=horizon` under `delays`, mm.
+    #[must_use]
+    pub fn clearance_timeline(&self, delays: &[usize]) -> Vec<f64> {
+        let n = self.robots();
+        (0..=self.horizon(delays))
+            .map(|k| {
+                let mut worst = f64::INFINITY;
+                for ra in 0..n {
+                    let sa = self.local_sample(ra, delays::of(delays, ra), k);
+                    for rb in ra + 1..n {
+                        let sb = self.local_sample(rb, delays::of(delays, rb), k);
+                        worst = worst.min(self.cell_clearance(ra, sa, rb, sb));
+                    }
+                }
+                worst
+            })
+            .collect()
+    }
+}

@@ -1,0 +1,257 @@
+//! Every robot's collision volumes at every sample: geometry over time, computed once per
+//! scenario, with no margin in it.
+//!
+//! [`Tracks`] hold the volumes twice, for two readers: as `Volume` values per sample (what the
+//! scalar reference, the reports and the drawing read: exactly the model's forward kinematics)
+//! and as structure-of-arrays in blocks of [`crate::simd::LANES`] samples with their block
+//! bounds (what the SIMD kernels read). The margin is not part of the geometry: it enters
+//! through the thresholds ([`Tracks::rules`]), so [`Tracks::with_margin`] gives the same
+//! geometry at another margin without running forward kinematics again. The collision maps the
+//! searches answer from are cached apart ([`crate::collision::MapCache`]), by whoever owns the
+//! tracks.
+//!
+//! The plain scalar reference checks over these tracks are in [`crate::collision::reference`].
+
+use std::sync::Arc;
+
+use nalgebra::Isometry3;
+
+use crate::collision::bounds::Hierarchy;
+use crate::collision::rules::Rules;
+use crate::collision::soa::RobotSoa;
+use crate::collision::volumes::RobotVolumes;
+use crate::delays;
+use crate::geometry::Volume;
+use crate::model::JOINTS;
+use crate::scenario::Scenario;
+
+/// Above this many samples in all, forward kinematics runs on every core.
+const PARALLEL_FK_SAMPLES: usize = 2_000;
+
+/// World-frame collision volumes per robot per local sample, at one margin.
+#[derive(Debug, Clone)]
+pub struct Tracks {
+    /// The margin-free geometry, shared by every margin's tracks.
+    pub(crate) geometry: Arc<TrackData>,
+    /// The margin the thresholds add, mm.
+    margin_mm: f64,
+}
+
+/// The precomputed volumes, in both layouts, with their bounds: no margin in any of it.
+#[derive(Debug)]
+pub(crate) struct TrackData {
+    /// Per robot, its volumes at every sample.
+    pub volumes: Vec<RobotVolumes>,
+    /// Structure-of-arrays per robot.
+    pub soa: Vec<RobotSoa>,
+    /// Block bounds per robot.
+    pub hierarchy: Vec<Hierarchy>,
+    /// The largest absolute core coordinate plus twice the largest radius, mm: the scale of
+    /// the scene the decision band is sized for.
+    pub scale_mm: f64,
+    /// Whether every coordinate and radius is finite.
+    pub finite: bool,
+}
+
+impl TrackData {
+    /// Number of robots.
+    pub fn robots(&self) -> usize {
+        self.volumes.len()
+    }
+
+    /// Robot `r`'s duration in samples.
+    pub fn duration(&self, r: usize) -> usize {
+        self.volumes
+            .get(r)
+            .map_or(0, |v| v.samples.saturating_sub(1))
+    }
+
+    /// Robot `r`'s volumes at local sample `s` (clamped).
+    pub fn volumes_at(&self, r: usize, s: usize) -> &[Volume] {
+        self.volumes.get(r).map_or(&[], |v| v.at(s))
+    }
+}
+
+impl Tracks {
+    /// Runs forward kinematics for every robot at every sample of its motion (through each
+    /// model's one prepared chain, [`crate::model::Chain`]), at the scenario's margin.
+    #[must_use]
+    pub fn new(scenario: &Scenario) -> Self {
+        let total: usize = scenario
+            .robots
+            .iter()
+            .map(|r| r.motion.duration() + 1)
+            .sum();
+        let volumes: Vec<RobotVolumes> = scenario
+            .robots
+            .iter()
+            .map(|robot| {
+                let model = &robot.model;
+                let world_from_base = robot.world_from_base();
+                let frames_needed = model.last_volume_frame() + 1;
+                let per_sample = model.volumes.len();
+                let samples = robot.motion.duration() + 1;
+                let mut flat: Vec<Volume> = (0..samples)
+                    .flat_map(|_| model.volumes.iter().map(|v| v.shape))
+                    .collect();
+                let fill = |(s, out): (usize, &mut [Volume])| {
+                    let mut frames = [Isometry3::identity(); JOINTS + 1];
+                    let frames = frames.get_mut(..frames_needed).unwrap_or_default();
+                    model.write_world_volumes(
+                        &world_from_base,
+                        &robot.motion.pose_deg(s),
+                        frames,
+                        out,
+                    );
+                };
+                if per_sample > 0 {
+                    if total > PARALLEL_FK_SAMPLES {
+                        use rayon::prelude::*;
+                        flat.par_chunks_mut(per_sample).enumerate().for_each(fill);
+                    } else {
+                        flat.chunks_mut(per_sample).enumerate().for_each(fill);
+                    }
+                }
+                RobotVolumes {
+                    per_sample,
+                    samples,
+                    flat,
+                }
+            })
+            .collect();
+        Self::from_robots(volumes, scenario.margin_mm)
+    }
+
+    /// Tracks from volumes already in the world: `volumes[robot][sample][volume]` (every
+    /// sample of a robot with the same volumes, as a model gives them).
+    #[must_use]
+    pub fn from_volumes(volumes: Vec<Vec<Vec<Volume>>>, margin_mm: f64) -> Self {
+        let robots = volumes
+            .into_iter()
+            .map(|per_sample| RobotVolumes {
+                per_sample: per_sample.first().map_or(0, Vec::len),
+                samples: per_sample.len(),
+                flat: per_sample.into_iter().flatten().collect(),
+            })
+            .collect();
+        Self::from_robots(robots, margin_mm)
+    }
+
+    fn from_robots(volumes: Vec<RobotVolumes>, margin_mm: f64) -> Self {
+        let soa: Vec<RobotSoa> = volumes.iter().map(RobotSoa::new).collect();
+        let hierarchy = soa.iter().map(Hierarchy::new).collect();
+        let largest_radius = soa
+            .iter()
+            .flat_map(|s| {
+                s.volumes
+                    .iter()
+                    .map(crate::collision::soa::VolumeTrack::radius)
+            })
+            .fold(0.0_f64, f64::max);
+        let extent = soa.iter().map(|s| s.extent_mm).fold(0.0_f64, f64::max);
+        let finite = volumes.iter().flat_map(|r| &r.flat).all(|v| match v {
+            Volume::Capsule(c) => {
+                c.axis
+                    .start
+                    .iter()
+                    .chain(c.axis.end.iter())
+                    .all(|x| x.is_finite())
+                    && c.radius.is_finite()
+            }
+            Volume::Sphere(s) => s.centre.iter().all(|x| x.is_finite()) && s.radius.is_finite(),
+        });
+        Self {
+            geometry: Arc::new(TrackData {
+                volumes,
+                soa,
+                hierarchy,
+                scale_mm: extent + 2.0 * largest_radius,
+                finite,
+            }),
+            margin_mm,
+        }
+    }
+
+    /// The same geometry at another margin: no forward kinematics is run again.
+    #[must_use]
+    pub fn with_margin(&self, margin_mm: f64) -> Self {
+        Self {
+            geometry: Arc::clone(&self.geometry),
+            margin_mm,
+        }
+    }
+
+    /// Whether `other` holds the very same geometry (whatever its margin).
+    #[must_use]
+    pub fn same_geometry(&self, other: &Self) -> bool {
+        Arc::ptr_eq(&self.geometry, &other.geometry)
+    }
+
+    /// Half-width of the band around every threshold inside which the reference decides, mm:
+    /// `1e-6·(1 + scale)`, with the margin counted in the scale.
+    #[must_use]
+    pub(crate) fn band_mm(&self) -> f64 {
+        1e-6 * (1.0 + self.geometry.scale_mm + self.margin_mm.abs())
+    }
+
+    /// Whether the fast kernels may decide: coordinates and margin finite and the scene below
+    /// 1e50 mm, where no product in the kernels can overflow (the largest, the
+    /// segment–segment's |d1|²·|d2|² and b·f, are ~ scale⁴ < 1e201).
+    #[must_use]
+    pub(crate) fn fast(&self) -> bool {
+        let scale = self.geometry.scale_mm + self.margin_mm.abs();
+        self.geometry.finite && self.margin_mm.is_finite() && scale < 1e50
+    }
+
+    /// The kernel rules (thresholds and band) for robot `ra`'s volumes against `rb`'s.
+    pub(crate) fn rules(&self, ra: usize, rb: usize) -> Rules {
+        let g = &self.geometry;
+        match (g.soa.get(ra), g.soa.get(rb)) {
+            (Some(a), Some(b)) => Rules::new(
+                &a.volumes,
+                &b.volumes,
+                self.margin_mm,
+                self.band_mm(),
+                self.fast(),
+            ),
+            _ => Rules::new(&[], &[], self.margin_mm, self.band_mm(), false),
+        }
+    }
+
+    /// Number of robots.
+    #[must_use]
+    pub fn robots(&self) -> usize {
+        self.geometry.robots()
+    }
+
+    /// The margin these tracks test against, mm.
+    #[must_use]
+    pub fn margin_mm(&self) -> f64 {
+        self.margin_mm
+    }
+
+    /// Robot `r`'s motion duration in samples.
+    #[must_use]
+    pub fn duration(&self, r: usize) -> usize {
+        self.geometry.duration(r)
+    }
+
+    /// Robot `r`'s local sample at global sample `k` when it starts `delay` late.
+    #[must_use]
+    pub fn local_sample(&self, r: usize, delay: usize, k: usize) -> usize {
+        delays::local_sample(delay, k, self.duration(r))
+    }
+
+    /// The last global sample to check under `delays` (by robot; missing ones are 0): every
+    /// robot has finished by then.
+    #[must_use]
+    pub fn horizon(&self, delays: &[usize]) -> usize {
+        delays::horizon(delays, (0..self.robots()).map(|r| self.duration(r)))
+    }
+
+    /// Robot `r`'s volumes at its local sample `s`.
+    #[must_use]
+    pub fn volumes_at(&self, r: usize, s: usize) -> &[Volume] {
+        self.geometry.volumes_at(r, s)
+    }
+}
