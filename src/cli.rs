@@ -111,9 +111,13 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     let mut out = std::io::stdout().lock();
     let mut code = 0;
     let text = match cli.command {
-        None => return open_terminal(cli.file.as_deref(), cli.marker).map(|()| 0),
-        Some(Command::Run { file, marker }) => {
-            return open_terminal(file.as_deref(), marker).map(|()| 0);
+        None => return open_terminal(cli.file.as_deref(), cli.marker, cli.color).map(|()| 0),
+        Some(Command::Run {
+            file,
+            marker,
+            color,
+        }) => {
+            return open_terminal(file.as_deref(), marker, color).map(|()| 0);
         }
         Some(Command::Render {
             file,
@@ -127,6 +131,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             help_overlay,
             show,
             ansi,
+            color,
             overrides,
         }) => {
             check_delay(delay)?;
@@ -142,6 +147,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 help_overlay,
                 show,
                 ansi,
+                color: crate::tui::palette::detect_from_env(color),
             };
             render::render(scenario, &options)
         }
@@ -300,10 +306,15 @@ fn new_scenario(file: &Path) -> Result<String, CliError> {
 }
 
 /// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.
-fn open_terminal(file: Option<&Path>, marker: crate::tui::MarkerKind) -> Result<(), CliError> {
+fn open_terminal(
+    file: Option<&Path>,
+    marker: crate::tui::MarkerKind,
+    color: crate::tui::ColorChoice,
+) -> Result<(), CliError> {
     let editor = match file {
         Some(path) => crate::edit::Editor::open(path)?,
         None => crate::edit::Editor::builtin()?,
     };
-    crate::tui::run(editor, marker).map_err(|e| CliError::Terminal(e.to_string()))
+    let colors = crate::tui::palette::detect_from_env(color);
+    crate::tui::run(editor, marker, colors).map_err(|e| CliError::Terminal(e.to_string()))
 }

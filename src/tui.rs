@@ -5,19 +5,26 @@
 //! - [`keymap`]: the pure key map and the help table.
 //! - [`jobs`]: work that can take longer than a frame, off the UI thread.
 //! - [`ui`]: `impl Widget for &App` and the layout.
-//! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`]: the parts of the screen.
-//! - [`palette`]: the colours.
+//! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`], [`help`],
+//!   [`overlay`], [`bars`]: the parts of the screen.
+//! - [`pane`], [`fit`]: scrolling panes that say what they hide; text that wraps or ends in `…`.
+//! - [`palette`]: the colours and the colour depth.
 //! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
 //!
 //! Only this module names ratatui or crossterm.
 
 pub mod action;
 pub mod app;
+pub mod bars;
+pub mod fit;
 pub mod form;
+pub mod help;
 pub mod jobs;
 pub mod keymap;
 pub mod map_view;
+pub mod overlay;
 pub mod palette;
+pub mod pane;
 pub mod panes;
 pub mod sweep_view;
 pub mod text_render;
@@ -25,58 +32,151 @@ pub mod timeline;
 pub mod ui;
 pub mod view3d;
 
+use std::io::Write as _;
 use std::time::{Duration, Instant};
 
-use crossterm::event::{self, Event, KeyEventKind};
+use crossterm::event::{
+    self, DisableMouseCapture, EnableMouseCapture, Event, KeyEventKind, MouseButton, MouseEventKind,
+};
 
-pub use action::{Action, SearchKind};
+pub use action::{Action, MouseInput, MouseKind, SearchKind};
 pub use app::{App, MarkerKind, PlayState};
+pub use palette::{ColorChoice, ColorMode};
 
 use crate::edit::Editor;
 
-/// Runs the app until the user quits. The terminal is restored on every exit path; ratatui's
-/// panic hook restores it after a panic too.
+/// The most frames drawn per second while playing; faster playback advances several samples
+/// per frame.
+pub const MAX_FPS: f64 = 60.0;
+
+/// Runs the app until the user quits. The terminal is restored on every exit path; a panic
+/// hook restores it (mouse capture included) after a panic too.
 ///
 /// # Errors
 /// Terminal I/O failures.
-pub fn run(editor: Editor, marker: MarkerKind) -> std::io::Result<()> {
+pub fn run(editor: Editor, marker: MarkerKind, colors: ColorMode) -> std::io::Result<()> {
     let mut app = App::with_editor_on(editor, app::Runner::Background);
     app.marker = marker;
-    let result = ratatui::try_init().and_then(|mut terminal| event_loop(&mut terminal, &mut app));
+    app.colors = colors;
+    let result = ratatui::try_init().and_then(|mut terminal| {
+        install_mouse_restoring_hook();
+        crossterm::execute!(std::io::stdout(), EnableMouseCapture)?;
+        event_loop(&mut terminal, &mut app)
+    });
+    let _ = crossterm::execute!(std::io::stdout(), DisableMouseCapture);
     ratatui::restore();
     result
 }
 
+/// Chains a panic hook that turns mouse capture off before ratatui's restores the terminal.
+fn install_mouse_restoring_hook() {
+    let previous = std::panic::take_hook();
+    std::panic::set_hook(Box::new(move |info| {
+        let _ = crossterm::execute!(std::io::stdout(), DisableMouseCapture);
+        previous(info);
+    }));
+}
+
+/// The mouse event as an action, for the events the app uses.
+fn mouse_action(m: event::MouseEvent) -> Option<Action> {
+    let kind = match m.kind {
+        MouseEventKind::Down(MouseButton::Left) => MouseKind::Press,
+        MouseEventKind::Drag(MouseButton::Left) => MouseKind::Drag,
+        MouseEventKind::Up(MouseButton::Left) => MouseKind::Release,
+        MouseEventKind::ScrollUp => MouseKind::WheelUp,
+        MouseEventKind::ScrollDown => MouseKind::WheelDown,
+        _ => return None,
+    };
+    Some(Action::Mouse(MouseInput {
+        kind,
+        column: m.column,
+        row: m.row,
+    }))
+}
+
+/// Stops the process (Ctrl-Z) with the terminal restored, and takes it back on `fg`.
+fn suspend(terminal: &mut ratatui::DefaultTerminal) -> std::io::Result<()> {
+    let mut out = std::io::stdout();
+    crossterm::execute!(out, DisableMouseCapture)?;
+    ratatui::restore();
+    out.flush()?;
+    #[cfg(unix)]
+    signal_hook::low_level::raise(signal_hook::consts::SIGTSTP)?;
+    // Running again (after `fg`): the terminal as the app needs it, redrawn from scratch.
+    crossterm::terminal::enable_raw_mode()?;
+    crossterm::execute!(
+        out,
+        crossterm::terminal::EnterAlternateScreen,
+        EnableMouseCapture
+    )?;
+    terminal.clear()
+}
+
 fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io::Result<()> {
+    let size = terminal.size()?;
+    app.update(Action::Resize(size.width, size.height));
     let mut last_tick = Instant::now();
+    // Samples owed to playback: at more samples per second than frames, several per frame.
+    let mut owed = 0.0_f64;
     loop {
-        app.poll_jobs();
-        app.settle(app::SETTLE);
+        app.poll();
+        app.prepare();
         terminal.draw(|frame| frame.render_widget(&*app, frame.area()))?;
         if app.should_quit {
             return Ok(());
         }
-        let period = Duration::from_secs_f64(1.0 / f64::from(app.speed().max(1)));
+        if app.suspend_requested {
+            app.suspend_requested = false;
+            suspend(terminal)?;
+            continue;
+        }
+        let speed = f64::from(app.speed().max(1));
+        let period = Duration::from_secs_f64((1.0 / speed).max(1.0 / MAX_FPS));
         let timeout = if app.play == PlayState::Playing {
             period.saturating_sub(last_tick.elapsed())
-        } else if app.busy() {
+        } else if app.busy() || app.map_percent().is_some() {
             Duration::from_millis(50)
         } else {
             Duration::from_millis(500)
         };
         if event::poll(timeout)? {
-            match event::read()? {
-                Event::Key(key) if key.kind == KeyEventKind::Press => {
-                    if let Some(action) = keymap::action_for(app.key_context(), key) {
-                        app.update(action);
+            // Everything already waiting, then one frame: typing ahead never lags the screen.
+            loop {
+                match event::read()? {
+                    Event::Key(key) if key.kind == KeyEventKind::Press => {
+                        if let Some(action) = keymap::action_for(app.key_context(), key) {
+                            app.update(action);
+                        }
                     }
+                    Event::Mouse(m) => {
+                        if let Some(action) = mouse_action(m) {
+                            app.update(action);
+                        }
+                    }
+                    Event::Resize(w, h) => app.update(Action::Resize(w, h)),
+                    _ => {}
                 }
-                // A resize only needs the redraw at the top of the loop.
-                _ => {}
+                if app.should_quit || app.suspend_requested || !event::poll(Duration::ZERO)? {
+                    break;
+                }
             }
         }
-        if app.play == PlayState::Playing && last_tick.elapsed() >= period {
-            app.update(Action::Tick);
+        if app.play == PlayState::Playing {
+            let elapsed = last_tick.elapsed();
+            if elapsed >= period {
+                owed += elapsed.as_secs_f64() * speed;
+                last_tick = Instant::now();
+                // Never more than one pass over the run per frame.
+                let steps = owed.floor().min(crate::motion::to_f64(app.horizon() + 1));
+                owed -= owed.floor();
+                let mut k = 0.0;
+                while k < steps && app.play == PlayState::Playing {
+                    app.update(Action::Tick);
+                    k += 1.0;
+                }
+            }
+        } else {
+            owed = 0.0;
             last_tick = Instant::now();
         }
     }

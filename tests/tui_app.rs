@@ -60,6 +60,18 @@ fn fingerprint(app: &App) -> String {
             app.scenario.robots.len()
         ),
         (app.editor.as_ref().map(Editor::text), app.main_view),
+    ) + &format!(
+        " {:?}",
+        (
+            app.focus,
+            app.pane_scroll,
+            app.ghost,
+            app.show_log,
+            app.map_pair,
+            app.selected_robot,
+            app.suspend_requested,
+            (app.help_scroll, &app.help_query, app.help_typing)
+        )
     )
 }
 
@@ -67,7 +79,7 @@ fn fingerprint(app: &App) -> String {
 fn key_map_table() {
     let cases: &[(KeyEvent, Option<Action>)] = &[
         (press(KeyCode::Char('q')), Some(Action::Quit)),
-        (press(KeyCode::Esc), Some(Action::Quit)),
+        (press(KeyCode::Esc), Some(Action::Cancel)),
         (
             KeyEvent::new(KeyCode::Char('c'), KeyModifiers::CONTROL),
             Some(Action::Quit),
@@ -219,7 +231,7 @@ fn playback_steps_loops_and_stops() {
     for _ in 0..20 {
         app.update(Action::SpeedUp);
     }
-    assert_eq!(app.speed(), 100);
+    assert_eq!(app.speed(), 1000, "faster than 100 samples/s");
     for _ in 0..20 {
         app.update(Action::SlowDown);
     }
@@ -360,6 +372,7 @@ mod snapshots {
             help_overlay: false,
             show: workcell::tui::app::MainView::Scene,
             ansi: false,
+            color: workcell::tui::ColorMode::TrueColor,
         }
     }
 

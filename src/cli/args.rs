@@ -7,7 +7,7 @@ use clap::{Args, Parser, Subcommand};
 use crate::cli::CliError;
 use crate::projection::ViewPreset;
 use crate::scenario::Scenario;
-use crate::tui::MarkerKind;
+use crate::tui::{ColorChoice, MarkerKind};
 
 /// Parses `120x40`.
 ///
@@ -47,6 +47,9 @@ pub struct Cli {
     /// Canvas marker, for fonts without braille.
     #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
     pub marker: MarkerKind,
+    /// Colour: auto (none when NO_COLOR is set; the depth from COLORTERM and TERM), always, never.
+    #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+    pub color: ColorChoice,
     /// The command; none opens the simulator.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -62,6 +65,9 @@ pub enum Command {
         /// Canvas marker, for fonts without braille.
         #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
         marker: MarkerKind,
+        /// Colour: auto (none when NO_COLOR is set; the depth from COLORTERM and TERM), always, never.
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+        color: ColorChoice,
     },
     /// Write a new scenario from the built-in template (refuses to overwrite a file).
     New {
@@ -102,6 +108,10 @@ pub enum Command {
         /// Keep colours, as ANSI escape codes.
         #[arg(long)]
         ansi: bool,
+        /// Colour for --ansi and the glyphs: auto (none when NO_COLOR is set; the depth from
+        /// COLORTERM and TERM), always, never.
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+        color: ColorChoice,
         #[command(flatten)]
         overrides: Overrides,
     },

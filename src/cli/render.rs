@@ -29,6 +29,8 @@ pub struct RenderOptions {
     pub show: MainView,
     /// ANSI colours.
     pub ansi: bool,
+    /// The colour depth (and, without colour, the glyphs that carry the meaning).
+    pub color: crate::tui::ColorMode,
 }
 
 /// Builds the app state a render shows.
@@ -39,6 +41,8 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
     app.hidden_lines = !o.wireframe;
     app.show_volumes = o.volumes;
     app.show_help = o.help_overlay;
+    app.colors = o.color;
+    app.size = o.size;
     if let Some(view) = o.view {
         app.camera = Camera {
             zoom: 1.0,

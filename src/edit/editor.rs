@@ -239,6 +239,17 @@ impl Editor {
     pub fn set_text(&mut self, id: FieldId, text: &str) -> Result<(), EditError> {
         let field = self.field(id)?;
         let text = text.trim();
+        // The delayed robot is a number, a robot name or `auto`, as in the file.
+        if id == FieldId::DelayedRobot && text.parse::<i64>().is_err() {
+            let named = self.scenario.robots.iter().any(|r| r.name == text);
+            if text == "auto" || named {
+                return self.write(id, Value::from(text));
+            }
+            return Err(EditError::NotAValue {
+                text: text.into(),
+                expected: "a robot number, a robot name or 'auto'".into(),
+            });
+        }
         match field.kind {
             FieldKind::Text => {
                 if text.is_empty() {
@@ -295,6 +306,22 @@ impl Editor {
     /// A step past the field's range, or a result that does not validate.
     pub fn step(&mut self, id: FieldId, up: bool, large: bool) -> Result<(), EditError> {
         let field = self.field(id)?;
+        // The delayed robot steps through auto, 1, …, n and round again.
+        if id == FieldId::DelayedRobot {
+            let n = self.scenario.robots.len();
+            let current = field.value.parse::<usize>().unwrap_or(0).min(n);
+            let next = if up {
+                (current + 1) % (n + 1)
+            } else {
+                (current + n) % (n + 1)
+            };
+            let text = if next == 0 {
+                "auto".to_string()
+            } else {
+                next.to_string()
+            };
+            return self.set_text(id, &text);
+        }
         match field.kind {
             FieldKind::Text => Err(EditError::Unsupported(format!(
                 "{} is text; press Enter to type it",
@@ -357,6 +384,7 @@ impl Editor {
                 FieldId::Margin => top(doc, "margin_mm"),
                 FieldId::DelayedRobot => top(doc, "delayed_robot"),
                 FieldId::MaxDelay => top(doc, "max_delay"),
+                FieldId::Substeps => top(doc, "substeps"),
                 FieldId::RobotName(r) => robot_key(doc, r, "name")?,
                 FieldId::RobotModel(r) => robot_key(doc, r, "model")?,
                 FieldId::Yaw(r) => robot_key(doc, r, "base_yaw_deg")?,

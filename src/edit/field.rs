@@ -12,10 +12,12 @@ pub enum FieldId {
     Samples,
     /// Margin, mm.
     Margin,
-    /// The delayed robot, 1-based.
+    /// The delayed robot, 1-based, a robot name, or `auto`.
     DelayedRobot,
     /// Largest delay searched.
     MaxDelay,
+    /// Extra instants checked inside each sampling period.
+    Substeps,
     /// Robot `r`'s name.
     RobotName(usize),
     /// Robot `r`'s model.
@@ -162,6 +164,18 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
                 large: 10,
                 min: 0,
                 max: 10_000_000,
+            },
+            robot: None,
+        },
+        Field {
+            id: FieldId::Substeps,
+            label: "substeps".into(),
+            value: s.substeps.to_string(),
+            kind: FieldKind::Integer {
+                step: 1,
+                large: 10,
+                min: 0,
+                max: 100,
             },
             robot: None,
         },

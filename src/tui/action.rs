@@ -13,6 +13,8 @@ pub enum SearchKind {
     Exact,
     /// A delay given on the command line (`render --delay`).
     Given,
+    /// A delay chosen by clicking the collision map.
+    Map,
 }
 
 impl SearchKind {
@@ -24,8 +26,35 @@ impl SearchKind {
             Self::Blind => "blind",
             Self::Exact => "exact",
             Self::Given => "--delay",
+            Self::Map => "map click",
         }
     }
+}
+
+/// A mouse button or wheel event, at a cell of the terminal.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct MouseInput {
+    /// What happened.
+    pub kind: MouseKind,
+    /// Column, from 0 at the left.
+    pub column: u16,
+    /// Row, from 0 at the top.
+    pub row: u16,
+}
+
+/// What the mouse did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum MouseKind {
+    /// The left button went down.
+    Press,
+    /// The mouse moved with the left button down.
+    Drag,
+    /// The left button came up.
+    Release,
+    /// The wheel turned up (away from the user).
+    WheelUp,
+    /// The wheel turned down.
+    WheelDown,
 }
 
 /// A message to [`App::update`](crate::tui::app::App::update).
@@ -33,6 +62,49 @@ impl SearchKind {
 pub enum Action {
     /// Leave the app (or close the help overlay first).
     Quit,
+    /// Suspend the app (Ctrl-Z); the event loop stops the process and redraws on return.
+    Suspend,
+    /// The terminal's size, columns × rows (sent by the event loop).
+    Resize(u16, u16),
+    /// A mouse event.
+    Mouse(MouseInput),
+    /// Focus the next side pane (Tab).
+    FocusNext,
+    /// Focus the previous side pane (Shift-Tab).
+    FocusPrev,
+    /// Scroll the focused pane, the help or the log by rows (negative: up).
+    Scroll(i32),
+    /// Scroll the help or the log by a page.
+    ScrollPage {
+        /// Down (true) or up.
+        down: bool,
+    },
+    /// Scroll the help or the log to its start or its end.
+    ScrollEdge {
+        /// The end (true) or the start.
+        end: bool,
+    },
+    /// Start typing a search in the help (`/`).
+    HelpSearch,
+    /// Show or hide the message log (`:`).
+    ToggleLog,
+    /// A tenth of the horizon forward or back (PgDn / PgUp).
+    BigStep {
+        /// Forward (true) or back.
+        forward: bool,
+    },
+    /// Jump to the start of the next collision.
+    NextCollision,
+    /// Jump to the start of the previous collision.
+    PrevCollision,
+    /// Jump to the sample with the smallest clearance.
+    JumpWorst,
+    /// Draw the as-programmed poses faintly behind the delayed ones, or not.
+    ToggleGhost,
+    /// Show the next robot pair in the collision map.
+    NextMapPair,
+    /// Select the next robot (its joint angles in the compact layout and the joint pane).
+    NextRobot,
     /// Advance time by one animation tick (sent by the event loop while playing).
     Tick,
     /// Play or pause.

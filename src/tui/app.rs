@@ -14,9 +14,15 @@ use crate::scenario::{DelayedRobot, Scenario};
 use crate::scene::{CellBounds, cell_bounds};
 use crate::tui::action::{Action, SearchKind};
 use crate::tui::jobs::{Job, Poll};
+use crate::tui::palette::ColorMode;
 
-/// Playback speeds, samples per second.
-pub const SPEEDS: &[u32] = &[1, 2, 5, 10, 20, 50, 100];
+mod nav;
+
+pub use nav::{LOG_LIMIT, PaneId};
+
+/// Playback speeds, samples per second. Above the frame rate the event loop advances several
+/// samples per frame.
+pub const SPEEDS: &[u32] = &[1, 2, 5, 10, 20, 50, 100, 200, 500, 1000];
 
 /// How long the event loop waits for a new analysis before drawing the "working…" state: an
 /// analysis that finishes within a frame is shown at once, without a flash of "planning…".
@@ -227,6 +233,48 @@ pub struct App {
     /// The last certification computed for delays the analysis had not stored, and those
     /// delays (only `render --delay` gives such delays).
     certification_cache: RefCell<Option<(Delays, Certification)>>,
+    /// Whether the message was set by the latest action (a stale one may give way to others
+    /// in a narrow status line; the log keeps every message).
+    pub message_fresh: bool,
+    /// Every message shown, oldest first (at most [`LOG_LIMIT`]).
+    pub log: Vec<String>,
+    /// The message log shown.
+    pub show_log: bool,
+    /// The log's first row shown; None follows the newest message.
+    pub log_scroll: Option<usize>,
+    /// The help's first row shown.
+    pub help_scroll: usize,
+    /// The help's search text.
+    pub help_query: String,
+    /// Typing the help's search.
+    pub help_typing: bool,
+    /// The side pane keys scroll, if any.
+    pub focus: Option<PaneId>,
+    /// The pane the compact layout shows under the summary.
+    pub tab_pane: PaneId,
+    /// Each side pane's first row shown.
+    pub pane_scroll: [usize; PaneId::COUNT],
+    /// Draw the as-programmed poses faintly behind the delayed ones.
+    pub ghost: bool,
+    /// The robot pair the collision map shows (A, B), when the user chose one.
+    pub map_pair: Option<(usize, usize)>,
+    /// The robot whose joint angles the compact layout shows (None: the delayed robot).
+    pub selected_robot: Option<usize>,
+    /// The colour depth drawn in.
+    pub colors: ColorMode,
+    /// The terminal's size, columns × rows (for the mouse and scrolling).
+    pub size: (u16, u16),
+    /// Set by Ctrl-Z; the event loop suspends and clears it.
+    pub suspend_requested: bool,
+    /// Where a left-button drag last was.
+    pub(crate) drag: Option<nav::Drag>,
+    /// The collision map's clearance grid for the last pair and size drawn.
+    pub(crate) map_grid: RefCell<Option<Arc<crate::tui::map_view::MapGrid>>>,
+    /// A collision map grid being computed off the UI thread.
+    pub(crate) pending_map: Option<(
+        crate::tui::map_view::GridKey,
+        Job<crate::tui::map_view::MapGrid>,
+    )>,
 }
 
 impl App {
@@ -269,6 +317,25 @@ impl App {
             should_quit: false,
             renderer: RefCell::new(HiddenLineRenderer::new()),
             certification_cache: RefCell::new(None),
+            message_fresh: false,
+            log: Vec::new(),
+            show_log: false,
+            log_scroll: None,
+            help_scroll: 0,
+            help_query: String::new(),
+            help_typing: false,
+            focus: None,
+            tab_pane: PaneId::Search,
+            pane_scroll: [0; PaneId::COUNT],
+            ghost: false,
+            map_pair: None,
+            selected_robot: None,
+            colors: ColorMode::TrueColor,
+            size: (120, 40),
+            suspend_requested: false,
+            drag: None,
+            map_grid: RefCell::new(None),
+            pending_map: None,
         };
         app.replan();
         app
@@ -298,6 +365,16 @@ impl App {
     #[must_use]
     pub fn key_context(&self) -> crate::tui::keymap::KeyContext {
         use crate::tui::keymap::KeyContext;
+        if self.show_help {
+            return if self.help_typing {
+                KeyContext::HelpSearch
+            } else {
+                KeyContext::Help
+            };
+        }
+        if self.show_log {
+            return KeyContext::Log;
+        }
         match self.mode {
             Mode::View => KeyContext::View,
             Mode::Edit => KeyContext::Edit,
@@ -574,12 +651,54 @@ impl App {
 
     /// The one place the state changes.
     pub fn update(&mut self, action: Action) {
+        let quiet = match action {
+            Action::Tick | Action::Resize(..) => true,
+            Action::Mouse(m) => m.kind == crate::tui::action::MouseKind::Drag,
+            _ => false,
+        };
+        if quiet {
+            self.update_state(action);
+            return;
+        }
+        let previous = self.message.take();
+        self.update_state(action);
+        match &self.message {
+            None => {
+                self.message = previous;
+                self.message_fresh = false;
+            }
+            Some(m) => {
+                let m = m.clone();
+                self.message_fresh = true;
+                self.log_message(m);
+            }
+        }
+    }
+
+    fn update_state(&mut self, action: Action) {
+        if let Action::Resize(w, h) = action {
+            self.size = (w, h);
+            return;
+        }
         if self.show_help && !matches!(action, Action::Tick) {
-            // Any key closes the help and does nothing else, so a stray key cannot act unseen.
-            self.show_help = false;
+            // Scrolling and searching stay in the help; any other key closes it and does
+            // nothing else, so a stray key cannot act unseen.
+            if !self.help_action(action) {
+                self.show_help = false;
+                self.help_typing = false;
+            }
+            return;
+        }
+        if self.show_log && !matches!(action, Action::Tick) {
+            if !self.log_action(action) {
+                self.show_log = false;
+            }
             return;
         }
         if self.update_editing(action) {
+            return;
+        }
+        if self.update_nav(action) {
             return;
         }
         let horizon = self.horizon();
@@ -667,7 +786,12 @@ impl App {
                     ));
                 }
             }
-            Action::ToggleHelp => self.show_help = true,
+            Action::ToggleHelp => {
+                self.show_help = true;
+                self.help_scroll = 0;
+                self.help_query.clear();
+                self.help_typing = false;
+            }
             Action::ToggleMapView => {
                 self.main_view = if self.main_view == MainView::Map {
                     MainView::Scene
@@ -983,7 +1107,9 @@ impl App {
         let core = match kind {
             SearchKind::Heuristic => crate::search::SearchKind::Heuristic,
             SearchKind::Blind => crate::search::SearchKind::Blind,
-            SearchKind::Exact | SearchKind::Given => crate::search::SearchKind::Exact,
+            SearchKind::Exact | SearchKind::Given | SearchKind::Map => {
+                crate::search::SearchKind::Exact
+            }
         };
         let (delay, checks) = analysis.found(core);
         let found = Found {
@@ -1012,10 +1138,26 @@ impl App {
     }
 
     fn toggle_delay(&mut self) {
-        if self.schedule_delays().is_some() {
+        if let Some(delays) = self.schedule_delays() {
             self.delay_applied = !self.delay_applied;
+            let order = self
+                .analysis()
+                .and_then(|a| a.schedule.as_ref())
+                .and_then(|s| s.best.as_ref())
+                .map(|b| {
+                    b.order
+                        .iter()
+                        .map(|r| (r + 1).to_string())
+                        .collect::<Vec<_>>()
+                        .join(">")
+                })
+                .unwrap_or_default();
+            let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
             self.message = Some(if self.delay_applied {
-                "the prioritized schedule's delays are applied".to_string()
+                format!(
+                    "schedule {order} applied: the prioritized schedule's delays {}",
+                    list.join("/")
+                )
             } else {
                 "delays removed: the plan as programmed".to_string()
             });

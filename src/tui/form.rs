@@ -1,45 +1,110 @@
-//! The edit form: every field of the scenario, the selection, changed marks and the typing line.
+//! The edit form: a strip with the current result on top (so an edit's effect shows at once),
+//! every field of the scenario with the selection and changed marks, and a box for the value
+//! being typed and the last message, wrapped in full.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Paragraph, Widget};
 
-use crate::tui::app::{App, Mode, Typing};
+use crate::tui::app::{App, Mode, PaneId, Typing};
+use crate::tui::fit::{self, Row};
 use crate::tui::palette::robot_color;
+use crate::tui::pane::{self, PaneReport};
+use crate::tui::panes;
 
-/// Draws the form into `area`.
-pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
+/// Width of the label column.
+const LABEL_WIDTH: usize = 15;
+
+/// Draws the form into `area` (the side column).
+pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
+    let mut reports = Vec::new();
+    let width = usize::from(area.width.saturating_sub(2));
+    // The result strip: now, the answer, the worst clearance.
+    let result = panes::lines(app, PaneId::Summary, width, false);
+    let result_rows = fit::wrap(&result, width);
+    let strip_h = u16::try_from(result_rows.len() + 2)
+        .unwrap_or(5)
+        .min(area.height / 3)
+        .max(3);
+    let strip = Rect {
+        height: strip_h,
+        ..area
+    };
+    reports.push(pane::draw_rows(
+        "result",
+        " while editing: the result ",
+        &result,
+        result_rows,
+        0,
+        pane::Frame::default(),
+        strip,
+        buf,
+    ));
     let Some(editor) = &app.editor else {
-        Paragraph::new("read-only scenario")
-            .block(Block::bordered().title(" edit "))
-            .render(area, buf);
-        return;
+        let rest = Rect {
+            y: area.y + strip_h,
+            height: area.height - strip_h,
+            ..area
+        };
+        reports.push(pane::draw(
+            "form",
+            " edit ",
+            &[Line::from(" read-only scenario")],
+            0,
+            pane::Frame::default(),
+            rest,
+            buf,
+        ));
+        return reports;
+    };
+    // The box for typing and messages, as tall as its text (up to a third of the column).
+    let mut input: Vec<Line<'static>> = Vec::new();
+    if let Mode::Typing {
+        purpose: Typing::Field(_),
+        buffer,
+    } = &app.mode
+    {
+        input.push(Line::from(vec![
+            Span::styled(" new value: ", Style::default().fg(Color::Cyan)),
+            Span::raw(buffer.clone()),
+            Span::styled("█", Style::default().fg(Color::Cyan)),
+        ]));
+    }
+    // Refusals and results are said here, next to the field, as well as in the status line.
+    if let Some(m) = &app.message {
+        input.push(Line::from(Span::styled(
+            format!(" {m}"),
+            Style::default().fg(Color::Yellow),
+        )));
+    }
+    let input_rows = fit::wrap(&input, width);
+    let rest_h = area.height - strip_h;
+    let input_h = if input_rows.is_empty() {
+        0
+    } else {
+        u16::try_from(input_rows.len() + 2)
+            .unwrap_or(u16::MAX)
+            .min(rest_h / 2)
+            .max(3)
+    };
+    let form = Rect {
+        y: area.y + strip_h,
+        height: rest_h - input_h,
+        ..area
     };
     let file = editor
         .path()
         .map_or_else(|| "no file yet".to_string(), |p| p.display().to_string());
     let (undo, redo) = editor.history();
-    let title = format!(" edit: {file}{} ", if editor.dirty() { " ●" } else { "" });
-    let block = Block::bordered()
-        .title(title)
-        .title_bottom(format!(" undo {undo} · redo {redo} "));
-    let inner = block.inner(area);
-    block.render(area, buf);
+    let title = format!(
+        " edit: {file}{} · undo {undo} · redo {redo} ",
+        if editor.dirty() { " ●" } else { "" }
+    );
     let fields = editor.fields();
-    let rows = usize::from(inner.height.saturating_sub(3));
-    if rows == 0 {
-        return;
-    }
-    // Keep the selection in view, a third of the way down where possible.
-    let first = app
-        .selected
-        .saturating_sub(rows / 3)
-        .min(fields.len().saturating_sub(rows));
-    let label_width = 15;
-    let mut lines = Vec::with_capacity(rows + 2);
-    for (i, field) in fields.iter().enumerate().skip(first).take(rows) {
+    let mut lines = Vec::with_capacity(fields.len());
+    let mut rows = Vec::with_capacity(fields.len());
+    for (i, field) in fields.iter().enumerate() {
         let changed = editor.changed(field);
         let mark = if changed {
             Span::styled("*", Style::default().fg(Color::Yellow))
@@ -55,36 +120,74 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         }
         let mut line = Line::from(vec![
             mark,
-            Span::styled(format!("{:<label_width$}", field.label), label_style),
+            Span::styled(
+                format!("{:<LABEL_WIDTH$}", fit::fit_str(&field.label, LABEL_WIDTH)),
+                label_style,
+            ),
             Span::styled(format!(" {}", field.value), value_style),
         ]);
         if i == app.selected {
             line = line.style(Style::default().add_modifier(Modifier::REVERSED));
         }
+        // A field is one row; a long value ends in `…` (Enter shows it in full to edit).
+        let full = fit::line_text(&line);
+        let cut = fit::str_width(&full) > width;
+        let shown = fit::truncate(&line, width);
+        let kept = if cut {
+            fit::line_text(&shown).chars().count().saturating_sub(1)
+        } else {
+            full.chars().count()
+        };
+        rows.push(Row {
+            line: shown,
+            source: i,
+            start: 0,
+            end: kept,
+            cut,
+        });
         lines.push(line);
     }
-    while lines.len() < rows {
-        lines.push(Line::from(""));
+    // Keep the selection in view, a third of the way down where possible.
+    let visible = usize::from(form.height.saturating_sub(2));
+    let first = app
+        .selected
+        .saturating_sub(visible / 3)
+        .min(pane::max_scroll(fields.len(), visible));
+    reports.push(pane::draw_rows(
+        "form",
+        &title,
+        &lines,
+        rows,
+        first,
+        pane::Frame {
+            focused: app.mode == Mode::Edit,
+            color: None,
+        },
+        form,
+        buf,
+    ));
+    if input_h > 0 {
+        let input_area = Rect {
+            y: form.y + form.height,
+            height: input_h,
+            ..area
+        };
+        let max = pane::max_scroll(input_rows.len(), usize::from(input_h - 2));
+        reports.push(pane::draw_rows(
+            "input",
+            if matches!(app.mode, Mode::Typing { .. }) {
+                " typing (Enter accepts, Esc cancels) "
+            } else {
+                " message "
+            },
+            &input,
+            input_rows,
+            // The end of a long message is where the typed value and the reason are.
+            max,
+            pane::Frame::default(),
+            input_area,
+            buf,
+        ));
     }
-    lines.push(Line::from(""));
-    lines.push(match &app.mode {
-        Mode::Typing {
-            purpose: Typing::Field(_),
-            buffer,
-        } => Line::from(vec![
-            Span::styled(" new value: ", Style::default().fg(Color::Cyan)),
-            Span::raw(buffer.clone()),
-            Span::styled("█", Style::default().fg(Color::Cyan)),
-        ]),
-        _ => Line::from(Span::styled(
-            " Enter type · ←→ step · u undo · s save · Esc leave",
-            Style::default().fg(Color::DarkGray),
-        )),
-    });
-    // Refusals and results are said here, next to the field, as well as in the status line.
-    lines.push(Line::from(Span::styled(
-        format!(" {}", app.message.as_deref().unwrap_or("")),
-        Style::default().fg(Color::Yellow),
-    )));
-    Paragraph::new(lines).render(inner, buf);
+    reports
 }

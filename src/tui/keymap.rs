@@ -35,6 +35,12 @@ pub enum KeyContext {
     Typing,
     /// A yes/no or save/discard question.
     Question,
+    /// The help overlay.
+    Help,
+    /// Typing a search in the help overlay.
+    HelpSearch,
+    /// The message log.
+    Log,
 }
 
 /// Every binding, in help order.
@@ -55,6 +61,11 @@ pub const BINDINGS: &[Binding] = &[
         description: "one sample back",
     },
     Binding {
+        keys: "PgDn PgUp",
+        example: key(KeyCode::PageDown),
+        description: "a tenth of the run forward / back",
+    },
+    Binding {
         keys: "g Home",
         example: key(KeyCode::Char('g')),
         description: "jump to start",
@@ -63,6 +74,16 @@ pub const BINDINGS: &[Binding] = &[
         keys: "G End",
         example: key(KeyCode::Char('G')),
         description: "jump to end",
+    },
+    Binding {
+        keys: "} {",
+        example: key(KeyCode::Char('}')),
+        description: "next / previous collision",
+    },
+    Binding {
+        keys: "W",
+        example: key(KeyCode::Char('W')),
+        description: "jump to the worst sample (least clearance)",
     },
     Binding {
         keys: "]",
@@ -130,6 +151,11 @@ pub const BINDINGS: &[Binding] = &[
         description: "show all collision volumes",
     },
     Binding {
+        keys: "p",
+        example: key(KeyCode::Char('p')),
+        description: "ghost: as-programmed poses behind delayed ones",
+    },
+    Binding {
         keys: "r",
         example: key(KeyCode::Char('r')),
         description: "rerun the heuristic search",
@@ -165,9 +191,34 @@ pub const BINDINGS: &[Binding] = &[
         description: "collision map: every delay at once",
     },
     Binding {
+        keys: "M",
+        example: key(KeyCode::Char('M')),
+        description: "the map's next robot pair",
+    },
+    Binding {
         keys: "c",
         example: key(KeyCode::Char('c')),
         description: "chart: delay against base distance (Fig. 4.3)",
+    },
+    Binding {
+        keys: "Tab ⇧Tab",
+        example: key(KeyCode::Tab),
+        description: "focus the next / previous side pane",
+    },
+    Binding {
+        keys: "↓ ↑",
+        example: key(KeyCode::Down),
+        description: "scroll the focused pane",
+    },
+    Binding {
+        keys: "R",
+        example: key(KeyCode::Char('R')),
+        description: "select the next robot (its joint angles)",
+    },
+    Binding {
+        keys: ":",
+        example: key(KeyCode::Char(':')),
+        description: "message log: every message in full",
     },
     Binding {
         keys: "E",
@@ -195,10 +246,53 @@ pub const BINDINGS: &[Binding] = &[
         description: "this help",
     },
     Binding {
-        keys: "q Esc ^C",
+        keys: "Esc",
+        example: key(KeyCode::Esc),
+        description: "close help, log, map, chart or pane focus",
+    },
+    Binding {
+        keys: "^Z",
+        example: ctrl('z'),
+        description: "suspend (fg in the shell resumes)",
+    },
+    Binding {
+        keys: "q ^C",
         example: key(KeyCode::Char('q')),
         description: "quit (asks if there are unsaved changes)",
     },
+];
+
+/// The help overlay's own keys.
+pub const HELP_BINDINGS: &[Binding] = &[
+    Binding {
+        keys: "↓ ↑ j k",
+        example: key(KeyCode::Down),
+        description: "scroll",
+    },
+    Binding {
+        keys: "PgDn PgUp",
+        example: key(KeyCode::PageDown),
+        description: "scroll a page",
+    },
+    Binding {
+        keys: "/",
+        example: key(KeyCode::Char('/')),
+        description: "search (Enter keeps it, Esc clears it)",
+    },
+    Binding {
+        keys: "Esc",
+        example: key(KeyCode::Esc),
+        description: "close (any other key closes too)",
+    },
+];
+
+/// What the mouse does, for the help.
+pub const MOUSE_HELP: &[(&str, &str)] = &[
+    ("click timeline", "go to that sample"),
+    ("click a pane", "focus it; the wheel scrolls it"),
+    ("click the map", "show that pair of samples"),
+    ("wheel on 3-D", "zoom"),
+    ("drag on 3-D", "orbit"),
 ];
 
 /// The edit form's bindings, in help order.
@@ -265,6 +359,7 @@ pub fn action_for(context: KeyContext, key: KeyEvent) -> Option<Action> {
     if key.modifiers.contains(KeyModifiers::CONTROL) {
         return match (context, key.code) {
             (_, KeyCode::Char('c')) => Some(Action::Quit),
+            (KeyContext::View | KeyContext::Edit, KeyCode::Char('z')) => Some(Action::Suspend),
             (KeyContext::View | KeyContext::Edit, KeyCode::Char('r')) => Some(Action::Redo),
             (KeyContext::View | KeyContext::Edit, KeyCode::Char('s')) => Some(Action::Save),
             _ => None,
@@ -273,7 +368,7 @@ pub fn action_for(context: KeyContext, key: KeyEvent) -> Option<Action> {
     match context {
         KeyContext::View => view_action(key),
         KeyContext::Edit => edit_action(key),
-        KeyContext::Typing => match key.code {
+        KeyContext::Typing | KeyContext::HelpSearch => match key.code {
             KeyCode::Char(c) => Some(Action::TypeChar(c)),
             KeyCode::Backspace => Some(Action::Backspace),
             KeyCode::Enter => Some(Action::Confirm),
@@ -285,7 +380,26 @@ pub fn action_for(context: KeyContext, key: KeyEvent) -> Option<Action> {
             KeyCode::Esc => Some(Action::Cancel),
             _ => None,
         },
+        KeyContext::Help | KeyContext::Log => overlay_action(context, key),
     }
+}
+
+/// Keys over the help or the log: scrolling, search, closing; any other key is the view's
+/// (which closes the help without acting).
+fn overlay_action(context: KeyContext, key: KeyEvent) -> Option<Action> {
+    let action = match key.code {
+        KeyCode::Down | KeyCode::Char('j') => Action::Scroll(1),
+        KeyCode::Up | KeyCode::Char('k') => Action::Scroll(-1),
+        KeyCode::PageDown | KeyCode::Char(' ') => Action::ScrollPage { down: true },
+        KeyCode::PageUp => Action::ScrollPage { down: false },
+        KeyCode::Home | KeyCode::Char('g') => Action::ScrollEdge { end: false },
+        KeyCode::End | KeyCode::Char('G') => Action::ScrollEdge { end: true },
+        KeyCode::Char('/') if context == KeyContext::Help => Action::HelpSearch,
+        KeyCode::Esc => Action::Cancel,
+        KeyCode::Char(':') | KeyCode::Char('q') if context == KeyContext::Log => Action::ToggleLog,
+        _ => return view_action(key).or(Some(Action::Cancel)),
+    };
+    Some(action)
 }
 
 fn edit_action(key: KeyEvent) -> Option<Action> {
@@ -329,12 +443,26 @@ fn edit_action(key: KeyEvent) -> Option<Action> {
 
 fn view_action(key: KeyEvent) -> Option<Action> {
     let action = match key.code {
-        KeyCode::Char('q') | KeyCode::Esc => Action::Quit,
+        KeyCode::Char('q') => Action::Quit,
+        KeyCode::Esc => Action::Cancel,
         KeyCode::Char(' ') => Action::TogglePlay,
         KeyCode::Char('.') | KeyCode::Right => Action::StepForward,
         KeyCode::Char(',') | KeyCode::Left => Action::StepBack,
         KeyCode::Char('g') | KeyCode::Home => Action::JumpStart,
         KeyCode::Char('G') | KeyCode::End => Action::JumpEnd,
+        KeyCode::PageDown => Action::BigStep { forward: true },
+        KeyCode::PageUp => Action::BigStep { forward: false },
+        KeyCode::Char('}') => Action::NextCollision,
+        KeyCode::Char('{') => Action::PrevCollision,
+        KeyCode::Char('W') => Action::JumpWorst,
+        KeyCode::Char('p') => Action::ToggleGhost,
+        KeyCode::Char('M') => Action::NextMapPair,
+        KeyCode::Char('R') => Action::NextRobot,
+        KeyCode::Char(':') => Action::ToggleLog,
+        KeyCode::Tab => Action::FocusNext,
+        KeyCode::BackTab => Action::FocusPrev,
+        KeyCode::Down => Action::Scroll(1),
+        KeyCode::Up => Action::Scroll(-1),
         KeyCode::Char(']') => Action::SpeedUp,
         KeyCode::Char('[') => Action::SlowDown,
         KeyCode::Char('L') => Action::ToggleLoop,

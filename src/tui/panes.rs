@@ -1,288 +1,351 @@
-//! The side panes: joint angles, margin and thresholds, the distance table, search results
-//! and warnings.
+//! What the side panes say: the summary, the searches and the schedule, joint angles, the
+//! distance table with the margin, and the warnings. Each is a list of logical lines;
+//! [`crate::tui::pane`] wraps and scrolls them.
 
-use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Layout, Rect};
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Paragraph, Widget, Wrap};
 
-use crate::collision::{PairDistance, VolumeId};
+use crate::collision::PairDistance;
 use crate::geometry::Volume;
-use crate::text::{self, format_intervals, format_number};
-use crate::tui::app::App;
+use crate::text::{self, format_intervals, format_number, robot_name, volume_short};
+use crate::tui::app::{App, PaneId};
+use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
 
 const DIM: Style = Style::new().fg(Color::DarkGray);
 const WARN: Style = Style::new().fg(Color::Red).add_modifier(Modifier::BOLD);
+const GOOD: Style = Style::new().fg(Color::Green);
+const BOLD: Style = Style::new().add_modifier(Modifier::BOLD);
 
-/// Draws every side pane into `area`, top to bottom.
-pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
-    let robots = u16::try_from(app.scenario.robots.len()).unwrap_or(2);
-    let joints_h = 9;
-    let margin_h = 3 + u16::from(robots > 0);
-    let distances_h = (app.planned.as_ref().map_or(4, |p| {
-        let delays = app.delays();
-        u16::try_from(
-            p.analysis
-                .tracks()
-                .pairs_at(delays.as_slice(), app.sample)
-                .len(),
-        )
-        .unwrap_or(8)
-    }) + 3)
-        .min(10);
-    let [joints, margin, distances, search, warnings] = Layout::vertical([
-        Constraint::Length(joints_h),
-        Constraint::Length(margin_h),
-        Constraint::Length(distances_h),
-        Constraint::Min(12),
-        Constraint::Length(5),
-    ])
-    .areas(area);
-    render_joints(app, joints, buf);
-    render_margin(app, margin, buf);
-    render_distances(app, distances, buf);
-    render_search(app, search, buf);
-    render_warnings(app, warnings, buf);
-}
-
-fn short_robot(app: &App, r: usize) -> String {
-    app.scenario
-        .robots
-        .get(r)
-        .map_or_else(|| format!("R{}", r + 1), |x| x.name.clone())
-}
-
-fn render_joints(app: &App, area: Rect, buf: &mut Buffer) {
-    let delays = app.delays();
-    let n = app.scenario.robots.len();
-    let col = usize::from(area.width.saturating_sub(6)) / n.max(1);
-    let mut header = vec![Span::styled(" θ  ", DIM)];
-    for (r, robot) in app.scenario.robots.iter().enumerate() {
-        let name: String = robot.name.chars().take(col.saturating_sub(1)).collect();
-        header.push(Span::styled(
-            format!("{name:<col$}"),
-            Style::default()
-                .fg(robot_color(r))
-                .add_modifier(Modifier::BOLD),
-        ));
-    }
-    let mut lines = vec![Line::from(header)];
-    for j in 0..crate::model::JOINTS {
-        let mut spans = vec![Span::styled(format!(" θ{} ", j + 1), DIM)];
-        for (r, robot) in app.scenario.robots.iter().enumerate() {
-            let now = app.scenario.pose_at(r, delays.of(r), app.sample)[j];
-            let start = robot.motion.start_deg()[j];
-            let end = robot.motion.end_deg()[j];
-            let in_range = robot
-                .model
-                .joints
-                .get(j)
-                .is_none_or(|joint| joint.in_range(now));
-            let text = format!(
-                "{now:>7.1} {:>4}→{:<4}",
-                format_number(start.round()),
-                format_number(end.round())
-            );
-            let text: String = text.chars().take(col).collect();
-            let style = if in_range { Style::default() } else { WARN };
-            spans.push(Span::styled(format!("{text:<col$}"), style));
-        }
-        lines.push(Line::from(spans));
-    }
-    lines.push(Line::from(Span::styled(
-        " now, start→end, degrees; red = out of range",
-        DIM,
-    )));
-    Paragraph::new(lines)
-        .block(Block::bordered().title(" joint angles "))
-        .render(area, buf);
-}
-
-fn render_margin(app: &App, area: Rect, buf: &mut Buffer) {
-    let margin = app.scenario.margin_mm;
-    let mut radii: Vec<(&str, f64)> = Vec::new();
-    if let Some(robot) = app.scenario.robots.first() {
-        for v in &robot.model.volumes {
-            let kind = match v.shape {
-                Volume::Capsule(_) => "capsule",
-                Volume::Sphere(_) => "sphere",
-            };
-            if !radii.iter().any(|(k, _)| *k == kind) {
-                radii.push((kind, v.shape.radius()));
+/// A pane's title.
+#[must_use]
+pub fn title(app: &App, id: PaneId) -> String {
+    match id {
+        PaneId::Summary => format!(" summary at t = {} ", app.sample),
+        PaneId::Search => {
+            if app.schedule_delays().is_some() {
+                format!(
+                    " search: {} robots, the schedule ",
+                    app.scenario.robots.len()
+                )
+            } else {
+                format!(
+                    " search: delaying {} ",
+                    robot_name(&app.scenario, app.delayed_robot())
+                )
             }
         }
+        PaneId::Joints => " joint angles, degrees ".to_string(),
+        PaneId::Distances => format!(
+            " distances at t = {} · margin {} mm ",
+            app.sample,
+            format_number(app.scenario.margin_mm)
+        ),
+        PaneId::Warnings => " warnings ".to_string(),
     }
-    let mut thresholds = Vec::new();
-    for (i, (ka, ra)) in radii.iter().enumerate() {
-        for (kb, rb) in radii.iter().skip(i) {
-            thresholds.push(format!("{}-{} {:.1}", &ka[..3], &kb[..3], ra + rb + margin));
-        }
-    }
-    let lines = vec![
-        Line::from(vec![
-            Span::styled(
-                format!(" margin {} mm", format_number(margin)),
-                Style::default().add_modifier(Modifier::BOLD),
-            ),
-            Span::styled("  (+/- to change)", DIM),
-        ]),
-        Line::from(format!(" thresholds: {}", thresholds.join(", "))),
-    ];
-    Paragraph::new(lines)
-        .block(Block::bordered().title(" margin "))
-        .render(area, buf);
 }
 
-fn volume_short(app: &App, id: VolumeId) -> String {
-    let vol = app
-        .scenario
-        .robots
-        .get(id.robot)
-        .and_then(|r| r.model.volumes.get(id.volume))
-        .map_or_else(
-            || format!("v{}", id.volume + 1),
-            |v| v.name.replace("links ", "L"),
-        );
-    format!("{}:{vol}", id.robot + 1)
-}
-
-fn render_distances(app: &App, area: Rect, buf: &mut Buffer) {
-    let block = Block::bordered().title(format!(" distances at t = {} ", app.sample));
-    let Some(planned) = &app.planned else {
-        Paragraph::new(app.working_text())
-            .block(block)
-            .render(area, buf);
-        return;
-    };
-    let mut pairs: Vec<PairDistance> = planned
-        .analysis
-        .tracks()
-        .pairs_at(app.delays().as_slice(), app.sample);
-    pairs.sort_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
-    let mut lines = vec![Line::from(Span::styled(
-        " pair           dist   thr  clear",
-        DIM,
-    ))];
-    for p in &pairs {
-        let label = format!("{}↔{}", volume_short(app, p.a), volume_short(app, p.b));
-        let label: String = label.chars().take(13).collect();
-        let state = if p.collided() {
-            Span::styled(" COLLISION", WARN)
-        } else {
-            Span::styled(" SAFE", Style::default().fg(Color::Green))
-        };
-        lines.push(Line::from(vec![
-            Span::raw(format!(
-                " {label:<13}{:>6.0}{:>6.0}{:>7.0}",
-                p.distance_mm,
-                p.threshold_mm,
-                p.clearance_mm()
-            )),
-            state,
-        ]));
+/// A pane's logical lines for an inner width of `width` columns.
+#[must_use]
+pub fn lines(app: &App, id: PaneId, width: usize, compact: bool) -> Vec<Line<'static>> {
+    match id {
+        PaneId::Summary => summary(app, compact),
+        PaneId::Search => search(app),
+        PaneId::Joints => joints(app, width),
+        PaneId::Distances => distances(app, width),
+        PaneId::Warnings => warnings(app),
     }
-    Paragraph::new(lines).block(block).render(area, buf);
 }
 
 fn delay_text(d: Option<usize>) -> String {
     d.map_or_else(|| "none".to_string(), |d| d.to_string())
 }
 
-fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
+/// The volume pairs at the current sample under the delays in use, worst first.
+fn pairs_now(app: &App) -> Vec<PairDistance> {
+    let Some(analysis) = app.analysis() else {
+        return Vec::new();
+    };
+    let mut pairs = analysis
+        .tracks()
+        .pairs_at(app.delays().as_slice(), app.sample);
+    pairs.sort_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
+    pairs
+}
+
+fn pair_label(app: &App, p: &PairDistance) -> String {
+    format!(
+        "{}↔{}",
+        volume_short(&app.scenario, p.a),
+        volume_short(&app.scenario, p.b)
+    )
+}
+
+/// Tenths of a millimetre, rounded half away from zero.
+fn tenths(mm: f64) -> i64 {
+    let t = (mm * 10.0).round();
+    if t.is_finite() {
+        // Distances in a work cell are far inside i64.
+        #[allow(clippy::cast_possible_truncation)]
+        let t = t as i64;
+        t
+    } else {
+        0
+    }
+}
+
+fn show_tenths(t: i64) -> String {
+    let sign = if t < 0 { "-" } else { "" };
+    let a = t.unsigned_abs();
+    format!("{sign}{}.{}", a / 10, a % 10)
+}
+
+/// The worst clearance over the run under the delays in use: (sample, clearance, pair).
+#[must_use]
+pub fn worst_over_run(app: &App) -> Option<(usize, f64, Option<PairDistance>)> {
+    let analysis = app.analysis()?;
+    let delays = app.delays();
+    let timeline = analysis.tracks().clearance_timeline(delays.as_slice());
+    let (k, c) = timeline
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .map(|(k, c)| (k, *c))?;
+    let pair = crate::scene::worst_pair(analysis.tracks(), delays.as_slice(), k);
+    Some((k, c, pair))
+}
+
+/// What would work when nothing does for the delayed robot: another robot's delay (with the
+/// presses of `n` it takes), or a hint at the limits.
+#[must_use]
+pub fn what_might_work(app: &App) -> Option<String> {
+    let analysis = app.analysis()?;
+    if analysis.exact.delay.is_some() || app.schedule_delays().is_some() {
+        return None;
+    }
     let delayed = app.delayed_robot();
-    let block =
-        Block::bordered().title(format!(" search: delaying {} ", short_robot(app, delayed)));
-    let Some(planned) = &app.planned else {
-        Paragraph::new(Span::styled(
+    let n = app.scenario.robots.len().max(1);
+    let name = |r: usize| robot_name(&app.scenario, r);
+    let best = analysis
+        .other_robots
+        .iter()
+        .filter_map(|alt| alt.delay.map(|d| (alt.delayed_robot, d)))
+        .min_by_key(|&(r, d)| (d, (r + n - delayed) % n));
+    Some(match best {
+        Some((r, d)) => {
+            let presses = (r + n - delayed) % n;
+            let press = if presses == 1 {
+                "press n".to_string()
+            } else {
+                format!("press n {presses}×")
+            };
+            format!(
+                "no delay of {} works — {press} to delay {} (needs {d})",
+                name(delayed),
+                name(r)
+            )
+        }
+        None => format!(
+            "no delay of any robot up to {} works — try a larger max delay (E) or the bases \
+             further apart (c: the sweep)",
+            analysis.max_delay()
+        ),
+    })
+}
+
+/// The answer in one line: the schedule, the found delay, or what might work.
+fn answer(app: &App) -> Line<'static> {
+    let Some(analysis) = app.analysis() else {
+        return Line::from(Span::styled(
             app.working_text(),
             Style::default().fg(Color::Yellow),
-        ))
-        .block(block)
-        .render(area, buf);
-        return;
+        ));
     };
-    let plan = planned.analysis.as_ref();
+    let applied = if app.delay_applied {
+        "applied"
+    } else {
+        "t applies"
+    };
+    if let Some(best) = analysis.schedule.as_ref().and_then(|s| s.best.as_ref()) {
+        let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
+        let delays: Vec<String> = best.delays.iter().map(|d| delay_text(*d)).collect();
+        return Line::from(Span::styled(
+            format!(
+                " answer: schedule {}, delays {} ({applied})",
+                order.join(">"),
+                delays.join("/")
+            ),
+            Style::default()
+                .fg(Color::Cyan)
+                .add_modifier(Modifier::BOLD),
+        ));
+    }
+    if analysis.as_programmed.collision_free {
+        return Line::from(Span::styled(
+            " answer: no delay needed, collision-free as programmed",
+            GOOD,
+        ));
+    }
+    match app.found {
+        Some(found) if found.delay.is_some() => Line::from(Span::styled(
+            format!(
+                " answer: delay {} by {} · {applied}",
+                robot_name(&app.scenario, app.delayed_robot()),
+                delay_text(found.delay),
+            ),
+            Style::default()
+                .fg(Color::Cyan)
+                .add_modifier(Modifier::BOLD),
+        )),
+        _ => Line::from(Span::styled(
+            format!(
+                " {}",
+                what_might_work(app).unwrap_or_else(|| "no delay found".to_string())
+            ),
+            Style::default().fg(Color::Yellow),
+        )),
+    }
+}
+
+fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
+    let mut lines = Vec::new();
+    if app.analysis().is_none() {
+        lines.push(Line::from(Span::styled(
+            format!(" {}", app.working_text()),
+            Style::default().fg(Color::Yellow),
+        )));
+    } else {
+        let pairs = pairs_now(app);
+        lines.push(match pairs.first() {
+            Some(p) if p.collided() => Line::from(vec![
+                Span::styled(" now: COLLISION ", WARN),
+                Span::raw(format!(
+                    "{} {} mm",
+                    pair_label(app, p),
+                    format_number(p.clearance_mm().round())
+                )),
+            ]),
+            Some(p) => Line::from(vec![
+                Span::styled(" now: clear", GOOD),
+                Span::raw(format!(
+                    ", closest {} +{} mm",
+                    pair_label(app, p),
+                    format_number(p.clearance_mm().round())
+                )),
+            ]),
+            None => Line::from(" now: no volume pairs"),
+        });
+        lines.push(answer(app));
+        if let Some((k, c, pair)) = worst_over_run(app) {
+            let label = pair.map_or_else(String::new, |p| format!(", {}", pair_label(app, &p)));
+            let style = if c < 0.0 { WARN } else { Style::default() };
+            let mut spans = vec![
+                Span::raw(" worst: "),
+                Span::styled(format!("{} mm", format_number(c.round())), style),
+                Span::raw(format!(" at t = {k}{label}")),
+            ];
+            if c < 0.0
+                && let Some(analysis) = app.analysis()
+            {
+                let timeline = analysis
+                    .tracks()
+                    .clearance_timeline(app.delays().as_slice());
+                let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
+                spans.push(Span::raw(format!(
+                    "; collides at t = {}",
+                    format_intervals(&hits)
+                )));
+            }
+            lines.push(Line::from(spans));
+        }
+    }
+    if compact {
+        let r = app.shown_robot();
+        let delays = app.delays();
+        let mut spans = vec![Span::styled(
+            format!(" {} θ:", robot_name(&app.scenario, r)),
+            Style::default()
+                .fg(robot_color(r))
+                .add_modifier(Modifier::BOLD),
+        )];
+        if let Some(robot) = app.scenario.robots.get(r) {
+            let pose = app.scenario.pose_at(r, delays.of(r), app.sample);
+            for (j, now) in pose.iter().enumerate() {
+                let in_range = robot.model.joints.get(j).is_none_or(|jt| jt.in_range(*now));
+                spans.push(Span::styled(
+                    format!(" {now:.1}{}", if in_range { "" } else { "!" }),
+                    if in_range { Style::default() } else { WARN },
+                ));
+            }
+        }
+        lines.push(Line::from(spans));
+    }
+    lines
+}
+
+fn search(app: &App) -> Vec<Line<'static>> {
+    let delayed = app.delayed_robot();
+    let Some(plan) = app.analysis() else {
+        return vec![Line::from(Span::styled(
+            format!(" {}", app.working_text()),
+            Style::default().fg(Color::Yellow),
+        ))];
+    };
     let mut lines = Vec::new();
     lines.push(if plan.as_programmed.collision_free {
-        Line::from(Span::styled(
-            " as programmed: collision-free",
-            Style::default().fg(Color::Green),
-        ))
+        Line::from(Span::styled(" as programmed: collision-free", GOOD))
     } else {
+        let timeline = plan
+            .tracks()
+            .clearance_timeline(&vec![0; app.scenario.robots.len()]);
+        let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
         Line::from(Span::styled(
             format!(
-                " as programmed: COLLIDES (min clearance {:.0} mm)",
-                plan.as_programmed.min_clearance_mm()
+                " as programmed: COLLIDES (min clearance {:.0} mm) at t = {}",
+                plan.as_programmed.min_clearance_mm(),
+                format_intervals(&hits)
             ),
             WARN,
         ))
     });
-    lines.push(Line::from(format!(
-        " blind     delay {:>4}  {:>3} checks",
-        delay_text(plan.blind.delay),
-        plan.blind.checks
-    )));
-    let mark = if plan.heuristic_reliable() {
-        Span::raw("")
-    } else {
-        Span::styled("  ≠ exact!", WARN)
-    };
-    lines.push(Line::from(vec![
-        Span::raw(format!(
-            " heuristic delay {:>4}  {:>3} checks",
-            delay_text(plan.heuristic.delay),
-            plan.heuristic.checks
-        )),
-        mark,
-    ]));
-    let trace: Vec<String> = plan
-        .heuristic
-        .trace
-        .iter()
-        .map(|&(d, c)| format!("{d}{}", if c { "✗" } else { "✓" }))
-        .collect();
-    if !trace.is_empty() {
-        lines.push(Line::from(Span::styled(
-            format!("   trace {}", trace.join(" ")),
-            DIM,
-        )));
-    }
-    let free = format_intervals(&plan.exact.free_delays);
-    lines.push(Line::from(format!(
-        " exact     delay {:>4}  free {}",
-        delay_text(plan.exact.delay),
-        if free.is_empty() {
-            "none".to_string()
-        } else {
-            free
+    let schedule = plan.schedule.as_ref();
+    let has_schedule = schedule.is_some_and(|s| s.best.is_some());
+    // For three or more robots the schedule is the answer: it goes right under the verdict,
+    // and the single-robot searches follow as what delaying one robot alone would do.
+    if let Some(schedule) = schedule {
+        match &schedule.best {
+            Some(best) => {
+                let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
+                let delays: Vec<String> = best.delays.iter().map(|d| delay_text(*d)).collect();
+                lines.push(Line::from(Span::styled(
+                    format!(
+                        " schedule {}: delays {} · makespan {}{}",
+                        order.join(">"),
+                        delays.join("/"),
+                        best.makespan
+                            .map_or_else(|| "?".to_string(), |m| m.to_string()),
+                        if app.delay_applied {
+                            " (applied)"
+                        } else {
+                            " (t applies)"
+                        }
+                    ),
+                    Style::default()
+                        .fg(Color::Cyan)
+                        .add_modifier(Modifier::BOLD),
+                )));
+                if !schedule.exhaustive {
+                    lines.push(Line::from(Span::styled(
+                        "   only the index order was tried",
+                        DIM,
+                    )));
+                }
+            }
+            None => lines.push(Line::from(Span::styled(
+                " schedule: no priority order works",
+                WARN,
+            ))),
         }
-    )));
-    for alt in &plan.other_robots {
-        lines.push(Line::from(Span::styled(
-            format!(
-                " delaying {} instead: {}",
-                short_robot(app, alt.delayed_robot),
-                delay_text(alt.delay)
-            ),
-            DIM,
-        )));
-    }
-    if let Some(found) = app.found {
-        let applied = if app.delay_applied {
-            "applied"
-        } else {
-            "not applied (t)"
-        };
-        lines.push(Line::from(Span::styled(
-            format!(
-                " found by {}: {} — {applied}",
-                found.kind.name(),
-                delay_text(found.delay)
-            ),
-            Style::default().add_modifier(Modifier::BOLD),
-        )));
     }
     if let Some(c) = app.certification() {
         let (text, style) = if c.certified_clear {
@@ -291,7 +354,7 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
                     " between samples: CERTIFIED clear (≥ {:.0} mm)",
                     c.worst_bound_mm
                 ),
-                Style::default().fg(Color::Green),
+                GOOD,
             )
         } else if c.clear_at_samples {
             (
@@ -306,55 +369,340 @@ fn render_search(app: &App, area: Rect, buf: &mut Buffer) {
         };
         lines.push(Line::from(Span::styled(text, style)));
     }
+    // The single-robot searches: primary for two robots, secondary beside a schedule.
+    let secondary = has_schedule;
+    let plain = if secondary { DIM } else { Style::default() };
+    if secondary {
+        lines.push(Line::from(Span::styled(
+            format!(
+                " delaying {} alone (the others start at once):",
+                robot_name(&app.scenario, delayed)
+            ),
+            DIM,
+        )));
+    }
     if let Some(reason) = &plan.no_delay_reason {
-        // Right under the verdict, so a short pane still says it.
         let reason = text::no_delay_reason(&app.scenario, reason, delayed, plan.max_delay());
-        lines.insert(
-            1,
+        lines.push(if secondary {
+            Line::from(Span::styled(format!("   {reason}"), DIM))
+        } else {
             Line::from(Span::styled(
                 format!(" NO DELAY WORKS: {reason}"),
                 Style::default().fg(COLLISION_COLOR),
-            )),
-        );
-    }
-    // For three or more robots the schedule is the answer: it goes right under the verdict.
-    if let Some(schedule) = &plan.schedule {
-        match &schedule.best {
-            Some(best) => {
-                let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
-                let delays: Vec<String> = best.delays.iter().map(|d| delay_text(*d)).collect();
-                lines.insert(
-                    1,
-                    Line::from(Span::styled(
-                        format!(
-                            " schedule {}: delays {} · makespan {}{}",
-                            order.join(">"),
-                            delays.join("/"),
-                            best.makespan
-                                .map_or_else(|| "?".to_string(), |m| m.to_string()),
-                            if app.delay_applied {
-                                " (applied)"
-                            } else {
-                                " (t applies)"
-                            }
-                        ),
-                        Style::default().fg(Color::Cyan),
-                    )),
-                );
-            }
-            None => lines.insert(
-                1,
-                Line::from(Span::styled(" schedule: no priority order works", WARN)),
-            ),
+            ))
+        });
+        if let Some(hint) = what_might_work(app) {
+            lines.push(Line::from(Span::styled(
+                format!(" {hint}"),
+                Style::default().fg(Color::Yellow),
+            )));
         }
     }
-    Paragraph::new(lines)
-        .wrap(Wrap { trim: false })
-        .block(block)
-        .render(area, buf);
+    let indent = if secondary { "   " } else { " " };
+    lines.push(Line::from(Span::styled(
+        format!(
+            "{indent}blind     delay {:>4}  {:>3} checks",
+            delay_text(plan.blind.delay),
+            plan.blind.checks
+        ),
+        plain,
+    )));
+    let mark = if plan.heuristic_reliable() {
+        Span::raw("")
+    } else {
+        Span::styled("  ≠ exact!", WARN)
+    };
+    lines.push(Line::from(vec![
+        Span::styled(
+            format!(
+                "{indent}heuristic delay {:>4}  {:>3} checks",
+                delay_text(plan.heuristic.delay),
+                plan.heuristic.checks
+            ),
+            plain,
+        ),
+        mark,
+    ]));
+    let trace: Vec<String> = plan
+        .heuristic
+        .trace
+        .iter()
+        .map(|&(d, c)| format!("{d}{}", if c { "✗" } else { "✓" }))
+        .collect();
+    if !trace.is_empty() {
+        lines.push(Line::from(Span::styled(
+            format!("{indent}  trace {}", trace.join(" ")),
+            DIM,
+        )));
+    }
+    let free = format_intervals(&plan.exact.free_delays);
+    lines.push(Line::from(Span::styled(
+        format!(
+            "{indent}exact     delay {:>4}  free {}",
+            delay_text(plan.exact.delay),
+            if free.is_empty() {
+                "none".to_string()
+            } else {
+                free
+            }
+        ),
+        plain,
+    )));
+    for alt in &plan.other_robots {
+        lines.push(Line::from(Span::styled(
+            format!(
+                "{indent}delaying {} instead: {}",
+                robot_name(&app.scenario, alt.delayed_robot),
+                delay_text(alt.delay)
+            ),
+            DIM,
+        )));
+    }
+    if let Some(found) = app.found {
+        let text = if secondary {
+            format!(
+                "   found by {}: {} (the schedule is what t applies)",
+                found.kind.name(),
+                delay_text(found.delay)
+            )
+        } else {
+            let applied = if app.delay_applied {
+                "applied"
+            } else {
+                "not applied (t)"
+            };
+            format!(
+                " found by {}: {} — {applied}",
+                found.kind.name(),
+                delay_text(found.delay)
+            )
+        };
+        lines.push(Line::from(Span::styled(
+            text,
+            if secondary { DIM } else { BOLD },
+        )));
+    }
+    lines
 }
 
-fn render_warnings(app: &App, area: Rect, buf: &mut Buffer) {
+fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
+    let delays = app.delays();
+    let robots = &app.scenario.robots;
+    let n = robots.len().max(1);
+    let selected = app.shown_robot();
+    let name_style = |r: usize| {
+        let mut s = Style::default()
+            .fg(robot_color(r))
+            .add_modifier(Modifier::BOLD);
+        if r == selected {
+            s = s.add_modifier(Modifier::UNDERLINED);
+        }
+        s
+    };
+    let value = |r: usize, j: usize| -> (f64, bool) {
+        let now = app.scenario.pose_at(r, delays.of(r), app.sample)[j];
+        let ok = robots
+            .get(r)
+            .and_then(|robot| robot.model.joints.get(j))
+            .is_none_or(|joint| joint.in_range(now));
+        (now, ok)
+    };
+    let mut lines = Vec::new();
+    // Now, start→end for every robot where that fits; else now for every robot and the
+    // selected robot's start→end underneath.
+    let full = 4 + n * 18 <= width;
+    let col = if full { 18 } else { 9 };
+    let now_only = !full && 4 + n * col <= width;
+    if full || now_only {
+        let mut header = vec![Span::styled(" θ  ", DIM)];
+        for (r, robot) in robots.iter().enumerate() {
+            let name = fit::fit_str(&robot.name, col - 1);
+            header.push(Span::styled(
+                format!("{name:<w$} ", w = col - 1),
+                name_style(r),
+            ));
+        }
+        lines.push(Line::from(header));
+        for j in 0..crate::model::JOINTS {
+            let mut spans = vec![Span::styled(format!(" θ{} ", j + 1), DIM)];
+            for (r, robot) in robots.iter().enumerate() {
+                let (now, ok) = value(r, j);
+                let flag = if ok { " " } else { "!" };
+                let text = if full {
+                    format!(
+                        "{now:>7.1}{flag}{:>4}→{:<5}",
+                        format_number(robot.motion.start_deg()[j].round()),
+                        format_number(robot.motion.end_deg()[j].round())
+                    )
+                } else {
+                    format!("{now:>7.1}{flag}")
+                };
+                let style = if ok { Style::default() } else { WARN };
+                spans.push(Span::styled(format!("{text:<col$}"), style));
+            }
+            lines.push(Line::from(spans));
+        }
+        lines.push(Line::from(Span::styled(
+            if full {
+                " now start→end; ! and red: out of range"
+            } else {
+                " now; ! and red: out of range"
+            },
+            DIM,
+        )));
+        if now_only && let Some(robot) = robots.get(selected) {
+            let ends: Vec<String> = (0..crate::model::JOINTS)
+                .map(|j| {
+                    format!(
+                        "θ{} {}→{}",
+                        j + 1,
+                        format_number(robot.motion.start_deg()[j].round()),
+                        format_number(robot.motion.end_deg()[j].round())
+                    )
+                })
+                .collect();
+            lines.push(Line::from(vec![
+                Span::styled(format!(" {} start→end: ", robot.name), name_style(selected)),
+                Span::raw(ends.join(", ")),
+                Span::styled(" (R: next robot)", DIM),
+            ]));
+        }
+    } else {
+        for (r, robot) in robots.iter().enumerate() {
+            let mut spans = vec![Span::styled(format!(" {}:", robot.name), name_style(r))];
+            for j in 0..crate::model::JOINTS {
+                let (now, ok) = value(r, j);
+                spans.push(Span::styled(
+                    format!(" θ{} {now:.1}{}", j + 1, if ok { "" } else { "!" }),
+                    if ok { Style::default() } else { WARN },
+                ));
+            }
+            lines.push(Line::from(spans));
+        }
+        lines.push(Line::from(Span::styled(
+            " now; ! and red: out of range",
+            DIM,
+        )));
+    }
+    lines
+}
+
+fn thresholds(app: &App) -> String {
+    let margin = app.scenario.margin_mm;
+    let mut radii: Vec<(&str, f64)> = Vec::new();
+    if let Some(robot) = app.scenario.robots.first() {
+        for v in &robot.model.volumes {
+            let kind = match v.shape {
+                Volume::Capsule(_) => "capsule",
+                Volume::Sphere(_) => "sphere",
+            };
+            if !radii.iter().any(|(k, _)| *k == kind) {
+                radii.push((kind, v.shape.radius()));
+            }
+        }
+    }
+    let mut out = Vec::new();
+    for (i, (ka, ra)) in radii.iter().enumerate() {
+        for (kb, rb) in radii.iter().skip(i) {
+            out.push(format!(
+                "{}-{} {}",
+                &ka[..3],
+                &kb[..3],
+                show_tenths(tenths(ra + rb + margin))
+            ));
+        }
+    }
+    out.join(", ")
+}
+
+fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
+    let margin = Line::from(vec![
+        Span::styled(
+            format!(" margin {} mm", format_number(app.scenario.margin_mm)),
+            BOLD,
+        ),
+        Span::styled(" (+/- change) · ", DIM),
+        Span::raw(format!("thresholds {}", thresholds(app))),
+    ]);
+    let mut lines = Vec::new();
+    if app.analysis().is_none() {
+        lines.push(Line::from(format!(" {}", app.working_text())));
+        lines.push(margin);
+        return lines;
+    }
+    let pairs = pairs_now(app);
+    let labels: Vec<String> = pairs.iter().map(|p| pair_label(app, p)).collect();
+    let label_w = labels
+        .iter()
+        .map(|l| fit::str_width(l))
+        .max()
+        .unwrap_or(4)
+        .max(4);
+    // Numbers in tenths of a millimetre: clear is dist − thr of the printed values.
+    let cells: Vec<(String, String, String, bool)> = pairs
+        .iter()
+        .map(|p| {
+            let (d, t) = (tenths(p.distance_mm), tenths(p.threshold_mm));
+            (
+                show_tenths(d),
+                show_tenths(t),
+                show_tenths(d - t),
+                p.collided(),
+            )
+        })
+        .collect();
+    let num_w = |k: usize| {
+        cells
+            .iter()
+            .map(|c| match k {
+                0 => c.0.len(),
+                1 => c.1.len(),
+                _ => c.2.len(),
+            })
+            .max()
+            .unwrap_or(4)
+            .max(4)
+    };
+    let (dw, tw, cw) = (num_w(0), num_w(1), num_w(2).max(5));
+    let row_w = 1 + label_w + 1 + dw + 3 + tw + 3 + cw;
+    let (hit, safe) = if row_w + 10 <= width {
+        (" COLLISION", " safe")
+    } else {
+        (" HIT", " ok")
+    };
+    lines.push(Line::from(Span::styled(
+        format!(
+            " {:<label_w$} {:>dw$} − {:>tw$} = {:>cw$}",
+            "pair", "dist", "thr", "clear"
+        ),
+        DIM,
+    )));
+    for (label, (d, t, c, collided)) in labels.iter().zip(&cells) {
+        let state = if *collided {
+            Span::styled(hit, WARN)
+        } else {
+            Span::styled(safe, GOOD)
+        };
+        lines.push(Line::from(vec![
+            Span::raw(format!(" {label:<label_w$} {d:>dw$} − {t:>tw$} = {c:>cw$}")),
+            state,
+        ]));
+    }
+    if let Some(p) = pairs.first() {
+        lines.push(Line::from(Span::styled(
+            format!(
+                " {} = {}; mm; clear = dist − thr",
+                volume_short(&app.scenario, p.a),
+                text::volume_label(&app.scenario, p.a)
+            ),
+            DIM,
+        )));
+    }
+    lines.push(margin);
+    lines
+}
+
+fn warnings(app: &App) -> Vec<Line<'static>> {
     let mut lines = Vec::new();
     if let Some(w) = app.analysis().and_then(|a| a.heuristic_warning.as_ref()) {
         lines.push(Line::from(Span::styled(
@@ -372,11 +720,30 @@ fn render_warnings(app: &App, area: Rect, buf: &mut Buffer) {
             text::range_warning(&app.scenario, w)
         )));
     }
-    if lines.is_empty() {
-        lines.push(Line::from(Span::styled(" none", DIM)));
+    if let Some(schedule) = app.analysis().and_then(|a| a.schedule.as_ref()) {
+        for note in &schedule.notes {
+            lines.push(Line::from(Span::styled(
+                format!(" {}", text::schedule_note(note)),
+                DIM,
+            )));
+        }
     }
-    Paragraph::new(lines)
-        .wrap(Wrap { trim: false })
-        .block(Block::bordered().title(" warnings "))
-        .render(area, buf);
+    lines
+}
+
+/// Whether a pane has anything to say (the warnings pane hides when there are none).
+#[must_use]
+pub fn has_content(app: &App, id: PaneId) -> bool {
+    id != PaneId::Warnings || !warnings(app).is_empty()
+}
+
+/// The warnings pane's lines, or "none".
+#[must_use]
+pub fn warnings_or_none(app: &App) -> Vec<Line<'static>> {
+    let w = warnings(app);
+    if w.is_empty() {
+        vec![Line::from(Span::styled(" none", DIM))]
+    } else {
+        w
+    }
 }

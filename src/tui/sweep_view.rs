@@ -2,20 +2,25 @@
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
+use ratatui::layout::Rect as Area;
 use ratatui::style::{Color, Style};
 use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
-use ratatui::widgets::{Axis, Block, Chart, Dataset, GraphType, Paragraph, Widget, Wrap};
+use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget, Wrap};
 
 use crate::motion::to_f64;
 use crate::sweep::collision_free_from_mm;
 use crate::text::format_number;
 use crate::tui::app::App;
+use crate::tui::{fit, pane};
 
 /// Draws the chart into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
-    let block = Block::bordered()
-        .title(" delay against base distance (Fig. 4.3) │ c: back to the 3-D view ");
+    let block = pane::block(
+        " delay against base distance (Fig. 4.3) │ c: back to the 3-D view ",
+        area.width,
+        pane::Frame::default(),
+    );
     let rows = match &app.sweep {
         None => {
             let text = app.sweep_percent().map_or_else(
@@ -59,13 +64,11 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|(b, a)| (b.base_mm - a.base_mm).norm());
     let mut datasets = vec![
         Dataset::default()
-            .name("minimal delay")
             .marker(Marker::Braille)
             .graph_type(GraphType::Line)
             .style(Style::default().fg(Color::Cyan))
             .data(&found),
         Dataset::default()
-            .name("no delay works")
             .marker(Marker::Dot)
             .graph_type(GraphType::Scatter)
             .style(Style::default().fg(Color::Red))
@@ -77,7 +80,6 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     if !here.is_empty() {
         datasets.push(
             Dataset::default()
-                .name("this cell")
                 .marker(Marker::Braille)
                 .graph_type(GraphType::Line)
                 .style(Style::default().fg(Color::Yellow))
@@ -96,23 +98,75 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .iter()
         .map(|v| Line::from(format_number(v.round())))
         .collect();
-    let mut chart = Chart::new(datasets)
-        .block(block.title_bottom(Span::styled(
-            format!(" {title} "),
-            Style::default().fg(Color::Green),
-        )))
+    let block = block.title_bottom(Span::styled(
+        fit::fit_str(
+            &format!(" {title} "),
+            usize::from(area.width.saturating_sub(4)),
+        ),
+        Style::default().fg(Color::Green),
+    ));
+    let inner = block.inner(area);
+    block.render(area, buf);
+    if inner.height < 6 || inner.width < 20 {
+        return;
+    }
+    // The axis names and the legend sit outside the plot, so they never cover the data.
+    let dim = Style::default().fg(Color::DarkGray);
+    let names = |r: usize| {
+        app.scenario
+            .robots
+            .get(r)
+            .map_or_else(|| format!("robot {}", r + 1), |x| x.name.clone())
+    };
+    buf.set_line(
+        inner.x,
+        inner.y,
+        &fit::truncate(
+            &Line::from(Span::styled(" ↑ delay, samples", dim)),
+            usize::from(inner.width),
+        ),
+        inner.width,
+    );
+    let chart_area = Area {
+        y: inner.y + 1,
+        height: inner.height - 3,
+        ..inner
+    };
+    let x_name = format!("base distance {} to {}, mm →", names(0), names(1));
+    let x_name = fit::fit_str(&x_name, usize::from(inner.width));
+    let x_w = u16::try_from(fit::str_width(&x_name)).unwrap_or(0);
+    buf.set_string(
+        inner.x + inner.width.saturating_sub(x_w),
+        inner.y + inner.height - 2,
+        &x_name,
+        dim,
+    );
+    let mut legend = vec![
+        Span::styled(" ━ ", Style::default().fg(Color::Cyan)),
+        Span::raw("minimal delay  "),
+        Span::styled("• ", Style::default().fg(Color::Red)),
+        Span::raw("no delay works (drawn at the top)  "),
+    ];
+    if let Some(d) = current {
+        legend.push(Span::styled("│ ", Style::default().fg(Color::Yellow)));
+        legend.push(Span::raw(format!(
+            "this cell, {} mm",
+            format_number(d.round())
+        )));
+    }
+    buf.set_line(
+        inner.x,
+        inner.y + inner.height - 1,
+        &fit::truncate(&Line::from(legend), usize::from(inner.width)),
+        inner.width,
+    );
+    Chart::new(datasets)
         .x_axis(
             Axis::default()
-                .title("base distance mm")
                 .bounds([x_min, x_max.max(x_min + 1.0)])
                 .labels(x_labels),
         )
-        .y_axis(
-            Axis::default()
-                .title("delay")
-                .bounds([0.0, top])
-                .labels(y_labels),
-        );
-    chart = chart.legend_position(Some(ratatui::widgets::LegendPosition::TopRight));
-    chart.render(area, buf);
+        .y_axis(Axis::default().bounds([0.0, top]).labels(y_labels))
+        .legend_position(None)
+        .render(chart_area, buf);
 }

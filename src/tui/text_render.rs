@@ -76,8 +76,15 @@ pub fn buffer_to_ansi(buf: &Buffer) -> String {
             let mut codes = Vec::new();
             codes.extend(sgr_color(cell.fg, true));
             codes.extend(sgr_color(cell.bg, false));
-            if cell.modifier.contains(Modifier::BOLD) {
-                codes.push("1".to_string());
+            for (modifier, code) in [
+                (Modifier::BOLD, "1"),
+                (Modifier::DIM, "2"),
+                (Modifier::UNDERLINED, "4"),
+                (Modifier::REVERSED, "7"),
+            ] {
+                if cell.modifier.contains(modifier) {
+                    codes.push(code.to_string());
+                }
             }
             let sgr = codes.join(";");
             if sgr != current {

@@ -9,15 +9,31 @@ use crate::search::exact::intervals;
 use crate::text::format_intervals;
 use crate::tui::app::App;
 use crate::tui::palette::COLLISION_COLOR;
+use crate::tui::pane;
+
+/// The sample under a column of the strip drawn in `area`, if the column is on the strip.
+#[must_use]
+pub fn sample_at(app: &App, area: Rect, column: u16) -> Option<usize> {
+    let inner = Block::bordered().inner(area);
+    if column < inner.x || column >= inner.x + inner.width {
+        return None;
+    }
+    let n = app.horizon() + 1;
+    let width = usize::from(inner.width).max(1);
+    Some((usize::from(column - inner.x) * n / width).min(n - 1))
+}
 
 const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"];
 
 /// Draws the strip into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let Some(planned) = &app.planned else {
-        Block::bordered()
-            .title(format!(" clearance over time: {} ", app.working_text()))
-            .render(area, buf);
+        pane::block(
+            &format!(" clearance over time: {} ", app.working_text()),
+            area.width,
+            pane::Frame::default(),
+        )
+        .render(area, buf);
         return;
     };
     let delays = app.delays();
@@ -41,7 +57,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         let list = format_intervals(&collisions);
         title.push_str(&format!("; collides at t = {} ", list));
     }
-    let block = Block::bordered().title(title);
+    let block = pane::block(&title, area.width, pane::Frame::default());
     let inner = block.inner(area);
     block.render(area, buf);
     let width = usize::from(inner.width);
@@ -97,7 +113,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 cell.set_symbol("▲")
                     .set_style(Style::default().fg(Color::White));
             } else if collided {
-                cell.set_symbol("━")
+                cell.set_symbol(if app.colors.glyphs() { "×" } else { "━" })
                     .set_style(Style::default().fg(COLLISION_COLOR));
             } else {
                 cell.set_symbol("─")

@@ -1,51 +1,370 @@
-//! Drawing the app: `impl Widget for &App`. Reads only the app and the area; no clock, no I/O.
+//! Drawing the app: `impl Widget for &App` and the layout. Reads only the app and the area; no
+//! clock, no I/O.
+//!
+//! The screen: the main view (3-D, map or chart) with the side column beside it, the timeline
+//! strip, the status line and the key hint bar. The side column stacks the panes, each given
+//! its rows or a visible "+N more" ([`crate::tui::pane`]); below 100 columns or 34 rows it is
+//! compact: the summary (collision now, the answer, the worst pair, the selected robot's joint
+//! angles) over one pane at a time, chosen with Tab.
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Constraint, Layout, Rect};
-use ratatui::style::{Color, Modifier, Style};
-use ratatui::text::{Line, Span};
-use ratatui::widgets::{Block, Clear, Paragraph, Widget, Wrap};
+use ratatui::layout::{Constraint, Layout, Position, Rect};
+use ratatui::text::Line;
+use ratatui::widgets::{Paragraph, Widget, Wrap};
 
-use crate::tui::app::{App, MainView, Mode, PlayState, Question, Typing};
-use crate::tui::keymap::{BINDINGS, EDIT_BINDINGS};
-use crate::tui::{form, map_view, panes, sweep_view, timeline, view3d};
-
+use crate::tui::app::{App, MainView, PaneId};
+use crate::tui::fit::{self, Row};
+use crate::tui::pane::{self, PaneReport};
+use crate::tui::{
+    bars, form, help, map_view, overlay, palette, panes, sweep_view, timeline, view3d,
+};
 
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
 
-impl Widget for &App {
-    fn render(self, area: Rect, buf: &mut Buffer) {
-        if area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1 {
-            render_too_small(area, buf);
-            return;
-        }
-        let [main, strip, status] = Layout::vertical([
-            Constraint::Min(10),
-            Constraint::Length(5),
-            Constraint::Length(1),
-        ])
-        .areas(area);
-        let side_width = if area.width >= 140 { 58 } else { 46 };
-        let [view, side] =
-            Layout::horizontal([Constraint::Min(30), Constraint::Length(side_width)]).areas(main);
-        match self.main_view {
-            MainView::Scene => view3d::render(self, view, buf),
-            MainView::Sweep => sweep_view::render(self, view, buf),
-            MainView::Map => map_view::render(self, view, buf),
-        }
-        if self.form_open {
-            form::render(self, side, buf);
-        } else {
-            panes::render(self, side, buf);
-        }
-        timeline::render(self, strip, buf);
-        render_status(self, status, buf);
-        render_prompt(self, area, buf);
-        if self.show_help {
-            render_help(area, buf);
+/// Below this many rows or columns the side column is compact.
+pub const COMPACT_BELOW: (u16, u16) = (100, 34);
+
+/// Where the parts of the screen go.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ScreenLayout {
+    /// The main view: 3-D, map or chart.
+    pub view: Rect,
+    /// The side column.
+    pub side: Rect,
+    /// The timeline strip.
+    pub strip: Rect,
+    /// The status line.
+    pub status: Rect,
+    /// The key hint bar.
+    pub hints: Rect,
+    /// One pane at a time under the summary.
+    pub compact: bool,
+}
+
+/// The layout of a terminal of `area`, or None when it is too small.
+#[must_use]
+pub fn screen_layout(area: Rect) -> Option<ScreenLayout> {
+    if area.width < MIN_SIZE.0 || area.height < MIN_SIZE.1 {
+        return None;
+    }
+    let compact = area.width < COMPACT_BELOW.0 || area.height < COMPACT_BELOW.1;
+    let strip_h = if compact { 4 } else { 5 };
+    let [main, strip, status, hints] = Layout::vertical([
+        Constraint::Min(10),
+        Constraint::Length(strip_h),
+        Constraint::Length(1),
+        Constraint::Length(1),
+    ])
+    .areas(area);
+    let side_width = if area.width >= 160 {
+        62
+    } else if area.width >= 140 {
+        58
+    } else {
+        46
+    };
+    let [view, side] =
+        Layout::horizontal([Constraint::Min(30), Constraint::Length(side_width)]).areas(main);
+    Some(ScreenLayout {
+        view,
+        side,
+        strip,
+        status,
+        hints,
+        compact,
+    })
+}
+
+/// One side pane as laid out: where, its title, its lines and their rows.
+#[derive(Debug, Clone)]
+pub struct SidePane {
+    /// Which pane.
+    pub id: PaneId,
+    /// Where, border included.
+    pub area: Rect,
+    /// Its title.
+    pub title: String,
+    /// Its logical lines.
+    pub lines: Vec<Line<'static>>,
+    /// Its wrapped rows.
+    pub rows: Vec<Row>,
+}
+
+/// The panes the compact layout shows one at a time under the summary.
+pub const TABS: [PaneId; 4] = [
+    PaneId::Search,
+    PaneId::Joints,
+    PaneId::Distances,
+    PaneId::Warnings,
+];
+
+/// The panes Tab moves through.
+#[must_use]
+pub fn focus_order(app: &App) -> Vec<PaneId> {
+    let compact = screen_layout(app.area()).is_none_or(|l| l.compact);
+    if compact {
+        TABS.to_vec()
+    } else {
+        TABS.iter()
+            .copied()
+            .filter(|id| panes::has_content(app, *id))
+            .collect()
+    }
+}
+
+fn pane_content(
+    app: &App,
+    id: PaneId,
+    width: u16,
+    compact: bool,
+) -> (Vec<Line<'static>>, Vec<Row>) {
+    let inner = usize::from(width.saturating_sub(2));
+    let lines = if id == PaneId::Warnings {
+        panes::warnings_or_none(app)
+    } else {
+        panes::lines(app, id, inner, compact)
+    };
+    let rows = fit::wrap(&lines, inner);
+    (lines, rows)
+}
+
+/// Lays the side panes out in `side`.
+#[must_use]
+pub fn side_panes(app: &App, side: Rect, compact: bool) -> Vec<SidePane> {
+    let make =
+        |id: PaneId, area: Rect, title: String, content: (Vec<Line<'static>>, Vec<Row>)| SidePane {
+            id,
+            area,
+            title,
+            lines: content.0,
+            rows: content.1,
+        };
+    let summary = pane_content(app, PaneId::Summary, side.width, compact);
+    if !compact {
+        let ids: Vec<PaneId> = PaneId::ALL
+            .iter()
+            .copied()
+            .filter(|id| panes::has_content(app, *id))
+            .collect();
+        let contents: Vec<(Vec<Line<'static>>, Vec<Row>)> = ids
+            .iter()
+            .map(|&id| {
+                if id == PaneId::Summary {
+                    summary.clone()
+                } else {
+                    pane_content(app, id, side.width, false)
+                }
+            })
+            .collect();
+        let desired: Vec<u16> = contents
+            .iter()
+            .map(|c| u16::try_from(c.1.len() + 2).unwrap_or(u16::MAX))
+            .collect();
+        if let Some(heights) = allocate(app, &ids, &desired, side.height) {
+            let mut y = side.y;
+            let mut out = Vec::new();
+            for ((id, h), content) in ids.iter().zip(heights).zip(contents) {
+                let area = Rect {
+                    x: side.x,
+                    y,
+                    width: side.width,
+                    height: h,
+                };
+                y += h;
+                out.push(make(*id, area, panes::title(app, *id), content));
+            }
+            return out;
         }
     }
+    // Compact: the summary in full, then the pane Tab chose.
+    let summary = pane_content(app, PaneId::Summary, side.width, true);
+    let want = u16::try_from(summary.1.len() + 2).unwrap_or(u16::MAX);
+    let summary_h = want.min(side.height.saturating_sub(4)).max(3);
+    let tab = app
+        .focus
+        .filter(|f| *f != PaneId::Summary)
+        .unwrap_or(app.tab_pane);
+    let index = TABS.iter().position(|t| *t == tab).unwrap_or(0);
+    let title = format!(
+        "{}· {}/{} Tab ",
+        panes::title(app, tab),
+        index + 1,
+        TABS.len()
+    );
+    vec![
+        make(
+            PaneId::Summary,
+            Rect {
+                height: summary_h,
+                ..side
+            },
+            panes::title(app, PaneId::Summary),
+            summary,
+        ),
+        make(
+            tab,
+            Rect {
+                y: side.y + summary_h,
+                height: side.height - summary_h,
+                ..side
+            },
+            title,
+            pane_content(app, tab, side.width, true),
+        ),
+    ]
+}
+
+/// Heights for the stacked panes: the summary in full, then the focused pane, then the rest in
+/// order, each at least three rows (one of text) until all have what they want; the column's
+/// spare rows go to the last pane. None when not even three rows each fit.
+fn allocate(app: &App, ids: &[PaneId], desired: &[u16], height: u16) -> Option<Vec<u16>> {
+    const MIN: u16 = 3;
+    let n = u16::try_from(ids.len()).ok()?;
+    let summary_want = ids
+        .iter()
+        .position(|id| *id == PaneId::Summary)
+        .and_then(|i| desired.get(i).copied())
+        .unwrap_or(MIN);
+    if MIN * n + summary_want.saturating_sub(MIN) > height {
+        return None;
+    }
+    let mut heights: Vec<u16> = ids
+        .iter()
+        .zip(desired)
+        .map(|(id, d)| {
+            if *id == PaneId::Summary {
+                *d
+            } else {
+                MIN.min(*d)
+            }
+        })
+        .collect();
+    let mut spare = height - heights.iter().sum::<u16>();
+    let mut order: Vec<usize> = (0..ids.len()).collect();
+    order.sort_by_key(|&i| (app.focus != Some(ids[i]), i));
+    // The focused pane first gets all it wants; then the others grow a row at a time in turn,
+    // so each shows a useful part rather than one showing all and the next only a line.
+    if let Some(&i) = order.first()
+        && app.focus == Some(ids[i])
+    {
+        let grow = desired[i].saturating_sub(heights[i]).min(spare);
+        heights[i] += grow;
+        spare -= grow;
+    }
+    while spare > 0 {
+        let mut grew = false;
+        for &i in &order {
+            if spare > 0 && heights[i] < desired[i] {
+                heights[i] += 1;
+                spare -= 1;
+                grew = true;
+            }
+        }
+        if !grew {
+            break;
+        }
+    }
+    if let Some(last) = heights.last_mut() {
+        *last += spare;
+    }
+    Some(heights)
+}
+
+fn current_side_panes(app: &App) -> Vec<SidePane> {
+    screen_layout(app.area()).map_or_else(Vec::new, |l| side_panes(app, l.side, l.compact))
+}
+
+/// The side pane under a screen position.
+#[must_use]
+pub fn pane_at(app: &App, at: Position) -> Option<PaneId> {
+    current_side_panes(app)
+        .into_iter()
+        .find(|p| p.area.contains(at))
+        .map(|p| p.id)
+}
+
+/// The largest scroll offset of a pane as the terminal shows it now (0 when it is not shown).
+#[must_use]
+pub fn pane_max_scroll(app: &App, id: PaneId) -> usize {
+    current_side_panes(app)
+        .into_iter()
+        .find(|p| p.id == id)
+        .map_or(0, |p| {
+            pane::max_scroll(p.rows.len(), usize::from(p.area.height.saturating_sub(2)))
+        })
+}
+
+/// The rows a pane shows at once now.
+#[must_use]
+pub fn pane_inner_height(app: &App, id: PaneId) -> usize {
+    current_side_panes(app)
+        .into_iter()
+        .find(|p| p.id == id)
+        .map_or(1, |p| usize::from(p.area.height.saturating_sub(2)))
+}
+
+/// What one frame drew: every text pane's report, for checks.
+#[derive(Debug, Clone, Default)]
+pub struct Report {
+    /// The layout, unless the terminal was too small.
+    pub layout: Option<ScreenLayout>,
+    /// Every text pane drawn, overlays last.
+    pub panes: Vec<PaneReport>,
+}
+
+impl Widget for &App {
+    fn render(self, area: Rect, buf: &mut Buffer) {
+        let _ = render_report(self, area, buf);
+    }
+}
+
+/// Draws the app into `area` and says what each pane showed.
+pub fn render_report(app: &App, area: Rect, buf: &mut Buffer) -> Report {
+    let mut report = Report::default();
+    let Some(layout) = screen_layout(area) else {
+        render_too_small(area, buf);
+        palette::adapt(buf, app.colors);
+        return report;
+    };
+    report.layout = Some(layout);
+    match app.main_view {
+        MainView::Scene => view3d::render(app, layout.view, buf),
+        MainView::Sweep => sweep_view::render(app, layout.view, buf),
+        MainView::Map => map_view::render(app, layout.view, buf),
+    }
+    if app.form_open {
+        report.panes.extend(form::render(app, layout.side, buf));
+    } else {
+        for p in side_panes(app, layout.side, layout.compact) {
+            let frame = pane::Frame {
+                focused: app.focus == Some(p.id),
+                color: None,
+            };
+            report.panes.push(pane::draw_rows(
+                p.id.name(),
+                &p.title,
+                &p.lines,
+                p.rows,
+                app.pane_scroll[p.id.index()],
+                frame,
+                p.area,
+                buf,
+            ));
+        }
+    }
+    timeline::render(app, layout.strip, buf);
+    bars::render_status(app, layout.status, buf);
+    bars::render_hints(app, layout.hints, buf);
+    report.panes.extend(overlay::render_prompt(app, area, buf));
+    if app.show_log {
+        report.panes.push(overlay::render_log(app, area, buf));
+    }
+    if app.show_help {
+        report.panes.push(help::render(app, area, buf));
+    }
+    palette::adapt(buf, app.colors);
+    report
 }
 
 fn render_too_small(area: Rect, buf: &mut Buffer) {
@@ -71,183 +390,4 @@ fn render_too_small(area: Rect, buf: &mut Buffer) {
             },
             buf,
         );
-}
-
-fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
-    let delay = app.delay_in_use();
-    let t = app.scenario.samples;
-    let play = match app.play {
-        PlayState::Playing => format!("▶ playing {}/s", app.speed()),
-        PlayState::Paused => format!("⏸ paused ({}/s)", app.speed()),
-    };
-    let figure = if app.delay_applied {
-        "delay applied (Fig. 4.2)"
-    } else {
-        "as programmed (Fig. 4.1)"
-    };
-    let mut spans = Vec::new();
-    if app.dirty() {
-        spans.push(Span::styled(
-            " ● unsaved ",
-            Style::default().fg(Color::Black).bg(Color::Yellow),
-        ));
-    }
-    let delays = app.delays();
-    let timing = if delays.as_slice().iter().filter(|d| **d > 0).count() > 1 {
-        let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
-        format!("(delays {})", list.join("/"))
-    } else {
-        format!("(T {t} + d {delay})")
-    };
-    spans.extend([
-        Span::styled(
-            format!(" t = {} of {} ", app.sample, app.horizon()),
-            Style::default().add_modifier(Modifier::BOLD),
-        ),
-        Span::raw(format!("{timing} │ {figure} │ {play}")),
-    ]);
-    if app.looping {
-        spans.push(Span::raw(" loop"));
-    }
-    spans.push(Span::raw(format!(
-        " │ {} {}",
-        if app.hidden_lines {
-            "hidden-line"
-        } else {
-            "wireframe"
-        },
-        if app.perspective() { "persp" } else { "ortho" }
-    )));
-    if app.busy() {
-        spans.push(Span::styled(
-            " │ PLANNING…",
-            Style::default().fg(Color::Black).bg(Color::Yellow),
-        ));
-    }
-    if let Some(msg) = &app.message {
-        spans.push(Span::styled(
-            format!(" │ {msg}"),
-            Style::default().fg(Color::LightCyan),
-        ));
-    }
-    spans.push(Span::styled(
-        " │ ? help",
-        Style::default().fg(Color::DarkGray),
-    ));
-    Paragraph::new(Line::from(spans))
-        .style(Style::default().bg(Color::Black))
-        .render(area, buf);
-}
-
-/// The prompt box for a question or a path being typed.
-fn render_prompt(app: &App, area: Rect, buf: &mut Buffer) {
-    let (title, lines): (&str, Vec<Line>) = match &app.mode {
-        Mode::Typing {
-            purpose: Typing::SavePath,
-            buffer,
-        } => (
-            " save as ",
-            vec![
-                Line::from(" path to save to (Enter saves, Esc cancels):"),
-                Line::from(vec![
-                    Span::raw(format!(" {buffer}")),
-                    Span::styled("█", Style::default().fg(Color::Cyan)),
-                ]),
-            ],
-        ),
-        Mode::Question(Question::Overwrite { reason, .. }) => (
-            " overwrite? ",
-            vec![
-                Line::from(format!(" {reason}")),
-                Line::from(" y overwrite · n or Esc keep the file"),
-            ],
-        ),
-        Mode::Question(Question::QuitUnsaved) => (
-            " unsaved changes ",
-            vec![
-                Line::from(" the scenario has unsaved changes."),
-                Line::from(" s save and quit · d discard and quit · Esc stay"),
-            ],
-        ),
-        Mode::Question(Question::NewUnsaved) => (
-            " unsaved changes ",
-            vec![
-                Line::from(" start a new scenario and discard the unsaved changes?"),
-                Line::from(" y discard · n or Esc keep them"),
-            ],
-        ),
-        _ => return,
-    };
-    let width = 70.min(area.width);
-    let height = 4.min(area.height);
-    let rect = Rect {
-        x: area.x + (area.width - width) / 2,
-        y: area.y + (area.height - height) / 2,
-        width,
-        height,
-    };
-    Clear.render(rect, buf);
-    Paragraph::new(lines)
-        .wrap(Wrap { trim: false })
-        .block(
-            Block::bordered()
-                .title(title)
-                .border_style(Style::default().fg(Color::Yellow)),
-        )
-        .render(rect, buf);
-}
-
-fn render_help(area: Rect, buf: &mut Buffer) {
-    let line = |b: &crate::tui::keymap::Binding| {
-        Line::from(vec![
-            Span::styled(
-                format!(" {:<14}", b.keys),
-                Style::default()
-                    .fg(Color::Yellow)
-                    .add_modifier(Modifier::BOLD),
-            ),
-            Span::raw(b.description),
-        ])
-    };
-    let view: Vec<Line> = BINDINGS.iter().map(line).collect();
-    let mut edit: Vec<Line> = vec![Line::from(Span::styled(
-        " in the edit form (E):",
-        Style::default().add_modifier(Modifier::BOLD),
-    ))];
-    edit.extend(EDIT_BINDINGS.iter().map(line));
-    edit.push(Line::from(""));
-    edit.push(Line::from(Span::styled(
-        " any key closes this help",
-        Style::default().fg(Color::DarkGray),
-    )));
-    // Two columns where they fit, so the whole list shows on a 40-row terminal.
-    let two_columns = area.width >= 124;
-    let (width, rows) = if two_columns {
-        (124, view.len().max(edit.len()))
-    } else {
-        (66, view.len() + edit.len())
-    };
-    let height = u16::try_from(rows + 2).unwrap_or(u16::MAX).min(area.height);
-    let width = width.min(area.width);
-    let rect = Rect {
-        x: area.x + (area.width - width) / 2,
-        y: area.y + (area.height - height) / 2,
-        width,
-        height,
-    };
-    Clear.render(rect, buf);
-    let block = Block::bordered().title(" keys ");
-    let inner = block.inner(rect);
-    block.render(rect, buf);
-    if two_columns {
-        let [left, right] =
-            Layout::horizontal([Constraint::Percentage(50), Constraint::Percentage(50)])
-                .areas(inner);
-        Paragraph::new(view).render(left, buf);
-        Paragraph::new(edit).render(right, buf);
-    } else {
-        let mut all = view;
-        all.extend(edit);
-        Paragraph::new(all).render(inner, buf);
-    }
 }

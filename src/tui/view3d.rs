@@ -4,14 +4,75 @@ use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::symbols::Marker;
-use ratatui::text::Span;
-use ratatui::widgets::canvas::{Canvas, Line as CanvasLine};
-use ratatui::widgets::{Block, Widget};
+use ratatui::text::{Line, Span};
+use ratatui::widgets::Widget;
+use ratatui::widgets::canvas::{Canvas, Context, Line as CanvasLine};
 
 use crate::projection::Viewport;
 use crate::scene::{SceneOptions, StrokeKind, fitted_camera, frame_strokes};
 use crate::tui::app::{App, MarkerKind};
+use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
+use crate::tui::pane;
+
+/// A stroke's dash pattern, dots on and off (None: solid).
+#[must_use]
+pub fn dash_pattern(kind: StrokeKind) -> Option<(f64, f64)> {
+    match kind {
+        StrokeKind::CollidingVolume | StrokeKind::ClosestPair { colliding: true } => {
+            Some((3.0, 2.0))
+        }
+        _ => None,
+    }
+}
+
+/// The ghost's pattern: one dot in three.
+const GHOST_DASH: (f64, f64) = (1.0, 2.0);
+
+/// Draws a line from `a` to `b`, solid or dashed.
+fn stroke(
+    ctx: &mut Context<'_>,
+    a: (f64, f64),
+    b: (f64, f64),
+    dash: Option<(f64, f64)>,
+    color: Color,
+) {
+    let Some((on, off)) = dash else {
+        ctx.draw(&CanvasLine::new(a.0, a.1, b.0, b.1, color));
+        return;
+    };
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let length = dx.hypot(dy);
+    if !length.is_finite() || length < 1e-9 {
+        ctx.draw(&CanvasLine::new(a.0, a.1, b.0, b.1, color));
+        return;
+    }
+    let at = |t: f64| (a.0 + dx * t / length, a.1 + dy * t / length);
+    let mut t = 0.0;
+    // A stroke is at most a few thousand dots long, so this ends.
+    while t < length {
+        let end = (t + on - 1.0).max(t).min(length);
+        let (p, q) = (at(t), at(end));
+        ctx.draw(&CanvasLine::new(p.0, p.1, q.0, q.1, color));
+        t += on + off;
+    }
+}
+
+/// The 3-D view's legend: each robot's colour, the colliding dash, the ghost.
+fn legend(app: &App) -> Line<'static> {
+    let mut spans = vec![Span::raw(" ")];
+    for (r, robot) in app.scenario.robots.iter().enumerate() {
+        spans.push(Span::styled("━ ", Style::default().fg(robot_color(r))));
+        spans.push(Span::raw(format!("{} ", robot.name)));
+    }
+    spans.push(Span::styled("┅ ", Style::default().fg(COLLISION_COLOR)));
+    spans.push(Span::raw("colliding "));
+    if app.ghost {
+        spans.push(Span::styled("┄ ", Style::default().fg(Color::DarkGray)));
+        spans.push(Span::raw("as programmed "));
+    }
+    Line::from(spans)
+}
 
 /// The colour of a stroke kind.
 #[must_use]
@@ -49,7 +110,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             "as programmed"
         }
     );
-    let block = Block::bordered().title(title);
+    let legend = fit::truncate(&legend(app), usize::from(area.width.saturating_sub(4)));
+    let block = pane::block(&title, area.width, pane::Frame::default()).title_bottom(legend);
     let inner = block.inner(area);
     block.render(area, buf);
     let Some(planned) = &app.planned else {
@@ -64,12 +126,37 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         bounds: planned.bounds,
     };
     let camera = fitted_camera(&app.camera, &vp, &planned.bounds);
+    let delays = app.delays();
+    let ghost = if app.ghost && delays.as_slice().iter().any(|d| *d > 0) {
+        let mut renderer = app.renderer.borrow_mut();
+        let zero = vec![0; delays.as_slice().len()];
+        let mut g = frame_strokes(
+            &app.scenario,
+            planned.analysis.tracks(),
+            &zero,
+            app.sample,
+            &camera,
+            &vp,
+            SceneOptions {
+                show_volumes: false,
+                ..options
+            },
+            &mut renderer,
+        );
+        let kinds = g.kinds.clone();
+        g.strokes
+            .retain(|s| matches!(kinds.get(s.style), Some(StrokeKind::Robot(_))));
+        g.labels.clear();
+        Some(g)
+    } else {
+        None
+    };
     let frame = {
         let mut renderer = app.renderer.borrow_mut();
         frame_strokes(
             &app.scenario,
             planned.analysis.tracks(),
-            app.delays().as_slice(),
+            delays.as_slice(),
             app.sample,
             &camera,
             &vp,
@@ -85,15 +172,28 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .x_bounds([0.0, x_max])
         .y_bounds([0.0, y_max])
         .paint(|ctx| {
-            for stroke in &frame.strokes {
-                let color = frame.kind_of(stroke).map_or(Color::White, stroke_color);
-                ctx.draw(&CanvasLine::new(
-                    stroke.from.x,
-                    stroke.from.y,
-                    stroke.to.x,
-                    stroke.to.y,
+            if let Some(g) = &ghost {
+                for s in &g.strokes {
+                    stroke(
+                        ctx,
+                        (s.from.x, s.from.y),
+                        (s.to.x, s.to.y),
+                        Some(GHOST_DASH),
+                        Color::DarkGray,
+                    );
+                }
+                ctx.layer();
+            }
+            for s in &frame.strokes {
+                let kind = frame.kind_of(s);
+                let color = kind.map_or(Color::White, stroke_color);
+                stroke(
+                    ctx,
+                    (s.from.x, s.from.y),
+                    (s.to.x, s.to.y),
+                    kind.and_then(dash_pattern),
                     color,
-                ));
+                );
             }
             for label in &frame.labels {
                 if label.at.x >= 0.0
