@@ -71,8 +71,8 @@ const STEPS: &[Step] = &[
     Step::Drop(5),
     Step::Shorten(3),
     Step::Cut(2, 24),
-    Step::Shorten(0),
     Step::Shorten(1),
+    Step::Shorten(0),
     Step::Shorten(2),
     Step::Cut(2, 12),
     Step::Drop(4),
@@ -192,7 +192,7 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
             Style::default().add_modifier(Modifier::BOLD),
             0,
         )
-        .short(format!(" t {}/{horizon}", app.sample)),
+        .short(format!(" t = {} of {horizon}", app.sample)),
     );
     match collides_now(app) {
         Some(true) => parts.push(

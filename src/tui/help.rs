@@ -24,7 +24,7 @@ const SECTIONS: &[(&str, usize)] = &[
 ];
 
 /// Width of the keys column.
-const KEYS_WIDTH: usize = 14;
+const KEYS_WIDTH: usize = 16;
 
 /// The narrowest column; more columns where the terminal is wider.
 const MIN_COLUMN: u16 = 58;
@@ -119,6 +119,21 @@ pub fn content(app: &crate::tui::app::App) -> Vec<Line<'static>> {
             " ▁▃█ ",
             Style::default().fg(Color::Green),
             "timeline: min clearance; red ━ or × where it collides",
+        ),
+        (
+            " ▀▀▀ ",
+            Style::default().fg(Color::Cyan),
+            "map: dark to bright teal (or ░▒▓█) = more clearance",
+        ),
+        (
+            " ╳ • ",
+            Style::default().fg(Color::Red),
+            "map: red or ╳ collides; white or • the path; ◆ now",
+        ),
+        (
+            " ▴ × ",
+            Style::default().fg(Color::Green),
+            "map edge: ▴ a free delay, × a blocked one, ▲ in use",
         ),
     ] {
         if matches(glyph, text) {

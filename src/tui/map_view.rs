@@ -473,7 +473,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 cell.set_symbol("▴")
                     .set_style(Style::default().fg(Color::Green));
             } else {
-                cell.set_symbol("·")
+                cell.set_symbol("×")
                     .set_style(Style::default().fg(Color::Red));
             }
         }
@@ -575,7 +575,7 @@ fn legend(mode: ColorMode, top: f64, grid: &MapGrid) -> Line<'static> {
     spans.push(Span::styled(" now · d: ", dim));
     spans.push(Span::styled("▴", Style::default().fg(Color::Green)));
     spans.push(Span::styled(" free ", dim));
-    spans.push(Span::styled("·", Style::default().fg(Color::Red)));
+    spans.push(Span::styled("×", Style::default().fg(Color::Red)));
     spans.push(Span::styled(" blocked", dim));
     let free = format_intervals(&grid.free);
     spans.push(Span::styled(
