@@ -612,3 +612,623 @@ fn rerun_keys_keep_the_substep_aware_answer_and_t_never_applies_a_rejected_delay
         assert_eq!(app.delays().as_slice(), &[0, 0]);
     }
 }
+
+mod navigation {
+    use super::*;
+    use workcell::tui::app::{MainView, PaneId};
+    use workcell::tui::map_view;
+    use workcell::tui::ui;
+    use workcell::tui::{MouseInput, MouseKind};
+
+    fn config(name: &str) -> App {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        App::with_editor(Editor::open(&path).unwrap())
+    }
+
+    fn screen(app: &App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_buffer(app, w, h))
+    }
+
+    fn keys(app: &mut App, codes: &[KeyEvent]) {
+        for key in codes {
+            if let Some(action) = action_for(app.key_context(), *key) {
+                app.update(action);
+            }
+        }
+    }
+
+    fn click(app: &mut App, kind: MouseKind, column: u16, row: u16) {
+        app.update(Action::Mouse(MouseInput { kind, column, row }));
+    }
+
+    #[test]
+    fn esc_closes_what_is_open_and_never_quits() {
+        let mut app = default_app();
+        app.update(Action::ToggleDelay);
+        app.update(Action::Orbit(30.0, 0.0));
+        let camera = app.camera;
+        keys(&mut app, &[press(KeyCode::Char('E')), press(KeyCode::Esc)]);
+        assert!(!app.form_open, "Esc leaves the form");
+        keys(&mut app, &[press(KeyCode::Esc), press(KeyCode::Esc)]);
+        assert!(!app.should_quit, "Esc at the top level does not quit");
+        assert_eq!(app.message.as_deref(), Some("nothing to close; q quits"));
+        assert!(app.delay_applied && app.camera == camera, "nothing lost");
+        keys(&mut app, &[press(KeyCode::Char('m')), press(KeyCode::Esc)]);
+        assert_eq!(app.main_view, MainView::Scene, "Esc closes the map");
+        keys(&mut app, &[press(KeyCode::Tab), press(KeyCode::Esc)]);
+        assert_eq!(app.focus, None, "Esc releases the pane focus");
+        keys(&mut app, &[press(KeyCode::Char('q'))]);
+        assert!(app.should_quit, "q quits");
+    }
+
+    #[test]
+    fn ctrl_z_asks_the_event_loop_to_suspend() {
+        let mut app = default_app();
+        keys(
+            &mut app,
+            &[KeyEvent::new(KeyCode::Char('z'), KeyModifiers::CONTROL)],
+        );
+        assert!(app.suspend_requested && !app.should_quit);
+    }
+
+    #[test]
+    fn tab_focuses_each_pane_and_the_arrows_scroll_it() {
+        let mut app = App::with_editor(
+            Editor::open(
+                &std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+                    .join("configs/four-arm-cell.toml"),
+            )
+            .unwrap(),
+        );
+        app.update(Action::Resize(80, 24));
+        let order = ui::focus_order(&app);
+        assert_eq!(order, ui::TABS.to_vec());
+        for id in &order {
+            keys(&mut app, &[press(KeyCode::Tab)]);
+            assert_eq!(app.focus, Some(*id));
+            assert!(screen(&app, 80, 24).contains(id.name()));
+            let max = ui::pane_max_scroll(&app, *id);
+            if *id == PaneId::Distances {
+                assert!(
+                    max > 0,
+                    "four arms have more distance pairs than 80×24 shows"
+                );
+            }
+            for _ in 0..max + 3 {
+                keys(&mut app, &[press(KeyCode::Down)]);
+            }
+            assert_eq!(app.pane_scroll[id.index()], max, "{id:?} stops at its end");
+            if max > 0 {
+                keys(&mut app, &[press(KeyCode::Up)]);
+                assert_eq!(app.pane_scroll[id.index()], max - 1);
+            }
+        }
+        keys(&mut app, &[press(KeyCode::Tab)]);
+        assert_eq!(app.focus, None, "Tab after the last pane leaves the panes");
+        keys(
+            &mut app,
+            &[KeyEvent::new(KeyCode::BackTab, KeyModifiers::SHIFT)],
+        );
+        assert_eq!(app.focus, order.last().copied());
+    }
+
+    #[test]
+    fn page_keys_jump_a_tenth_and_collision_keys_jump_to_collisions() {
+        let mut app = default_app();
+        keys(
+            &mut app,
+            &[press(KeyCode::PageDown), press(KeyCode::PageDown)],
+        );
+        assert_eq!(app.sample, 10, "a tenth of the 50-sample horizon, twice");
+        keys(&mut app, &[press(KeyCode::PageUp)]);
+        assert_eq!(app.sample, 5);
+        keys(&mut app, &[press(KeyCode::Char('}'))]);
+        assert_eq!(app.sample, 34, "the collision 34..=38 starts at 34");
+        keys(&mut app, &[press(KeyCode::Char('}'))]);
+        assert_eq!(app.sample, 34);
+        assert_eq!(app.message.as_deref(), Some("no collision after t = 34"));
+        app.sample = 45;
+        keys(&mut app, &[press(KeyCode::Char('{'))]);
+        assert_eq!(app.sample, 34);
+        keys(&mut app, &[press(KeyCode::Char('W'))]);
+        assert_eq!(app.sample, 36, "the worst sample");
+        assert!(app.message.as_deref().unwrap().contains("-49 mm"));
+    }
+
+    /// The 3-D view's cells only.
+    fn view_text(app: &App) -> String {
+        let view = ui::screen_layout(ratatui::layout::Rect::new(0, 0, 120, 40))
+            .unwrap()
+            .view;
+        let buf = render_buffer(app, 120, 40);
+        let mut out = String::new();
+        for y in view.y + 1..view.y + view.height - 1 {
+            for x in view.x..view.x + view.width {
+                out.push_str(buf.cell((x, y)).unwrap().symbol());
+            }
+            out.push('\n');
+        }
+        out
+    }
+
+    #[test]
+    fn the_ghost_shows_the_programmed_poses_behind_the_delayed_ones() {
+        let mut app = default_app();
+        app.sample = 36;
+        let plain = view_text(&app);
+        app.update(Action::ToggleGhost);
+        assert_eq!(view_text(&app), plain, "no delay applied: nothing behind");
+        app.update(Action::ToggleDelay);
+        let delayed = view_text(&app);
+        let legend = screen(&app, 120, 40);
+        app.update(Action::ToggleGhost);
+        let without = view_text(&app);
+        assert_ne!(delayed, without, "the ghost adds the as-programmed poses");
+        assert!(
+            legend.contains("┄ as programmed"),
+            "and says so in the legend"
+        );
+    }
+
+    #[test]
+    fn the_mouse_seeks_zooms_orbits_scrolls_and_picks_map_cells() {
+        let mut app = default_app();
+        app.update(Action::Resize(120, 40));
+        let layout = ui::screen_layout(app.area()).unwrap();
+        let x = layout.strip.x + 1 + layout.strip.width / 2;
+        click(&mut app, MouseKind::Press, x, layout.strip.y + 2);
+        assert_eq!(app.sample, 25, "the middle of the timeline");
+        click(
+            &mut app,
+            MouseKind::Drag,
+            layout.strip.x + 1,
+            layout.strip.y + 2,
+        );
+        assert_eq!(app.sample, 0, "dragging along it seeks");
+        click(&mut app, MouseKind::Release, 0, 0);
+        let zoom = app.camera.zoom;
+        let (cx, cy) = (layout.view.x + 10, layout.view.y + 10);
+        click(&mut app, MouseKind::WheelUp, cx, cy);
+        assert!(app.camera.zoom > zoom, "the wheel zooms the 3-D view");
+        let azimuth = app.camera.azimuth_deg;
+        click(&mut app, MouseKind::Press, cx, cy);
+        click(&mut app, MouseKind::Drag, cx + 5, cy);
+        click(&mut app, MouseKind::Release, cx + 5, cy);
+        assert_ne!(app.camera.azimuth_deg, azimuth, "dragging orbits");
+        let side = layout.side;
+        click(
+            &mut app,
+            MouseKind::Press,
+            side.x + 3,
+            side.y + side.height - 3,
+        );
+        let focused = app.focus.expect("a click focuses the pane under it");
+        click(
+            &mut app,
+            MouseKind::WheelDown,
+            side.x + 3,
+            side.y + side.height - 3,
+        );
+        assert!(app.pane_scroll[focused.index()] > 0 || ui::pane_max_scroll(&app, focused) == 0);
+        // The map: a click shows that pair of samples, as a trial delay.
+        app.update(Action::ToggleMapView);
+        let at = ratatui::layout::Position::new(layout.view.x + 40, layout.view.y + 20);
+        let (i, j) = map_view::cell_at(&app, layout.view, at).unwrap();
+        assert!(i >= j, "{i} {j}");
+        click(&mut app, MouseKind::Press, at.x, at.y);
+        let found = app.found.unwrap();
+        assert_eq!((found.kind, found.delay), (SearchKind::Map, Some(i - j)));
+        assert_eq!(app.sample, i);
+        let delays = app.delays();
+        let tracks = app.analysis().unwrap().tracks();
+        assert_eq!(
+            (
+                tracks.local_sample(0, delays.of(0), app.sample),
+                tracks.local_sample(1, delays.of(1), app.sample)
+            ),
+            (i, j),
+            "the 3-D view shows exactly that cell"
+        );
+        app.update(Action::RunSearch(SearchKind::Exact));
+        assert_eq!(
+            app.found.unwrap().delay,
+            Some(2),
+            "e is back to the exact answer"
+        );
+    }
+
+    #[test]
+    fn the_map_shows_any_pair_of_three_arms() {
+        let mut app = config("configs/three-arms.toml");
+        let start = map_view::map_robots(&app);
+        assert_eq!(start, (0, 2), "robot 1 × the delayed robot 3 at first");
+        let mut seen = vec![start];
+        for _ in 0..3 {
+            app.update(Action::NextMapPair);
+            seen.push(map_view::map_robots(&app));
+        }
+        let unordered: std::collections::BTreeSet<(usize, usize)> =
+            seen.iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
+        assert_eq!(unordered.len(), 3, "every pair: {seen:?}");
+        app.update(Action::ToggleMapView);
+        app.map_pair = Some((0, 1));
+        assert!(
+            screen(&app, 120, 40).contains("collision map: robot 1 samples → × robot 2 samples")
+        );
+    }
+
+    #[test]
+    fn four_arms_show_the_schedule_as_the_answer_and_nothing_contradicts_it() {
+        let mut app = config("configs/four-arm-cell.toml");
+        app.update(Action::ToggleDelay);
+        assert_eq!(app.delays().as_slice(), &[5, 7, 0, 10]);
+        app.update(Action::Resize(200, 60));
+        // Focused, the search pane gets all the rows it wants.
+        app.focus = Some(PaneId::Search);
+        let s = screen(&app, 200, 60);
+        assert!(
+            s.contains("answer: schedule 3>1>2>4, delays 5/7/0/10 (applied)"),
+            "{s}"
+        );
+        assert!(
+            s.contains("schedule 3>1>2>4: delays 5/7/0/10 · makespan 60 (applied)"),
+            "{s}"
+        );
+        assert!(!s.contains("NO DELAY WORKS"), "{s}");
+        assert!(!s.contains("— applied"), "{s}");
+        assert!(
+            s.contains("found by exact: none (the schedule is what t applies)"),
+            "{s}"
+        );
+        assert!(s.contains("delaying robot 4 alone"), "{s}");
+        assert!(
+            app.message
+                .as_deref()
+                .unwrap()
+                .starts_with("schedule 3>1>2>4 applied"),
+            "{:?}",
+            app.message
+        );
+    }
+
+    #[test]
+    fn when_nothing_works_the_app_says_what_might() {
+        let mut app = default_app();
+        app.update(Action::NextDelayedRobot);
+        assert_eq!(app.delayed_robot(), 0);
+        assert_eq!(
+            workcell::tui::panes::what_might_work(&app).as_deref(),
+            Some("no delay of robot 1 works — press n to delay robot 2 (needs 2)")
+        );
+        let s = screen(&app, 140, 45);
+        assert!(s.contains("press n to delay robot 2"), "{s}");
+        app.update(Action::NextDelayedRobot);
+        assert_eq!(app.found.unwrap().delay, Some(2), "and n does it");
+    }
+
+    #[test]
+    fn the_distance_table_adds_up_as_printed() {
+        let mut app = default_app();
+        app.sample = 36;
+        let s = screen(&app, 120, 40);
+        let mut rows = 0;
+        for line in s.lines() {
+            let Some(at) = line.find(" − ") else {
+                continue;
+            };
+            let Some(eq) = line.find(" = ") else { continue };
+            let number = |t: &str| -> Option<i64> {
+                let t = t.trim().trim_matches('│');
+                let (a, b) = t.trim().split_once('.')?;
+                let sign = if a.starts_with('-') { -1 } else { 1 };
+                Some(
+                    sign * (a.trim_start_matches('-').parse::<i64>().ok()? * 10
+                        + b.parse::<i64>().ok()?),
+                )
+            };
+            let before = &line[..at];
+            let dist = number(before.rsplit(' ').next().unwrap());
+            let thr = number(&line[at + " − ".len()..eq]);
+            let clear = number(line[eq + 3..].split_whitespace().next().unwrap());
+            if let (Some(d), Some(t), Some(c)) = (dist, thr, clear) {
+                assert_eq!(d - t, c, "{line}");
+                rows += 1;
+            }
+        }
+        assert_eq!(rows, 4, "{s}");
+        assert!(s.contains("320.3 − 369.7 = -49.4"), "{s}");
+        let s = screen(&app, 200, 60);
+        assert!(
+            s.contains("1:L3-4 = robot 1 links 3-4"),
+            "the labels' legend: {s}"
+        );
+    }
+
+    #[test]
+    fn a_message_cut_in_the_status_line_is_whole_in_the_log() {
+        let mut app = default_app();
+        app.update(Action::Resize(80, 24));
+        app.update(Action::ToggleDelay);
+        let message = app.message.clone().unwrap();
+        let s = screen(&app, 80, 24);
+        let status = s.lines().nth(22).unwrap();
+        let shown = status
+            .split(" │ ")
+            .find(|part| part.starts_with("delay 2 applied"))
+            .unwrap_or_else(|| panic!("the fresh message is shown: {status}"));
+        assert!(
+            shown == message
+                || (shown.ends_with('…') && message.starts_with(shown.trim_end_matches('…'))),
+            "{status}"
+        );
+        keys(&mut app, &[press(KeyCode::Char(':'))]);
+        assert!(app.show_log);
+        let s = screen(&app, 80, 24);
+        assert!(
+            s.contains("delay 2 applied: the avoiding motion (Fig. 4.2)"),
+            "{s}"
+        );
+        keys(&mut app, &[press(KeyCode::Esc)]);
+        assert!(!app.show_log && !app.should_quit);
+        assert_eq!(app.log.last(), Some(&message));
+    }
+
+    #[test]
+    fn the_status_line_says_collision_view_and_toggles() {
+        let mut app = default_app();
+        app.sample = 36;
+        app.update(Action::View(ViewPreset::Phi30));
+        app.update(Action::ToggleVolumes);
+        app.update(Action::ToggleGhost);
+        app.update(Action::JumpWorst);
+        app.update(Action::StepForward);
+        for (w, h) in [(80, 24), (120, 40), (200, 60)] {
+            let s = screen(&app, w, h);
+            let status = s.lines().nth(usize::from(h) - 2).unwrap();
+            assert!(status.contains("COLLI"), "{w}: {status}");
+            assert!(status.contains("φ30"), "{w}: {status}");
+            assert!(
+                status.contains("vol") && status.contains("ghost"),
+                "{w}: {status}"
+            );
+            let hints = s.lines().nth(usize::from(h) - 1).unwrap();
+            assert!(hints.trim_end().ends_with("? help"), "{w}: {hints}");
+        }
+    }
+
+    #[test]
+    fn the_form_takes_auto_a_name_and_substeps_and_keeps_the_result_in_view() {
+        use workcell::edit::FieldId;
+        use workcell::scenario::DelayedRobot;
+        let mut app = default_app();
+        app.update(Action::EnterEdit);
+        let select = |app: &mut App, id: FieldId| {
+            app.selected = app
+                .editor
+                .as_ref()
+                .unwrap()
+                .fields()
+                .iter()
+                .position(|f| f.id == id)
+                .unwrap();
+        };
+        let type_value = |app: &mut App, text: &str| {
+            app.update(Action::StartTyping);
+            for _ in 0..16 {
+                app.update(Action::Backspace);
+            }
+            for c in text.chars() {
+                app.update(Action::TypeChar(c));
+            }
+            app.update(Action::Confirm);
+        };
+        select(&mut app, FieldId::DelayedRobot);
+        type_value(&mut app, "auto");
+        assert_eq!(
+            app.scenario.delayed_robot,
+            DelayedRobot::Auto,
+            "{:?}",
+            app.message
+        );
+        type_value(&mut app, "robot 1");
+        assert_eq!(app.scenario.delayed_robot, DelayedRobot::Fixed(0));
+        type_value(&mut app, "nobody");
+        assert!(
+            app.message
+                .as_deref()
+                .unwrap()
+                .contains("a robot number, a robot name or 'auto'")
+        );
+        app.update(Action::Cancel);
+        app.update(Action::Step {
+            up: true,
+            large: false,
+        });
+        assert_eq!(app.scenario.delayed_robot, DelayedRobot::Fixed(1));
+        app.update(Action::Step {
+            up: true,
+            large: false,
+        });
+        assert_eq!(
+            app.scenario.delayed_robot,
+            DelayedRobot::Auto,
+            "round to auto"
+        );
+        select(&mut app, FieldId::Substeps);
+        type_value(&mut app, "3");
+        assert_eq!(app.scenario.substeps, 3);
+        assert!(app.editor.as_ref().unwrap().text().contains("substeps = 3"));
+        let s = screen(&app, 80, 24);
+        assert!(s.contains("while editing: the result"), "{s}");
+        assert!(s.contains("answer:") && s.contains("worst:"), "{s}");
+    }
+}
+
+mod palettes {
+    use super::*;
+    use ratatui::style::Color;
+    use workcell::tui::ColorMode;
+    use workcell::tui::palette::{self, COLLISION_COLOR, HEAT_RAMP_16, ROBOT_COLORS};
+
+    fn rgb(c: Color) -> (i32, i32, i32) {
+        match c {
+            Color::Rgb(r, g, b) => (r.into(), g.into(), b.into()),
+            Color::Indexed(i) => {
+                // Render the index through the 16-colour table for a comparable value.
+                let Some(Color::Rgb(r, g, b)) = Some(index_rgb(i)) else {
+                    unreachable!()
+                };
+                (r.into(), g.into(), b.into())
+            }
+            other => {
+                let table = [
+                    (Color::Black, (0, 0, 0)),
+                    (Color::Red, (205, 0, 0)),
+                    (Color::Green, (0, 205, 0)),
+                    (Color::Yellow, (205, 205, 0)),
+                    (Color::Blue, (0, 0, 238)),
+                    (Color::Magenta, (205, 0, 205)),
+                    (Color::Cyan, (0, 205, 205)),
+                    (Color::Gray, (229, 229, 229)),
+                    (Color::DarkGray, (127, 127, 127)),
+                    (Color::LightRed, (255, 0, 0)),
+                    (Color::LightGreen, (0, 255, 0)),
+                    (Color::LightYellow, (255, 255, 0)),
+                    (Color::LightBlue, (92, 92, 255)),
+                    (Color::LightMagenta, (255, 0, 255)),
+                    (Color::LightCyan, (0, 255, 255)),
+                    (Color::White, (255, 255, 255)),
+                ];
+                table
+                    .iter()
+                    .find(|(k, _)| *k == other)
+                    .map(|(_, v)| *v)
+                    .unwrap()
+            }
+        }
+    }
+
+    fn index_rgb(i: u8) -> Color {
+        let cube = [0, 95, 135, 175, 215, 255];
+        match i {
+            16..=231 => {
+                let k = i - 16;
+                Color::Rgb(
+                    cube[usize::from(k / 36)],
+                    cube[usize::from((k / 6) % 6)],
+                    cube[usize::from(k % 6)],
+                )
+            }
+            232..=255 => {
+                let v = 8 + 10 * (i - 232);
+                Color::Rgb(v, v, v)
+            }
+            _ => Color::Rgb(0, 0, 0),
+        }
+    }
+
+    /// Every role's colour in a mode: robots, collision, the heat map's levels.
+    fn roles(mode: ColorMode) -> Vec<(String, Color)> {
+        let mut out = Vec::new();
+        for (i, c) in ROBOT_COLORS.iter().enumerate() {
+            out.push((
+                format!("robot {}", i + 1),
+                palette::convert(*c, mode).unwrap(),
+            ));
+        }
+        out.push((
+            "collision".into(),
+            palette::convert(COLLISION_COLOR, mode).unwrap(),
+        ));
+        let heat: Vec<Color> = if mode.few_colors() {
+            HEAT_RAMP_16.to_vec()
+        } else {
+            (0..5)
+                .map(|k| palette::heat(f64::from(k) * 250.0, 1000.0))
+                .collect()
+        };
+        out.push((
+            "map collision".into(),
+            palette::convert(
+                if mode.few_colors() {
+                    Color::Red
+                } else {
+                    palette::HEAT_COLLISION
+                },
+                mode,
+            )
+            .unwrap(),
+        ));
+        for (k, c) in heat.into_iter().enumerate() {
+            out.push((format!("map level {k}"), palette::convert(c, mode).unwrap()));
+        }
+        out
+    }
+
+    #[test]
+    fn each_palette_keeps_robots_collisions_and_the_heat_map_apart() {
+        let mut table = String::new();
+        for mode in [ColorMode::TrueColor, ColorMode::Ansi256, ColorMode::Ansi16] {
+            let roles = roles(mode);
+            table.push_str(&format!("{}\n", mode.name()));
+            for (role, c) in &roles {
+                table.push_str(&format!("  {role:<14} {c:?}\n"));
+            }
+            let distance = |a: Color, b: Color| {
+                let (a, b) = (rgb(a), rgb(b));
+                (a.0 - b.0).pow(2) + (a.1 - b.1).pow(2) + (a.2 - b.2).pow(2)
+            };
+            let robots: Vec<Color> = roles[..ROBOT_COLORS.len()].iter().map(|r| r.1).collect();
+            let collision = roles[ROBOT_COLORS.len()].1;
+            for (i, a) in robots.iter().enumerate() {
+                assert!(
+                    distance(*a, collision) > 60 * 60,
+                    "{mode:?}: robot {} vs red",
+                    i + 1
+                );
+                for b in &robots[i + 1..] {
+                    assert_ne!(a, b, "{mode:?}: two robots share a colour");
+                }
+            }
+            let map: Vec<Color> = roles[ROBOT_COLORS.len() + 1..]
+                .iter()
+                .map(|r| r.1)
+                .collect();
+            for (i, a) in map.iter().enumerate() {
+                for b in &map[i + 1..] {
+                    assert!(
+                        distance(*a, *b) > 20 * 20,
+                        "{mode:?}: map colours {a:?} {b:?} too close"
+                    );
+                }
+            }
+        }
+        insta::assert_snapshot!(table);
+    }
+
+    #[test]
+    fn a_frame_in_256_or_16_colours_sends_no_24_bit_colour() {
+        let mut app = App::new(paper("sim1-theta2-plus45.toml"));
+        app.update(Action::ToggleMapView);
+        for mode in [ColorMode::Ansi256, ColorMode::Ansi16] {
+            app.colors = mode;
+            let buf = render_buffer(&app, 120, 40);
+            for cell in &buf.content {
+                for c in [cell.fg, cell.bg] {
+                    assert!(!matches!(c, Color::Rgb(..)), "{mode:?}: {c:?}");
+                    if mode == ColorMode::Ansi16 {
+                        assert!(!matches!(c, Color::Indexed(_)), "{mode:?}: {c:?}");
+                    }
+                }
+            }
+            let ansi = workcell::tui::text_render::buffer_to_ansi(&buf);
+            assert!(
+                !ansi.contains("38;2;") && !ansi.contains("48;2;"),
+                "{mode:?}"
+            );
+        }
+        app.colors = ColorMode::TrueColor;
+        let ansi = workcell::tui::text_render::buffer_to_ansi(&render_buffer(&app, 120, 40));
+        assert!(ansi.contains("48;2;"), "the heat map in 24-bit");
+    }
+}

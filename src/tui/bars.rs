@@ -70,13 +70,15 @@ const STEPS: &[Step] = &[
     Step::Cut(5, 16),
     Step::Drop(5),
     Step::Shorten(3),
-    Step::Cut(2, 24),
+    Step::Cut(2, 30),
     Step::Shorten(1),
     Step::Shorten(0),
-    Step::Shorten(2),
-    Step::Cut(2, 12),
+    Step::Cut(2, 24),
+    // A fresh message may push the view and toggles out until the next key.
     Step::Drop(4),
+    Step::Cut(2, 16),
     Step::Drop(3),
+    Step::Cut(2, 12),
     Step::Drop(2),
     Step::Drop(1),
 ];

@@ -294,8 +294,8 @@ mod tests {
             ColorMode::Ansi16
         );
         let no_color = env(&[("NO_COLOR", "1"), ("COLORTERM", "truecolor")]);
-        assert_eq!(detect(ColorChoice::Auto, &no_color), ColorMode::Mono);
-        assert_eq!(detect(ColorChoice::Always, &no_color), ColorMode::TrueColor);
+        assert_eq!(detect(ColorChoice::Auto, no_color), ColorMode::Mono);
+        assert_eq!(detect(ColorChoice::Always, no_color), ColorMode::TrueColor);
         assert_eq!(
             detect(ColorChoice::Never, env(&[("COLORTERM", "truecolor")])),
             ColorMode::Mono

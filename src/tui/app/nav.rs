@@ -141,10 +141,8 @@ impl App {
     pub(crate) fn help_action(&mut self, action: Action) -> bool {
         if self.help_typing {
             match action {
-                Action::TypeChar(c) => {
-                    if self.help_query.chars().count() < 64 {
-                        self.help_query.push(c);
-                    }
+                Action::TypeChar(c) if self.help_query.chars().count() < 64 => {
+                    self.help_query.push(c);
                 }
                 Action::Backspace => {
                     self.help_query.pop();
@@ -248,7 +246,7 @@ impl App {
             }
             Action::BigStep { forward } => {
                 let horizon = self.horizon();
-                let step = (horizon + 1).div_ceil(10).max(1);
+                let step = (horizon / 10).max(1);
                 self.play = PlayState::Paused;
                 self.sample = if forward {
                     (self.sample + step).min(horizon)
@@ -470,12 +468,13 @@ impl App {
                         MainView::Scene => self.drag = Some(Drag::Orbit(m.column, m.row)),
                         MainView::Sweep => {}
                     }
-                } else if layout.side.contains(at) && !self.form_open {
-                    if let Some(id) = ui::pane_at(self, at) {
-                        self.focus = Some(id);
-                        if id != crate::tui::app::PaneId::Summary {
-                            self.tab_pane = id;
-                        }
+                } else if layout.side.contains(at)
+                    && !self.form_open
+                    && let Some(id) = ui::pane_at(self, at)
+                {
+                    self.focus = Some(id);
+                    if id != crate::tui::app::PaneId::Summary {
+                        self.tab_pane = id;
                     }
                 }
             }
