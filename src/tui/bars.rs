@@ -190,11 +190,11 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     };
     parts.push(
         Part::new(
-            format!(" t = {} of {horizon} {timing}", app.sample),
+            format!("t = {} of {horizon} {timing}", app.sample),
             Style::default().add_modifier(Modifier::BOLD),
             0,
         )
-        .short(format!(" t = {} of {horizon}", app.sample)),
+        .short(format!("t = {} of {horizon}", app.sample)),
     );
     match collides_now(app) {
         Some(true) => parts.push(
@@ -275,8 +275,10 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
             ..Part::new(msg.clone(), Style::default().fg(Color::Cyan), 5)
         });
     }
-    let parts = fit_parts(parts, usize::from(area.width));
-    Paragraph::new(line_of(&parts))
+    let parts = fit_parts(parts, usize::from(area.width).saturating_sub(1));
+    let mut line = line_of(&parts);
+    line.spans.insert(0, Span::raw(" "));
+    Paragraph::new(line)
         .style(Style::default().bg(Color::Black))
         .render(area, buf);
 }
