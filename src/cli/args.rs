@@ -10,7 +10,7 @@ use crate::limits::{COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
 use crate::projection::ViewPreset;
 use crate::scenario::Scenario;
 use crate::scenario::validate::same_name;
-use crate::tui::MarkerKind;
+use crate::tui::{ColorChoice, MarkerKind};
 
 /// Parses `120x40`.
 ///
@@ -50,6 +50,9 @@ pub struct Cli {
     /// Canvas marker, for fonts without braille.
     #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
     pub marker: MarkerKind,
+    /// Colour: auto (none when NO_COLOR is set; the depth from COLORTERM and TERM), always, never.
+    #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+    pub color: ColorChoice,
     /// The command; none opens the simulator.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -65,6 +68,9 @@ pub enum Command {
         /// Canvas marker, for fonts without braille.
         #[arg(long, value_enum, default_value_t = MarkerKind::Braille)]
         marker: MarkerKind,
+        /// Colour: auto (none when NO_COLOR is set; the depth from COLORTERM and TERM), always, never.
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+        color: ColorChoice,
     },
     /// Write a new scenario from the built-in template (refuses to overwrite a file).
     New {
@@ -105,6 +111,10 @@ pub enum Command {
         /// Keep colours, as ANSI escape codes.
         #[arg(long)]
         ansi: bool,
+        /// Colour for --ansi and the glyphs: auto (none when NO_COLOR is set; the depth from
+        /// COLORTERM and TERM), always, never.
+        #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
+        color: ColorChoice,
         #[command(flatten)]
         overrides: Overrides,
     },

@@ -1,5 +1,5 @@
 //! Random two-PUMA560 scenarios for property tests: `tests/collision_map.rs` and the map's
-//! unit tests (`src/collision_map/tests.rs`) draw from the same strategy.
+//! unit tests (`src/collision/map/tests.rs`) draw from the same strategy.
 //!
 //! [`cell`] draws the durations, margin, base distance and yaws, and each robot's start and
 //! goal poses within the PUMA560's joint ranges; [`toml`] writes the scenario file, which the

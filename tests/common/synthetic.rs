@@ -2,7 +2,7 @@
 //! axes near parallel (on both sides of the kernels' near-parallel rule, `sin²θ ≤ 1e-12`),
 //! exactly parallel and anti-parallel, zero-length axes, and the same scene scaled and moved
 //! out to coordinates near the fast path's limit (1e50 mm). `tests/collision_map.rs` and the
-//! map's unit tests (`src/collision_map/tests.rs`) build tracks from them, with their own
+//! map's unit tests (`src/collision/map/tests.rs`) build tracks from them, with their own
 //! paths to the crate's types.
 //!
 //! Robot A's capsule (radius 10 mm) starts at `(−400, 0, 0)` and is 800 mm long, turned from
