@@ -85,6 +85,18 @@ pub struct Certifications {
     pub with_schedule: Option<Certification>,
 }
 
+/// Why an analysis refuses its scenario: its answers are not to be read (they call nothing
+/// free), and every command exits 2 with the reason.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Refusal {
+    /// The motions change so much between samples that the collision maps' bounds decide
+    /// almost nothing, and deciding the cells one by one would exceed the budget.
+    TooIrregular {
+        /// The budget of cells decided one by one.
+        budget: u64,
+    },
+}
+
 /// Everything one scenario's check produces.
 #[derive(Debug, Clone)]
 pub struct Analysis {
@@ -119,6 +131,8 @@ pub struct Analysis {
     pub certified_delay: Option<usize>,
     /// Joint values outside their ranges.
     pub range_warnings: Vec<RangeWarning>,
+    /// Why the scenario is refused, when it is: then nothing above is an answer.
+    pub refusal: Option<Refusal>,
 }
 
 /// Watches an analysis at work: how far it is, and whether to stop.
@@ -325,6 +339,9 @@ impl Analysis {
         check(0.85)?;
         let certified_delay = smallest_certified(&certifier, &tracks, &exact, n, r, check)?;
         let range_warnings = scenario.range_warnings();
+        let refusal = (maps.exceeded() || fine_maps.exceeded()).then_some(Refusal::TooIrregular {
+            budget: crate::limits::MAX_KERNEL_CELLS,
+        });
         check(1.0)?;
         Ok(Self {
             scenario,
@@ -344,6 +361,7 @@ impl Analysis {
             certification,
             certified_delay,
             range_warnings,
+            refusal,
         })
     }
 

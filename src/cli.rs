@@ -43,6 +43,9 @@ pub enum CliError {
     /// The terminal UI failed.
     #[error("terminal: {0}")]
     Terminal(String),
+    /// The analysis refuses the scenario (the file is valid, but too much work to check).
+    #[error("{0}")]
+    Refused(String),
 }
 
 impl CliError {
@@ -50,7 +53,7 @@ impl CliError {
     #[must_use]
     pub fn exit_code(&self) -> u8 {
         match self {
-            Self::Input(_) | Self::Flag(_) => 2,
+            Self::Input(_) | Self::Flag(_) | Self::Refused(_) => 2,
             Self::Output(_) | Self::Terminal(_) => 1,
         }
     }
@@ -77,12 +80,35 @@ pub fn prepare(scenario: Scenario, overrides: &Overrides) -> Result<Scenario, Cl
 
 /// The delayed robot (0-based): the scenario's, or the analysis's choice where it leaves it
 /// open.
-#[must_use]
-pub fn delayed_robot(scenario: &Scenario) -> usize {
-    scenario
-        .delayed_robot
-        .fixed()
-        .unwrap_or_else(|| Analysis::new(scenario).delayed_robot())
+///
+/// # Errors
+/// The analysis refuses the scenario.
+pub fn delayed_robot(scenario: &Scenario) -> Result<usize, CliError> {
+    match scenario.delayed_robot.fixed() {
+        Some(r) => Ok(r),
+        None => analyse(scenario).map(|a| a.delayed_robot()),
+    }
+}
+
+/// The scenario's analysis, or why it is refused (the file, then the reason).
+///
+/// # Errors
+/// [`CliError::Refused`].
+pub fn analyse(scenario: &Scenario) -> Result<Analysis, CliError> {
+    let analysis = Analysis::new(scenario);
+    match analysis.refusal {
+        Some(r) => Err(refused(scenario, &crate::text::refusal(scenario, &r))),
+        None => Ok(analysis),
+    }
+}
+
+/// A refusal naming the scenario's file.
+fn refused(scenario: &Scenario, reason: &str) -> CliError {
+    let file = scenario.source.as_ref().map_or_else(
+        || "the built-in scenario".to_string(),
+        |p| p.display().to_string(),
+    );
+    CliError::Refused(format!("{file}: {reason}"))
 }
 
 /// Parses the process arguments and runs the command.
@@ -156,7 +182,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                 ansi,
                 color: crate::tui::palette::detect_from_env(color),
             };
-            render::render(scenario, &options)
+            render::render(scenario, &options)?
         }
         Some(Command::Plan {
             print_schema: true, ..
@@ -169,7 +195,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             print_schema: false,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            let analysis = Analysis::new(&scenario);
+            let analysis = analyse(&scenario)?;
             code = verdict_code(&analysis, verdict);
             report::plan(&analysis, json, verdict.certified)
         }
@@ -188,7 +214,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
                     scenario.max_delay
                 );
             }
-            let robot = delayed_robot(&scenario);
+            let robot = delayed_robot(&scenario)?;
             let mut out = std::io::stdout().lock();
             report::distances(
                 &scenario,
@@ -212,7 +238,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             csv,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            let robot = delayed_robot(&scenario);
+            let robot = delayed_robot(&scenario)?;
             match (margin_from, margin_to, margin_step) {
                 (Some(m0), Some(m1), Some(dm)) => report::sweep_with_margin(
                     &scenario,
@@ -235,7 +261,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             verdict,
             json,
         }) => {
-            let analysis = Analysis::new(&load_scenario(file.as_deref())?);
+            let analysis = analyse(&load_scenario(file.as_deref())?)?;
             code = verdict_code(&analysis, verdict);
             report::check(&analysis, json, verdict.certified)
         }
@@ -248,7 +274,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             pgm,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            let robot = delayed_robot(&scenario);
+            let robot = delayed_robot(&scenario)?;
             let mut out = std::io::stdout().lock();
             map::map(
                 &scenario,
@@ -266,7 +292,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             json,
         }) => {
             let scenario = prepare(load_scenario(file.as_deref())?, &overrides)?;
-            report::programme(&Analysis::new(&scenario), delay, json)
+            report::programme(&analyse(&scenario)?, delay, json)
         }
     };
     let mut out = std::io::stdout().lock();

@@ -124,6 +124,14 @@ pub const ROBOTS: WholeRange = WholeRange { min: 2, max: 100 };
 /// near 2.6 GB: four arms at the longest motion, or a hundred at 40,000 samples.
 pub const MAX_ROBOT_SAMPLES: usize = 4 * (1_000_000 + 1);
 
+/// The most cells one analysis's collision maps may decide one by one (every other cell is
+/// decided a block at a time by its bounds). Smooth motions need a sliver of their maps (sim1
+/// at T = 5,000: 0.2 % of 25 M cells); motions that spin their arms through the whole cell
+/// between samples need nearly every cell, a quadratic cost. At this budget such a scenario
+/// takes a few seconds and a few hundred MB before it is refused (exit 2, with the reason),
+/// instead of hours.
+pub const MAX_KERNEL_CELLS: u64 = 250_000_000;
+
 /// Every coordinate and length: base positions, DH link lengths and offsets, vertices,
 /// capsule ends and sphere centres: within ±100 m.
 pub const COORDINATE_MM: RealRange = RealRange {
@@ -146,12 +154,22 @@ pub const MARGIN_MM: RealRange = RealRange {
     unit: "mm",
 };
 
-/// Every angle: joint angles of a pose at every instant of a motion (cubic ends, polynomial
-/// values over the whole motion, CSV cells), base yaw, DH twist, joint ranges. Ten turns either
-/// way.
+/// Angles that configure a cell: base yaw, DH twist, joint ranges. Ten turns either way.
 pub const ANGLE_DEG: RealRange = RealRange {
     min: -3600.0,
     max: 3600.0,
+    unit: "degrees",
+};
+
+/// Joint angles of a motion at every instant (cubic ends, polynomial values over the whole
+/// motion, CSV cells). Wide on purpose: a continuous joint may turn many times over a long log,
+/// and a polynomial evaluated far past the duration it was fitted for "runs away" (sim1's
+/// cubics over 5,000 samples reach 2·10⁸ degrees), which the analysis must still handle, with a
+/// loud warning. Within this bound every angle's sine and cosine are finite and exact to
+/// rounding.
+pub const MOTION_ANGLE_DEG: RealRange = RealRange {
+    min: -1e9,
+    max: 1e9,
     unit: "degrees",
 };
 
@@ -160,8 +178,8 @@ pub const ANGLE_DEG: RealRange = RealRange {
 /// c3 is a scaled Chebyshev polynomial, whose largest coefficient on [0, 1] is 48), so no larger
 /// coefficient can ever pass the angle check; refusing it early gives the clearer message.
 pub const COEFFICIENT: RealRange = RealRange {
-    min: -48.0 * 3600.0,
-    max: 48.0 * 3600.0,
+    min: -48.0 * 1e9,
+    max: 48.0 * 1e9,
     unit: "degrees per sample^k",
 };
 
@@ -304,9 +322,10 @@ mod tests {
     #[test]
     fn the_coefficient_bound_is_the_chebyshev_bound() {
         // 32u³ − 48u² + 18u − 1 stays within ±1 on [0, 1].
-        let c = [-3600.0, 18.0 * 3600.0, -48.0 * 3600.0, 32.0 * 3600.0];
+        let a = MOTION_ANGLE_DEG.max;
+        let c = [-a, 18.0 * a, -48.0 * a, 32.0 * a];
         assert!(c.iter().all(|&x| COEFFICIENT.contains(x)));
         let (_, peak) = polynomial_peak(c, 1.0).unwrap_or((0.0, f64::INFINITY));
-        assert!(peak.abs() <= 3600.0 + 1e-6);
+        assert!(peak.abs() <= a * (1.0 + 1e-12));
     }
 }

@@ -28,6 +28,16 @@ pub enum SweepError {
     /// The two bases coincide, so there is no line between them.
     #[error("the two bases are at the same point, so there is no line to move them along")]
     SameBase,
+    /// At this distance the analysis refuses the scenario ([`crate::analysis::Refusal`]).
+    #[error(
+        "at {distance_mm} mm apart the motions move the arms so far between samples that the \
+         exact check would have to decide more than {} sample pairs one by one",
+        crate::limits::MAX_KERNEL_CELLS
+    )]
+    TooIrregular {
+        /// The base distance, mm.
+        distance_mm: f64,
+    },
     /// Moving the bases that far apart would put one outside the cell's coordinates.
     #[error(
         "at {distance_mm} mm apart a base would leave the cell (coordinates within ±{} mm)",
@@ -162,27 +172,32 @@ pub fn sweep(
         .par_iter()
         .map(|&d| {
             let moved = with_base_distance(scenario, d)?;
+            let delay =
+                delay_at(&moved, robot).ok_or(SweepError::TooIrregular { distance_mm: d })?;
             Ok(SweepRow {
                 base_distance_mm: d,
-                delay: delay_at(&moved, robot),
+                delay,
             })
         })
         .collect()
 }
 
-/// The minimal free delay of `robot` in `scenario`, by the blind search.
+/// The minimal free delay of `robot` in `scenario`, by the blind search (`Some(None)` when no
+/// delay works); `None` when the analysis would refuse the scenario (its maps ran out of
+/// their budget).
 #[must_use]
-pub fn delay_at(scenario: &Scenario, robot: usize) -> Option<usize> {
+pub fn delay_at(scenario: &Scenario, robot: usize) -> Option<Option<usize>> {
     let tracks = Tracks::new(scenario);
     let substeps = Substeps::new(scenario, scenario.substeps);
-    let fine_maps = MapCache::new();
+    let (maps, fine_maps) = (MapCache::new(), MapCache::new());
     let freedom = DelayFreedom::new(
         &tracks,
-        &MapCache::new(),
+        &maps,
         substeps.as_ref().map(|s| (s, &fine_maps)),
         robot,
     );
-    blind_by(scenario.max_delay, |d| freedom.is_free(d)).delay
+    let delay = blind_by(scenario.max_delay, |d| freedom.is_free(d)).delay;
+    (!maps.exceeded() && !fine_maps.exceeded()).then_some(delay)
 }
 
 /// The smallest swept distance from which every row is collision-free without delay.

@@ -162,6 +162,24 @@ pub fn no_delay_reason(
     }
 }
 
+/// Why an analysis refuses its scenario.
+#[must_use]
+pub fn refusal(s: &Scenario, r: &crate::analysis::Refusal) -> String {
+    match *r {
+        crate::analysis::Refusal::TooIrregular { budget } => format!(
+            "the motions move the arms so far between samples that the exact check would have \
+             to decide more than {budget} sample pairs one by one (T = {} samples{}); use \
+             fewer samples, smoother motions, or fewer substeps",
+            s.samples,
+            if s.substeps > 0 {
+                format!(", {} substeps", s.substeps)
+            } else {
+                String::new()
+            }
+        ),
+    }
+}
+
 /// Why the heuristic's answer is not to be trusted.
 #[must_use]
 pub fn heuristic_warning(w: &HeuristicWarning) -> String {

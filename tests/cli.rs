@@ -771,3 +771,34 @@ fn a_sweep_of_too_many_plans_is_refused_up_front() {
     ]);
     assert!(line.contains("plans: at most 10000"), "{line}");
 }
+
+#[test]
+fn a_scenario_too_irregular_to_check_is_refused_with_exit_2_by_every_command() {
+    // Both arms spin θ1 by about 83 turns a sample: the collision map's bounds decide almost
+    // nothing, and 16,001² cells exceed the budget of cells decided one by one.
+    let dir = std::env::temp_dir().join(format!("workcell-irregular-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("spinning.toml");
+    let text = |samples: usize| {
+        format!(
+            "name = \"spinning arms\"\nsamples = {samples}\nmargin_mm = 100.0\ndelayed_robot = 2\nmax_delay = 100\n\n\
+             [[robot]]\nname = \"robot 1\"\nmodel = \"puma560\"\nbase_mm = [0.0, -600.0, 0.0]\n\n\
+             [robot.motion]\nkind = \"polynomial\"\ncoefficients = [[0.0, 30000.0, 0.0, 0.0], [-45.0, 17.0, 0.0, 0.0], \
+             [90.0, 29.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]\n\n\
+             [[robot]]\nname = \"robot 2\"\nmodel = \"puma560\"\nbase_mm = [0.0, 600.0, 0.0]\n\n\
+             [robot.motion]\nkind = \"polynomial\"\ncoefficients = [[0.0, 29999.0, 0.0, 0.0], [-45.0, 13.0, 0.0, 0.0], \
+             [90.0, 31.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0], [0.0, 0.0, 0.0, 0.0]]\n"
+        )
+    };
+    std::fs::write(&file, text(16_000)).unwrap();
+    let f = file.to_str().unwrap();
+    for args in [vec!["plan", f], vec!["render", f], vec!["map", f, "--pgm"]] {
+        let line = fails_with_2(&args);
+        assert!(line.contains("sample pairs one by one"), "{args:?}: {line}");
+    }
+    // The same spin over 5,000 samples is within the budget, and planned.
+    std::fs::write(&file, text(5_000)).unwrap();
+    let v = json_of(&["plan", f, "--json"]);
+    assert_eq!(v["verdict"], "delay_fixes");
+    let _ = std::fs::remove_dir_all(&dir);
+}

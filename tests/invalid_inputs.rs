@@ -636,7 +636,7 @@ fn cubic_angles_of_1_797e308_are_refused_instead_of_planned_as_nan() {
             at: Some((13, 12)),
             says: &[
                 "'robot[1].motion.from_deg' = [1.797e308, -90, 90, 0, 0, 0]",
-                "from -3600 to 3600 (degrees)",
+                "from -1000000000 to 1000000000 (degrees)",
             ],
         },
     );
@@ -663,8 +663,8 @@ fn a_polynomial_whose_angle_leaves_the_bound_during_the_motion_is_refused() {
             file: "polynomial-leaves-angle-range.toml",
             at: Some((14, 3)),
             says: &[
-                "'robot[1].motion.coefficients[1]' = [0, 0, 0, 0.1]",
-                "θ1 reaches 12500 degrees at t = 50",
+                "'robot[1].motion.coefficients[1]' = [0, 0, 0, 10000]",
+                "θ1 reaches 1250000000 degrees at t = 50",
                 "over the whole motion",
             ],
         },
@@ -1249,13 +1249,13 @@ fn ragged_csv_rows_are_reported_with_their_line_numbers() {
 }
 
 #[test]
-fn csv_angles_beyond_ten_turns_are_refused() {
-    let message = parse_motion_csv(Path::new("a.csv"), "1,2,3,4,5,3601\n")
+fn csv_angles_beyond_the_motion_bound_are_refused() {
+    let message = parse_motion_csv(Path::new("a.csv"), "1,2,3,4,5,1000000001\n")
         .unwrap_err()
         .to_string();
     assert_eq!(
         message,
-        "a.csv:1:11: θ6 = '3601' must be a finite number from -3600 to 3600 (degrees)"
+        "a.csv:1:11: θ6 = '1000000001' must be a finite number from -1000000000 to 1000000000 (degrees)"
     );
 }
 
@@ -1332,6 +1332,7 @@ const SNIPPETS: &[&str] = &[
     "1.7e308",
     "100001",
     "3601",
+    "1000000001",
     "0.1",
     "name = \"\\u001b[2J\"\n",
     "name = \"ROBOT 1\"\n",

@@ -108,6 +108,16 @@ pub fn map(
     let tracks = Tracks::new(scenario);
     let map =
         CollisionMap::new(&tracks, a, b).map_err(|e| CliError::Flag(format!("--robots: {e}")))?;
+    if !map.complete() {
+        return Err(CliError::Refused(format!(
+            "{}: robots {} and {}: the motions move the arms so far between samples that the \
+             exact map would have to decide more than {} sample pairs one by one",
+            scenario.name,
+            a + 1,
+            b + 1,
+            crate::limits::MAX_KERNEL_CELLS
+        )));
+    }
     let (rows, cols) = map.dims();
     let all_cols: Vec<usize> = (0..cols).collect();
     let mut grid = Vec::new();

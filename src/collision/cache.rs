@@ -9,7 +9,7 @@ use std::collections::HashMap;
 use std::sync::{Arc, Mutex, PoisonError};
 
 use crate::collision::Tracks;
-use crate::collision::map::build::MapCore;
+use crate::collision::map::build::{Budget, MapCore};
 use crate::collision::map::{CollisionMap, MapError};
 
 /// Collision maps by (lower robot, higher robot, margin), for one geometry.
@@ -18,6 +18,8 @@ pub struct MapCache {
     /// The geometry the entries belong to, fixed by the first use.
     owner: Mutex<Option<Tracks>>,
     maps: Mutex<HashMap<(usize, usize, u64), Arc<MapCore>>>,
+    /// The cells its maps may still decide one by one ([`crate::limits::MAX_KERNEL_CELLS`]).
+    budget: Budget,
 }
 
 impl MapCache {
@@ -53,7 +55,7 @@ impl MapCache {
             }
         };
         if !mine {
-            return Arc::new(MapCore::build(tracks, lo, hi));
+            return Arc::new(MapCore::build_within(&self.budget, tracks, lo, hi));
         }
         let key = (lo, hi, tracks.margin_mm().to_bits());
         if let Some(core) = self
@@ -66,9 +68,16 @@ impl MapCache {
         }
         // Built outside the lock: another thread may build the same map meanwhile, and the
         // first one stored wins (both are the same map).
-        let built = Arc::new(MapCore::build(tracks, lo, hi));
+        let built = Arc::new(MapCore::build_within(&self.budget, tracks, lo, hi));
         let mut maps = self.maps.lock().unwrap_or_else(PoisonError::into_inner);
         Arc::clone(maps.entry(key).or_insert(built))
+    }
+
+    /// Whether a map ran out of the cache's budget of cells decided one by one: its answers
+    /// call nothing free, and an analysis that reads it refuses the scenario.
+    #[must_use]
+    pub fn exceeded(&self) -> bool {
+        self.budget.exceeded()
     }
 
     /// How many maps are kept.

@@ -195,6 +195,13 @@ impl CollisionMap {
         (self.rows(), self.cols())
     }
 
+    /// Whether the build decided every cell: false when it ran out of its budget of cells
+    /// decided one by one ([`crate::limits::MAX_KERNEL_CELLS`]); such a map calls no delay free.
+    #[must_use]
+    pub fn complete(&self) -> bool {
+        self.core.complete()
+    }
+
     /// Where the build's work went.
     #[must_use]
     pub fn stats(&self) -> MapStats {

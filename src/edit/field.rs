@@ -1,6 +1,6 @@
 //! Every editable field of a scenario, with its unit, steps and place in the file.
 
-use crate::limits::{ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
+use crate::limits::{COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MOTION_ANGLE_DEG, SAMPLES};
 use crate::motion::Motion;
 use crate::scenario::Scenario;
 
@@ -90,8 +90,8 @@ pub struct Field {
 const ANGLE: FieldKind = FieldKind::Number {
     step: 1.0,
     large: 10.0,
-    min: ANGLE_DEG.min,
-    max: ANGLE_DEG.max,
+    min: MOTION_ANGLE_DEG.min,
+    max: MOTION_ANGLE_DEG.max,
 };
 const POSITION: FieldKind = FieldKind::Number {
     step: 10.0,

@@ -5,13 +5,13 @@
 //! skipped. The first row is a header when none of its cells is a number (`theta1,theta2,…`);
 //! a first row that mixes numbers and text is refused, since it is more likely a sample with a
 //! typo than a header. Every other row must hold exactly six finite angles within
-//! [`ANGLE_DEG`], and there are at most [`MAX_CSV_ROWS`] rows (a motion of at most
+//! [`MOTION_ANGLE_DEG`], and there are at most [`MAX_CSV_ROWS`] rows (a motion of at most
 //! [`crate::limits::SAMPLES`] samples).
 
 use std::path::Path;
 
 use crate::error::{InputError, Location, quoted, read_text};
-use crate::limits::{ANGLE_DEG, MAX_CSV_ROWS, SAMPLES};
+use crate::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG, SAMPLES};
 use crate::model::JOINTS;
 use crate::motion::PoseDeg;
 
@@ -83,7 +83,7 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
         let mut pose = [0.0; JOINTS];
         for (j, (cell, value)) in record.iter().zip(&numbers).enumerate() {
             match *value {
-                Some(v) if ANGLE_DEG.contains(v) => pose[j] = v,
+                Some(v) if MOTION_ANGLE_DEG.contains(v) => pose[j] = v,
                 Some(v) if v.is_finite() => {
                     return Err(syntax(
                         at(j),
@@ -91,7 +91,7 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
                             "θ{} = {} must be {}",
                             j + 1,
                             quoted(cell),
-                            ANGLE_DEG.describe()
+                            MOTION_ANGLE_DEG.describe()
                         ),
                     ));
                 }

@@ -14,8 +14,9 @@ use crate::error::{
     InputError, KeySeg, file_problem, fmt_number, invalid, quoted, read_text, show_path,
 };
 use crate::limits::{
-    ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MAX_ROBOT_SAMPLES, ROBOTS,
-    RealRange, SAMPLES, SUBSTEPS, fmt_values, name_problem, polynomial_peak, to_numbers,
+    ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MAX_ROBOT_SAMPLES,
+    MOTION_ANGLE_DEG, ROBOTS, RealRange, SAMPLES, SUBSTEPS, fmt_values, name_problem,
+    polynomial_peak, to_numbers,
 };
 use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::model::robot_file::parse_robot_model;
@@ -394,7 +395,7 @@ impl Validator<'_> {
                 ),
             ));
         }
-        self.numbers::<JOINTS>(path, values, "θ1..θ6", "joint angles", ANGLE_DEG)
+        self.numbers::<JOINTS>(path, values, "θ1..θ6", "joint angles", MOTION_ANGLE_DEG)
     }
 
     fn motion(&self, i: usize, m: &RawMotion, samples: usize) -> Result<Motion, InputError> {
@@ -489,7 +490,7 @@ impl Validator<'_> {
                     // The angles themselves, over the whole motion (between samples too).
                     let peak = polynomial_peak(c, to_f64(samples));
                     match peak {
-                        Some((_, v)) if ANGLE_DEG.contains(v) => {}
+                        Some((_, v)) if MOTION_ANGLE_DEG.contains(v) => {}
                         Some((t, v)) => {
                             return Err(self.bad(
                                 &path,
@@ -500,8 +501,8 @@ impl Validator<'_> {
                                     j + 1,
                                     fmt_number(v),
                                     crate::format::format_number((t * 1000.0).round() / 1000.0),
-                                    ANGLE_DEG.min,
-                                    ANGLE_DEG.max,
+                                    MOTION_ANGLE_DEG.min,
+                                    MOTION_ANGLE_DEG.max,
                                 ),
                             ));
                         }
@@ -513,8 +514,8 @@ impl Validator<'_> {
                                     "θ{} overflows over t = 0..{samples}; joint angles must stay \
                                      from {} to {} degrees over the whole motion",
                                     j + 1,
-                                    ANGLE_DEG.min,
-                                    ANGLE_DEG.max,
+                                    MOTION_ANGLE_DEG.min,
+                                    MOTION_ANGLE_DEG.max,
                                 ),
                             ));
                         }

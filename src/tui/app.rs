@@ -549,10 +549,18 @@ impl App {
                 progress
                     .progress(crate::motion::to_f64(i) / crate::motion::to_f64(distances.len()));
                 match crate::sweep::with_base_distance(&scenario, d) {
-                    Ok(moved) => rows.push(crate::sweep::SweepRow {
-                        base_distance_mm: d,
-                        delay: crate::sweep::delay_at(&moved, robot),
-                    }),
+                    Ok(moved) => match crate::sweep::delay_at(&moved, robot) {
+                        Some(delay) => rows.push(crate::sweep::SweepRow {
+                            base_distance_mm: d,
+                            delay,
+                        }),
+                        None => {
+                            return Some(Err(crate::sweep::SweepError::TooIrregular {
+                                distance_mm: d,
+                            }
+                            .to_string()));
+                        }
+                    },
                     Err(e) => return Some(Err(e.to_string())),
                 }
             }
@@ -580,6 +588,12 @@ impl App {
             delay,
             checks,
         });
+        if let Some(r) = &planned.analysis.refusal {
+            self.message = Some(format!(
+                "refused: {}",
+                crate::text::refusal(planned.analysis.scenario(), r)
+            ));
+        }
         self.last_analysis = Some(Arc::clone(&planned.analysis));
         self.planned = Some(planned);
         self.certification_cache.replace(None);

@@ -18,6 +18,7 @@
 //! on its worker.
 
 use std::sync::OnceLock;
+use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
 
 use crate::collision::Tracks;
 use crate::collision::bounds::Hierarchy;
@@ -79,6 +80,8 @@ pub(crate) struct MapCore {
     pub stats: MapStats,
     /// Which rectangle holds each 8 × 8 tile, built on first cell query.
     pub tiles: OnceLock<TileIndex>,
+    /// Whether every cell was decided: false when the build ran out of budget.
+    complete: bool,
 }
 
 impl std::fmt::Debug for MapCore {
@@ -120,7 +123,52 @@ struct Scratch {
     stats: MapStats,
 }
 
+/// How many cells may still be decided one by one: shared by every map of one cache, and by
+/// the rayon workers of one build.
+#[derive(Debug)]
+pub(crate) struct Budget {
+    left: AtomicU64,
+    exceeded: AtomicBool,
+}
+
+impl Budget {
+    /// A budget of `cells`.
+    pub fn new(cells: u64) -> Self {
+        Self {
+            left: AtomicU64::new(cells),
+            exceeded: AtomicBool::new(false),
+        }
+    }
+
+    /// Takes `cells` from the budget; false (and the budget marked exceeded) when too few are
+    /// left.
+    fn take(&self, cells: u64) -> bool {
+        let ok = self
+            .left
+            .fetch_update(Ordering::Relaxed, Ordering::Relaxed, |left| {
+                left.checked_sub(cells)
+            })
+            .is_ok();
+        if !ok {
+            self.exceeded.store(true, Ordering::Relaxed);
+        }
+        ok
+    }
+
+    /// Whether some build ran out.
+    pub fn exceeded(&self) -> bool {
+        self.exceeded.load(Ordering::Relaxed)
+    }
+}
+
+impl Default for Budget {
+    fn default() -> Self {
+        Self::new(crate::limits::MAX_KERNEL_CELLS)
+    }
+}
+
 struct Builder<'a> {
+    budget: &'a Budget,
     data: &'a Tracks,
     lo: usize,
     hi: usize,
@@ -133,14 +181,26 @@ struct Builder<'a> {
 
 impl MapCore {
     /// Builds the map of robots `lo < hi` from precomputed tracks, on the best instruction set
-    /// this CPU has.
+    /// this CPU has, within a budget of its own.
     pub fn build(data: &Tracks, lo: usize, hi: usize) -> Self {
-        Self::build_on(Isa::best(), data, lo, hi)
+        Self::build_within(&Budget::default(), data, lo, hi)
+    }
+
+    /// [`Self::build`] within `budget`: a map that runs out of it is not complete
+    /// ([`Self::complete`]) and calls no delay free.
+    pub fn build_within(budget: &Budget, data: &Tracks, lo: usize, hi: usize) -> Self {
+        Self::build_on_within(Isa::best(), budget, data, lo, hi)
     }
 
     /// [`Self::build`] compiled for `isa` (the baseline when this CPU lacks it). Every
     /// instruction set decides every cell as the reference does, so the maps are equal.
+    #[cfg(test)]
     pub fn build_on(isa: Isa, data: &Tracks, lo: usize, hi: usize) -> Self {
+        Self::build_on_within(isa, &Budget::default(), data, lo, hi)
+    }
+
+    /// [`Self::build_on`] within `budget`.
+    pub fn build_on_within(isa: Isa, budget: &Budget, data: &Tracks, lo: usize, hi: usize) -> Self {
         let rows = data.duration(lo) + 1;
         let cols = data.duration(hi) + 1;
         let (Some(sa), Some(sb), Some(ha), Some(hb)) = (
@@ -152,6 +212,7 @@ impl MapCore {
             return Self::empty(lo, hi, rows, cols);
         };
         let builder = Builder {
+            budget,
             data,
             lo,
             hi,
@@ -162,7 +223,32 @@ impl MapCore {
             rules: data.rules(lo, hi),
         };
         let (decided, stats) = builder.run(isa);
+        if budget.exceeded() {
+            return Self::unfinished(lo, hi, rows, cols, stats);
+        }
         Self::assemble(lo, hi, rows, cols, decided, stats)
+    }
+
+    /// A map whose build ran out of budget: every cell counted as colliding, so that it calls
+    /// nothing free; the analysis that asked for it refuses the scenario.
+    fn unfinished(lo: usize, hi: usize, rows: usize, cols: usize, stats: MapStats) -> Self {
+        let decided = vec![Decided {
+            i0: 0,
+            i1: rows,
+            j0: 0,
+            j1: cols,
+            kind: Kind::Collide,
+            lower: f64::NEG_INFINITY,
+            upper: f64::INFINITY,
+        }];
+        let mut core = Self::assemble(lo, hi, rows, cols, decided, stats);
+        core.complete = false;
+        core
+    }
+
+    /// Whether every cell was decided (the build did not run out of budget).
+    pub fn complete(&self) -> bool {
+        self.complete
     }
 
     fn empty(lo: usize, hi: usize, rows: usize, cols: usize) -> Self {
@@ -198,6 +284,7 @@ impl MapCore {
             summary,
             stats,
             tiles: OnceLock::new(),
+            complete: true,
         }
     }
 }
@@ -303,6 +390,10 @@ impl Builder<'_> {
         let mut stack = vec![root];
         while let Some(node) = stack.pop() {
             if node.is_leaf() {
+                // A leaf is at most LEAF × LEAF cells decided one by one.
+                if !self.budget.take((LEAF * LEAF) as u64) {
+                    return;
+                }
                 let leaf = self.leaf(l, node, scratch);
                 out.push(leaf);
                 continue;
