@@ -66,7 +66,7 @@
 use crate::collision::{PairDistance, Tracks, VolumeId};
 use crate::delays::Delays;
 use crate::geometry::Volume;
-use crate::model::{JOINTS, RobotModel};
+use crate::model::RobotModel;
 use crate::motion::to_f64;
 use crate::scenario::Scenario;
 
@@ -137,7 +137,7 @@ pub fn interval_min_bound(c0: f64, c1: f64, step: f64) -> f64 {
 /// `L_{j,v}` for each volume of `model`: a bound on the distance from joint `j`'s axis to any
 /// point of the volume's core, mm, zero for joints that do not move it (module docs).
 #[must_use]
-pub fn lever_arms(model: &RobotModel) -> Vec<[f64; JOINTS]> {
+pub fn lever_arms(model: &RobotModel) -> Vec<Vec<f64>> {
     model
         .volumes
         .iter()
@@ -146,8 +146,9 @@ pub fn lever_arms(model: &RobotModel) -> Vec<[f64; JOINTS]> {
                 Volume::Capsule(c) => c.axis.start.coords.norm().max(c.axis.end.coords.norm()),
                 Volume::Sphere(s) => s.centre.coords.norm(),
             };
-            let frame = v.frame.min(JOINTS);
-            let mut out = [0.0; JOINTS];
+            let n = model.joints.len();
+            let frame = v.frame.min(n);
+            let mut out = vec![0.0; n];
             for (j, slot) in out.iter_mut().enumerate().take(frame) {
                 let own = model.joints.get(j).map_or(0.0, |joint| joint.a_mm.abs());
                 let beyond: f64 = model
@@ -181,13 +182,15 @@ pub fn step_bounds(scenario: &Scenario, delays: &[usize]) -> Vec<Vec<Vec<f64>>> 
                 .map(|k| {
                     // Local interval [k − d, k − d + 1]; outside 0..T the robot holds a pose.
                     let moving = k >= delay && k - delay < duration;
-                    let omega: [f64; JOINTS] = std::array::from_fn(|j| {
-                        if moving {
-                            robot.motion.max_speed_deg(j, k - delay).to_radians()
-                        } else {
-                            0.0
-                        }
-                    });
+                    let omega: Vec<f64> = (0..robot.model.joints.len())
+                        .map(|j| {
+                            if moving {
+                                robot.motion.max_speed_deg(j, k - delay).to_radians()
+                            } else {
+                                0.0
+                            }
+                        })
+                        .collect();
                     levers
                         .iter()
                         .map(|l| l.iter().zip(&omega).map(|(l, w)| l * w).sum())
@@ -276,7 +279,7 @@ impl<'a> Certifier<'a> {
             let mut per = Vec::with_capacity(speeds.len() * levers.len());
             for speed in &speeds {
                 // The same operations, in the same order, as `step_bounds`.
-                let omega: [f64; JOINTS] = std::array::from_fn(|j| speed[j].to_radians());
+                let omega: Vec<f64> = speed.iter().map(|w| w.to_radians()).collect();
                 per.extend(
                     levers
                         .iter()

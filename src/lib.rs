@@ -4,6 +4,7 @@
 //! them safe, after Lee & Lee, "Multi-Robot Simulator for Collision Avoidance".
 //!
 //! - [`model`]: DH chains, wireframe solids and collision volumes of an arm.
+//! - [`pose`]: a joint pose, up to twelve joints, copied like a number.
 //! - [`motion`]: joint angles at each sample.
 //! - [`scenario`]: scenario files, validated.
 //! - [`geometry`]: segments, capsules, spheres and exact distances.
@@ -41,6 +42,7 @@ pub mod geometry;
 pub mod limits;
 pub mod model;
 pub mod motion;
+pub mod pose;
 pub mod programme;
 pub mod projection;
 pub mod scenario;

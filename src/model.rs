@@ -14,7 +14,8 @@ pub mod robot_file;
 pub mod robot_model;
 pub mod solid;
 
+pub use crate::pose::MAX_JOINTS;
 pub use chain::Chain;
-pub use dh::{DhJoint, JOINTS};
+pub use dh::DhJoint;
 pub use robot_model::{LinkSolid, LinkVolume, RobotModel};
 pub use solid::{Solid, SolidDefect};

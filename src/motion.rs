@@ -5,10 +5,10 @@
 
 use std::path::PathBuf;
 
-use crate::model::JOINTS;
+pub use crate::pose::Pose;
 
-/// A joint pose in degrees, θ1..θ6.
-pub type PoseDeg = [f64; JOINTS];
+/// A joint pose in degrees, θ1..θn.
+pub type PoseDeg = Pose;
 
 /// One robot's programmed motion.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,7 +25,7 @@ pub enum Motion {
     /// Explicit per-joint cubic θ(t) = c0 + c1·t + c2·t² + c3·t³, t in samples (Table 3).
     Polynomial {
         /// `[c0, c1, c2, c3]` for each joint, degrees and samples.
-        coefficients: [[f64; 4]; JOINTS],
+        coefficients: Vec<[f64; 4]>,
         /// Duration T in samples.
         samples: usize,
     },
@@ -39,6 +39,16 @@ pub enum Motion {
 }
 
 impl Motion {
+    /// How many joints it moves.
+    #[must_use]
+    pub fn joints(&self) -> usize {
+        match self {
+            Self::Cubic { from_deg, .. } => from_deg.len(),
+            Self::Polynomial { coefficients, .. } => coefficients.len(),
+            Self::Samples { rows, .. } => rows.first().map_or(0, |r| r.len()),
+        }
+    }
+
     /// The motion's duration T in samples.
     #[must_use]
     pub fn duration(&self) -> usize {
@@ -54,7 +64,10 @@ impl Motion {
         let s = s.min(self.duration());
         match self {
             // Rows are read directly; analytic motions share `pose_at_time`'s evaluation.
-            Self::Samples { rows, .. } => rows.get(s).copied().unwrap_or([0.0; JOINTS]),
+            Self::Samples { rows, .. } => rows
+                .get(s)
+                .copied()
+                .unwrap_or_else(|| Pose::zeros(self.joints())),
             Self::Cubic { .. } | Self::Polynomial { .. } => self.pose_at_time(to_f64(s)),
         }
     }
@@ -85,19 +98,25 @@ impl Motion {
                     t / to_f64(*samples)
                 };
                 let blend = u * u * (3.0 - 2.0 * u);
-                std::array::from_fn(|j| from_deg[j] + (to_deg[j] - from_deg[j]) * blend)
+                Pose::from_fn(from_deg.len(), |j| {
+                    from_deg[j] + (to_deg[j] - from_deg[j]) * blend
+                })
             }
-            Self::Polynomial { coefficients, .. } => {
-                coefficients.map(|[c0, c1, c2, c3]| c0 + t * (c1 + t * (c2 + t * c3)))
-            }
+            Self::Polynomial { coefficients, .. } => Pose::from_fn(coefficients.len(), |j| {
+                let [c0, c1, c2, c3] = coefficients.get(j).copied().unwrap_or_default();
+                c0 + t * (c1 + t * (c2 + t * c3))
+            }),
             Self::Samples { rows, .. } => {
                 let below = t.floor();
                 let frac = t - below;
                 let i = float_to_index(below);
-                let lower = rows.get(i).copied().unwrap_or([0.0; JOINTS]);
+                let lower = rows
+                    .get(i)
+                    .copied()
+                    .unwrap_or_else(|| Pose::zeros(self.joints()));
                 match rows.get(i + 1) {
                     Some(upper) if frac > 0.0 => {
-                        std::array::from_fn(|j| lower[j] + (upper[j] - lower[j]) * frac)
+                        Pose::from_fn(lower.len(), |j| lower[j] + (upper[j] - lower[j]) * frac)
                     }
                     _ => lower,
                 }
@@ -113,7 +132,7 @@ impl Motion {
     /// (`s ≥ T`), where the robot holds its end pose, and for a joint index out of range.
     #[must_use]
     pub fn max_speed_deg(&self, joint: usize, s: usize) -> f64 {
-        if s >= self.duration() || joint >= JOINTS {
+        if s >= self.duration() || joint >= self.joints() {
             return 0.0;
         }
         match self {
@@ -136,16 +155,16 @@ impl Motion {
         match self {
             Self::Cubic { .. } | Self::Polynomial { .. } => {
                 let Some(c) = self.coefficients() else {
-                    return intervals.map(|_| [0.0; JOINTS]).collect();
+                    return intervals.map(|_| Pose::zeros(self.joints())).collect();
                 };
                 intervals
-                    .map(|s| std::array::from_fn(|j| cubic_max_speed(&c[j], s)))
+                    .map(|s| Pose::from_fn(c.len(), |j| cubic_max_speed(&c[j], s)))
                     .collect()
             }
             Self::Samples { rows, .. } => intervals
                 .map(|s| match (rows.get(s), rows.get(s + 1)) {
-                    (Some(a), Some(b)) => std::array::from_fn(|j| (b[j] - a[j]).abs()),
-                    _ => [0.0; JOINTS],
+                    (Some(a), Some(b)) => Pose::from_fn(a.len(), |j| (b[j] - a[j]).abs()),
+                    _ => Pose::zeros(self.joints()),
                 })
                 .collect(),
         }
@@ -189,7 +208,7 @@ impl Motion {
     ///
     /// A rest-to-rest cubic over T has c0 = θ0, c1 = 0, c2 = 3Δ/T², c3 = −2Δ/T³.
     #[must_use]
-    pub fn coefficients(&self) -> Option<[[f64; 4]; JOINTS]> {
+    pub fn coefficients(&self) -> Option<Vec<[f64; 4]>> {
         match self {
             Self::Cubic {
                 from_deg,
@@ -197,17 +216,21 @@ impl Motion {
                 samples,
             } => {
                 let t = to_f64((*samples).max(1));
-                Some(std::array::from_fn(|j| {
-                    let delta = to_deg[j] - from_deg[j];
-                    [
-                        from_deg[j],
-                        0.0,
-                        3.0 * delta / (t * t),
-                        -2.0 * delta / (t * t * t),
-                    ]
-                }))
+                Some(
+                    (0..from_deg.len())
+                        .map(|j| {
+                            let delta = to_deg[j] - from_deg[j];
+                            [
+                                from_deg[j],
+                                0.0,
+                                3.0 * delta / (t * t),
+                                -2.0 * delta / (t * t * t),
+                            ]
+                        })
+                        .collect(),
+                )
             }
-            Self::Polynomial { coefficients, .. } => Some(*coefficients),
+            Self::Polynomial { coefficients, .. } => Some(coefficients.clone()),
             Self::Samples { .. } => None,
         }
     }
@@ -250,11 +273,11 @@ mod tests {
     fn cubic_matches_the_papers_printed_theta1() {
         // Paper §4.1: robot 1 θ1(t) = 0.00168t³ − 0.126t² + 135 for 135 → 30 over 50 samples.
         let m = Motion::Cubic {
-            from_deg: [135.0, 0.0, 0.0, 0.0, 0.0, 0.0],
-            to_deg: [30.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            from_deg: Pose::from([135.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
+            to_deg: Pose::from([30.0, 0.0, 0.0, 0.0, 0.0, 0.0]),
             samples: 50,
         };
-        let c = m.coefficients().unwrap_or([[0.0; 4]; JOINTS]);
+        let c = m.coefficients().unwrap_or_default();
         assert!((c[0][3] - 0.00168).abs() < 1e-12);
         assert!((c[0][2] + 0.126).abs() < 1e-12);
         for s in 0..=50 {

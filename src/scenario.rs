@@ -187,9 +187,10 @@ impl Scenario {
     /// The robot's pose at global sample `k` when it starts `delay` samples late.
     #[must_use]
     pub fn pose_at(&self, robot: usize, delay: usize, k: usize) -> PoseDeg {
-        self.robots
-            .get(robot)
-            .map_or([0.0; 6], |r| r.motion.pose_deg(k.saturating_sub(delay)))
+        self.robots.get(robot).map_or_else(
+            || PoseDeg::zeros(0),
+            |r| r.motion.pose_deg(k.saturating_sub(delay)),
+        )
     }
 
     /// The longest motion, in samples.

@@ -272,7 +272,7 @@ fn pose_at_time_equals_pose_deg_at_whole_times() {
 fn samples_motion(rows: Vec<[f64; 6]>) -> Motion {
     Motion::Samples {
         csv: PathBuf::from("test.csv"),
-        rows,
+        rows: rows.into_iter().map(workcell::pose::Pose::from).collect(),
     }
 }
 
@@ -320,7 +320,7 @@ fn max_speed_bounds_every_finite_difference() {
     );
     // A polynomial whose speed peaks inside an interval (vertex at t = 2.5).
     let m = Motion::Polynomial {
-        coefficients: [
+        coefficients: vec![
             [0.0, 0.0, 7.5, -1.0],
             [0.0, 1.0, 0.0, 0.0],
             [0.0; 4],

@@ -737,11 +737,13 @@ fn a_csv_longer_than_the_samples_limit_is_refused() {
     let row = "1,2,3,4,5,6\n";
     let ok = row.repeat(1_000_001);
     assert_eq!(
-        parse_motion_csv(Path::new("long.csv"), &ok).unwrap().len(),
+        parse_motion_csv(Path::new("long.csv"), &ok, 6)
+            .unwrap()
+            .len(),
         1_000_001
     );
     let too_long = row.repeat(1_000_002);
-    let message = parse_motion_csv(Path::new("long.csv"), &too_long)
+    let message = parse_motion_csv(Path::new("long.csv"), &too_long, 6)
         .unwrap_err()
         .to_string();
     assert!(
@@ -1000,7 +1002,7 @@ fn extra_elements_in_a_fixed_length_array_are_refused() {
         (
             "to_deg = [30.0, 0.0, 120.0, 0.0, 0.0, 0.0]",
             "to_deg = [30.0, 0.0, 120.0, 0.0, 0.0, 0.0, \"junk\"]",
-            "'robot[1].motion.to_deg' = [30, 0, 120, 0, 0, 0, \"junk\"]: needs 6 joint angles (θ1..θ6), found 7",
+            "'robot[1].motion.to_deg' = [30, 0, 120, 0, 0, 0, \"junk\"]: needs 6 joint angles (θ1..θ6, one per joint of the model), found 7",
         ),
         (
             "base_mm = [0.0, -750.0, 0.0]",
@@ -1178,6 +1180,7 @@ fn a_first_row_of_quoted_numbers_is_a_sample_not_a_header() {
     let one = parse_motion_csv(
         Path::new("one.csv"),
         "\"1\",\"2\",\"3\",\"4\",\"5\",\"6\"\n",
+        6,
     )
     .unwrap();
     assert_eq!(one, vec![[1.0, 2.0, 3.0, 4.0, 5.0, 6.0]]);
@@ -1208,7 +1211,7 @@ fn an_invisible_character_in_a_csv_cell_is_quoted_visibly() {
             says: &["θ1 = '\\u{feff}20' is not a number"],
         },
     );
-    let message = parse_motion_csv(Path::new("zw.csv"), "1,2,3,4,5,6\n1,2,3\u{200b},4,5,6\n")
+    let message = parse_motion_csv(Path::new("zw.csv"), "1,2,3,4,5,6\n1,2,3\u{200b},4,5,6\n", 6)
         .unwrap_err()
         .to_string();
     assert_eq!(message, "zw.csv:2:5: θ3 = '3\\u{200b}' is not a number");
@@ -1217,7 +1220,7 @@ fn an_invisible_character_in_a_csv_cell_is_quoted_visibly() {
 #[test]
 fn ragged_csv_rows_are_reported_with_their_line_numbers() {
     let text = "# motion\r\nj1,j2,j3,j4,j5,j6\r\n1,2,3,4,5,6\r\n\r\n1,2,3,4,5\r\n";
-    let message = parse_motion_csv(Path::new("r.csv"), text)
+    let message = parse_motion_csv(Path::new("r.csv"), text, 6)
         .unwrap_err()
         .to_string();
     assert_eq!(
@@ -1226,7 +1229,7 @@ fn ragged_csv_rows_are_reported_with_their_line_numbers() {
     );
     // A quoted cell across a line break counts its lines (and its spaces are trimmed).
     let text = "\"1\n\",2,3,4,5,6\n7,8\n";
-    let message = parse_motion_csv(Path::new("q.csv"), text)
+    let message = parse_motion_csv(Path::new("q.csv"), text, 6)
         .unwrap_err()
         .to_string();
     assert!(
@@ -1234,12 +1237,12 @@ fn ragged_csv_rows_are_reported_with_their_line_numbers() {
         "{message}"
     );
     let text = "1,2,3,4,5,6\n1,\"x\ny\",3,4,5,6\n";
-    let message = parse_motion_csv(Path::new("q.csv"), text)
+    let message = parse_motion_csv(Path::new("q.csv"), text, 6)
         .unwrap_err()
         .to_string();
     assert_eq!(message, "q.csv:2:3: θ2 = 'x\\ny' is not a number");
     let text = "1,2,3,4,5,6\n\"7\n\",8\n";
-    let message = parse_motion_csv(Path::new("q.csv"), text)
+    let message = parse_motion_csv(Path::new("q.csv"), text, 6)
         .unwrap_err()
         .to_string();
     assert!(
@@ -1250,7 +1253,7 @@ fn ragged_csv_rows_are_reported_with_their_line_numbers() {
 
 #[test]
 fn csv_angles_beyond_the_motion_bound_are_refused() {
-    let message = parse_motion_csv(Path::new("a.csv"), "1,2,3,4,5,1000000001\n")
+    let message = parse_motion_csv(Path::new("a.csv"), "1,2,3,4,5,1000000001\n", 6)
         .unwrap_err()
         .to_string();
     assert_eq!(
@@ -1432,13 +1435,13 @@ proptest! {
         let text = String::from_utf8_lossy(&bytes);
         parse_returns(&invalid("fuzz.toml"), &text)?;
         let _ = parse_robot_model(Path::new("fuzz.robot.toml"), &text);
-        let _ = parse_motion_csv(Path::new("fuzz.csv"), &text);
+        let _ = parse_motion_csv(Path::new("fuzz.csv"), &text, 6);
     }
 
     #[test]
     fn random_text_never_panics(text in "\\PC{0,300}") {
         parse_returns(&invalid("fuzz.toml"), &text)?;
-        let _ = parse_motion_csv(Path::new("fuzz.csv"), &text);
+        let _ = parse_motion_csv(Path::new("fuzz.csv"), &text, 6);
     }
 
     #[test]
@@ -1463,7 +1466,7 @@ proptest! {
     fn mutated_csvs_never_panic(edits in proptest::collection::vec(edit(), 1..6)) {
         let csv = std::fs::read_to_string(tests_dir().join("valid/csv-motion.csv")).unwrap();
         let mutated = apply(&csv, &edits);
-        if let Err(e) = parse_motion_csv(Path::new("mutated.csv"), &mutated) {
+        if let Err(e) = parse_motion_csv(Path::new("mutated.csv"), &mutated, 6) {
             prop_assert!(!e.to_string().contains('\n'), "multi-line message: {}", e);
         }
     }

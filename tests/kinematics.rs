@@ -13,9 +13,11 @@ use nalgebra::{Isometry3, Matrix4, Point3, Translation3, UnitQuaternion, Vector3
 use proptest::prelude::*;
 
 use workcell::geometry::{Volume, distance_point_point, distance_point_segment};
+use workcell::model::RobotModel;
 use workcell::model::builtin::{PUMA560_TOML, builtin_model};
 use workcell::model::robot_file::parse_robot_model;
-use workcell::model::{JOINTS, RobotModel};
+
+const JOINTS: usize = 6;
 use workcell::scenario::parse_scenario;
 
 fn puma() -> RobotModel {

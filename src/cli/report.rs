@@ -1224,7 +1224,7 @@ struct ProgrammeRobot {
     from: usize,
     to: usize,
     kind: &'static str,
-    coefficients_in_t_minus_delay: Option<[[f64; 4]; crate::model::JOINTS]>,
+    coefficients_in_t_minus_delay: Option<Vec<[f64; 4]>>,
 }
 
 /// `workcell programme`.

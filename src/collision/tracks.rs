@@ -22,7 +22,7 @@ use crate::collision::soa::RobotSoa;
 use crate::collision::volumes::RobotVolumes;
 use crate::delays;
 use crate::geometry::Volume;
-use crate::model::JOINTS;
+use crate::pose::MAX_JOINTS;
 use crate::scenario::Scenario;
 
 /// Above this many samples in all, forward kinematics runs on every core.
@@ -95,7 +95,7 @@ impl Tracks {
                     .flat_map(|_| model.volumes.iter().map(|v| v.shape))
                     .collect();
                 let fill = |(s, out): (usize, &mut [Volume])| {
-                    let mut frames = [Isometry3::identity(); JOINTS + 1];
+                    let mut frames = [Isometry3::identity(); MAX_JOINTS + 1];
                     let frames = frames.get_mut(..frames_needed).unwrap_or_default();
                     model.write_world_volumes(
                         &world_from_base,

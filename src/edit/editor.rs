@@ -18,7 +18,6 @@ use crate::edit::field::{Field, FieldId, FieldKind, fields};
 use crate::edit::save::{OnDisk, SaveError, SaveLock, on_disk, real_path, write_atomically};
 use crate::edit::template::TEMPLATE_TOML;
 use crate::error::{InputError, read_text};
-use crate::model::JOINTS;
 use crate::model::builtin::builtin_model;
 use crate::motion::Motion;
 use crate::scenario::Scenario;
@@ -686,11 +685,11 @@ impl Editor {
                 }
                 "polynomial" => {
                     let coefficients = match &motion {
-                        Motion::Polynomial { coefficients, .. } => *coefficients,
+                        Motion::Polynomial { coefficients, .. } => coefficients.clone(),
                         other => other
                             .rest_to_rest_over(other.duration().max(1))
                             .coefficients()
-                            .unwrap_or([[0.0; 4]; JOINTS]),
+                            .unwrap_or_default(),
                     };
                     let mut rows = Array::new();
                     for c in coefficients {
@@ -1032,7 +1031,7 @@ fn fmt(x: f64) -> String {
     crate::text::format_number(x)
 }
 
-fn pose_array(pose: &[f64; JOINTS]) -> Value {
+fn pose_array(pose: &[f64]) -> Value {
     let mut a = Array::new();
     for v in pose {
         a.push((v * 1e9).round() / 1e9);

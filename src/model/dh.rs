@@ -1,9 +1,6 @@
 //! Standard (distal) Denavit–Hartenberg joints; their forward kinematics is
 //! [`crate::model::Chain`].
 
-/// Number of joints of every arm this crate models (the paper's θ1..θ6).
-pub const JOINTS: usize = 6;
-
 /// One revolute joint in the standard DH convention of Fu, Gonzalez and Lee.
 ///
 /// The transform from frame i−1 to frame i is `A_i = Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.

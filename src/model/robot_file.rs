@@ -14,9 +14,10 @@ use crate::geometry::{Capsule, Segment, Sphere, Volume};
 use crate::limits::{
     ANGLE_DEG, COORDINATE_MM, RADIUS_MM, RealRange, fmt_values, name_problem, to_numbers,
 };
-use crate::model::dh::{DhJoint, JOINTS};
+use crate::model::dh::DhJoint;
 use crate::model::robot_model::{LinkSolid, LinkVolume, RobotModel};
 use crate::model::solid::{Solid, SolidDefect};
+use crate::pose::MAX_JOINTS;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -124,14 +125,15 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     };
 
     check_name(&[KeySeg::Key("name")], &raw.name, "model")?;
-    if raw.joint.len() != JOINTS {
+    if !(1..=MAX_JOINTS).contains(&raw.joint.len()) {
         return Err(bad(
             &[KeySeg::Key("joint")],
             format!("{} tables", raw.joint.len()),
-            format!("a model needs exactly {JOINTS} [[joint]] tables"),
+            format!("a model needs from 1 to {MAX_JOINTS} [[joint]] tables"),
         ));
     }
-    let mut joints = Vec::with_capacity(JOINTS);
+    let n = raw.joint.len();
+    let mut joints = Vec::with_capacity(n);
     for (i, j) in raw.joint.iter().enumerate() {
         for (key, v, range) in [
             ("alpha_deg", j.alpha_deg, ANGLE_DEG),
@@ -167,15 +169,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             range_deg: [lo, hi],
         });
     }
-    let joints: [DhJoint; JOINTS] = joints.try_into().map_err(|_| {
-        bad(
-            &[KeySeg::Key("joint")],
-            "?".into(),
-            "expected six joints".into(),
-        )
-    })?;
-
-    let frame_ok = |f: i64| usize::try_from(f).ok().filter(|&f| f <= JOINTS);
+    let frame_ok = |f: i64| usize::try_from(f).ok().filter(|&f| f <= n);
     let mut links = Vec::with_capacity(raw.link.len());
     for (i, l) in raw.link.into_iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key(key)];
@@ -184,7 +178,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             bad(
                 &at("frame"),
                 l.frame.to_string(),
-                format!("must be a DH frame from 0 to {JOINTS}"),
+                format!("must be a DH frame from 0 to {n}"),
             )
         })?;
         let mut vertices = Vec::with_capacity(l.vertices_mm.len());
@@ -281,7 +275,7 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             bad(
                 &at("frame"),
                 v.frame.to_string(),
-                format!("must be a DH frame from 0 to {JOINTS}"),
+                format!("must be a DH frame from 0 to {n}"),
             )
         })?;
         let uses: &[&str] = match v.kind.as_str() {

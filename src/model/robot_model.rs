@@ -4,8 +4,9 @@ use nalgebra::Isometry3;
 
 use crate::geometry::Volume;
 use crate::model::chain::Chain;
-use crate::model::dh::{DhJoint, JOINTS};
+use crate::model::dh::DhJoint;
 use crate::model::solid::Solid;
+use crate::pose::MAX_JOINTS;
 
 /// A wireframe solid rigidly attached to one DH frame.
 #[derive(Debug, Clone, PartialEq)]
@@ -34,8 +35,8 @@ pub struct LinkVolume {
 pub struct RobotModel {
     /// Model name ("puma560").
     pub name: String,
-    /// The six joints, base to tool.
-    pub joints: [DhJoint; JOINTS],
+    /// The joints, base to tool (1 to [`MAX_JOINTS`]).
+    pub joints: Vec<DhJoint>,
     /// Wireframe solids for drawing.
     pub links: Vec<LinkSolid>,
     /// Volumes for collision checks.
@@ -49,7 +50,7 @@ impl RobotModel {
     #[must_use]
     pub fn new(
         name: String,
-        joints: [DhJoint; JOINTS],
+        joints: Vec<DhJoint>,
         links: Vec<LinkSolid>,
         volumes: Vec<LinkVolume>,
     ) -> Self {
@@ -69,13 +70,10 @@ impl RobotModel {
         &self.chain
     }
 
-    /// `base_from_frame[i]` for i = 0..=6 at joint angles in degrees.
+    /// `base_from_frame[i]` for i = 0..=n at joint angles in degrees.
     #[must_use]
-    pub fn frames_deg(&self, q_deg: &[f64; JOINTS]) -> [Isometry3<f64>; JOINTS + 1] {
-        let mut frames = [Isometry3::identity(); JOINTS + 1];
-        self.chain
-            .frames_into(&q_deg.map(f64::to_radians), &mut frames);
-        frames
+    pub fn frames_deg(&self, q_deg: &[f64]) -> Vec<Isometry3<f64>> {
+        self.chain.frames(&radians(q_deg))
     }
 
     /// The highest frame any collision volume is attached to: the frames past it are never
@@ -91,11 +89,11 @@ impl RobotModel {
     pub fn write_world_volumes(
         &self,
         world_from_base: &Isometry3<f64>,
-        q_deg: &[f64; JOINTS],
+        q_deg: &[f64],
         frames: &mut [Isometry3<f64>],
         out: &mut [Volume],
     ) {
-        self.chain.frames_into(&q_deg.map(f64::to_radians), frames);
+        self.chain.frames_into(&radians(q_deg), frames);
         for (slot, v) in out.iter_mut().zip(&self.volumes) {
             let world_from_frame = world_from_base
                 * frames
@@ -108,14 +106,17 @@ impl RobotModel {
 
     /// Collision volumes in the world at joint angles `q_deg` with the base at `world_from_base`.
     #[must_use]
-    pub fn world_volumes(
-        &self,
-        world_from_base: &Isometry3<f64>,
-        q_deg: &[f64; JOINTS],
-    ) -> Vec<Volume> {
-        let mut frames = [Isometry3::identity(); JOINTS + 1];
+    pub fn world_volumes(&self, world_from_base: &Isometry3<f64>, q_deg: &[f64]) -> Vec<Volume> {
+        let mut frames = [Isometry3::identity(); MAX_JOINTS + 1];
         let mut out: Vec<Volume> = self.volumes.iter().map(|v| v.shape).collect();
         self.write_world_volumes(world_from_base, q_deg, &mut frames, &mut out);
         out
     }
+}
+
+/// Degrees to radians, inline (no allocation).
+fn radians(q_deg: &[f64]) -> crate::pose::Pose {
+    crate::pose::Pose::from_fn(q_deg.len(), |j| {
+        q_deg.get(j).copied().unwrap_or(0.0).to_radians()
+    })
 }

@@ -1,4 +1,4 @@
-//! Reading a `samples` motion: one row of six joint angles (degrees) per sample.
+//! Reading a `samples` motion: one row of joint angles (degrees, one per joint of the model) per sample.
 //!
 //! Read with the `csv` crate: fields may be quoted, lines may end in CRLF, a UTF-8 byte-order
 //! mark at the start is skipped. Lines starting with `#` (after any spaces) and blank lines are
@@ -12,23 +12,26 @@ use std::path::Path;
 
 use crate::error::{InputError, Location, quoted, read_text};
 use crate::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG, SAMPLES};
-use crate::model::JOINTS;
 use crate::motion::PoseDeg;
 
 /// Reads and checks a motion CSV.
 ///
 /// # Errors
 /// The file, line and column of the first bad field, or of a row with the wrong column count.
-pub fn read_motion_csv(file: &Path) -> Result<Vec<PoseDeg>, InputError> {
+pub fn read_motion_csv(file: &Path, joints: usize) -> Result<Vec<PoseDeg>, InputError> {
     let text = read_text(file)?;
-    parse_motion_csv(file, &text)
+    parse_motion_csv(file, &text, joints)
 }
 
 /// Parses motion CSV text; `file` is used for messages.
 ///
 /// # Errors
 /// As [`read_motion_csv`].
-pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputError> {
+pub fn parse_motion_csv(
+    file: &Path,
+    text: &str,
+    joints: usize,
+) -> Result<Vec<PoseDeg>, InputError> {
     let syntax = |location: Option<Location>, message: String| InputError::Syntax {
         file: file.to_path_buf(),
         location,
@@ -71,16 +74,16 @@ pub fn parse_motion_csv(file: &Path, text: &str) -> Result<Vec<PoseDeg>, InputEr
                 continue; // a header
             }
         }
-        if record.len() != JOINTS {
+        if record.len() != joints {
             return Err(syntax(
                 at(0),
                 format!(
-                    "row has {} columns; each row needs {JOINTS} joint angles θ1..θ6 in degrees",
+                    "row has {} columns; each row needs {joints} joint angles θ1..θ{joints} in degrees",
                     record.len()
                 ),
             ));
         }
-        let mut pose = [0.0; JOINTS];
+        let mut pose = PoseDeg::zeros(joints);
         for (j, (cell, value)) in record.iter().zip(&numbers).enumerate() {
             match *value {
                 Some(v) if MOTION_ANGLE_DEG.contains(v) => pose[j] = v,

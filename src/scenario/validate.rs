@@ -18,9 +18,9 @@ use crate::limits::{
     MOTION_ANGLE_DEG, ROBOTS, RealRange, SAMPLES, SUBSTEPS, fmt_values, name_problem,
     polynomial_peak, to_numbers,
 };
+use crate::model::RobotModel;
 use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::model::robot_file::parse_robot_model;
-use crate::model::{JOINTS, RobotModel};
 use crate::motion::{Motion, PoseDeg, to_f64};
 use crate::scenario::csv::read_motion_csv;
 use crate::scenario::raw::{RawMotion, RawRobot, RawRobotRef, RawScenario};
@@ -273,12 +273,28 @@ impl Validator<'_> {
         noun: &str,
         range: RealRange,
     ) -> Result<[f64; N], InputError> {
+        let numbers = self.numbers_n(path, values, N, what, noun, range)?;
+        let mut out = [0.0; N];
+        out.copy_from_slice(&numbers);
+        Ok(out)
+    }
+
+    /// [`Self::numbers`] for a length known only at run time.
+    fn numbers_n(
+        &self,
+        path: &[KeySeg<'_>],
+        values: &[toml::Value],
+        n: usize,
+        what: &str,
+        noun: &str,
+        range: RealRange,
+    ) -> Result<Vec<f64>, InputError> {
         let shown = fmt_values(values);
-        if values.len() != N {
+        if values.len() != n {
             return Err(self.bad(
                 path,
                 shown,
-                format!("needs {N} values ({what}), found {}", values.len()),
+                format!("needs {n} values ({what}), found {}", values.len()),
             ));
         }
         let numbers = to_numbers(values).map_err(|m| self.bad(path, &shown, m))?;
@@ -296,9 +312,7 @@ impl Validator<'_> {
                 ),
             ));
         }
-        let mut out = [0.0; N];
-        out.copy_from_slice(&numbers);
-        Ok(out)
+        Ok(numbers)
     }
 
     fn robot(&self, i: usize, r: &RawRobot, samples: usize) -> Result<Robot, InputError> {
@@ -319,7 +333,7 @@ impl Validator<'_> {
                 format!("must be {}", ANGLE_DEG.describe()),
             ));
         }
-        let motion = self.motion(i, &r.motion, samples)?;
+        let motion = self.motion(i, &r.motion, samples, model.joints.len())?;
         Ok(Robot {
             name: r.name.clone(),
             model_ref: r.model.clone(),
@@ -381,24 +395,33 @@ impl Validator<'_> {
         path: &[KeySeg<'_>],
         values: Option<&Vec<toml::Value>>,
         kind: &str,
+        n: usize,
     ) -> Result<PoseDeg, InputError> {
         let Some(values) = values else {
             return Err(self.bad(path, "(missing)", format!("a {kind} motion needs this key")));
         };
-        if values.len() != JOINTS {
+        if values.len() != n {
             return Err(self.bad(
                 path,
                 fmt_values(values),
                 format!(
-                    "needs {JOINTS} joint angles (θ1..θ6), found {}",
+                    "needs {n} joint angles (θ1..θ{n}, one per joint of the model), found {}",
                     values.len()
                 ),
             ));
         }
-        self.numbers::<JOINTS>(path, values, "θ1..θ6", "joint angles", MOTION_ANGLE_DEG)
+        let what = format!("θ1..θ{n}");
+        self.numbers_n(path, values, n, &what, "joint angles", MOTION_ANGLE_DEG)
+            .map(|v| PoseDeg::from_slice(&v))
     }
 
-    fn motion(&self, i: usize, m: &RawMotion, samples: usize) -> Result<Motion, InputError> {
+    fn motion(
+        &self,
+        i: usize,
+        m: &RawMotion,
+        samples: usize,
+        n: usize,
+    ) -> Result<Motion, InputError> {
         let at = |key: &'static str| {
             [
                 KeySeg::Key("robot"),
@@ -435,8 +458,8 @@ impl Validator<'_> {
             "cubic" => {
                 unused(&[("coefficients", coefficients_given), ("csv", csv_given)])?;
                 Ok(Motion::Cubic {
-                    from_deg: self.pose(&at("from_deg"), m.from_deg.as_ref(), "cubic")?,
-                    to_deg: self.pose(&at("to_deg"), m.to_deg.as_ref(), "cubic")?,
+                    from_deg: self.pose(&at("from_deg"), m.from_deg.as_ref(), "cubic", n)?,
+                    to_deg: self.pose(&at("to_deg"), m.to_deg.as_ref(), "cubic", n)?,
                     samples,
                 })
             }
@@ -450,17 +473,17 @@ impl Validator<'_> {
                     return Err(self.bad(
                         &at("coefficients"),
                         "(missing)",
-                        "a polynomial motion needs [[c0, c1, c2, c3], ...] for 6 joints",
+                        format!("a polynomial motion needs [[c0, c1, c2, c3], ...] for {n} joints"),
                     ));
                 };
-                if rows.len() != JOINTS {
+                if rows.len() != n {
                     return Err(self.bad(
                         &at("coefficients"),
                         format!("{} rows", rows.len()),
-                        format!("needs {JOINTS} rows of [c0, c1, c2, c3], one per joint"),
+                        format!("needs {n} rows of [c0, c1, c2, c3], one per joint"),
                     ));
                 }
-                let mut coefficients = [[0.0; 4]; JOINTS];
+                let mut coefficients = vec![[0.0; 4]; n];
                 for (j, row) in rows.iter().enumerate() {
                     let path = [
                         KeySeg::Key("robot"),
@@ -549,7 +572,7 @@ impl Validator<'_> {
                         format!("CSV file {} {problem}", show_path(&file)),
                     ));
                 }
-                let rows = read_motion_csv(&file)?;
+                let rows = read_motion_csv(&file, n)?;
                 Ok(Motion::Samples {
                     csv: csv.into(),
                     rows,

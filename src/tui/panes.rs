@@ -523,16 +523,41 @@ fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
             ));
         }
         lines.push(Line::from(header));
-        for j in 0..crate::model::JOINTS {
+        let joints = robots
+            .iter()
+            .map(|r| r.model.joints.len())
+            .max()
+            .unwrap_or(0);
+        for j in 0..joints {
             let mut spans = vec![Span::styled(format!(" θ{} ", j + 1), DIM)];
             for (r, robot) in robots.iter().enumerate() {
+                if j >= robot.model.joints.len() {
+                    spans.push(Span::raw(format!("{:<col$}", "")));
+                    continue;
+                }
                 let (now, ok) = value(r, j);
                 let flag = if ok { " " } else { "!" };
                 let text = if full {
                     format!(
                         "{now:>7.1}{flag}{:>4}→{:<5}",
-                        format_number(robot.motion.start_deg()[j].round()),
-                        format_number(robot.motion.end_deg()[j].round())
+                        format_number(
+                            robot
+                                .motion
+                                .start_deg()
+                                .get(j)
+                                .copied()
+                                .unwrap_or(0.0)
+                                .round()
+                        ),
+                        format_number(
+                            robot
+                                .motion
+                                .end_deg()
+                                .get(j)
+                                .copied()
+                                .unwrap_or(0.0)
+                                .round()
+                        )
                     )
                 } else {
                     format!("{now:>7.1}{flag}")
@@ -551,13 +576,17 @@ fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
             DIM,
         )));
         if now_only && let Some(robot) = robots.get(selected) {
-            let ends: Vec<String> = (0..crate::model::JOINTS)
-                .map(|j| {
+            let (start, end) = (robot.motion.start_deg(), robot.motion.end_deg());
+            let ends: Vec<String> = start
+                .iter()
+                .zip(end.iter())
+                .enumerate()
+                .map(|(j, (a, b))| {
                     format!(
                         "θ{} {}→{}",
                         j + 1,
-                        format_number(robot.motion.start_deg()[j].round()),
-                        format_number(robot.motion.end_deg()[j].round())
+                        format_number(a.round()),
+                        format_number(b.round())
                     )
                 })
                 .collect();
@@ -570,7 +599,7 @@ fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
     } else {
         for (r, robot) in robots.iter().enumerate() {
             let mut spans = vec![Span::styled(format!(" {}:", robot.name), name_style(r))];
-            for j in 0..crate::model::JOINTS {
+            for j in 0..robot.model.joints.len() {
                 let (now, ok) = value(r, j);
                 spans.push(Span::styled(
                     format!(" θ{} {now:.1}{}", j + 1, if ok { "" } else { "!" }),
