@@ -6,6 +6,9 @@
 /// The transform from frame i−1 to frame i is `A_i = Rz(θ)·Tz(d)·Tx(a)·Rx(α)`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DhJoint {
+    /// The joint's name (`joint1`… unless the model file names it), as CSV headers and
+    /// messages name it.
+    pub name: String,
     /// Link twist α, in radians.
     pub alpha_rad: f64,
     /// Link length a, in mm.

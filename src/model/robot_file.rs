@@ -33,6 +33,7 @@ struct RawRobotFile {
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawJoint {
+    name: Option<String>,
     alpha_deg: f64,
     a_mm: f64,
     d_mm: f64,
@@ -162,7 +163,21 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
                 "must be two finite numbers, min <= max".into(),
             ));
         }
+        let name = j.name.clone().unwrap_or_else(|| format!("joint{}", i + 1));
+        check_name(
+            &[KeySeg::Key("joint"), KeySeg::Index(i), KeySeg::Key("name")],
+            &name,
+            "joint",
+        )?;
+        if joints.iter().any(|other: &DhJoint| other.name == name) {
+            return Err(bad(
+                &[KeySeg::Key("joint"), KeySeg::Index(i), KeySeg::Key("name")],
+                quoted(&name),
+                "another joint has this name; every joint needs its own".into(),
+            ));
+        }
         joints.push(DhJoint {
+            name,
             alpha_rad: j.alpha_deg.to_radians(),
             a_mm: j.a_mm,
             d_mm: j.d_mm,
