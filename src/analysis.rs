@@ -133,6 +133,18 @@ pub struct Analysis {
     pub range_warnings: Vec<RangeWarning>,
     /// Why the scenario is refused, when it is: then nothing above is an answer.
     pub refusal: Option<Refusal>,
+    /// The last few clearance timelines asked for, by their delays.
+    timelines: Timelines,
+}
+
+/// A few clearance timelines, kept: drawing asks for the same one every frame.
+#[derive(Debug, Default)]
+struct Timelines(std::sync::Mutex<Vec<(Delays, Arc<Vec<f64>>)>>);
+
+impl Clone for Timelines {
+    fn clone(&self) -> Self {
+        Self::default()
+    }
 }
 
 /// Watches an analysis at work: how far it is, and whether to stop.
@@ -362,6 +374,7 @@ impl Analysis {
             certified_delay,
             range_warnings,
             refusal,
+            timelines: Timelines::default(),
         })
     }
 
@@ -445,6 +458,30 @@ impl Analysis {
     #[must_use]
     pub fn horizon(&self, delays: &Delays) -> usize {
         self.tracks.horizon(delays.as_slice())
+    }
+
+    /// The smallest clearance over robot pairs at each global sample `0..=horizon` under
+    /// `delays`, mm ([`crate::collision::timeline`]); computed once per delays and kept.
+    #[must_use]
+    pub fn timeline(&self, delays: &Delays) -> Arc<Vec<f64>> {
+        const KEPT: usize = 4;
+        let mut kept = self
+            .timelines
+            .0
+            .lock()
+            .unwrap_or_else(std::sync::PoisonError::into_inner);
+        if let Some((_, t)) = kept.iter().find(|(d, _)| d == delays) {
+            return Arc::clone(t);
+        }
+        let t = Arc::new(crate::collision::timeline::clearance_timeline(
+            &self.tracks,
+            delays.as_slice(),
+        ));
+        if kept.len() >= KEPT {
+            kept.remove(0);
+        }
+        kept.push((delays.clone(), Arc::clone(&t)));
+        t
     }
 
     /// The certification of `delays`: one of the stored ones when it is one of the plans the

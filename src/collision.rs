@@ -12,6 +12,7 @@
 //! - [`reference`]: the plain scalar checks every fast path is held to.
 //! - `path`: one robot pair along one delay's global samples: first collision, minimum.
 //! - `dense`: every cell's clearance over blocks of rows, fused and software-pipelined.
+//! - [`timeline`]: the smallest clearance at every global sample of a plan, through the kernel.
 //! - [`map`]: the collision map of two robots, which answers every delay in O(1); and
 //!   [`MapCache`], the maps of one set of tracks, built on first use.
 //! - [`PairDistance`]: one volume pair's distance, threshold, clearance and closest points.
@@ -27,6 +28,7 @@ pub(crate) mod path;
 pub mod reference;
 pub(crate) mod rules;
 pub(crate) mod soa;
+pub mod timeline;
 pub mod tracks;
 pub(crate) mod volumes;
 

@@ -714,3 +714,36 @@ fn coordinates_near_the_fast_path_limit_equal_brute_force() {
     assert!(map.stats().by_kernel > 0, "{:?}", map.stats());
     check_maps(&tracks, 60, 27, None);
 }
+
+/// The kernel's clearance timeline against the scalar reference: within the band everywhere,
+/// and the same sign (collides or not) at every sample, on every paper scenario at several
+/// delays of each robot.
+#[test]
+fn the_fast_clearance_timeline_agrees_with_the_reference() {
+    for file in paper_files() {
+        let s = load(&file);
+        let tracks = Tracks::new(&s);
+        for robot in 0..2 {
+            for d in [0, 3, 11, 40, 160] {
+                let mut delays = vec![0, 0];
+                delays[robot] = d;
+                let fast = workcell::collision::timeline::clearance_timeline(&tracks, &delays);
+                let slow = tracks.clearance_timeline(&delays);
+                assert_eq!(fast.len(), slow.len(), "{}", file.display());
+                for (k, (a, b)) in fast.iter().zip(&slow).enumerate() {
+                    assert_eq!(
+                        *a < 0.0,
+                        *b < 0.0,
+                        "{} {delays:?} k {k}: {a} vs {b}",
+                        file.display()
+                    );
+                    assert!(
+                        (a - b).abs() < 1e-6 * 5_000.0,
+                        "{} k {k}: {a} vs {b}",
+                        file.display()
+                    );
+                }
+            }
+        }
+    }
+}

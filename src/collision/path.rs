@@ -88,6 +88,30 @@ impl PairPath {
         )
     }
 
+    /// The clearance at every global sample `0..=horizon` (the minimum over volume pairs of
+    /// distance − threshold, mm), eight samples to a kernel call. Within the band of the
+    /// reference's value, and exactly the reference's wherever it is within the band of zero,
+    /// so its sign says what the reference says: negative exactly where the pair collides.
+    pub fn clearances(&self, data: &Tracks) -> Vec<f64> {
+        let (Some(sa), Some(sb)) = (
+            data.geometry.soa.get(self.ra),
+            data.geometry.soa.get(self.rb),
+        ) else {
+            return Vec::new();
+        };
+        let rules = data.rules(self.ra, self.rb);
+        simd::dispatch_on(
+            Isa::best(),
+            Clearances {
+                path: self,
+                data,
+                sa,
+                sb,
+                rules: &rules,
+            },
+        )
+    }
+
     /// The smallest clearance along the path: its global sample and pair, measured by the
     /// reference; the earliest sample and then the first pair win ties.
     ///
@@ -191,6 +215,51 @@ impl Op for FirstCollision<'_> {
             }
         }
         None
+    }
+}
+
+/// [`PairPath::clearances`]'s scan.
+struct Clearances<'a> {
+    path: &'a PairPath,
+    data: &'a Tracks,
+    sa: &'a RobotSoa,
+    sb: &'a RobotSoa,
+    rules: &'a Rules,
+}
+
+impl Op for Clearances<'_> {
+    type Output = Vec<f64>;
+
+    #[inline(always)]
+    fn run<L: Lanes>(self, l: L) -> Vec<f64> {
+        let Self {
+            path,
+            data,
+            sa,
+            sb,
+            rules,
+        } = self;
+        let mut out = Vec::with_capacity(path.horizon + 1);
+        for k0 in (0..=path.horizon).step_by(LANES) {
+            let (ia, ib) = path.lanes(data, k0);
+            let c = if rules.fast {
+                rules.clearance_at(l, &sa.volumes, Fetch::of(ia), &sb.volumes, Fetch::of(ib))
+            } else {
+                [f64::NAN; LANES]
+            };
+            for (lane, &x) in c.iter().enumerate() {
+                if k0 + lane > path.horizon {
+                    break;
+                }
+                // Near zero (or undefined) the reference decides, so the sign is exact.
+                let exact = x.is_nan() || x.abs() <= rules.band_mm;
+                out.push(match (exact, ia.get(lane), ib.get(lane)) {
+                    (true, Some(&i), Some(&j)) => data.cell_clearance(path.ra, i, path.rb, j),
+                    _ => x,
+                });
+            }
+        }
+        out
     }
 }
 

@@ -105,7 +105,7 @@ fn show_tenths(t: i64) -> String {
 pub fn worst_over_run(app: &App) -> Option<(usize, f64, Option<PairDistance>)> {
     let analysis = app.analysis()?;
     let delays = app.delays();
-    let timeline = analysis.tracks().clearance_timeline(delays.as_slice());
+    let timeline = analysis.timeline(&delays);
     let (k, c) = timeline
         .iter()
         .enumerate()
@@ -247,9 +247,7 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
             if c < 0.0
                 && let Some(analysis) = app.analysis()
             {
-                let timeline = analysis
-                    .tracks()
-                    .clearance_timeline(app.delays().as_slice());
+                let timeline = analysis.timeline(&app.delays());
                 let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
                 spans.push(Span::raw(format!(
                     "; collides at t = {}",
@@ -295,9 +293,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
     lines.push(if plan.as_programmed.collision_free {
         Line::from(Span::styled(" as programmed: collision-free", GOOD))
     } else {
-        let timeline = plan
-            .tracks()
-            .clearance_timeline(&vec![0; app.scenario.robots.len()]);
+        let timeline = plan.timeline(&crate::delays::Delays::none(app.scenario.robots.len()));
         let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
         Line::from(Span::styled(
             format!(

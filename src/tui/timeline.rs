@@ -37,10 +37,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         return;
     };
     let delays = app.delays();
-    let clearance = planned
-        .analysis
-        .tracks()
-        .clearance_timeline(delays.as_slice());
+    let clearance = planned.analysis.timeline(&delays);
     let collisions = intervals(clearance.iter().map(|c| *c < 0.0));
     let worst = clearance
         .iter()

@@ -132,9 +132,8 @@ impl App {
     }
 
     /// The clearance timeline under the delays in use, when the analysis is ready.
-    fn timeline(&self) -> Option<Vec<f64>> {
-        self.analysis()
-            .map(|a| a.tracks().clearance_timeline(self.delays().as_slice()))
+    fn timeline(&self) -> Option<std::sync::Arc<Vec<f64>>> {
+        self.analysis().map(|a| a.timeline(&self.delays()))
     }
 
     /// Handles the keys of the open help; false when the action closes it.
