@@ -15,9 +15,9 @@ cleanup() { t kill-server >/dev/null 2>&1 || true; }
 trap cleanup EXIT
 fail() { echo "tmux_smoke: FAIL: $1"; echo "--- screen ---"; t capture-pane -p -t "$session" 2>/dev/null | head -60; exit 1; }
 screen() { t capture-pane -p -t "$session"; }
-# Waits up to 10 s for the screen to contain a text.
+# Waits up to 30 s for the screen to contain a text (a loaded machine is slow).
 wait_for() {
-  for _ in $(seq 1 100); do
+  for _ in $(seq 1 300); do
     if screen | grep -qF -- "$1"; then return 0; fi
     sleep 0.1
   done

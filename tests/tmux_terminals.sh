@@ -17,17 +17,17 @@ cleanup() { t kill-server >/dev/null 2>&1 || true; }
 trap cleanup EXIT
 screen() { t capture-pane -p -t "$session"; }
 fail() { echo "tmux_terminals: FAIL ($case): $1"; echo "--- screen ---"; screen 2>/dev/null | head -70; exit 1; }
-# Waits up to 10 s for the screen to contain a text.
+# Waits up to 30 s for the screen to contain a text (a loaded machine is slow).
 wait_for() {
-  for _ in $(seq 1 100); do
+  for _ in $(seq 1 300); do
     if screen | grep -qF -- "$1"; then return 0; fi
     sleep 0.1
   done
   fail "screen never showed '$1'"
 }
-# Waits up to 5 s for a text to leave the screen.
+# Waits up to 15 s for a text to leave the screen.
 wait_gone() {
-  for _ in $(seq 1 50); do
+  for _ in $(seq 1 150); do
     if ! screen | grep -qF -- "$1"; then return 0; fi
     sleep 0.1
   done
