@@ -184,8 +184,10 @@ use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use workcell::analysis::Analysis;
+use workcell::certify::Certifier;
 use workcell::collision::Tracks;
 use workcell::collision::map::CollisionMap;
+use workcell::delays::Delays;
 use workcell::geometry::{
     Capsule, Segment, Sphere, Volume, axis_distance, distance_point_segment,
     distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
@@ -527,14 +529,32 @@ fn exact(c: &mut Criterion) {
 }
 
 fn plan(c: &mut Criterion) {
-    let mut group = c.benchmark_group("plan");
+    let mut group = c.benchmark_group("analysis");
     for t in MAP_T {
         let scenario = sim1_over(t);
         if t > 1_000 {
             group.sample_size(20);
         }
-        group.bench_with_input(BenchmarkId::new("plan_new", t), &scenario, |b, s| {
+        // Everything `plan` reports: tracks, maps, the three searches for both robots, the
+        // waiting robot, the worst pair, every certification and the certified delay.
+        group.bench_with_input(BenchmarkId::new("full", t), &scenario, |b, s| {
             b.iter(|| Analysis::new(black_box(s)));
+        });
+        // One certification between samples at the exact minimal delay, against the exact
+        // search (`exact/exact_search`) on the same tracks.
+        let tracks = Tracks::new(&scenario);
+        let delay = exact_search(
+            &DelayProblem {
+                tracks: &tracks,
+                delayed_robot: SIM1_DELAYED,
+            },
+            scenario.max_delay,
+        )
+        .delay
+        .expect("sim1 has a free delay at every T");
+        let delays = Delays::only(2, SIM1_DELAYED, delay);
+        group.bench_with_input(BenchmarkId::new("certify_at_delay", t), &delays, |b, d| {
+            b.iter(|| Certifier::new(black_box(&scenario), &tracks).certify(black_box(d)));
         });
     }
     group.finish();

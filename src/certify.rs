@@ -63,6 +63,7 @@
 //! A plan is **certified clear** when this bound is above zero for every volume pair over every
 //! interval; if it only has no collision at the samples themselves it is **clear at samples**.
 
+use crate::collision::path::{CHUNK, PairPath};
 use crate::collision::{PairDistance, Tracks, VolumeId};
 use crate::delays::Delays;
 use crate::geometry::Volume;
@@ -330,74 +331,141 @@ impl<'a> Certifier<'a> {
         self.scan(delays, &mut out, true)
     }
 
-    /// Walks every volume pair over every interval; returns whether every bound is above zero
-    /// and every sample clear (with `stop_early`, as soon as one is not).
+    /// Walks every robot pair's path; returns whether every bound is above zero and every
+    /// sample clear (with `stop_early`, as soon as one is not).
+    ///
+    /// Pruned, and still exact: the path's chunks of samples get a lower bound `L` on every
+    /// cell's clearance from the map kernel's block bounds, and each interval's bound is at
+    /// least `min(c(k), c(k + 1)) − δ/2 ≥ L − δ_max/2` (module docs). A chunk is measured
+    /// exactly only when that estimate could beat the worst bound found so far, its `L` the
+    /// smallest sample clearance so far, or (deciding only) could fail. Past a pair's own
+    /// horizon both robots rest, so the pair's last sample stands for every later interval.
     fn scan(&self, delays: &Delays, out: &mut Scan, stop_early: bool) -> bool {
         let tracks = self.tracks;
         let n = tracks.robots();
         let horizon = tracks.horizon(delays.as_slice());
-        let margin = self.margin_mm;
         let mut ok = true;
         for ra in 0..n {
             for rb in ra + 1..n {
-                let (ta, tb) = (tracks.duration(ra), tracks.duration(rb));
-                let volumes_a = self.volumes.get(ra).copied().unwrap_or(0);
-                let volumes_b = self.volumes.get(rb).copied().unwrap_or(0);
-                for va in 0..volumes_a {
-                    for vb in 0..volumes_b {
-                        let clearance = |k: usize| {
-                            let sa = delays.local_sample(ra, k, ta);
-                            let sb = delays.local_sample(rb, k, tb);
-                            match (
-                                tracks.volumes_at(ra, sa).get(va),
-                                tracks.volumes_at(rb, sb).get(vb),
-                            ) {
-                                (Some(a), Some(b)) => {
-                                    let p = PairDistance::measure(
-                                        VolumeId {
-                                            robot: ra,
-                                            volume: va,
-                                        },
-                                        a,
-                                        VolumeId {
-                                            robot: rb,
-                                            volume: vb,
-                                        },
-                                        b,
-                                        margin,
-                                    );
-                                    (p.clearance_mm(), p.collided())
-                                }
-                                _ => (f64::NAN, true),
-                            }
-                        };
-                        let ids = (
-                            VolumeId {
-                                robot: ra,
-                                volume: va,
-                            },
-                            VolumeId {
-                                robot: rb,
-                                volume: vb,
-                            },
-                        );
-                        let (mut c0, hit0) = clearance(0);
-                        ok &= out.sample(0, ids, c0, hit0);
-                        if stop_early && !ok {
-                            return false;
-                        }
-                        for k in 0..horizon {
-                            let (c1, hit1) = clearance(k + 1);
-                            ok &= out.sample(k + 1, ids, c1, hit1);
-                            let step = self.step(delays, ra, va, k) + self.step(delays, rb, vb, k);
-                            let bound = interval_min_bound(c0, c1, step);
-                            ok &= out.interval(k, ids, bound);
-                            if stop_early && !ok {
-                                return false;
-                            }
-                            c0 = c1;
-                        }
+                let path = PairPath::new(tracks, ra, delays.of(ra), rb, delays.of(rb));
+                let low = path.chunk_lower_bounds(tracks);
+                // Each chunk's estimate: the lower bound of it and of the next chunk (its last
+                // interval ends there), less half the largest step inside it.
+                let est: Vec<f64> = (0..low.len())
+                    .map(|c| {
+                        let l = low[c].min(low.get(c + 1).copied().unwrap_or(low[c]));
+                        let k0 = c * CHUNK;
+                        let k1 = ((c + 1) * CHUNK).min(horizon);
+                        let step = (k0..k1)
+                            .map(|k| self.max_step(delays, ra, k) + self.max_step(delays, rb, k))
+                            .fold(0.0, f64::max);
+                        l - step / 2.0
+                    })
+                    .collect();
+                let mut order: Vec<usize> = (0..low.len()).collect();
+                order.sort_by(|&x, &y| est[x].total_cmp(&est[y]));
+                for c in order {
+                    // Only a chunk whose bounds could matter is measured (NaN bounds always are).
+                    let settled = if stop_early {
+                        est[c] > 0.0 && low[c] >= 0.0
+                    } else {
+                        let worst = out.worst.map_or(f64::INFINITY, |(w, _)| w);
+                        est[c] > worst
+                            && low[c] > out.min_at_samples.0
+                            && !(out.clear_at_samples && low[c] < 0.0)
+                    };
+                    if settled {
+                        continue;
                     }
+                    ok &= self.chunk(delays, &path, horizon, c, out, stop_early);
+                    if stop_early && !ok {
+                        return false;
+                    }
+                }
+            }
+        }
+        ok
+    }
+
+    /// The largest step of any of robot `r`'s volumes in global interval `[k, k + 1]`.
+    fn max_step(&self, delays: &Delays, r: usize, k: usize) -> f64 {
+        let n = self.volumes.get(r).copied().unwrap_or(0);
+        (0..n)
+            .map(|v| self.step(delays, r, v, k))
+            .fold(0.0, f64::max)
+    }
+
+    /// Measures chunk `c` of a pair's path exactly: every volume pair at samples
+    /// `c·CHUNK..=(c + 1)·CHUNK` (clamped to the pair's horizon) and every interval starting in
+    /// the chunk.
+    fn chunk(
+        &self,
+        delays: &Delays,
+        path: &PairPath,
+        horizon: usize,
+        c: usize,
+        out: &mut Scan,
+        stop_early: bool,
+    ) -> bool {
+        let tracks = self.tracks;
+        let (ra, rb) = (path.ra, path.rb);
+        let (ta, tb) = (tracks.duration(ra), tracks.duration(rb));
+        let k0 = c * CHUNK;
+        let k1 = ((c + 1) * CHUNK - 1).min(path.horizon);
+        let margin = self.margin_mm;
+        let volumes_a = self.volumes.get(ra).copied().unwrap_or(0);
+        let volumes_b = self.volumes.get(rb).copied().unwrap_or(0);
+        let mut ok = true;
+        for va in 0..volumes_a {
+            for vb in 0..volumes_b {
+                let ids = (
+                    VolumeId {
+                        robot: ra,
+                        volume: va,
+                    },
+                    VolumeId {
+                        robot: rb,
+                        volume: vb,
+                    },
+                );
+                let clearance = |k: usize| {
+                    let sa = delays.local_sample(ra, k, ta);
+                    let sb = delays.local_sample(rb, k, tb);
+                    match (
+                        tracks.volumes_at(ra, sa).get(va),
+                        tracks.volumes_at(rb, sb).get(vb),
+                    ) {
+                        (Some(a), Some(b)) => {
+                            let p = PairDistance::measure(ids.0, a, ids.1, b, margin);
+                            (p.clearance_mm(), p.collided())
+                        }
+                        _ => (f64::NAN, true),
+                    }
+                };
+                let (mut c0, hit0) = clearance(k0);
+                ok &= out.sample(k0, ids, c0, hit0);
+                for k in k0..=k1 {
+                    if k >= horizon {
+                        break;
+                    }
+                    if k == path.horizon {
+                        // Both rest from here to the end: every later interval is this sample.
+                        ok &= out.interval(k, ids, interval_min_bound(c0, c0, 0.0));
+                        break;
+                    }
+                    let (c1, hit1) = clearance(k + 1);
+                    if k < k1 {
+                        ok &= out.sample(k + 1, ids, c1, hit1);
+                    }
+                    let step = self.step(delays, ra, va, k) + self.step(delays, rb, vb, k);
+                    ok &= out.interval(k, ids, interval_min_bound(c0, c1, step));
+                    if stop_early && !ok {
+                        return false;
+                    }
+                    c0 = c1;
+                }
+                if stop_early && !ok {
+                    return false;
                 }
             }
         }

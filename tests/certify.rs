@@ -497,3 +497,72 @@ proptest! {
         }
     }
 }
+
+/// The reference certification written out plainly from `interval_bounds` and every sample's
+/// pairs: the first of equal minima in (sample, robot pair, volume pair) order wins.
+fn reference_certification(
+    s: &Scenario,
+    tracks: &Tracks,
+    delays: &[usize],
+) -> (f64, Option<(usize, usize, usize, usize, usize)>, f64, bool) {
+    let mut worst = f64::INFINITY;
+    let mut at = None;
+    for b in interval_bounds(s, tracks, delays) {
+        if b.bound_mm < worst || at.is_none() {
+            worst = b.bound_mm;
+            at = Some((b.k, b.a.robot, b.b.robot, b.a.volume, b.b.volume));
+        }
+    }
+    let horizon = tracks.horizon(delays);
+    let mut min = f64::INFINITY;
+    for k in 0..=horizon {
+        for p in tracks.pairs_at(delays, k) {
+            min = min.min(p.clearance_mm());
+        }
+    }
+    (worst, at, min, !tracks.collides(delays))
+}
+
+/// The pruned certifier equals the plain reference bound for bound, place for place, on
+/// three and four arms (robot pairs that finish at different times) and the paper scenarios,
+/// at many delays.
+#[test]
+fn the_pruned_certifier_equals_the_plain_reference() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs");
+    let mut files = paper_files();
+    files.push(root.join("three-arms.toml"));
+    files.push(root.join("four-arm-cell.toml"));
+    for file in files {
+        let s = Scenario::load(&file).unwrap();
+        let tracks = Tracks::new(&s);
+        let n = s.robots.len();
+        for (r, d) in [
+            (0, 0),
+            (n - 1, 3),
+            (0, 9),
+            (n - 1, 17),
+            (1, 30),
+            (n - 1, 120),
+        ] {
+            let mut delays = vec![0; n];
+            delays[r] = d;
+            let cert = certify(&s, &tracks, &delays);
+            let (worst, at, min, clear) = reference_certification(&s, &tracks, &delays);
+            let name = format!("{} {delays:?}", file.display());
+            assert_eq!(cert.worst_bound_mm, worst, "{name}");
+            let got = cert
+                .worst
+                .map(|(k, a, b)| (k, a.robot, b.robot, a.volume, b.volume));
+            if tracks.horizon(&delays) > 0 {
+                assert_eq!(got, at, "{name}");
+            }
+            assert_eq!(cert.min_clearance_at_samples_mm, min, "{name}");
+            assert_eq!(cert.clear_at_samples, clear, "{name}");
+            assert_eq!(cert.certified_clear, clear && worst > 0.0, "{name}");
+            // The early-stopping verdict the certified-delay search uses says the same.
+            let quick = workcell::certify::Certifier::new(&s, &tracks)
+                .certified_clear(&workcell::delays::Delays::from(delays.clone()));
+            assert_eq!(quick, cert.certified_clear, "{name}");
+        }
+    }
+}

@@ -15,7 +15,7 @@ use crate::collision::soa::RobotSoa;
 use crate::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Global samples per chunk when bounding a path's clearance.
-const CHUNK: usize = 16;
+pub(crate) const CHUNK: usize = 16;
 
 /// Robots `ra` and `rb` (in that order) under delays `da` and `db`, over `k = 0..=horizon`.
 #[derive(Clone, Copy, Debug)]
@@ -110,6 +110,39 @@ impl PairPath {
                 rules: &rules,
             },
         )
+    }
+
+    /// A lower bound on the clearance of every cell of every chunk of [`CHUNK`] global samples
+    /// (chunk `c` holds `c·CHUNK..(c + 1)·CHUNK`), over every volume pair: −∞ where nothing is
+    /// known. What [`Self::minimum`] prunes with, for callers that prune their own way.
+    pub fn chunk_lower_bounds(&self, data: &Tracks) -> Vec<f64> {
+        let chunks = (self.horizon + 1).div_ceil(CHUNK);
+        let (Some(sa), Some(sb)) = (
+            data.geometry.soa.get(self.ra),
+            data.geometry.soa.get(self.rb),
+        ) else {
+            return vec![f64::NEG_INFINITY; chunks];
+        };
+        let rules = data.rules(self.ra, self.rb);
+        if rules.pairs.is_empty() {
+            return vec![f64::INFINITY; chunks];
+        }
+        let lower = simd::dispatch_on(
+            Isa::best(),
+            ChunkBounds {
+                path: self,
+                data,
+                sa,
+                sb,
+                rules: &rules,
+                chunks,
+            },
+        );
+        // Nothing known is no bound at all.
+        lower
+            .into_iter()
+            .map(|x| if x.is_nan() { f64::NEG_INFINITY } else { x })
+            .collect()
     }
 
     /// The smallest clearance along the path: its global sample and pair, measured by the
