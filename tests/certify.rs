@@ -498,13 +498,16 @@ proptest! {
     }
 }
 
+/// A volume pair at a global sample: (k, robot a, robot b, volume a, volume b).
+type Place = (usize, usize, usize, usize, usize);
+
 /// The reference certification written out plainly from `interval_bounds` and every sample's
 /// pairs: the first of equal minima in (sample, robot pair, volume pair) order wins.
 fn reference_certification(
     s: &Scenario,
     tracks: &Tracks,
     delays: &[usize],
-) -> (f64, Option<(usize, usize, usize, usize, usize)>, f64, bool) {
+) -> (f64, Option<Place>, f64, bool) {
     let mut worst = f64::INFINITY;
     let mut at = None;
     for b in interval_bounds(s, tracks, delays) {

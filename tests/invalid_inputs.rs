@@ -1481,8 +1481,8 @@ proptest! {
 fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
     use workcell::geometry::Volume;
     use workcell::limits::{
-        ANGLE_DEG, COORDINATE_MM, MARGIN_MM, MAX_CSV_ROWS, MAX_DELAY, RADIUS_MM, ROBOTS, SAMPLES,
-        SUBSTEPS, name_problem,
+        ANGLE_DEG, COORDINATE_MM, MARGIN_MM, MAX_CSV_ROWS, MAX_DELAY, MOTION_ANGLE_DEG, RADIUS_MM,
+        ROBOTS, SAMPLES, SUBSTEPS, name_problem,
     };
     let whole = |n: usize| i128::try_from(n).unwrap();
     prop_assert!(SAMPLES.contains(whole(s.samples)));
@@ -1511,7 +1511,7 @@ fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
             let t = workcell::motion::to_f64(k);
             for pose in [r.motion.pose_deg(k), r.motion.pose_at_time(t + 0.5)] {
                 prop_assert!(
-                    pose.iter().all(|&a| ANGLE_DEG.contains(a)),
+                    pose.iter().all(|&a| MOTION_ANGLE_DEG.contains(a)),
                     "{}: {pose:?} at {k}",
                     r.name
                 );
