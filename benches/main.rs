@@ -611,11 +611,50 @@ fn frame(c: &mut Criterion) {
     group.finish();
 }
 
+/// A shipped scenario file, with its motion time set to `t` samples.
+fn shipped_over(file: &str, t: usize) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs")
+        .join(file);
+    let text = std::fs::read_to_string(&path)
+        .expect("a shipped scenario")
+        .replace("samples = 50", &format!("samples = {t}"));
+    workcell::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
+}
+
+/// URDF arms: loading (URDF, meshes, fits, wireframes), the all-delay analysis of two 7-joint
+/// Pandas (11 volumes each, 121 volume pairs), and one frame of them.
+fn robots(c: &mut Criterion) {
+    let mut group = c.benchmark_group("robots");
+    for name in ["ur5", "panda"] {
+        group.bench_function(BenchmarkId::new("load", name), |b| {
+            b.iter(|| {
+                builtin_model(black_box(name))
+                    .expect("built in")
+                    .expect("loads")
+            });
+        });
+    }
+    let pandas = shipped_over("panda-pair.toml", 1_000);
+    group.bench_with_input(
+        BenchmarkId::new("analysis_panda_pair", 1_000),
+        &pandas,
+        |b, s| {
+            b.iter(|| Analysis::new(black_box(s)));
+        },
+    );
+    let app = app_with_plan(shipped_over("panda-pair.toml", 50));
+    group.bench_function(BenchmarkId::new("frame_panda_pair", "160x50"), |b| {
+        b.iter(|| render_buffer(black_box(&app), 160, 50));
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame
+    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame, robots
 }
 criterion_main!(benches);

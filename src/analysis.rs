@@ -205,7 +205,9 @@ impl Analysis {
     /// when the robots (models, bases, motions) are the same.
     #[must_use]
     pub fn reusable(previous: &Self, scenario: &Scenario) -> Option<Reuse> {
-        if previous.scenario().robots != scenario.robots {
+        if previous.scenario().robots != scenario.robots
+            || previous.scenario().ignore_pairs != scenario.ignore_pairs
+        {
             return None;
         }
         let substeps = previous

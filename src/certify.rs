@@ -136,9 +136,16 @@ pub fn interval_min_bound(c0: f64, c1: f64, step: f64) -> f64 {
 }
 
 /// `L_{j,v}` for each volume of `model`: a bound on the distance from joint `j`'s axis to any
-/// point of the volume's core, mm, zero for joints that do not move it (module docs).
+/// point of the volume's core, mm, zero for joints that do not move it (module docs). For a
+/// sliding joint the bound is 1: a point moves exactly as far as the joint (mm for mm).
 #[must_use]
 pub fn lever_arms(model: &RobotModel) -> Vec<Vec<f64>> {
+    let reach: Vec<f64> = model
+        .joints
+        .iter()
+        .map(|j| j.range_deg[0].abs().max(j.range_deg[1].abs()))
+        .collect();
+    let offsets = model.chain().offsets(&reach);
     model
         .volumes
         .iter()
@@ -151,14 +158,12 @@ pub fn lever_arms(model: &RobotModel) -> Vec<Vec<f64>> {
             let frame = v.frame.min(n);
             let mut out = vec![0.0; n];
             for (j, slot) in out.iter_mut().enumerate().take(frame) {
-                let own = model.joints.get(j).map_or(0.0, |joint| joint.a_mm.abs());
-                let beyond: f64 = model
-                    .joints
-                    .iter()
-                    .take(frame)
-                    .skip(j + 1)
-                    .map(|m| m.a_mm.hypot(m.d_mm))
-                    .sum();
+                if model.chain().is_prismatic(j) {
+                    *slot = 1.0;
+                    continue;
+                }
+                let own = offsets.get(j).map_or(0.0, |o| o.0);
+                let beyond: f64 = offsets.iter().take(frame).skip(j + 1).map(|o| o.1).sum();
                 *slot = own + beyond + core;
             }
             out
@@ -185,7 +190,9 @@ pub fn step_bounds(scenario: &Scenario, delays: &[usize]) -> Vec<Vec<Vec<f64>>> 
                     let moving = k >= delay && k - delay < duration;
                     let omega: Vec<f64> = (0..robot.model.joints.len())
                         .map(|j| {
-                            if moving {
+                            if moving && robot.model.chain().is_prismatic(j) {
+                                robot.motion.max_speed_deg(j, k - delay)
+                            } else if moving {
                                 robot.motion.max_speed_deg(j, k - delay).to_radians()
                             } else {
                                 0.0
@@ -418,6 +425,9 @@ impl<'a> Certifier<'a> {
         let mut ok = true;
         for va in 0..volumes_a {
             for vb in 0..volumes_b {
+                if tracks.ignored(ra, va, rb, vb) {
+                    continue;
+                }
                 let ids = (
                     VolumeId {
                         robot: ra,
@@ -591,6 +601,9 @@ pub fn pairs_at_time(scenario: &Scenario, delays: &[usize], t: f64) -> Vec<PairD
         for (rb, vb) in volumes.iter().enumerate().skip(ra + 1) {
             for (i, a) in va.iter().enumerate() {
                 for (j, b) in vb.iter().enumerate() {
+                    if scenario.ignored(ra, i, rb, j) {
+                        continue;
+                    }
                     out.push(PairDistance::measure(
                         VolumeId {
                             robot: ra,

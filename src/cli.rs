@@ -11,6 +11,7 @@
 
 pub mod args;
 pub mod map;
+pub mod model_cmd;
 pub mod render;
 pub mod report;
 
@@ -136,6 +137,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     if let Some(command) = &cli.command {
         args::check_flag_limits(command)?;
     }
+    crate::model::urdf::set_cli_package_paths(cli.package_paths.clone());
     // Standard output is locked only to write a command's output: the app's signal handler
     // (`crate::tui::run`) writes to it to restore the terminal.
     let mut code = 0;
@@ -184,6 +186,11 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             };
             render::render(scenario, &options)?
         }
+        Some(Command::Model {
+            file,
+            joints_deg,
+            json,
+        }) => model_cmd::model(&file, joints_deg.as_deref(), json)?,
         Some(Command::Plan {
             print_schema: true, ..
         }) => report::plan_schema(),

@@ -348,6 +348,30 @@ pub fn read_text(file: &Path) -> Result<String, InputError> {
         file: file.to_path_buf(),
         reason,
     };
+    let bytes = read_bytes(file)?;
+    String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        let bytes = e.as_bytes();
+        let before = String::from_utf8_lossy(bytes.get(..at).unwrap_or_default());
+        let l = Location::of_offset(&before, before.len());
+        fail(format!(
+            "not UTF-8 text: byte 0x{:02x} at line {}, column {} is not valid UTF-8",
+            bytes.get(at).copied().unwrap_or(0),
+            l.line,
+            l.column
+        ))
+    })
+}
+
+/// Reads a whole file's bytes (a mesh), with the checks of [`read_text`].
+///
+/// # Errors
+/// When the file is missing, not a regular file, too large or unreadable.
+pub fn read_bytes(file: &Path) -> Result<Vec<u8>, InputError> {
+    let fail = |reason: String| InputError::Unreadable {
+        file: file.to_path_buf(),
+        reason,
+    };
     match std::fs::metadata(file) {
         Ok(meta) => {
             if let Some(problem) = kind_problem(&meta).or_else(|| size_problem(meta.len())) {
@@ -369,18 +393,7 @@ pub fn read_text(file: &Path) -> Result<String, InputError> {
         Ok(bytes) => bytes,
         Err(problem) => return Err(fail(problem)),
     };
-    String::from_utf8(bytes).map_err(|e| {
-        let at = e.utf8_error().valid_up_to();
-        let bytes = e.as_bytes();
-        let before = String::from_utf8_lossy(bytes.get(..at).unwrap_or_default());
-        let l = Location::of_offset(&before, before.len());
-        fail(format!(
-            "not UTF-8 text: byte 0x{:02x} at line {}, column {} is not valid UTF-8",
-            bytes.get(at).copied().unwrap_or(0),
-            l.line,
-            l.column
-        ))
-    })
+    Ok(bytes)
 }
 
 /// Opens without blocking (a FIFO swapped in after the check cannot hang), re-checks the type

@@ -5,17 +5,23 @@
 //! - [`solid`]: a link's wireframe solid (the paper's vertex and face tables, Fig. 2.1) and its checks.
 //! - [`robot_model`]: a whole arm: joints, link solids and collision volumes.
 //! - [`robot_file`]: reading a robot model from TOML (raw serde structs, then validated types).
-//! - [`builtin`]: the models embedded in the binary (the PUMA560).
+//! - [`builtin`]: the models embedded in the binary (the PUMA560, UR5, Franka Panda).
+//! - [`urdf`]: reading a model from a URDF file; [`mesh`] its meshes, [`fit`] the collision
+//!   volumes fitted to its shapes, [`feature_edges`] the wireframes drawn of its meshes.
 
 pub mod builtin;
 pub mod chain;
 pub mod dh;
+pub mod feature_edges;
+pub mod fit;
+pub mod mesh;
 pub mod robot_file;
 pub mod robot_model;
 pub mod solid;
+pub mod urdf;
 
 pub use crate::pose::MAX_JOINTS;
-pub use chain::Chain;
+pub use chain::{AxisJoint, Chain, JointKind};
 pub use dh::DhJoint;
-pub use robot_model::{LinkSolid, LinkVolume, RobotModel};
+pub use robot_model::{Fit, Joint, LinkFrame, LinkMesh, LinkSolid, LinkVolume, RobotModel};
 pub use solid::{Solid, SolidDefect};

@@ -119,11 +119,20 @@ pub struct Scenario {
     pub max_delay: usize,
     /// The robots, at least two.
     pub robots: Vec<Robot>,
+    /// Volume pairs never checked (`ignore_pairs`): `(robot a, volume a, robot b, volume b)`,
+    /// robot a before robot b, sorted.
+    pub ignore_pairs: Vec<(usize, usize, usize, usize)>,
     /// The file it was read from, if any (None for the built-in default).
     pub source: Option<PathBuf>,
 }
 
 impl Scenario {
+    /// Whether volume `va` of robot `ra` against volume `vb` of robot `rb` is never checked.
+    #[must_use]
+    pub fn ignored(&self, ra: usize, va: usize, rb: usize, vb: usize) -> bool {
+        is_ignored(&self.ignore_pairs, ra, va, rb, vb)
+    }
+
     /// Reads and validates a scenario file.
     ///
     /// # Errors
@@ -202,4 +211,24 @@ impl Scenario {
             .max()
             .unwrap_or(0)
     }
+}
+
+/// Whether `(ra, va)` against `(rb, vb)`, in either order, is in `pairs` (sorted, robot a first).
+#[must_use]
+pub fn is_ignored(
+    pairs: &[(usize, usize, usize, usize)],
+    ra: usize,
+    va: usize,
+    rb: usize,
+    vb: usize,
+) -> bool {
+    if pairs.is_empty() {
+        return false;
+    }
+    let key = if ra <= rb {
+        (ra, va, rb, vb)
+    } else {
+        (rb, vb, ra, va)
+    };
+    pairs.binary_search(&key).is_ok()
 }

@@ -284,6 +284,29 @@ pub fn frame_strokes(
         line(&mut frame, &[origin, origin + dir * AXIS_LENGTH_MM], style);
     }
     frame.strokes.extend(robot_strokes);
+    // Mesh wireframes (URDF models): feature edges, precomputed at load, posed here.
+    for (r, robot) in scenario.robots.iter().enumerate() {
+        if robot.model.meshes.is_empty() {
+            continue;
+        }
+        let style = frame.style(StrokeKind::Robot(r));
+        let pose = scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), k);
+        let frames = robot.model.frames_deg(&pose);
+        let world_from_base = robot.world_from_base();
+        for mesh in &robot.model.meshes {
+            let Some(base_from_frame) = frames.get(mesh.frame) else {
+                continue;
+            };
+            let world_from_frame = world_from_base * base_from_frame;
+            for [a, b] in &mesh.edges {
+                line(
+                    &mut frame,
+                    &[world_from_frame * a, world_from_frame * b],
+                    style,
+                );
+            }
+        }
+    }
 
     // Volumes and the closest pair go on top: they are what the user is checking.
     let pairs = tracks.pairs_at(delays, k);
@@ -296,7 +319,12 @@ pub fn frame_strokes(
         let s = tracks.local_sample(r, delays.get(r).copied().unwrap_or(0), k);
         for (i, volume) in tracks.volumes_at(r, s).iter().enumerate() {
             let hit = colliding.contains(&(r, i));
-            if !hit && !options.show_volumes {
+            // A robot with nothing else to draw is drawn by its volumes.
+            let bare = scenario
+                .robots
+                .get(r)
+                .is_some_and(|robot| robot.model.links.is_empty() && robot.model.meshes.is_empty());
+            if !hit && !options.show_volumes && !bare {
                 continue;
             }
             let style = frame.style(if hit {

@@ -1519,7 +1519,8 @@ fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
         }
         let m = &r.model;
         prop_assert!(name_problem(&m.name).is_none());
-        for j in &m.joints {
+        prop_assert_eq!(m.dh.len(), m.joints.len());
+        for j in &m.dh {
             prop_assert!(COORDINATE_MM.contains(j.a_mm) && COORDINATE_MM.contains(j.d_mm));
             prop_assert!(ANGLE_DEG.contains(j.alpha_rad.to_degrees().round()));
             prop_assert!(j.range_deg.iter().all(|&a| ANGLE_DEG.contains(a)));

@@ -62,7 +62,8 @@ fn embedded_dh_table_is_papers_table() {
         (0.0, 0.0, 56.25, [-266.0, 266.0]),
     ];
     let model = puma();
-    for (i, (joint, (alpha, a, d, range))) in model.joints.iter().zip(table).enumerate() {
+    assert_eq!(model.dh.len(), JOINTS);
+    for (i, (joint, (alpha, a, d, range))) in model.dh.iter().zip(table).enumerate() {
         assert_abs_diff_eq!(joint.alpha_rad, alpha.to_radians(), epsilon = 1e-12);
         assert_eq!(joint.a_mm, a, "joint {}", i + 1);
         assert_eq!(joint.d_mm, d, "joint {}", i + 1);
@@ -229,7 +230,8 @@ proptest! {
         let model = puma();
         let frames = model.frames_deg(&q);
         let mut product = Matrix4::identity();
-        for (i, joint) in model.joints.iter().enumerate() {
+        prop_assert_eq!(model.dh.len(), 6);
+        for (i, joint) in model.dh.iter().enumerate() {
             product *= dh_matrix(q[i].to_radians(), joint.d_mm, joint.a_mm, joint.alpha_rad);
             let got = frames[i + 1].to_homogeneous();
             prop_assert!((got - product).abs().max() < 1e-9, "frame {}: {got} vs {product}", i + 1);
@@ -242,7 +244,8 @@ proptest! {
         let model = puma();
         let frames = model.frames_deg(&q);
         prop_assert_eq!(frames[0], Isometry3::identity());
-        for (i, joint) in model.joints.iter().enumerate() {
+        prop_assert_eq!(model.dh.len(), 6);
+        for (i, joint) in model.dh.iter().enumerate() {
             let gap = (frames[i + 1].translation.vector - frames[i].translation.vector).norm();
             let expected = joint.a_mm.hypot(joint.d_mm);
             prop_assert!((gap - expected).abs() < 1e-9, "link {}: {} vs {}", i + 1, gap, expected);

@@ -53,6 +53,10 @@ pub struct Cli {
     /// Colour: auto (none when NO_COLOR is set; the depth from COLORTERM and TERM), always, never.
     #[arg(long, value_enum, default_value_t = ColorChoice::Auto)]
     pub color: ColorChoice,
+    /// A folder searched for URDF `package://NAME/...` files as DIR/NAME/... (repeatable; after
+    /// a file's own `package_paths`).
+    #[arg(long = "package-path", value_name = "DIR", global = true)]
+    pub package_paths: Vec<PathBuf>,
     /// The command; none opens the simulator.
     #[command(subcommand)]
     pub command: Option<Command>,
@@ -76,6 +80,17 @@ pub enum Command {
     New {
         /// Where to write it.
         file: PathBuf,
+    },
+    /// Print a robot model's chain and, at one pose, every link's frame and every volume.
+    Model {
+        /// A model TOML, a URDF, or a built-in model's name.
+        file: PathBuf,
+        /// Joint values, degrees (mm for prismatic joints), comma-separated (default: all 0).
+        #[arg(long, value_name = "A,B,...", allow_hyphen_values = true)]
+        joints_deg: Option<String>,
+        /// JSON instead of text.
+        #[arg(long)]
+        json: bool,
     },
     /// Print one frame of the simulator as text (screenshots for docs, checks in scripts).
     Render {

@@ -23,21 +23,24 @@ impl Tracks {
         let vb = self.volumes_at(rb, sb);
         let margin = self.margin_mm();
         va.iter().enumerate().flat_map(move |(i, a)| {
-            vb.iter().enumerate().map(move |(j, b)| {
-                PairDistance::measure(
-                    VolumeId {
-                        robot: ra,
-                        volume: i,
-                    },
-                    a,
-                    VolumeId {
-                        robot: rb,
-                        volume: j,
-                    },
-                    b,
-                    margin,
-                )
-            })
+            vb.iter()
+                .enumerate()
+                .filter(move |(j, _)| !self.ignored(ra, i, rb, *j))
+                .map(move |(j, b)| {
+                    PairDistance::measure(
+                        VolumeId {
+                            robot: ra,
+                            volume: i,
+                        },
+                        a,
+                        VolumeId {
+                            robot: rb,
+                            volume: j,
+                        },
+                        b,
+                        margin,
+                    )
+                })
         })
     }
 
@@ -48,12 +51,13 @@ impl Tracks {
         let va = self.volumes_at(ra, sa);
         let vb = self.volumes_at(rb, sb);
         let margin = self.margin_mm();
-        va.iter().any(|a| {
-            vb.iter().any(|b| {
-                collides(
-                    axis_distance(a, b).distance,
-                    a.radius() + b.radius() + margin,
-                )
+        va.iter().enumerate().any(|(i, a)| {
+            vb.iter().enumerate().any(|(j, b)| {
+                !self.ignored(ra, i, rb, j)
+                    && collides(
+                        axis_distance(a, b).distance,
+                        a.radius() + b.radius() + margin,
+                    )
             })
         })
     }

@@ -51,6 +51,8 @@ pub(crate) struct TrackData {
     pub scale_mm: f64,
     /// Whether every coordinate and radius is finite.
     pub finite: bool,
+    /// Volume pairs never checked (the scenario's `ignore_pairs`), sorted.
+    pub ignored: Vec<(usize, usize, usize, usize)>,
 }
 
 impl TrackData {
@@ -119,7 +121,19 @@ impl Tracks {
                 }
             })
             .collect();
-        Self::from_robots(volumes, scenario.margin_mm)
+        let mut tracks = Self::from_robots(volumes, scenario.margin_mm);
+        if !scenario.ignore_pairs.is_empty()
+            && let Some(data) = Arc::get_mut(&mut tracks.geometry)
+        {
+            data.ignored.clone_from(&scenario.ignore_pairs);
+        }
+        tracks
+    }
+
+    /// Whether volume `va` of robot `ra` against `vb` of `rb` is never checked.
+    #[must_use]
+    pub fn ignored(&self, ra: usize, va: usize, rb: usize, vb: usize) -> bool {
+        crate::scenario::is_ignored(&self.geometry.ignored, ra, va, rb, vb)
     }
 
     /// Tracks from volumes already in the world: `volumes[robot][sample][volume]` (every
@@ -167,6 +181,7 @@ impl Tracks {
                 hierarchy,
                 scale_mm: extent + 2.0 * largest_radius,
                 finite,
+                ignored: Vec::new(),
             }),
             margin_mm,
         }
@@ -207,13 +222,19 @@ impl Tracks {
     pub(crate) fn rules(&self, ra: usize, rb: usize) -> Rules {
         let g = &self.geometry;
         match (g.soa.get(ra), g.soa.get(rb)) {
-            (Some(a), Some(b)) => Rules::new(
-                &a.volumes,
-                &b.volumes,
-                self.margin_mm,
-                self.band_mm(),
-                self.fast(),
-            ),
+            (Some(a), Some(b)) => {
+                let mut rules = Rules::new(
+                    &a.volumes,
+                    &b.volumes,
+                    self.margin_mm,
+                    self.band_mm(),
+                    self.fast(),
+                );
+                if !g.ignored.is_empty() {
+                    rules.pairs.retain(|r| !self.ignored(ra, r.va, rb, r.vb));
+                }
+                rules
+            }
             _ => Rules::new(&[], &[], self.margin_mm, self.band_mm(), false),
         }
     }

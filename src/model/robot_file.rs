@@ -17,12 +17,25 @@ use crate::limits::{
 use crate::model::dh::DhJoint;
 use crate::model::robot_model::{LinkSolid, LinkVolume, RobotModel};
 use crate::model::solid::{Solid, SolidDefect};
+use crate::model::urdf::{Files, Resolver, parse_urdf};
 use crate::pose::MAX_JOINTS;
 
 #[derive(Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawRobotFile {
     name: String,
+    /// `standard` (default) or `modified` DH.
+    convention: Option<String>,
+    /// A URDF file (relative to this file) that gives the chain, solids and volumes instead of
+    /// `[[joint]]` tables; `[[volume]]` tables then replace the volumes fitted to the links
+    /// they name.
+    urdf: Option<String>,
+    /// The URDF chain's last link (default: the end of the longest chain).
+    tip_link: Option<String>,
+    /// Folders searched for the URDF's `package://` meshes, relative to this file.
+    #[serde(default)]
+    package_paths: Vec<String>,
+    #[serde(default)]
     joint: Vec<RawJoint>,
     #[serde(default)]
     link: Vec<RawLink>,
@@ -54,7 +67,9 @@ struct RawLink {
 struct RawVolume {
     name: String,
     kind: String,
-    frame: i64,
+    frame: Option<i64>,
+    /// For URDF models: the link the volume belongs to, coordinates in that link's frame.
+    link: Option<String>,
     from_mm: Option<Vec<toml::Value>>,
     to_mm: Option<Vec<toml::Value>>,
     centre_mm: Option<Vec<toml::Value>>,
@@ -112,6 +127,19 @@ fn defect_face(defect: &SolidDefect) -> Option<usize> {
 /// # Errors
 /// TOML syntax and type errors with line and column; semantic errors naming the key and value.
 pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputError> {
+    parse_robot_model_in(file, source, Files::Disk)
+}
+
+/// As [`parse_robot_model`], reading a URDF and its meshes from `files`.
+///
+/// # Errors
+/// As [`parse_robot_model`], and the URDF's errors ([`crate::model::urdf::parse_urdf`]).
+#[allow(clippy::too_many_lines)]
+pub fn parse_robot_model_in(
+    file: &Path,
+    source: &str,
+    files: Files,
+) -> Result<RobotModel, InputError> {
     let raw: RawRobotFile =
         toml::from_str(source).map_err(|e| InputError::from_toml(file, source, &e))?;
     let bad = |path: &[KeySeg<'_>], value: String, message: String| {
@@ -126,6 +154,33 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
     };
 
     check_name(&[KeySeg::Key("name")], &raw.name, "model")?;
+    if let Some(urdf) = &raw.urdf {
+        return with_urdf(file, source, files, &raw, urdf);
+    }
+    for key in ["tip_link", "package_paths"] {
+        let given = match key {
+            "tip_link" => raw.tip_link.is_some(),
+            _ => !raw.package_paths.is_empty(),
+        };
+        if given {
+            return Err(bad(
+                &[KeySeg::Key(key)],
+                "(given)".into(),
+                "is only used with 'urdf = ...'; remove it".into(),
+            ));
+        }
+    }
+    let modified = match raw.convention.as_deref() {
+        None | Some("standard") => false,
+        Some("modified") => true,
+        Some(other) => {
+            return Err(bad(
+                &[KeySeg::Key("convention")],
+                quoted(other),
+                "unknown DH convention; use 'standard' or 'modified'".into(),
+            ));
+        }
+    };
     if !(1..=MAX_JOINTS).contains(&raw.joint.len()) {
         return Err(bad(
             &[KeySeg::Key("joint")],
@@ -282,17 +337,174 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
         });
     }
 
-    let mut volumes = Vec::with_capacity(raw.volume.len());
-    for (i, v) in raw.volume.into_iter().enumerate() {
+    let volumes = parse_volumes(file, source, &raw.volume, &|v, at| {
+        let Some(f) = v.frame else {
+            return Err(invalid(
+                file,
+                source,
+                &at("kind"),
+                quoted(&v.name),
+                "a volume needs 'frame' (a DH frame number)".to_owned(),
+            ));
+        };
+        frame_ok(f)
+            .map(|f| (f, format!("link{f}"), nalgebra::Isometry3::identity()))
+            .ok_or_else(|| {
+                invalid(
+                    file,
+                    source,
+                    &at("frame"),
+                    f.to_string(),
+                    format!("must be a DH frame from 0 to {n}"),
+                )
+            })
+    })?;
+    if volumes.is_empty() {
+        return Err(bad(
+            &[KeySeg::Key("name")],
+            quoted(&raw.name),
+            "a model needs at least one [[volume]] to check collisions".into(),
+        ));
+    }
+    Ok(if modified {
+        RobotModel::new_modified_dh(raw.name, joints, links, volumes)
+    } else {
+        RobotModel::new(raw.name, joints, links, volumes)
+    })
+}
+
+/// Where a `[[volume]]` goes: chain frame, link name and `frame_from_link`.
+type VolumePlace = (usize, String, nalgebra::Isometry3<f64>);
+
+/// The key path of one of a volume's keys.
+type VolumeKey<'k> = &'k dyn Fn(&'static str) -> [KeySeg<'static>; 3];
+
+/// Places a volume.
+type Placer<'p> = &'p dyn Fn(&RawVolume, VolumeKey<'_>) -> Result<VolumePlace, InputError>;
+
+/// A model file with `urdf = ...`: the URDF's model, its volumes replaced link by link.
+fn with_urdf(
+    file: &Path,
+    source: &str,
+    files: Files,
+    raw: &RawRobotFile,
+    urdf: &str,
+) -> Result<RobotModel, InputError> {
+    let bad = |key: &'static str, value: String, message: String| {
+        invalid(file, source, &[KeySeg::Key(key)], value, message)
+    };
+    if !raw.joint.is_empty() || !raw.link.is_empty() || raw.convention.is_some() {
+        return Err(bad(
+            "urdf",
+            quoted(urdf),
+            "a model with 'urdf' takes its joints and solids from the URDF; remove [[joint]], \
+             [[link]] and 'convention'"
+                .into(),
+        ));
+    }
+    let dir = file.parent().unwrap_or_else(|| Path::new(""));
+    let urdf_path = dir.join(urdf);
+    let text = match files {
+        Files::Disk => crate::error::read_text(&urdf_path)?,
+        Files::Embedded(_) => {
+            let bytes = files_read(files, &urdf_path)
+                .ok_or_else(|| bad("urdf", quoted(urdf), "no such embedded file".into()))?;
+            String::from_utf8(bytes).map_err(|_| {
+                bad(
+                    "urdf",
+                    quoted(urdf),
+                    "the embedded URDF is not UTF-8".into(),
+                )
+            })?
+        }
+    };
+    let mut package_paths: Vec<std::path::PathBuf> =
+        raw.package_paths.iter().map(|p| dir.join(p)).collect();
+    let resolver = match files {
+        Files::Disk => Resolver::disk(std::mem::take(&mut package_paths)),
+        Files::Embedded(_) => Resolver {
+            package_paths,
+            files,
+        },
+    };
+    let mut model = parse_urdf(&urdf_path, &text, &resolver, raw.tip_link.as_deref())?;
+    model.name.clone_from(&raw.name);
+    let frames: Vec<(String, usize, nalgebra::Isometry3<f64>)> = model
+        .link_frames
+        .iter()
+        .map(|l| (l.name.clone(), l.frame, l.frame_from_link))
+        .collect();
+    let own = parse_volumes(file, source, &raw.volume, &|v, at| {
+        let Some(link) = &v.link else {
+            return Err(invalid(
+                file,
+                source,
+                &at("kind"),
+                quoted(&v.name),
+                "a volume of a URDF model needs 'link' (the URDF link it belongs to)".to_owned(),
+            ));
+        };
+        frames
+            .iter()
+            .find(|(name, _, _)| name == link)
+            .map(|(name, f, off)| (*f, name.clone(), *off))
+            .ok_or_else(|| {
+                invalid(
+                    file,
+                    source,
+                    &at("link"),
+                    quoted(link),
+                    "is not a link of the URDF chain".to_owned(),
+                )
+            })
+    })?;
+    let replaced: Vec<String> = own.iter().map(|v| v.link.clone()).collect();
+    model.volumes.retain(|v| !replaced.contains(&v.link));
+    model.fits.retain(|f| !replaced.contains(&f.link));
+    model.volumes.extend(own);
+    if model.volumes.is_empty() {
+        return Err(bad(
+            "name",
+            quoted(&raw.name),
+            "a model needs at least one collision volume".into(),
+        ));
+    }
+    Ok(model)
+}
+
+/// An embedded file's bytes.
+fn files_read(files: Files, path: &Path) -> Option<Vec<u8>> {
+    match files {
+        Files::Disk => std::fs::read(path).ok(),
+        Files::Embedded(list) => list
+            .iter()
+            .find(|(p, _)| Path::new(p) == path)
+            .map(|(_, b)| b.to_vec()),
+    }
+}
+
+/// The `[[volume]]` tables, each placed by `place` (its frame, link and `frame_from_link`).
+fn parse_volumes(
+    file: &Path,
+    source: &str,
+    raw: &[RawVolume],
+    place: Placer<'_>,
+) -> Result<Vec<LinkVolume>, InputError> {
+    let bad = |path: &[KeySeg<'_>], value: String, message: String| {
+        invalid(file, source, path, value, message)
+    };
+    let check_name = |path: &[KeySeg<'_>], name: &str, what: &str| match name_problem(name) {
+        None => Ok(()),
+        Some(_) if name.trim().is_empty() => {
+            Err(bad(path, "''".into(), format!("a {what} needs a name")))
+        }
+        Some(problem) => Err(bad(path, quoted(name), format!("a {what} name {problem}"))),
+    };
+    let mut volumes = Vec::with_capacity(raw.len());
+    for (i, v) in raw.iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("volume"), KeySeg::Index(i), KeySeg::Key(key)];
         check_name(&at("name"), &v.name, "volume")?;
-        let frame = frame_ok(v.frame).ok_or_else(|| {
-            bad(
-                &at("frame"),
-                v.frame.to_string(),
-                format!("must be a DH frame from 0 to {n}"),
-            )
-        })?;
+        let (frame, link, frame_from_link) = place(v, &at)?;
         let uses: &[&str] = match v.kind.as_str() {
             "capsule" => &["from_mm", "to_mm"],
             "sphere" => &["centre_mm"],
@@ -358,19 +570,13 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
             })
         };
         volumes.push(LinkVolume {
-            name: v.name,
+            name: v.name.clone(),
+            link,
             frame,
-            shape,
+            shape: shape.transformed(&frame_from_link),
         });
     }
-    if volumes.is_empty() {
-        return Err(bad(
-            &[KeySeg::Key("name")],
-            quoted(&raw.name),
-            "a model needs at least one [[volume]] to check collisions".into(),
-        ));
-    }
-    Ok(RobotModel::new(raw.name, joints, links, volumes))
+    Ok(volumes)
 }
 
 /// A closed solid whose signed volume is zero to rounding: flat, not inside out.

@@ -14,6 +14,11 @@ pub struct RawScenario {
     pub delayed_robot: Option<RawRobotRef>,
     pub max_delay: Option<i128>,
     pub substeps: Option<i128>,
+    /// Folders searched for URDF `package://` meshes, relative to the scenario file.
+    pub package_paths: Option<Vec<String>>,
+    /// Volume pairs of two robots never checked: `[["robot 1/base_link", "robot 2/base_link"]]`,
+    /// each side a robot name and one of its volumes' names or links.
+    pub ignore_pairs: Option<Vec<Vec<String>>>,
     pub robot: Vec<RawRobot>,
 }
 

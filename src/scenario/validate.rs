@@ -43,11 +43,19 @@ pub fn parse_scenario(file: &Path, source: &str) -> Result<Scenario, InputError>
 pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scenario, InputError> {
     let raw: RawScenario =
         toml::from_str(source).map_err(|e| InputError::from_toml(file, source, &e))?;
+    let dir = base.parent().unwrap_or_else(|| Path::new(""));
+    let package_paths = raw
+        .package_paths
+        .iter()
+        .flatten()
+        .map(|p| dir.join(p))
+        .collect();
     Validator {
         file,
         base,
         source,
         models: std::cell::RefCell::default(),
+        package_paths,
     }
     .scenario(raw)
 }
@@ -73,6 +81,8 @@ struct Validator<'a> {
     /// Model files already read, by resolved path: robots naming one file share one model
     /// (a hundred robots on one large model file read and hold it once).
     models: std::cell::RefCell<HashMap<std::path::PathBuf, Arc<RobotModel>>>,
+    /// The scenario's `package_paths`, resolved against its folder (URDF `package://` names).
+    package_paths: Vec<std::path::PathBuf>,
 }
 
 impl Validator<'_> {
@@ -251,7 +261,10 @@ impl Validator<'_> {
                 )
             })?,
         };
+        let ignore_pairs =
+            self.ignore_pairs(raw.ignore_pairs.as_deref().unwrap_or_default(), &robots)?;
         Ok(Scenario {
+            ignore_pairs,
             name: raw.name,
             samples,
             margin_mm: raw.margin_mm,
@@ -261,6 +274,97 @@ impl Validator<'_> {
             robots,
             source: Some(self.file.to_path_buf()),
         })
+    }
+
+    /// `ignore_pairs`: each entry two `"ROBOT/PART"` names, PART a volume's name or link.
+    fn ignore_pairs(
+        &self,
+        raw: &[Vec<String>],
+        robots: &[Robot],
+    ) -> Result<Vec<(usize, usize, usize, usize)>, InputError> {
+        let mut out = Vec::new();
+        for (i, entry) in raw.iter().enumerate() {
+            let at = [KeySeg::Key("ignore_pairs"), KeySeg::Index(i)];
+            let shown = format!(
+                "[{}]",
+                entry
+                    .iter()
+                    .map(|e| quoted(e))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            let [a, b] = entry.as_slice() else {
+                return Err(self.bad(
+                    &at,
+                    shown,
+                    "needs two names, \"ROBOT/PART\" each (PART a volume's name or link)",
+                ));
+            };
+            let side = |text: &str| -> Result<(usize, Vec<usize>), InputError> {
+                let Some((robot, part)) = text.rsplit_once('/') else {
+                    return Err(self.bad(
+                        &at,
+                        shown.clone(),
+                        format!("{} is not \"ROBOT/PART\"", quoted(text)),
+                    ));
+                };
+                let r = robots
+                    .iter()
+                    .position(|x| same_name(&x.name, robot))
+                    .ok_or_else(|| {
+                        self.bad(
+                            &at,
+                            shown.clone(),
+                            format!("no robot is named {}", quoted(robot)),
+                        )
+                    })?;
+                let volumes: Vec<usize> = robots
+                    .get(r)
+                    .map(|x| {
+                        x.model
+                            .volumes
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, v)| v.name == part || v.link == part)
+                            .map(|(k, _)| k)
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                if volumes.is_empty() {
+                    return Err(self.bad(
+                        &at,
+                        shown.clone(),
+                        format!(
+                            "robot {} has no volume or link named {}",
+                            quoted(robot),
+                            quoted(part)
+                        ),
+                    ));
+                }
+                Ok((r, volumes))
+            };
+            let (ra, va) = side(a)?;
+            let (rb, vb) = side(b)?;
+            if ra == rb {
+                return Err(self.bad(
+                    &at,
+                    shown,
+                    "both sides name the same robot; only pairs of two robots are checked",
+                ));
+            }
+            for &x in &va {
+                for &y in &vb {
+                    out.push(if ra < rb {
+                        (ra, x, rb, y)
+                    } else {
+                        (rb, y, ra, x)
+                    });
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
     }
 
     /// A fixed-length list of numbers within `range`: exactly `N` values, all numbers, all
@@ -357,7 +461,11 @@ impl Validator<'_> {
             return Ok(model);
         }
         self.path_text(path, name)?;
-        let looks_like_path = name.ends_with(".toml") || name.contains('/') || name.contains('\\');
+        let urdf = Path::new(name)
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+        let looks_like_path =
+            urdf || name.ends_with(".toml") || name.contains('/') || name.contains('\\');
         if !looks_like_path {
             return Err(self.bad(path, quoted(name), format!(
                 "unknown model; built-in models are {BUILTIN_MODELS:?}, or give a path to a model file (relative to this scenario)"
@@ -375,7 +483,12 @@ impl Validator<'_> {
             return Ok(Arc::clone(model));
         }
         let text = read_text(&file)?;
-        let model = Arc::new(parse_robot_model(&file, &text)?);
+        let model = Arc::new(if urdf {
+            let resolver = crate::model::urdf::Resolver::disk(self.package_paths.clone());
+            crate::model::urdf::parse_urdf(&file, &text, &resolver, None)?
+        } else {
+            parse_robot_model(&file, &text)?
+        });
         self.models.borrow_mut().insert(file, Arc::clone(&model));
         Ok(model)
     }

@@ -1,0 +1,202 @@
+//! `workcell model FILE`: a model's chain, and at one pose every link's frame and every volume.
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+use nalgebra::Isometry3;
+use serde_json::{Value, json};
+
+use crate::cli::CliError;
+use crate::error::{InputError, read_text};
+use crate::geometry::Volume;
+use crate::model::RobotModel;
+use crate::model::builtin::builtin_model;
+use crate::model::robot_file::parse_robot_model;
+use crate::model::urdf::{Resolver, parse_urdf};
+
+/// Reads a model: a URDF (by extension), a model TOML, or a built-in model's name.
+///
+/// # Errors
+/// The file's [`InputError`].
+pub fn load_model(file: &Path) -> Result<RobotModel, InputError> {
+    let is_urdf = file
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+    if !is_urdf
+        && std::fs::symlink_metadata(file).is_err()
+        && let Some(model) = file.to_str().and_then(builtin_model)
+    {
+        return model;
+    }
+    let text = read_text(file)?;
+    if is_urdf {
+        parse_urdf(file, &text, &Resolver::disk(Vec::new()), None)
+    } else {
+        parse_robot_model(file, &text)
+    }
+}
+
+/// Parses `--joints-deg a,b,...` for a model of `n` joints (none: all zero).
+///
+/// # Errors
+/// A value that is no finite number, or the wrong count.
+pub fn parse_joints(text: Option<&str>, n: usize) -> Result<Vec<f64>, CliError> {
+    let Some(text) = text else {
+        return Ok(vec![0.0; n]);
+    };
+    let values: Vec<f64> = text
+        .split(',')
+        .map(|v| {
+            v.trim()
+                .parse::<f64>()
+                .ok()
+                .filter(|x| crate::limits::MOTION_ANGLE_DEG.contains(*x))
+                .ok_or_else(|| {
+                    CliError::Flag(format!(
+                        "--joints-deg: '{}' is not a finite joint value",
+                        crate::error::escape_text(v.trim())
+                    ))
+                })
+        })
+        .collect::<Result<_, _>>()?;
+    if values.len() != n {
+        return Err(CliError::Flag(format!(
+            "--joints-deg: the model has {n} joints, {} values given",
+            values.len()
+        )));
+    }
+    Ok(values)
+}
+
+fn matrix(m: &Isometry3<f64>) -> Vec<Vec<f64>> {
+    let h = m.to_homogeneous();
+    (0..4)
+        .map(|r| (0..4).map(|c| h[(r, c)]).collect())
+        .collect()
+}
+
+fn point(p: &nalgebra::Point3<f64>) -> [f64; 3] {
+    [p.x, p.y, p.z]
+}
+
+/// The report of `model` at `q_deg` (in the base frame), as JSON.
+#[must_use]
+pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
+    let links: Vec<Value> = model
+        .link_frames
+        .iter()
+        .zip(model.link_frames_deg(q_deg))
+        .map(|(l, f)| json!({"name": l.name, "world_from_link": matrix(&f)}))
+        .collect();
+    let world = model.world_volumes(&Isometry3::identity(), q_deg);
+    let volumes: Vec<Value> = model
+        .volumes
+        .iter()
+        .zip(&world)
+        .map(|(v, w)| match w {
+            Volume::Capsule(c) => json!({
+                "link": v.link, "kind": "capsule", "radius_mm": c.radius,
+                "from_mm": point(&c.axis.start), "to_mm": point(&c.axis.end)
+            }),
+            Volume::Sphere(s) => json!({
+                "link": v.link, "kind": "sphere", "radius_mm": s.radius,
+                "centre_mm": point(&s.centre)
+            }),
+        })
+        .collect();
+    json!({
+        "name": model.name,
+        "joints": model.joints.iter().map(|j| json!({
+            "name": j.name, "kind": j.kind.name(), "range_deg": j.range_deg
+        })).collect::<Vec<_>>(),
+        "links": links,
+        "volumes": volumes,
+        "fits": model.fits.iter().map(|f| json!({
+            "link": f.link, "source": f.source, "added_volume_fraction": f.added_volume_fraction
+        })).collect::<Vec<_>>(),
+    })
+}
+
+/// The report of `model` at `q_deg` as text.
+#[must_use]
+pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
+    let mut out = String::new();
+    let n = model.joints.len();
+    let _ = writeln!(out, "model {}: {n} joints", model.name);
+    for (j, q) in model.joints.iter().zip(q_deg) {
+        let unit = if j.kind == crate::model::JointKind::Prismatic {
+            "mm"
+        } else {
+            "deg"
+        };
+        let _ = writeln!(
+            out,
+            "  joint {:<24} {:<10} range [{}, {}] {unit}, at {}",
+            j.name,
+            j.kind.name(),
+            crate::format::fmt_number(j.range_deg[0]),
+            crate::format::fmt_number(j.range_deg[1]),
+            crate::format::fmt_number(*q)
+        );
+    }
+    let _ = writeln!(out, "links (origin in the base frame, mm):");
+    for (l, f) in model.link_frames.iter().zip(model.link_frames_deg(q_deg)) {
+        let t = f.translation.vector;
+        let _ = writeln!(
+            out,
+            "  {:<28} frame {:>2}  ({:.2}, {:.2}, {:.2})",
+            l.name, l.frame, t.x, t.y, t.z
+        );
+    }
+    let _ = writeln!(out, "volumes (base frame, mm):");
+    let world = model.world_volumes(&Isometry3::identity(), q_deg);
+    for (v, w) in model.volumes.iter().zip(&world) {
+        let _ = match w {
+            Volume::Capsule(c) => writeln!(
+                out,
+                "  {:<28} capsule r {:.2} from ({:.2}, {:.2}, {:.2}) to ({:.2}, {:.2}, {:.2})",
+                v.link,
+                c.radius,
+                c.axis.start.x,
+                c.axis.start.y,
+                c.axis.start.z,
+                c.axis.end.x,
+                c.axis.end.y,
+                c.axis.end.z
+            ),
+            Volume::Sphere(s) => writeln!(
+                out,
+                "  {:<28} sphere  r {:.2} at ({:.2}, {:.2}, {:.2})",
+                v.link, s.radius, s.centre.x, s.centre.y, s.centre.z
+            ),
+        };
+    }
+    if !model.fits.is_empty() {
+        let _ = writeln!(out, "fits (volume added over the shape's own):");
+        for f in &model.fits {
+            let added = f.added_volume_fraction.map_or_else(
+                || "n/a (open mesh)".to_owned(),
+                |a| format!("{:.1} %", a * 100.0),
+            );
+            let _ = writeln!(out, "  {:<28} {:<28} +{added}", f.link, f.source);
+        }
+    }
+    out
+}
+
+/// `workcell model FILE [--joints-deg ...] [--json]`.
+///
+/// # Errors
+/// A bad file or flag.
+pub fn model(file: &Path, joints_deg: Option<&str>, json: bool) -> Result<String, CliError> {
+    let model = load_model(file)?;
+    let q = parse_joints(joints_deg, model.joints.len())?;
+    Ok(if json {
+        let mut s = serde_json::to_string_pretty(&model_json(&model, &q))
+            .map_err(|e| CliError::Flag(e.to_string()))?;
+        s.push('\n');
+        s
+    } else {
+        model_text(&model, &q)
+    })
+}
