@@ -636,6 +636,22 @@ fn robots(c: &mut Criterion) {
         });
     }
     let pandas = shipped_over("panda-pair.toml", 1_000);
+    // The exact all-delay analysis (map + every delay 0..=3T), as `exact/exact_search` for
+    // the PUMAs: tracks built once, the search builds its maps.
+    let tracks = Tracks::new(&pandas);
+    group.bench_with_input(
+        BenchmarkId::new("exact_panda_pair", 1_000),
+        &3_000,
+        |b, &max| {
+            b.iter(|| {
+                let problem = DelayProblem {
+                    tracks: black_box(&tracks),
+                    delayed_robot: 1,
+                };
+                exact_search(&problem, black_box(max))
+            });
+        },
+    );
     group.bench_with_input(
         BenchmarkId::new("analysis_panda_pair", 1_000),
         &pandas,
