@@ -117,6 +117,16 @@ pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
     })
 }
 
+/// A joint value for the text report: two decimals, trailing zeros trimmed (the JSON keeps
+/// every digit).
+fn two_decimals(x: f64) -> String {
+    if x.is_finite() && x.abs() < 1e12 {
+        crate::format::format_number((x * 100.0).round() / 100.0)
+    } else {
+        crate::format::fmt_number(x)
+    }
+}
+
 /// The report of `model` at `q_deg` as text.
 #[must_use]
 pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
@@ -134,9 +144,9 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
             "  joint {:<24} {:<10} range [{}, {}] {unit}, at {}",
             j.name,
             j.kind.name(),
-            crate::format::fmt_number(j.range_deg[0]),
-            crate::format::fmt_number(j.range_deg[1]),
-            crate::format::fmt_number(*q)
+            two_decimals(j.range_deg[0]),
+            two_decimals(j.range_deg[1]),
+            two_decimals(*q)
         );
     }
     let _ = writeln!(out, "links (origin in the base frame, mm):");
