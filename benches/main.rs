@@ -611,11 +611,56 @@ fn frame(c: &mut Criterion) {
     group.finish();
 }
 
+/// Sim1's two robots each running a programme of 10 cubic moves, back and forth between their
+/// start and end poses, of `per_move` samples each.
+fn sim1_programmes(per_move: usize) -> Scenario {
+    use workcell::motion::programme::{Move, Profile, Programme};
+    let mut s = sim1();
+    for robot in &mut s.robots {
+        let (a, b) = (robot.motion.start_deg(), robot.motion.end_deg());
+        let moves = (0..10)
+            .map(|k| Move::To {
+                to_deg: if k % 2 == 0 { b } else { a },
+                samples: per_move,
+                profile: Profile::Cubic,
+            })
+            .collect();
+        let p = Programme::new(a, moves, None).expect("a programme of cubic moves");
+        robot.motion = workcell::motion::Motion::Programme(p);
+    }
+    s.samples = 10 * per_move;
+    s.max_delay = 3 * s.samples;
+    s
+}
+
+/// Holds for two robots with programmes of 10 moves each, T = 2,500 each (5,000 in all), on a
+/// built map (the map build is `map`'s): the grid read, the search with holds at via points,
+/// the idealized search and the start-delay comparison.
+fn holds(c: &mut Criterion) {
+    let mut group = c.benchmark_group("holds");
+    let scenario = sim1_programmes(250);
+    let tracks = Tracks::new(&scenario);
+    let map = workcell::collision::CollisionMap::new(&tracks, 0, 1).expect("a map");
+    let motions = (&scenario.robots[0].motion, &scenario.robots[1].motion);
+    group.sample_size(10);
+    group.bench_function(BenchmarkId::new("plan_holds", 5_000), |b| {
+        b.iter(|| {
+            workcell::search::holds::plan_holds(
+                black_box(&tracks),
+                black_box(&map),
+                motions,
+                scenario.max_delay,
+            )
+        });
+    });
+    group.finish();
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame
+    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame, holds
 }
 criterion_main!(benches);

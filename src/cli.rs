@@ -10,6 +10,8 @@
 //! and a delay (or the prioritized schedule) fixes it, 4 it collides and nothing works.
 
 pub mod args;
+pub mod export_cmd;
+pub mod holds_report;
 pub mod map;
 pub mod render;
 pub mod report;
@@ -256,6 +258,23 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
             }
         }
         Some(Command::New { file }) => new_scenario(&file)?,
+        Some(Command::Export {
+            file,
+            delay,
+            holds,
+            csv,
+            toml,
+            overrides,
+        }) => {
+            let scenario = prepare(load_scenario(Some(&file))?, &overrides)?;
+            let analysis = analyse(&scenario)?;
+            let how = if holds {
+                export_cmd::How::Holds
+            } else {
+                export_cmd::How::Delay(delay.unwrap_or(0))
+            };
+            export_cmd::export(&analysis, &file, how, &csv, toml.as_deref())?
+        }
         Some(Command::Check {
             file,
             verdict,

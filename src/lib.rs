@@ -37,6 +37,7 @@ pub mod collision;
 pub mod delays;
 pub mod edit;
 pub mod error;
+pub mod export;
 pub mod format;
 pub mod geometry;
 pub mod limits;

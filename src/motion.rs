@@ -3,9 +3,36 @@
 //! Time is an integer sample index `s` (one sampling period each). A motion of duration `T`
 //! is defined for `s = 0..=T`; before 0 it holds its start pose and after `T` its end pose.
 
+pub mod programme;
+pub mod trapezoid;
+
 use std::path::PathBuf;
 
 pub use crate::pose::Pose;
+pub use programme::Programme;
+
+/// A via point: a run of consecutive local samples `first..=last` at which the robot rests.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct ViaPoint {
+    /// Its first local sample.
+    pub first: usize,
+    /// Its last local sample.
+    pub last: usize,
+}
+
+/// The runs of consecutive values of a sorted list of samples.
+#[must_use]
+pub fn runs(samples: &[usize]) -> Vec<ViaPoint> {
+    let mut out: Vec<ViaPoint> = Vec::new();
+    for &s in samples {
+        match out.last_mut() {
+            Some(v) if v.last + 1 == s => v.last = s,
+            Some(v) if v.last == s => {}
+            _ => out.push(ViaPoint { first: s, last: s }),
+        }
+    }
+    out
+}
 
 /// A joint pose in degrees, θ1..θn.
 pub type PoseDeg = Pose;
@@ -35,7 +62,12 @@ pub enum Motion {
         csv: PathBuf,
         /// Pose at each sample; the duration is `rows.len() - 1`.
         rows: Vec<PoseDeg>,
+        /// The samples at which it rests, beyond the start and the end (a log's
+        /// `rest_speed_deg_s`); empty for a plain CSV.
+        rest_samples: Vec<usize>,
     },
+    /// A sequence of rest-to-rest moves and waits through via points.
+    Programme(Programme),
 }
 
 impl Motion {
@@ -46,6 +78,7 @@ impl Motion {
             Self::Cubic { from_deg, .. } => from_deg.len(),
             Self::Polynomial { coefficients, .. } => coefficients.len(),
             Self::Samples { rows, .. } => rows.first().map_or(0, |r| r.len()),
+            Self::Programme(p) => p.joints(),
         }
     }
 
@@ -55,6 +88,7 @@ impl Motion {
         match self {
             Self::Cubic { samples, .. } | Self::Polynomial { samples, .. } => *samples,
             Self::Samples { rows, .. } => rows.len().saturating_sub(1),
+            Self::Programme(p) => p.duration(),
         }
     }
 
@@ -68,7 +102,9 @@ impl Motion {
                 .get(s)
                 .copied()
                 .unwrap_or_else(|| Pose::zeros(self.joints())),
-            Self::Cubic { .. } | Self::Polynomial { .. } => self.pose_at_time(to_f64(s)),
+            Self::Cubic { .. } | Self::Polynomial { .. } | Self::Programme(_) => {
+                self.pose_at_time(to_f64(s))
+            }
         }
     }
 
@@ -102,6 +138,7 @@ impl Motion {
                     from_deg[j] + (to_deg[j] - from_deg[j]) * blend
                 })
             }
+            Self::Programme(p) => p.pose_at_time(t),
             Self::Polynomial { coefficients, .. } => Pose::from_fn(coefficients.len(), |j| {
                 let [c0, c1, c2, c3] = coefficients.get(j).copied().unwrap_or_default();
                 c0 + t * (c1 + t * (c2 + t * c3))
@@ -144,6 +181,7 @@ impl Motion {
                 (Some(a), Some(b)) => (b[joint] - a[joint]).abs(),
                 _ => 0.0,
             },
+            Self::Programme(p) => p.max_speed_deg(joint, s),
         }
     }
 
@@ -166,6 +204,9 @@ impl Motion {
                     (Some(a), Some(b)) => Pose::from_fn(a.len(), |j| (b[j] - a[j]).abs()),
                     _ => Pose::zeros(self.joints()),
                 })
+                .collect(),
+            Self::Programme(p) => intervals
+                .map(|s| Pose::from_fn(p.joints(), |j| p.max_speed_deg(j, s)))
                 .collect(),
         }
     }
@@ -201,7 +242,34 @@ impl Motion {
             Self::Cubic { .. } => "cubic",
             Self::Polynomial { .. } => "polynomial",
             Self::Samples { .. } => "samples",
+            Self::Programme(_) => "programme",
         }
+    }
+
+    /// Every local sample at which the robot is at rest and may be held: the start (before it
+    /// moves), its via points, and the end (where a finished robot rests), sorted.
+    #[must_use]
+    pub fn rest_samples(&self) -> Vec<usize> {
+        let end = self.duration();
+        let mut out = match self {
+            Self::Programme(p) => p.rest_samples(),
+            Self::Samples { rest_samples, .. } => {
+                let mut v = vec![0];
+                v.extend(rest_samples.iter().copied().filter(|&s| s <= end));
+                v
+            }
+            Self::Cubic { .. } | Self::Polynomial { .. } => vec![0],
+        };
+        out.push(end);
+        out.sort_unstable();
+        out.dedup();
+        out
+    }
+
+    /// The via points: runs of rest samples, 0 = the start, the last one the end.
+    #[must_use]
+    pub fn via_points(&self) -> Vec<ViaPoint> {
+        runs(&self.rest_samples())
     }
 
     /// Per-joint cubic coefficients `[c0, c1, c2, c3]` in local samples, where the motion has them.
@@ -231,7 +299,7 @@ impl Motion {
                 )
             }
             Self::Polynomial { coefficients, .. } => Some(coefficients.clone()),
-            Self::Samples { .. } => None,
+            Self::Samples { .. } | Self::Programme(_) => None,
         }
     }
 }

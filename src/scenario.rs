@@ -8,6 +8,7 @@
 pub mod builtin;
 pub mod csv;
 pub mod raw;
+pub mod timed_log;
 pub mod validate;
 
 use std::path::{Path, PathBuf};
@@ -107,8 +108,12 @@ impl DelayedRobot {
 pub struct Scenario {
     /// Scenario name.
     pub name: String,
-    /// T, the motion time in sampling periods.
+    /// T, the motion time in sampling periods (the longest motion when the file leaves it out).
     pub samples: usize,
+    /// Seconds per sample, when the file gives it.
+    pub period_s: Option<f64>,
+    /// Warnings from reading the motions (timed logs: ignored columns, resampling).
+    pub load_warnings: Vec<String>,
     /// Margin added to the radii, mm (the paper's Margin).
     pub margin_mm: f64,
     /// The robot whose start is delayed, or the planner's choice.

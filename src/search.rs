@@ -24,6 +24,7 @@ pub mod blind;
 pub mod exact;
 pub mod explain;
 pub mod heuristic;
+pub mod holds;
 pub mod priority;
 pub mod reference;
 pub mod waiting_robot;

@@ -357,6 +357,92 @@ pub fn schedule_note(n: &ScheduleNote) -> String {
     }
 }
 
+/// `n samples`, with the seconds beside them when the scenario has a `period_s`.
+#[must_use]
+pub fn samples_with_seconds(s: &Scenario, n: usize) -> String {
+    match s.period_s {
+        Some(p) => format!(
+            "{n} samples ({} s)",
+            format_number((crate::motion::to_f64(n) * p * 1e6).round() / 1e6)
+        ),
+        None => format!("{n} samples"),
+    }
+}
+
+/// "holds: makespan 62 samples; best start delay 70; idealized bound 58 (…)", or why nothing
+/// works.
+#[must_use]
+pub fn holds_summary(s: &Scenario, h: &crate::search::holds::HoldsPlan) -> String {
+    let start = h.start_delay.map_or_else(
+        || "no start delay works".to_string(),
+        |(r, d, m)| {
+            format!(
+                "best start delay: {} waits {d}, makespan {}",
+                robot_name(s, r),
+                samples_with_seconds(s, m)
+            )
+        },
+    );
+    let ideal = h
+        .ideal_makespan()
+        .map_or_else(|| "none".to_string(), |m| samples_with_seconds(s, m));
+    let ideal = format!(
+        "idealized bound {ideal} (stops at any sample: not executable without deceleration)"
+    );
+    match (h.makespan(), &h.blocked) {
+        _ if h.too_large => format!(
+            "holds: not computed, the collision map has more than {} cells; {start}",
+            crate::search::holds::MAX_HOLD_CELLS
+        ),
+        (Some(m), _) => format!(
+            "holds at via points: makespan {}, {} hold{}; {start}; {ideal}",
+            samples_with_seconds(s, m),
+            h.holds.len(),
+            if h.holds.len() == 1 { "" } else { "s" }
+        ),
+        (None, Some(b)) => format!(
+            "holds at via points: nothing works: {}; {start}; {ideal}",
+            holds_blocked(s, b)
+        ),
+        (None, None) => format!("holds at via points: nothing works; {start}; {ideal}"),
+    }
+}
+
+/// "robot 2 holds 12 samples at via point 1 (its sample 20)".
+#[must_use]
+pub fn hold(s: &Scenario, h: &crate::search::holds::Hold) -> String {
+    format!(
+        "{} holds {} at via point {} (its sample {})",
+        robot_name(s, h.robot),
+        samples_with_seconds(s, h.samples),
+        h.via_point,
+        h.after_sample
+    )
+}
+
+/// Where two robots block each other when no holds work.
+#[must_use]
+pub fn holds_blocked(s: &Scenario, b: &crate::search::holds::Blocked) -> String {
+    let (ra, va, sa) = b.a;
+    let (rb, vb, sb) = b.b;
+    let pair = b
+        .pair
+        .map_or_else(String::new, |p| format!(": {}", pair_text(s, &p)));
+    if (sa, sb) == (0, 0) && va == 0 && vb == 0 && b.pair.is_some_and(|p| p.collided()) {
+        return format!(
+            "{} and {} collide at their start poses{pair}",
+            robot_name(s, ra),
+            robot_name(s, rb)
+        );
+    }
+    format!(
+        "{} (past via point {va}, at its sample {sa}) and {} (past via point {vb}, at its sample \
+         {sb}) block each other: neither can move on and neither may stop there{pair}",
+        robot_name(s, ra),
+        robot_name(s, rb)
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

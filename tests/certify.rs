@@ -273,6 +273,7 @@ fn samples_motion(rows: Vec<[f64; 6]>) -> Motion {
     Motion::Samples {
         csv: PathBuf::from("test.csv"),
         rows: rows.into_iter().map(workcell::pose::Pose::from).collect(),
+        rest_samples: Vec::new(),
     }
 }
 

@@ -215,6 +215,26 @@ pub enum Command {
         #[arg(long)]
         pgm: bool,
     },
+    /// Write what a controller needs: one CSV per robot (every global sample of the retimed
+    /// plan) and, with --toml, the retimed scenario as programmes (refuses to overwrite files).
+    Export {
+        /// Scenario file.
+        file: PathBuf,
+        /// Retime by this start delay of the delayed robot.
+        #[arg(long, conflicts_with = "holds", required_unless_present = "holds")]
+        delay: Option<usize>,
+        /// Retime by the holds at via points (two robots).
+        #[arg(long)]
+        holds: bool,
+        /// Folder for the CSVs (made if missing), one per robot named after it.
+        #[arg(long)]
+        csv: PathBuf,
+        /// Also write the retimed scenario here.
+        #[arg(long)]
+        toml: Option<PathBuf>,
+        #[command(flatten)]
+        overrides: Overrides,
+    },
     /// Print the rewritten schedule with the start delay applied (the paper's Table 4).
     Programme {
         /// Scenario file (default: the built-in scenario).

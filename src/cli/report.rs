@@ -230,6 +230,8 @@ pub struct PlanReport {
     pub certification: CertificationsReport,
     /// The prioritized schedule, for three or more robots.
     pub schedule: Option<ScheduleReport>,
+    /// Holds at via points, for two robots (null for three or more).
+    pub holds: Option<crate::cli::holds_report::HoldsReport>,
 }
 
 /// What `plan` and `check` conclude, as their exit status says it.
@@ -628,6 +630,7 @@ pub fn plan_report(a: &Analysis, certified: bool) -> PlanReport {
             with_schedule: c.with_schedule.as_ref().map(|c| certification_report(s, c)),
         },
         schedule: a.schedule.as_ref().map(|sch| schedule_report(s, sch)),
+        holds: crate::cli::holds_report::holds_report(a),
     }
 }
 
@@ -789,8 +792,12 @@ pub fn plan_text(a: &Analysis) -> String {
             );
         }
     }
+    o.push_str(&crate::cli::holds_report::holds_text(a));
     for w in &a.range_warnings {
         let _ = writeln!(o, "warning: {}", text::range_warning(s, w));
+    }
+    for w in &s.load_warnings {
+        let _ = writeln!(o, "warning: {w}");
     }
     o
 }

@@ -271,6 +271,8 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
                     FieldKind::Text,
                 ));
             }
+            // A programme's moves are edited in the file (the editor shows the motion kind).
+            Motion::Programme(_) => {}
         }
     }
     out

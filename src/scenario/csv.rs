@@ -141,7 +141,7 @@ pub fn parse_motion_csv(
 /// Line and column (in characters) where field `field` of the record the reader placed at byte
 /// `start` begins, counting the spaces before it as the field's, and following quoted fields
 /// across commas and line breaks.
-fn field_location(text: &str, start: usize, field: usize) -> Location {
+pub(crate) fn field_location(text: &str, start: usize, field: usize) -> Location {
     let start = start.min(text.len());
     let line = text
         .as_bytes()

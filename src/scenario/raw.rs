@@ -9,7 +9,10 @@ pub struct RawScenario {
     pub name: String,
     /// Wider than any TOML integer, so that every whole number reaches the range check and
     /// its message (18446744073709551615 included).
-    pub samples: i128,
+    /// Optional when every motion carries its own duration (programmes, CSVs).
+    pub samples: Option<i128>,
+    /// Seconds per sample (needed by trapezoidal moves and timed logs).
+    pub period_s: Option<f64>,
     pub margin_mm: f64,
     pub delayed_robot: Option<RawRobotRef>,
     pub max_delay: Option<i128>,
@@ -76,4 +79,23 @@ pub struct RawMotion {
     pub to_deg: Option<Vec<toml::Value>>,
     pub coefficients: Option<Vec<Vec<toml::Value>>>,
     pub csv: Option<String>,
+    /// A programme's moves.
+    pub moves: Option<Vec<RawMove>>,
+    /// A timed log's time column (seconds), by header name.
+    pub time_column: Option<String>,
+    /// A log's samples where every joint is slower than this are rest points.
+    pub rest_speed_deg_s: Option<f64>,
+}
+
+/// One move of a programme: `{ to_deg, samples, profile }`, `{ wait }` or
+/// `{ to_deg, max_speed_deg_s, max_accel_deg_s2 }`.
+#[derive(Debug, Clone, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct RawMove {
+    pub to_deg: Option<Vec<toml::Value>>,
+    pub samples: Option<i128>,
+    pub profile: Option<String>,
+    pub wait: Option<i128>,
+    pub max_speed_deg_s: Option<f64>,
+    pub max_accel_deg_s2: Option<f64>,
 }

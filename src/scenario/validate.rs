@@ -3,6 +3,8 @@
 //! Every bound comes from [`crate::limits`]: a scenario that validates is safe for every
 //! command (no coordinate, angle or count that a renderer or a kernel cannot handle).
 
+mod moves;
+
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -48,6 +50,8 @@ pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scena
         base,
         source,
         models: std::cell::RefCell::default(),
+        timing: std::cell::Cell::default(),
+        warnings: std::cell::RefCell::default(),
     }
     .scenario(raw)
 }
@@ -73,6 +77,10 @@ struct Validator<'a> {
     /// Model files already read, by resolved path: robots naming one file share one model
     /// (a hundred robots on one large model file read and hold it once).
     models: std::cell::RefCell<HashMap<std::path::PathBuf, Arc<RobotModel>>>,
+    /// Whether the file gives `samples`, and its `period_s`.
+    timing: std::cell::Cell<(bool, Option<f64>)>,
+    /// Warnings from reading the motions (timed logs).
+    warnings: std::cell::RefCell<Vec<String>>,
 }
 
 impl Validator<'_> {
@@ -112,16 +120,21 @@ impl Validator<'_> {
 
     fn scenario(&self, raw: RawScenario) -> Result<Scenario, InputError> {
         self.name(&[KeySeg::Key("name")], &raw.name, "scenario")?;
-        let samples = SAMPLES.to_usize(raw.samples).ok_or_else(|| {
-            self.bad(
-                &[KeySeg::Key("samples")],
-                raw.samples,
-                format!(
-                    "must be a whole number of samples from {} to {}",
-                    SAMPLES.min, SAMPLES.max
-                ),
-            )
-        })?;
+        let period_s = self.period(raw.period_s)?;
+        let given = raw.samples.map(|samples| {
+            SAMPLES.to_usize(samples).ok_or_else(|| {
+                self.bad(
+                    &[KeySeg::Key("samples")],
+                    samples,
+                    format!(
+                        "must be a whole number of samples from {} to {}",
+                        SAMPLES.min, SAMPLES.max
+                    ),
+                )
+            })
+        });
+        let samples = given.transpose()?.unwrap_or(0);
+        self.timing.set((raw.samples.is_some(), period_s));
         if !MARGIN_MM.contains(raw.margin_mm) {
             return Err(self.bad(
                 &[KeySeg::Key("margin_mm")],
@@ -130,6 +143,8 @@ impl Validator<'_> {
             ));
         }
         let max_delay = match raw.max_delay {
+            // Without `samples`, three times the longest motion (set once the robots are read).
+            None if raw.samples.is_none() => usize::MAX,
             None => samples.saturating_mul(3),
             Some(d) => MAX_DELAY.to_usize(d).ok_or_else(|| {
                 self.bad(
@@ -251,9 +266,26 @@ impl Validator<'_> {
                 )
             })?,
         };
+        let longest = robots
+            .iter()
+            .map(|r| r.motion.duration())
+            .max()
+            .unwrap_or(0);
+        let samples = if raw.samples.is_none() {
+            longest.max(1)
+        } else {
+            samples
+        };
+        let max_delay = if max_delay == usize::MAX {
+            samples.saturating_mul(3)
+        } else {
+            max_delay
+        };
         Ok(Scenario {
             name: raw.name,
             samples,
+            period_s,
+            load_warnings: self.warnings.take(),
             margin_mm: raw.margin_mm,
             delayed_robot,
             substeps,
@@ -454,7 +486,22 @@ impl Validator<'_> {
             format!("[{}]", rows.join(", "))
         });
         let csv_given = m.csv.as_deref().map(quoted);
+        self.new_keys_unused(i, m)?;
+        let (samples_given, period_s) = self.timing.get();
+        if !samples_given && matches!(m.kind.as_str(), "cubic" | "polynomial") {
+            return Err(self.bad(
+                &[KeySeg::Key("samples")],
+                "(missing)",
+                format!(
+                    "robot[{}] has a {} motion, which takes its duration from the scenario's \
+                     samples; add samples = N",
+                    i + 1,
+                    quoted(&m.kind)
+                ),
+            ));
+        }
         match m.kind.as_str() {
+            "programme" => self.programme(i, m, n, period_s),
             "cubic" => {
                 unused(&[("coefficients", coefficients_given), ("csv", csv_given)])?;
                 Ok(Motion::Cubic {
@@ -572,16 +619,24 @@ impl Validator<'_> {
                         format!("CSV file {} {problem}", show_path(&file)),
                     ));
                 }
+                if m.time_column.is_some() || m.rest_speed_deg_s.is_some() {
+                    let names = (1..=n).map(|k| format!("joint{k}")).collect::<Vec<_>>();
+                    let (motion, warnings) =
+                        self.timed_samples(i, m, csv, &file, &names, period_s)?;
+                    self.warnings.borrow_mut().extend(warnings);
+                    return Ok(motion);
+                }
                 let rows = read_motion_csv(&file, n)?;
                 Ok(Motion::Samples {
                     csv: csv.into(),
                     rows,
+                    rest_samples: Vec::new(),
                 })
             }
             other => Err(self.bad(
                 &at("kind"),
                 quoted(other),
-                "unknown motion kind; use 'cubic', 'polynomial' or 'samples'",
+                "unknown motion kind; use 'cubic', 'polynomial', 'samples' or 'programme'",
             )),
         }
     }

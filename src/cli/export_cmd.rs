@@ -1,0 +1,142 @@
+//! `workcell export FILE (--delay D | --holds) --csv DIR [--toml FILE]`.
+//!
+//! Nothing is overwritten: when any file it would write exists, it writes none and exits 2
+//! naming it (as `workcell new` does). The folder is made when missing.
+
+use std::path::Path;
+
+use crate::analysis::Analysis;
+use crate::cli::CliError;
+use crate::cli::holds_report::holds_of;
+use crate::edit::SaveError;
+use crate::edit::save::write_new;
+use crate::error::show_path;
+use crate::export::{Retimed, by_delays, csv_name, csv_text, retimed_toml};
+
+/// How to retime.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum How {
+    /// A start delay of the analysis's delayed robot.
+    Delay(usize),
+    /// The holds at via points.
+    Holds,
+}
+
+/// Writes the CSVs (and the TOML); returns what it wrote, in words.
+///
+/// # Errors
+/// A file that exists, holds that do not exist, a motion `--toml` cannot write, or a write that
+/// fails.
+pub fn export(
+    a: &Analysis,
+    file: &Path,
+    how: How,
+    dir: &Path,
+    toml: Option<&Path>,
+) -> Result<String, CliError> {
+    let s = a.scenario();
+    let retimed: Vec<Retimed> = match how {
+        How::Delay(d) => {
+            let mut delays = vec![0; s.robots.len()];
+            if let Some(slot) = delays.get_mut(a.delayed_robot()) {
+                *slot = d;
+            }
+            by_delays(s, &delays)
+        }
+        How::Holds => {
+            let Some(h) = holds_of(a) else {
+                return Err(CliError::Flag(format!(
+                    "--holds: holds are computed for two robots; {} has {}",
+                    show_path(file),
+                    s.robots.len()
+                )));
+            };
+            let (Some(own_a), Some(own_b)) = (h.own_samples(h.robots.0), h.own_samples(h.robots.1))
+            else {
+                let why = h.blocked.as_ref().map_or_else(
+                    || "no holds make it collision-free".to_string(),
+                    |b| crate::text::holds_blocked(s, b),
+                );
+                return Err(CliError::Flag(format!(
+                    "--holds: {}: nothing works: {why}",
+                    show_path(file)
+                )));
+            };
+            let mut out = vec![Retimed { own: own_a }, Retimed { own: own_b }];
+            if h.robots.0 > h.robots.1 {
+                out.swap(0, 1);
+            }
+            out
+        }
+    };
+    let names: Vec<std::path::PathBuf> = s
+        .robots
+        .iter()
+        .map(|r| dir.join(csv_name(&r.name)))
+        .collect();
+    for (i, n) in names.iter().enumerate() {
+        if names.iter().take(i).any(|m| m == n) {
+            return Err(CliError::Flag(format!(
+                "{}: two robots' names make the same file name; rename one",
+                show_path(n)
+            )));
+        }
+    }
+    let toml_text = match toml {
+        Some(path) => {
+            let source = crate::error::read_text(file)?;
+            Some((
+                path,
+                retimed_toml(s, &source, &retimed).map_err(|e| CliError::Flag(e.to_string()))?,
+            ))
+        }
+        None => None,
+    };
+    let targets = names
+        .iter()
+        .map(std::path::PathBuf::as_path)
+        .chain(toml_text.as_ref().map(|(p, _)| *p));
+    for t in targets {
+        if std::fs::symlink_metadata(t).is_ok() {
+            return Err(CliError::Flag(format!(
+                "{}: already exists; export writes only new files (nothing was written)",
+                show_path(t)
+            )));
+        }
+    }
+    std::fs::create_dir_all(dir)
+        .map_err(|e| CliError::Flag(format!("{}: cannot make the folder: {e}", show_path(dir))))?;
+    let mut out = String::new();
+    let makespan = retimed.first().map_or(0, |r| r.own.len().saturating_sub(1));
+    for (r, path) in names.iter().enumerate() {
+        let Some(rt) = retimed.get(r) else { continue };
+        write(path, &csv_text(s, r, rt))?;
+        out.push_str(&format!("wrote {}\n", show_path(path)));
+    }
+    if let Some((path, text)) = &toml_text {
+        write(path, text)?;
+        out.push_str(&format!(
+            "wrote {} (the retimed scenario)\n",
+            show_path(path)
+        ));
+    }
+    out.push_str(&format!(
+        "makespan {}\n",
+        crate::text::samples_with_seconds(s, makespan)
+    ));
+    Ok(out)
+}
+
+fn write(path: &Path, text: &str) -> Result<(), CliError> {
+    write_new(path, text).map_err(|e| match e {
+        SaveError::Exists { .. } => CliError::Flag(format!(
+            "{}: already exists; export writes only new files",
+            show_path(path)
+        )),
+        other => CliError::Flag(format!(
+            "{}: could not write: {}",
+            show_path(path),
+            other.reason()
+        )),
+    })
+}

@@ -1,0 +1,126 @@
+//! The `holds` section of `plan --json` and its lines in `plan`'s text.
+
+use std::fmt::Write as _;
+
+use schemars::JsonSchema;
+use serde::Serialize;
+
+use crate::analysis::Analysis;
+use crate::search::holds::{HoldsPlan, plan_holds};
+use crate::text;
+
+/// Holds at via points (two robots): the best plan, beside the best start delay and the
+/// idealized bound. Every makespan is in global samples; null means nothing works.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct HoldsReport {
+    /// The smallest makespan with holds at rest samples.
+    pub makespan: Option<usize>,
+    /// The smallest makespan with one start delay (either robot), at samples.
+    pub start_delay_makespan: Option<usize>,
+    /// The idealized optimum (holds at any sample; not executable without deceleration): a
+    /// lower bound.
+    pub ideal_makespan: Option<usize>,
+    /// Each robot's holds and rest samples.
+    pub robots: Vec<HoldsRobotReport>,
+    /// When nothing works: where the robots block each other, in words.
+    pub blocked: Option<String>,
+}
+
+/// One robot in [`HoldsReport`].
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct HoldsRobotReport {
+    /// Robot name.
+    pub name: String,
+    /// Its holds, in order.
+    pub holds: Vec<HoldReport>,
+    /// Every own sample at which it is at rest.
+    pub rest_samples: Vec<usize>,
+}
+
+/// One hold.
+#[derive(Debug, Clone, Serialize, JsonSchema)]
+pub struct HoldReport {
+    /// The via point, from 0 (0 = the start).
+    pub via_point: usize,
+    /// The robot's own sample at which it is held.
+    pub after_sample: usize,
+    /// How many samples it is held.
+    pub samples: usize,
+}
+
+/// The holds of a two-robot analysis (None for three or more robots).
+#[must_use]
+pub fn holds_of(a: &Analysis) -> Option<HoldsPlan> {
+    let s = a.scenario();
+    if s.robots.len() != 2 {
+        return None;
+    }
+    let map = a.map(0, 1).ok()?;
+    let (ma, mb) = (&s.robots.first()?.motion, &s.robots.get(1)?.motion);
+    Some(plan_holds(a.tracks(), &map, (ma, mb), a.max_delay()))
+}
+
+/// The JSON section.
+#[must_use]
+pub fn holds_report(a: &Analysis) -> Option<HoldsReport> {
+    let s = a.scenario();
+    let h = holds_of(a)?;
+    let rest = [&h.rest_samples.0, &h.rest_samples.1];
+    let robots = [h.robots.0, h.robots.1]
+        .iter()
+        .zip(rest)
+        .map(|(&r, rest)| HoldsRobotReport {
+            name: text::robot_name(s, r),
+            holds: h
+                .holds_of(r)
+                .map(|x| HoldReport {
+                    via_point: x.via_point,
+                    after_sample: x.after_sample,
+                    samples: x.samples,
+                })
+                .collect(),
+            rest_samples: rest.clone(),
+        })
+        .collect();
+    Some(HoldsReport {
+        makespan: h.makespan(),
+        start_delay_makespan: h.start_delay.map(|x| x.2),
+        ideal_makespan: h.ideal_makespan(),
+        robots,
+        blocked: h.blocked.as_ref().map(|b| text::holds_blocked(s, b)),
+    })
+}
+
+/// Whether any robot can be held somewhere other than its start and end (the text shows the
+/// holds only then: otherwise they are the start delays above).
+#[must_use]
+pub fn has_via_points(a: &Analysis) -> bool {
+    a.scenario()
+        .robots
+        .iter()
+        .any(|r| r.motion.via_points().len() > 2)
+}
+
+/// `plan`'s lines on holds.
+#[must_use]
+pub fn holds_text(a: &Analysis) -> String {
+    let mut o = String::new();
+    let s = a.scenario();
+    if !has_via_points(a) {
+        return o;
+    }
+    let Some(h) = holds_of(a) else {
+        let _ = writeln!(
+            o,
+            "holds: computed for two robots only (this scenario has {}); the prioritized \
+             schedule uses start delays",
+            s.robots.len()
+        );
+        return o;
+    };
+    let _ = writeln!(o, "{}", text::holds_summary(s, &h));
+    for hold in &h.holds {
+        let _ = writeln!(o, "  {}", text::hold(s, hold));
+    }
+    o
+}
