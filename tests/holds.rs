@@ -117,6 +117,19 @@ fn check_against_brute_force(s: &Scenario) {
     let h = holds_of(&a).unwrap();
     let map = a.map(0, 1).unwrap();
     let brute = brute_force(&map, &vias(s, 0), &vias(s, 1));
+    // The bit grid the holds read is the map, cell for cell.
+    let bits = map.collision_bits();
+    let (rows, cols) = map.dims();
+    for i in 0..rows {
+        for j in 0..cols {
+            let n = i * cols + j;
+            assert_eq!(
+                bits[n / 64] & (1 << (n % 64)) != 0,
+                map.collides(i, j),
+                "({i}, {j})"
+            );
+        }
+    }
     // Never worse than the best start delay (either robot, any delay up to max_delay), which
     // the exact delay search finds independently.
     let delay_makespan = |r: usize, d: Option<usize>| {

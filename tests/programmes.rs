@@ -246,3 +246,56 @@ fn bad_moves_say_which_move_and_key() {
     let e = parse(&text).unwrap_err();
     assert!(e.contains("'samples'") && e.contains("cubic"), "{e}");
 }
+
+#[test]
+fn the_editor_edits_moves_with_undo_and_saves_them_without_loss() {
+    use workcell::edit::Editor;
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/pick-and-place-hold.toml");
+    let dir = std::env::temp_dir().join(format!("workcell-moves-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("cell.toml");
+    std::fs::copy(&src, &file).unwrap();
+    let original = std::fs::read_to_string(&file).unwrap();
+    let mut e = Editor::open(&file).unwrap();
+    assert_eq!(e.move_count(0), 2);
+    let t0 = e.scenario().robots[0].motion.duration();
+    e.set_move_samples(0, 0, 14).unwrap();
+    assert_eq!(e.scenario().robots[0].motion.duration(), t0 + 4);
+    e.set_move_target(0, 1, &[45.0, 0.0, 90.0, 0.0, 0.0, 0.0])
+        .unwrap();
+    assert_eq!(e.scenario().robots[0].motion.end_deg()[0], 45.0);
+    e.insert_wait(0, 1, 5).unwrap();
+    assert_eq!(e.move_count(0), 3);
+    assert_eq!(e.scenario().robots[0].motion.duration(), t0 + 9);
+    e.swap_moves(0, 0).unwrap();
+    assert_eq!(
+        e.scenario().robots[0].motion.rest_samples()[..6],
+        [0, 1, 2, 3, 4, 5]
+    );
+    e.duplicate_move(0, 2).unwrap();
+    assert_eq!(e.move_count(0), 4);
+    e.remove_move(0, 3).unwrap();
+    assert_eq!(e.move_count(0), 3);
+    // A refused value leaves the scenario as it was.
+    assert!(e.set_move_samples(0, 1, 0).is_err());
+    // Everything outside the moves is as written: every comment line is still there.
+    let text = e.text();
+    for line in original.lines().filter(|l| l.starts_with('#')) {
+        assert!(text.contains(line), "{line}");
+    }
+    assert!(text.contains("# back to the place"));
+    e.save(false).unwrap();
+    let saved = std::fs::read_to_string(&file).unwrap();
+    assert_eq!(saved, text);
+    let reloaded = Scenario::load(&file).unwrap();
+    assert_eq!(reloaded.robots[0].motion, e.scenario().robots[0].motion);
+    // Undo all six edits: the original text, byte for byte.
+    for _ in 0..6 {
+        assert!(e.undo());
+    }
+    assert_eq!(e.text(), original);
+    assert!(e.remove_move(1, 0).is_ok());
+    assert!(e.remove_move(1, 0).is_err(), "the last move stays");
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -36,6 +36,7 @@
 //! assert!(map.clearance(36, 36) < 0.0);
 //! ```
 
+mod bits;
 pub(crate) mod build;
 pub(crate) mod decided;
 pub mod summary;

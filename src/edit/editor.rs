@@ -9,6 +9,8 @@
 //! A file's byte-order mark and CRLF line endings are kept: the document is edited with LF
 //! and written back as it was.
 
+mod moves;
+
 use std::collections::VecDeque;
 use std::path::{Component, Path, PathBuf};
 

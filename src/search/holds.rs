@@ -176,6 +176,55 @@ pub fn solve(
     Some(HoldPath { cells: cells_back })
 }
 
+/// The idealized optimum: the fewest steps from `(0, 0)` to the far corner when either robot
+/// may stop at any sample (each step advances one robot or both); None when no path is free.
+#[must_use]
+pub fn ideal_makespan(
+    rows: usize,
+    cols: usize,
+    collides: impl Fn(usize, usize) -> bool,
+) -> Option<usize> {
+    const NONE: u32 = u32::MAX;
+    if rows == 0 || cols == 0 || collides(0, 0) {
+        return None;
+    }
+    let mut prev = vec![NONE; cols];
+    let mut row = vec![NONE; cols];
+    for i in 0..rows {
+        for j in 0..cols {
+            let v = if i == 0 && j == 0 {
+                0
+            } else if collides(i, j) {
+                NONE
+            } else {
+                let up = if i > 0 {
+                    prev.get(j).copied().unwrap_or(NONE)
+                } else {
+                    NONE
+                };
+                let left = if j > 0 {
+                    row.get(j - 1).copied().unwrap_or(NONE)
+                } else {
+                    NONE
+                };
+                let diag = if i > 0 && j > 0 {
+                    prev.get(j - 1).copied().unwrap_or(NONE)
+                } else {
+                    NONE
+                };
+                let best = up.min(left).min(diag);
+                if best == NONE { NONE } else { best + 1 }
+            };
+            if let Some(slot) = row.get_mut(j) {
+                *slot = v;
+            }
+        }
+        std::mem::swap(&mut prev, &mut row);
+    }
+    let end = prev.get(cols - 1).copied().unwrap_or(NONE);
+    (end != NONE).then(|| usize::try_from(end).unwrap_or(usize::MAX))
+}
+
 /// The smallest `p[t] + add(t)` and its `t` (3 when every `p[t]` is unreachable).
 fn min_of(p: [Cost; 3], add: impl Fn(u8) -> Cost) -> (Cost, u8) {
     let mut best = (INF, 3_u8);
@@ -215,8 +264,8 @@ pub struct HoldsPlan {
     pub holds: Vec<Hold>,
     /// The best start delay: (delayed robot, delay, makespan), by the map at samples.
     pub start_delay: Option<(usize, usize, usize)>,
-    /// The idealized optimum's path (holds at any sample).
-    pub ideal: Option<HoldPath>,
+    /// The idealized optimum's makespan (holds at any sample).
+    pub ideal: Option<usize>,
     /// When nothing works: where the robots block each other.
     pub blocked: Option<Blocked>,
     /// The map was too large to search (more than [`MAX_HOLD_CELLS`] cells).
@@ -233,7 +282,7 @@ impl HoldsPlan {
     /// The idealized makespan (a lower bound).
     #[must_use]
     pub fn ideal_makespan(&self) -> Option<usize> {
-        self.ideal.as_ref().map(HoldPath::makespan)
+        self.ideal
     }
 
     /// The holds of robot `r`.
@@ -299,27 +348,18 @@ pub fn plan_holds(
     let grid = if too_large {
         Vec::new()
     } else {
-        let mut bits = vec![0_u64; (rows * cols).div_ceil(64)];
-        for i in 0..rows {
-            for j in 0..cols {
-                if map.collides(i, j) {
-                    let n = i * cols + j;
-                    if let Some(w) = bits.get_mut(n / 64) {
-                        *w |= 1 << (n % 64);
-                    }
-                }
-            }
-        }
-        bits
+        map.collision_bits()
     };
     let collides = |i: usize, j: usize| {
         let n = i * cols + j;
         grid.get(n / 64).is_none_or(|w| w & (1 << (n % 64)) != 0)
     };
     let path = solve(rows, cols, collides, &mask_a, &mask_b);
-    let all_a = vec![true; rows];
-    let all_b = vec![true; cols];
-    let ideal = solve(rows, cols, collides, &all_a, &all_b);
+    let ideal = if too_large {
+        None
+    } else {
+        ideal_makespan(rows, cols, collides)
+    };
     let (ta, tb) = (rows - 1, cols - 1);
     let b_late = map
         .free_delays(max_delay)
