@@ -33,6 +33,12 @@
 //! - `plan`: `Plan::new` (tracks, maps, blind, heuristic and exact searches for both robots,
 //!   the worst pair at delay 0) at T = 50, 1,000 and 5,000.
 //! - `sweep`: `sweep::sweep` of sim1 over the 13 base distances 1000..=2200 mm, step 100.
+//! - `holds`: `search::holds::plan_holds` for sim1's two robots each running a programme of 10
+//!   cubic moves (T = 2,500 each, 5,000 in all, a 6.25 M-cell map, built beforehand): the bit
+//!   grid, the search with holds at via points, the idealized bound and the start-delay
+//!   comparison; and `collision_bits`, the grid alone. Measured 2026-12-21 on the shared 2-core
+//!   Xeon while other builds ran (load ≈ 2): plan_holds 56.8 ms median (53.8–59.7), above the
+//!   50 ms target; collision_bits 0.56 ms. The cost is the dynamic programme over the cells.
 //! - `frame`: one TUI frame at 160×50 (`text_render::render_buffer` of `App::new` on the
 //!   default scenario, hidden lines on), the same frame drawn through ratatui's `Terminal` on a
 //!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
@@ -652,6 +658,9 @@ fn holds(c: &mut Criterion) {
                 scenario.max_delay,
             )
         });
+    });
+    group.bench_function(BenchmarkId::new("collision_bits", 5_000), |b| {
+        b.iter(|| black_box(&map).collision_bits());
     });
     group.finish();
 }

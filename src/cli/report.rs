@@ -659,8 +659,8 @@ pub fn plan_text(a: &Analysis) -> String {
     let _ = writeln!(o, "scenario: {}", s.name);
     let _ = writeln!(
         o,
-        "T = {} samples, margin {} mm, delayed robot: {} ({}{}), max delay {}",
-        s.samples,
+        "T = {}, margin {} mm, delayed robot: {} ({}{}), max delay {}",
+        text::samples_with_seconds(s, s.samples),
         format_number(s.margin_mm),
         robot_name(s, r),
         r + 1,

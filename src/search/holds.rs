@@ -355,12 +355,14 @@ pub fn plan_holds(
         grid.get(n / 64).is_none_or(|w| w & (1 << (n % 64)) != 0)
     };
     let path = solve(rows, cols, collides, &mask_a, &mask_b);
-    let ideal = if too_large {
-        None
-    } else {
-        ideal_makespan(rows, cols, collides)
-    };
     let (ta, tb) = (rows - 1, cols - 1);
+    // No plan finishes before the longer motion does: when the holds reach that, so does the
+    // idealized bound, without a second search.
+    let ideal = match path.as_ref().map(HoldPath::makespan) {
+        Some(m) if m == ta.max(tb) => Some(m),
+        _ if too_large => None,
+        _ => ideal_makespan(rows, cols, collides),
+    };
     let b_late = map
         .free_delays(max_delay)
         .first()
