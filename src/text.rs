@@ -435,11 +435,21 @@ pub fn holds_blocked(s: &Scenario, b: &crate::search::holds::Blocked) -> String 
             robot_name(s, rb)
         );
     }
+    let at = |r: usize, v: usize, own: usize| {
+        let end = s.robots.get(r).map_or(0, |x| x.motion.duration());
+        if own >= end {
+            format!("{} (finished, resting at its end pose)", robot_name(s, r))
+        } else {
+            format!(
+                "{} (past via point {v}, at its sample {own}, where it may not stop)",
+                robot_name(s, r)
+            )
+        }
+    };
     format!(
-        "{} (past via point {va}, at its sample {sa}) and {} (past via point {vb}, at its sample \
-         {sb}) block each other: neither can move on and neither may stop there{pair}",
-        robot_name(s, ra),
-        robot_name(s, rb)
+        "{} and {} block each other: neither can go on{pair}",
+        at(ra, va, sa),
+        at(rb, vb, sb)
     )
 }
 

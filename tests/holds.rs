@@ -304,3 +304,25 @@ fn exported_csvs_read_back_are_collision_free_with_the_reported_makespan() {
     assert!(String::from_utf8_lossy(&again.stderr).contains("already exists"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn when_nothing_works_it_says_who_blocks_whom_and_which_volumes() {
+    // Right ends at waist -45, on left's way back to 60: no hold can help, since a finished
+    // robot stays at its end pose.
+    let text = format!(
+        "name = \"blocked\"\nmargin_mm = 50.0\n{}{}",
+        waist_programme("left", -600.0, 45.0, &[(-150.0, 10), (60.0, 15)]),
+        waist_programme("right", 600.0, 105.0, &[(-45.0, 15), (-45.0, 10)]),
+    );
+    let s = parse_scenario(Path::new("blocked.toml"), &text).unwrap();
+    check_against_brute_force(&s);
+    let a = Analysis::new(&s);
+    let map = a.map(0, 1).unwrap();
+    assert_eq!(brute_force(&map, &vias(&s, 0), &vias(&s, 1)), None);
+    let report = workcell::cli::holds_report::holds_report(&a).unwrap();
+    assert_eq!(report.makespan, None);
+    assert_eq!(report.start_delay_makespan, None);
+    let why = report.blocked.unwrap();
+    assert!(why.contains("left") && why.contains("right"), "{why}");
+    assert!(why.contains("finished") && why.contains("links"), "{why}");
+}

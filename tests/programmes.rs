@@ -6,7 +6,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
@@ -297,5 +297,56 @@ fn the_editor_edits_moves_with_undo_and_saves_them_without_loss() {
     assert_eq!(e.text(), original);
     assert!(e.remove_move(1, 0).is_ok());
     assert!(e.remove_move(1, 0).is_err(), "the last move stays");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+fn log_scenario(dir: &Path, period: Option<f64>, motion_extra: &str, csv: &str) -> PathBuf {
+    std::fs::write(dir.join("log.csv"), csv).unwrap();
+    let period = period.map_or_else(String::new, |p| format!("period_s = {p}\n"));
+    let text = format!(
+        "name = \"log\"\nmargin_mm = 50.0\n{period}\
+         [[robot]]\nname = \"a\"\nmodel = \"puma560\"\nbase_mm = [0.0, -1500.0, 0.0]\n\
+         [robot.motion]\nkind = \"samples\"\ncsv = \"log.csv\"\n{motion_extra}\n\
+         [[robot]]\nname = \"b\"\nmodel = \"puma560\"\nbase_mm = [0.0, 1500.0, 0.0]\n\
+         [robot.motion]\nkind = \"programme\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\n\
+         moves = [{{ to_deg = [10, 0, 0, 0, 0, 0], samples = 4 }}]\n"
+    );
+    let file = dir.join("log.toml");
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+#[test]
+fn timed_logs_through_the_scenario_file() {
+    let dir = std::env::temp_dir().join(format!("workcell-logs-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // Joints in another order, an extra column, rows every 0.1 s read at 0.05 s.
+    let csv = "t,joint6,joint5,joint4,joint3,joint2,joint1,gripper\n\
+               0,0,0,0,0,0,0,1\n0.1,0,0,0,0,0,10,1\n0.2,0,0,0,0,0,10,0\n0.3,0,0,0,0,0,10,0\n";
+    let file = log_scenario(
+        &dir,
+        Some(0.05),
+        "time_column = \"t\"\nrest_speed_deg_s = 1.0",
+        csv,
+    );
+    let s = Scenario::load(&file).unwrap();
+    let m = &s.robots[0].motion;
+    // 0.3 s at 0.05 s: 7 samples; joint1 is column 7 of the file.
+    assert_eq!(m.duration(), 6);
+    assert!((m.pose_deg(1)[0] - 5.0).abs() < 1e-9 && m.pose_deg(2)[0] == 10.0);
+    // At rest from 0.1 s (sample 2) on: samples 3, 4, 5 are slow on both sides, and the end.
+    assert_eq!(m.rest_samples(), vec![0, 3, 4, 5, 6]);
+    assert!(s.load_warnings.iter().any(|w| w.contains("'gripper'")));
+    assert!(s.load_warnings.iter().any(|w| w.contains("resampled")));
+    // Without period_s, the time column is refused, naming the key.
+    let file = log_scenario(&dir, None, "time_column = \"t\"", csv);
+    let e = Scenario::load(&file).unwrap_err().to_string();
+    assert!(e.contains("time_column") && e.contains("period_s"), "{e}");
+    // A time that goes back names its line.
+    let bad = "t,joint1,joint2,joint3,joint4,joint5,joint6\n0,0,0,0,0,0,0\n0.1,1,0,0,0,0,0\n0.05,2,0,0,0,0,0\n";
+    let file = log_scenario(&dir, Some(0.1), "time_column = \"t\"", bad);
+    let e = Scenario::load(&file).unwrap_err().to_string();
+    assert!(e.contains("log.csv:4:") && e.contains("is before"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
