@@ -117,8 +117,8 @@ pub enum RetimeError {
     NotToml(String),
     /// A motion that no programme reproduces exactly.
     #[error(
-        "robot {robot}'s motion is {kind}, which no programme reproduces exactly; --toml writes \
-         programme and cubic motions (use --csv for this one)"
+        "--toml: the motion of robot '{robot}' is {kind}, which no programme reproduces \
+         exactly; --toml writes programme and cubic motions (use --csv for this one)"
     )]
     NotAProgramme {
         /// Robot name.

@@ -87,7 +87,8 @@ pub fn export(
             let source = crate::error::read_text(file)?;
             Some((
                 path,
-                retimed_toml(s, &source, &retimed).map_err(|e| CliError::Flag(e.to_string()))?,
+                retimed_toml(s, &source, &retimed)
+                    .map_err(|e| CliError::Flag(format!("{}: {e}", show_path(file))))?,
             ))
         }
         None => None,
