@@ -17,12 +17,11 @@ use crate::motion::{PoseDeg, to_f64};
 use crate::scenario::csv::field_location;
 
 impl RobotModel {
-    /// The joints' names as logs and exports write them: `joint1..jointN`.
+    /// The joints' names as logs and exports write them (the model's own: `joint1..jointN`
+    /// for DH models unless the file names them, the URDF's names otherwise).
     #[must_use]
     pub fn joint_names(&self) -> Vec<String> {
-        (1..=self.joints.len())
-            .map(|k| format!("joint{k}"))
-            .collect()
+        self.joints.iter().map(|j| j.name.clone()).collect()
     }
 }
 

@@ -45,6 +45,13 @@ pub fn parse_scenario(file: &Path, source: &str) -> Result<Scenario, InputError>
 pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scenario, InputError> {
     let raw: RawScenario =
         toml::from_str(source).map_err(|e| InputError::from_toml(file, source, &e))?;
+    let dir = base.parent().unwrap_or_else(|| Path::new(""));
+    let package_paths = raw
+        .package_paths
+        .iter()
+        .flatten()
+        .map(|p| dir.join(p))
+        .collect();
     Validator {
         file,
         base,
@@ -52,6 +59,8 @@ pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scena
         models: std::cell::RefCell::default(),
         timing: std::cell::Cell::default(),
         warnings: std::cell::RefCell::default(),
+        joint_names: std::cell::RefCell::default(),
+        package_paths,
     }
     .scenario(raw)
 }
@@ -81,6 +90,10 @@ struct Validator<'a> {
     timing: std::cell::Cell<(bool, Option<f64>)>,
     /// Warnings from reading the motions (timed logs).
     warnings: std::cell::RefCell<Vec<String>>,
+    /// The joint names of the robot being read (timed logs match their header to them).
+    joint_names: std::cell::RefCell<Vec<String>>,
+    /// The scenario's `package_paths`, resolved against its folder (URDF `package://` names).
+    package_paths: Vec<std::path::PathBuf>,
 }
 
 impl Validator<'_> {
@@ -281,7 +294,10 @@ impl Validator<'_> {
         } else {
             max_delay
         };
+        let ignore_pairs =
+            self.ignore_pairs(raw.ignore_pairs.as_deref().unwrap_or_default(), &robots)?;
         Ok(Scenario {
+            ignore_pairs,
             name: raw.name,
             samples,
             period_s,
@@ -293,6 +309,97 @@ impl Validator<'_> {
             robots,
             source: Some(self.file.to_path_buf()),
         })
+    }
+
+    /// `ignore_pairs`: each entry two `"ROBOT/PART"` names, PART a volume's name or link.
+    fn ignore_pairs(
+        &self,
+        raw: &[Vec<String>],
+        robots: &[Robot],
+    ) -> Result<Vec<(usize, usize, usize, usize)>, InputError> {
+        let mut out = Vec::new();
+        for (i, entry) in raw.iter().enumerate() {
+            let at = [KeySeg::Key("ignore_pairs"), KeySeg::Index(i)];
+            let shown = format!(
+                "[{}]",
+                entry
+                    .iter()
+                    .map(|e| quoted(e))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            );
+            let [a, b] = entry.as_slice() else {
+                return Err(self.bad(
+                    &at,
+                    shown,
+                    "needs two names, \"ROBOT/PART\" each (PART a volume's name or link)",
+                ));
+            };
+            let side = |text: &str| -> Result<(usize, Vec<usize>), InputError> {
+                let Some((robot, part)) = text.rsplit_once('/') else {
+                    return Err(self.bad(
+                        &at,
+                        shown.clone(),
+                        format!("{} is not \"ROBOT/PART\"", quoted(text)),
+                    ));
+                };
+                let r = robots
+                    .iter()
+                    .position(|x| same_name(&x.name, robot))
+                    .ok_or_else(|| {
+                        self.bad(
+                            &at,
+                            shown.clone(),
+                            format!("no robot is named {}", quoted(robot)),
+                        )
+                    })?;
+                let volumes: Vec<usize> = robots
+                    .get(r)
+                    .map(|x| {
+                        x.model
+                            .volumes
+                            .iter()
+                            .enumerate()
+                            .filter(|(_, v)| v.name == part || v.link == part)
+                            .map(|(k, _)| k)
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                if volumes.is_empty() {
+                    return Err(self.bad(
+                        &at,
+                        shown.clone(),
+                        format!(
+                            "robot {} has no volume or link named {}",
+                            quoted(robot),
+                            quoted(part)
+                        ),
+                    ));
+                }
+                Ok((r, volumes))
+            };
+            let (ra, va) = side(a)?;
+            let (rb, vb) = side(b)?;
+            if ra == rb {
+                return Err(self.bad(
+                    &at,
+                    shown,
+                    "both sides name the same robot; only pairs of two robots are checked",
+                ));
+            }
+            for &x in &va {
+                for &y in &vb {
+                    out.push(if ra < rb {
+                        (ra, x, rb, y)
+                    } else {
+                        (rb, y, ra, x)
+                    });
+                }
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
+        Ok(out)
     }
 
     /// A fixed-length list of numbers within `range`: exactly `N` values, all numbers, all
@@ -365,6 +472,7 @@ impl Validator<'_> {
                 format!("must be {}", ANGLE_DEG.describe()),
             ));
         }
+        self.joint_names.replace(model.joint_names());
         let motion = self.motion(i, &r.motion, samples, model.joints.len())?;
         Ok(Robot {
             name: r.name.clone(),
@@ -389,7 +497,11 @@ impl Validator<'_> {
             return Ok(model);
         }
         self.path_text(path, name)?;
-        let looks_like_path = name.ends_with(".toml") || name.contains('/') || name.contains('\\');
+        let urdf = Path::new(name)
+            .extension()
+            .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
+        let looks_like_path =
+            urdf || name.ends_with(".toml") || name.contains('/') || name.contains('\\');
         if !looks_like_path {
             return Err(self.bad(path, quoted(name), format!(
                 "unknown model; built-in models are {BUILTIN_MODELS:?}, or give a path to a model file (relative to this scenario)"
@@ -407,7 +519,12 @@ impl Validator<'_> {
             return Ok(Arc::clone(model));
         }
         let text = read_text(&file)?;
-        let model = Arc::new(parse_robot_model(&file, &text)?);
+        let model = Arc::new(if urdf {
+            let resolver = crate::model::urdf::Resolver::disk(self.package_paths.clone());
+            crate::model::urdf::parse_urdf(&file, &text, &resolver, None)?
+        } else {
+            parse_robot_model(&file, &text)?
+        });
         self.models.borrow_mut().insert(file, Arc::clone(&model));
         Ok(model)
     }
@@ -620,7 +737,7 @@ impl Validator<'_> {
                     ));
                 }
                 if m.time_column.is_some() || m.rest_speed_deg_s.is_some() {
-                    let names = (1..=n).map(|k| format!("joint{k}")).collect::<Vec<_>>();
+                    let names = self.joint_names.take();
                     let (motion, warnings) =
                         self.timed_samples(i, m, csv, &file, &names, period_s)?;
                     self.warnings.borrow_mut().extend(warnings);
