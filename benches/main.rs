@@ -33,6 +33,12 @@
 //! - `plan`: `Plan::new` (tracks, maps, blind, heuristic and exact searches for both robots,
 //!   the worst pair at delay 0) at T = 50, 1,000 and 5,000.
 //! - `sweep`: `sweep::sweep` of sim1 over the 13 base distances 1000..=2200 mm, step 100.
+//! - `holds`: `search::holds::plan_holds` for sim1's two robots each running a programme of 10
+//!   cubic moves (T = 2,500 each, 5,000 in all, a 6.25 M-cell map, built beforehand): the bit
+//!   grid, the search with holds at via points, the idealized bound and the start-delay
+//!   comparison; and `collision_bits`, the grid alone. Measured 2026-12-21 on the shared 2-core
+//!   Xeon while other builds ran (load ≈ 2): plan_holds 56.8 ms median (53.8–59.7), above the
+//!   50 ms target; collision_bits 0.56 ms. The cost is the dynamic programme over the cells.
 //! - `frame`: one TUI frame at 160×50 (`text_render::render_buffer` of `App::new` on the
 //!   default scenario, hidden lines on), the same frame drawn through ratatui's `Terminal` on a
 //!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
@@ -611,6 +617,54 @@ fn frame(c: &mut Criterion) {
     group.finish();
 }
 
+/// Sim1's two robots each running a programme of 10 cubic moves, back and forth between their
+/// start and end poses, of `per_move` samples each.
+fn sim1_programmes(per_move: usize) -> Scenario {
+    use workcell::motion::programme::{Move, Profile, Programme};
+    let mut s = sim1();
+    for robot in &mut s.robots {
+        let (a, b) = (robot.motion.start_deg(), robot.motion.end_deg());
+        let moves = (0..10)
+            .map(|k| Move::To {
+                to_deg: if k % 2 == 0 { b } else { a },
+                samples: per_move,
+                profile: Profile::Cubic,
+            })
+            .collect();
+        let p = Programme::new(a, moves, None).expect("a programme of cubic moves");
+        robot.motion = workcell::motion::Motion::Programme(p);
+    }
+    s.samples = 10 * per_move;
+    s.max_delay = 3 * s.samples;
+    s
+}
+
+/// Holds for two robots with programmes of 10 moves each, T = 2,500 each (5,000 in all), on a
+/// built map (the map build is `map`'s): the grid read, the search with holds at via points,
+/// the idealized search and the start-delay comparison.
+fn holds(c: &mut Criterion) {
+    let mut group = c.benchmark_group("holds");
+    let scenario = sim1_programmes(250);
+    let tracks = Tracks::new(&scenario);
+    let map = workcell::collision::CollisionMap::new(&tracks, 0, 1).expect("a map");
+    let motions = (&scenario.robots[0].motion, &scenario.robots[1].motion);
+    group.sample_size(10);
+    group.bench_function(BenchmarkId::new("plan_holds", 5_000), |b| {
+        b.iter(|| {
+            workcell::search::holds::plan_holds(
+                black_box(&tracks),
+                black_box(&map),
+                motions,
+                scenario.max_delay,
+            )
+        });
+    });
+    group.bench_function(BenchmarkId::new("collision_bits", 5_000), |b| {
+        b.iter(|| black_box(&map).collision_bits());
+    });
+    group.finish();
+}
+
 /// A shipped scenario file, with its motion time set to `t` samples.
 fn shipped_over(file: &str, t: usize) -> Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -671,6 +725,6 @@ criterion_group! {
     config = Criterion::default()
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame, robots
+    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame, robots, holds
 }
 criterion_main!(benches);

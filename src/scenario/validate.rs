@@ -3,6 +3,8 @@
 //! Every bound comes from [`crate::limits`]: a scenario that validates is safe for every
 //! command (no coordinate, angle or count that a renderer or a kernel cannot handle).
 
+mod moves;
+
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Arc;
@@ -55,6 +57,9 @@ pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scena
         base,
         source,
         models: std::cell::RefCell::default(),
+        timing: std::cell::Cell::default(),
+        warnings: std::cell::RefCell::default(),
+        joint_names: std::cell::RefCell::default(),
         package_paths,
     }
     .scenario(raw)
@@ -81,6 +86,12 @@ struct Validator<'a> {
     /// Model files already read, by resolved path: robots naming one file share one model
     /// (a hundred robots on one large model file read and hold it once).
     models: std::cell::RefCell<HashMap<std::path::PathBuf, Arc<RobotModel>>>,
+    /// Whether the file gives `samples`, and its `period_s`.
+    timing: std::cell::Cell<(bool, Option<f64>)>,
+    /// Warnings from reading the motions (timed logs).
+    warnings: std::cell::RefCell<Vec<String>>,
+    /// The joint names of the robot being read (timed logs match their header to them).
+    joint_names: std::cell::RefCell<Vec<String>>,
     /// The scenario's `package_paths`, resolved against its folder (URDF `package://` names).
     package_paths: Vec<std::path::PathBuf>,
 }
@@ -122,16 +133,21 @@ impl Validator<'_> {
 
     fn scenario(&self, raw: RawScenario) -> Result<Scenario, InputError> {
         self.name(&[KeySeg::Key("name")], &raw.name, "scenario")?;
-        let samples = SAMPLES.to_usize(raw.samples).ok_or_else(|| {
-            self.bad(
-                &[KeySeg::Key("samples")],
-                raw.samples,
-                format!(
-                    "must be a whole number of samples from {} to {}",
-                    SAMPLES.min, SAMPLES.max
-                ),
-            )
-        })?;
+        let period_s = self.period(raw.period_s)?;
+        let given = raw.samples.map(|samples| {
+            SAMPLES.to_usize(samples).ok_or_else(|| {
+                self.bad(
+                    &[KeySeg::Key("samples")],
+                    samples,
+                    format!(
+                        "must be a whole number of samples from {} to {}",
+                        SAMPLES.min, SAMPLES.max
+                    ),
+                )
+            })
+        });
+        let samples = given.transpose()?.unwrap_or(0);
+        self.timing.set((raw.samples.is_some(), period_s));
         if !MARGIN_MM.contains(raw.margin_mm) {
             return Err(self.bad(
                 &[KeySeg::Key("margin_mm")],
@@ -140,6 +156,8 @@ impl Validator<'_> {
             ));
         }
         let max_delay = match raw.max_delay {
+            // Without `samples`, three times the longest motion (set once the robots are read).
+            None if raw.samples.is_none() => usize::MAX,
             None => samples.saturating_mul(3),
             Some(d) => MAX_DELAY.to_usize(d).ok_or_else(|| {
                 self.bad(
@@ -261,12 +279,29 @@ impl Validator<'_> {
                 )
             })?,
         };
+        let longest = robots
+            .iter()
+            .map(|r| r.motion.duration())
+            .max()
+            .unwrap_or(0);
+        let samples = if raw.samples.is_none() {
+            longest.max(1)
+        } else {
+            samples
+        };
+        let max_delay = if max_delay == usize::MAX {
+            samples.saturating_mul(3)
+        } else {
+            max_delay
+        };
         let ignore_pairs =
             self.ignore_pairs(raw.ignore_pairs.as_deref().unwrap_or_default(), &robots)?;
         Ok(Scenario {
             ignore_pairs,
             name: raw.name,
             samples,
+            period_s,
+            load_warnings: self.warnings.take(),
             margin_mm: raw.margin_mm,
             delayed_robot,
             substeps,
@@ -437,6 +472,7 @@ impl Validator<'_> {
                 format!("must be {}", ANGLE_DEG.describe()),
             ));
         }
+        self.joint_names.replace(model.joint_names());
         let motion = self.motion(i, &r.motion, samples, model.joints.len())?;
         Ok(Robot {
             name: r.name.clone(),
@@ -567,7 +603,22 @@ impl Validator<'_> {
             format!("[{}]", rows.join(", "))
         });
         let csv_given = m.csv.as_deref().map(quoted);
+        self.new_keys_unused(i, m)?;
+        let (samples_given, period_s) = self.timing.get();
+        if !samples_given && matches!(m.kind.as_str(), "cubic" | "polynomial") {
+            return Err(self.bad(
+                &[KeySeg::Key("samples")],
+                "(missing)",
+                format!(
+                    "robot[{}] has a {} motion, which takes its duration from the scenario's \
+                     samples; add samples = N",
+                    i + 1,
+                    quoted(&m.kind)
+                ),
+            ));
+        }
         match m.kind.as_str() {
+            "programme" => self.programme(i, m, n, period_s),
             "cubic" => {
                 unused(&[("coefficients", coefficients_given), ("csv", csv_given)])?;
                 Ok(Motion::Cubic {
@@ -685,16 +736,24 @@ impl Validator<'_> {
                         format!("CSV file {} {problem}", show_path(&file)),
                     ));
                 }
+                if m.time_column.is_some() || m.rest_speed_deg_s.is_some() {
+                    let names = self.joint_names.take();
+                    let (motion, warnings) =
+                        self.timed_samples(i, m, csv, &file, &names, period_s)?;
+                    self.warnings.borrow_mut().extend(warnings);
+                    return Ok(motion);
+                }
                 let rows = read_motion_csv(&file, n)?;
                 Ok(Motion::Samples {
                     csv: csv.into(),
                     rows,
+                    rest_samples: Vec::new(),
                 })
             }
             other => Err(self.bad(
                 &at("kind"),
                 quoted(other),
-                "unknown motion kind; use 'cubic', 'polynomial' or 'samples'",
+                "unknown motion kind; use 'cubic', 'polynomial', 'samples' or 'programme'",
             )),
         }
     }
