@@ -350,3 +350,48 @@ fn timed_logs_through_the_scenario_file() {
     assert!(e.contains("log.csv:4:") && e.contains("is before"), "{e}");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_timed_logs_warnings_reach_check_and_the_plan_json() {
+    let dir = std::env::temp_dir().join(format!("workcell-log-warn-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let csv = "t,joint1,joint2,joint3,joint4,joint5,joint6,gripper\n\
+               0,0,0,0,0,0,0,1\n0.1,10,0,0,0,0,0,1\n0.2,10,0,0,0,0,0,0\n";
+    let file = log_scenario(&dir, Some(0.05), "time_column = \"t\"", csv);
+    let run = |args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_workcell"))
+            .args(args)
+            .arg(&file)
+            .output()
+            .unwrap();
+        String::from_utf8(out.stdout).unwrap()
+    };
+    let check = run(&["check", "--exit-zero"]);
+    assert!(
+        check.contains("warning:") && check.contains("'gripper'") && check.contains("resampled"),
+        "{check}"
+    );
+    let check_json: serde_json::Value =
+        serde_json::from_str(&run(&["check", "--exit-zero", "--json"])).unwrap();
+    let texts = check_json["warnings"].as_array().unwrap();
+    assert!(
+        texts
+            .iter()
+            .any(|w| w.as_str().unwrap().contains("'gripper'"))
+    );
+    let plan: serde_json::Value =
+        serde_json::from_str(&run(&["plan", "--exit-zero", "--json"])).unwrap();
+    let load = plan["load_warnings"].as_array().unwrap();
+    assert!(
+        load.iter()
+            .any(|w| w.as_str().unwrap().contains("resampled")),
+        "{load:?}"
+    );
+    assert!(
+        load.iter()
+            .any(|w| w.as_str().unwrap().contains("'gripper'")),
+        "{load:?}"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -222,6 +222,8 @@ pub struct PlanReport {
     pub other_robots: Vec<OtherRobotReport>,
     /// Joint values outside their ranges.
     pub warnings: Vec<RangeWarningReport>,
+    /// What reading the scenario noticed (a timed log resampled, log columns ignored).
+    pub load_warnings: Vec<String>,
     /// Whether the plan at the exact minimal delay is certified clear between samples.
     pub certified_clear: bool,
     /// The smallest free delay certified clear between samples.
@@ -622,6 +624,7 @@ pub fn plan_report(a: &Analysis, certified: bool) -> PlanReport {
                 text: text::range_warning(s, w),
             })
             .collect(),
+        load_warnings: s.load_warnings.clone(),
         certified_clear: c.at_delay.as_ref().is_some_and(|c| c.certified_clear),
         certified_delay: a.certified_delay,
         certification: CertificationsReport {
@@ -1160,6 +1163,7 @@ pub fn check(a: &Analysis, json: bool, certified: bool) -> String {
         .range_warnings
         .iter()
         .map(|w| text::range_warning(s, w))
+        .chain(s.load_warnings.iter().cloned())
         .collect();
     let verdict = Verdict::of(a, certified);
     if json {

@@ -745,6 +745,9 @@ fn warnings(app: &App) -> Vec<Line<'static>> {
             text::range_warning(&app.scenario, w)
         )));
     }
+    for w in &app.scenario.load_warnings {
+        lines.push(Line::from(format!(" {w}")));
+    }
     if let Some(schedule) = app.analysis().and_then(|a| a.schedule.as_ref()) {
         for note in &schedule.notes {
             lines.push(Line::from(Span::styled(
