@@ -262,6 +262,7 @@ fn exported_csvs_read_back_are_collision_free_with_the_reported_makespan() {
     let v: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
     let makespan = v["holds"]["makespan"].as_u64().unwrap() as usize;
     assert_eq!(v["holds"]["start_delay_makespan"], serde_json::Value::Null);
+    assert_eq!(v["holds"]["computed"], serde_json::Value::Bool(true));
     // The CSVs, read back as timed logs with no holds.
     let back = String::from(
         "name = \"read back\"\nmargin_mm = 50.0\nperiod_s = 0.02\n\
@@ -325,4 +326,36 @@ fn when_nothing_works_it_says_who_blocks_whom_and_which_volumes() {
     let why = report.blocked.unwrap();
     assert!(why.contains("left") && why.contains("right"), "{why}");
     assert!(why.contains("finished") && why.contains("links"), "{why}");
+}
+
+#[test]
+fn a_map_too_large_for_the_holds_says_not_computed_rather_than_nothing_works() {
+    let dir = std::env::temp_dir().join(format!("workcell-holds-big-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    // Two robots 3 m apart, each turning its waist 10° out and back over 8,100 samples: the
+    // map has 8,101² > 64 M cells, and delay 0 is plainly free (makespan T = 8,100).
+    let robot = |name: &str, y: f64| {
+        format!(
+            "[[robot]]\nname = \"{name}\"\nmodel = \"puma560\"\nbase_mm = [0.0, {y}, 0.0]\n\
+             [robot.motion]\nkind = \"programme\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\n\
+             moves = [{{ to_deg = [10, 0, 0, 0, 0, 0], samples = 4050 }}, \
+             {{ to_deg = [0, 0, 0, 0, 0, 0], samples = 4050 }}]\n"
+        )
+    };
+    let text = format!(
+        "name = \"big\"\nmargin_mm = 50.0\n{}{}",
+        robot("a", -1500.0),
+        robot("b", 1500.0)
+    );
+    let file = dir.join("big.toml");
+    std::fs::write(&file, text).unwrap();
+    let plan = workcell(&["plan", file.to_str().unwrap(), "--json"]);
+    let v: serde_json::Value = serde_json::from_slice(&plan.stdout).unwrap();
+    assert_eq!(v["holds"]["computed"], serde_json::Value::Bool(false));
+    assert_eq!(v["holds"]["makespan"], serde_json::Value::Null);
+    assert_eq!(v["holds"]["start_delay_makespan"].as_u64(), Some(8100));
+    let text = workcell(&["plan", file.to_str().unwrap()]);
+    assert!(String::from_utf8_lossy(&text.stdout).contains("holds: not computed"));
+    let _ = std::fs::remove_dir_all(&dir);
 }

@@ -24,6 +24,9 @@ pub struct HoldsReport {
     pub robots: Vec<HoldsRobotReport>,
     /// When nothing works: where the robots block each other, in words.
     pub blocked: Option<String>,
+    /// False when the collision map had more cells than the holds search takes (64 M): then
+    /// nothing was searched, and a null makespan does not mean that nothing works.
+    pub computed: bool,
 }
 
 /// One robot in [`HoldsReport`].
@@ -88,6 +91,7 @@ pub fn holds_report(a: &Analysis) -> Option<HoldsReport> {
         ideal_makespan: h.ideal_makespan(),
         robots,
         blocked: h.blocked.as_ref().map(|b| text::holds_blocked(s, b)),
+        computed: !h.too_large,
     })
 }
 
