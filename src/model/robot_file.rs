@@ -145,13 +145,8 @@ pub fn parse_robot_model_in(
     let bad = |path: &[KeySeg<'_>], value: String, message: String| {
         invalid(file, source, path, value, message)
     };
-    let check_name = |path: &[KeySeg<'_>], name: &str, what: &str| match name_problem(name) {
-        None => Ok(()),
-        Some(_) if name.trim().is_empty() => {
-            Err(bad(path, "''".into(), format!("a {what} needs a name")))
-        }
-        Some(problem) => Err(bad(path, quoted(name), format!("a {what} name {problem}"))),
-    };
+    let check_name =
+        |path: &[KeySeg<'_>], name: &str, what: &str| check_name(file, source, path, name, what);
 
     check_name(&[KeySeg::Key("name")], &raw.name, "model")?;
     if let Some(urdf) = &raw.urdf {
@@ -483,6 +478,33 @@ fn files_read(files: Files, path: &Path) -> Option<Vec<u8>> {
     }
 }
 
+/// A name that must be present and printable, else the error naming it at `path`.
+fn check_name(
+    file: &Path,
+    source: &str,
+    path: &[KeySeg<'_>],
+    name: &str,
+    what: &str,
+) -> Result<(), InputError> {
+    match name_problem(name) {
+        None => Ok(()),
+        Some(_) if name.trim().is_empty() => Err(invalid(
+            file,
+            source,
+            path,
+            "''",
+            format!("a {what} needs a name"),
+        )),
+        Some(problem) => Err(invalid(
+            file,
+            source,
+            path,
+            quoted(name),
+            format!("a {what} name {problem}"),
+        )),
+    }
+}
+
 /// The `[[volume]]` tables, each placed by `place` (its frame, link and `frame_from_link`).
 fn parse_volumes(
     file: &Path,
@@ -493,13 +515,8 @@ fn parse_volumes(
     let bad = |path: &[KeySeg<'_>], value: String, message: String| {
         invalid(file, source, path, value, message)
     };
-    let check_name = |path: &[KeySeg<'_>], name: &str, what: &str| match name_problem(name) {
-        None => Ok(()),
-        Some(_) if name.trim().is_empty() => {
-            Err(bad(path, "''".into(), format!("a {what} needs a name")))
-        }
-        Some(problem) => Err(bad(path, quoted(name), format!("a {what} name {problem}"))),
-    };
+    let check_name =
+        |path: &[KeySeg<'_>], name: &str, what: &str| check_name(file, source, path, name, what);
     let mut volumes = Vec::with_capacity(raw.len());
     for (i, v) in raw.iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("volume"), KeySeg::Index(i), KeySeg::Key(key)];

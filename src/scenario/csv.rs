@@ -23,6 +23,17 @@ pub fn read_motion_csv(file: &Path, joints: usize) -> Result<Vec<PoseDeg>, Input
     parse_motion_csv(file, &text, joints)
 }
 
+/// The reader every motion CSV goes through: no header assumed, rows of any length, `#`
+/// comments, cells trimmed.
+pub(crate) fn motion_csv_reader(text: &str) -> csv::Reader<&[u8]> {
+    csv::ReaderBuilder::new()
+        .has_headers(false)
+        .flexible(true)
+        .comment(Some(b'#'))
+        .trim(csv::Trim::All)
+        .from_reader(text.as_bytes())
+}
+
 /// Parses motion CSV text; `file` is used for messages.
 ///
 /// # Errors
@@ -37,12 +48,7 @@ pub fn parse_motion_csv(
         location,
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+    let mut reader = motion_csv_reader(text);
     let mut rows = Vec::new();
     let mut first = true;
     for record in reader.records() {

@@ -64,12 +64,7 @@ pub fn parse_timed_log(
         location,
         message,
     };
-    let mut reader = csv::ReaderBuilder::new()
-        .has_headers(false)
-        .flexible(true)
-        .comment(Some(b'#'))
-        .trim(csv::Trim::All)
-        .from_reader(text.as_bytes());
+    let mut reader = crate::scenario::csv::motion_csv_reader(text);
     let mut header: Option<(Vec<usize>, usize)> = None;
     let mut warnings = Vec::new();
     let mut times: Vec<(f64, usize)> = Vec::new();
