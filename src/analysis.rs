@@ -16,6 +16,7 @@ use crate::collision::{CollisionMap, MapCache, MapError, PairDistance, Tracks};
 use crate::delays::Delays;
 use crate::scenario::{DelayedRobot, RangeWarning, Scenario};
 use crate::search::heuristic::{HeuristicWarning, heuristic_by, judge};
+use crate::search::holds::{HoldsPlan, plan_holds};
 use crate::search::priority::{Schedule, best_order_with};
 use crate::search::waiting_robot::best_waiting_robot;
 use crate::search::{
@@ -125,6 +126,9 @@ pub struct Analysis {
     pub other_robots: Vec<AlternativeDelay>,
     /// The prioritized schedule over every order, for three or more robots.
     pub schedule: Option<Schedule>,
+    /// Holds at via points (two robots): the best plan, beside the best start delay and the
+    /// idealized bound.
+    pub holds: Option<HoldsPlan>,
     /// Safety between samples of each proposed plan.
     pub certification: Certifications,
     /// The smallest free delay that is also certified clear between samples.
@@ -333,6 +337,8 @@ impl Analysis {
         };
         let schedule =
             (n >= 3).then(|| best_order_with(&PairFreedom::new(&tracks, &maps, fine), max_delay));
+        check(0.6)?;
+        let holds = holds_of(&scenario, &tracks, &maps);
         check(0.7)?;
         let certifier = Certifier::new(&scenario, &tracks);
         let only = |d: usize| Delays::only(n, r, d);
@@ -372,6 +378,7 @@ impl Analysis {
             no_delay_reason,
             other_robots,
             schedule,
+            holds,
             certification,
             certified_delay,
             range_warnings,
@@ -620,4 +627,18 @@ fn worst_without_delay(tracks: &Tracks) -> Option<(usize, PairDistance)> {
         }
     }
     worst
+}
+
+/// The holds of a two-robot scenario (None for three or more robots, or when the map cannot
+/// be built).
+fn holds_of(scenario: &Scenario, tracks: &Tracks, maps: &MapCache) -> Option<HoldsPlan> {
+    if scenario.robots.len() != 2 {
+        return None;
+    }
+    let map = maps.map(tracks, 0, 1).ok()?;
+    let (ma, mb) = (
+        &scenario.robots.first()?.motion,
+        &scenario.robots.get(1)?.motion,
+    );
+    Some(plan_holds(tracks, &map, (ma, mb), scenario.max_delay))
 }

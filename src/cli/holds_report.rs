@@ -6,7 +6,7 @@ use schemars::JsonSchema;
 use serde::Serialize;
 
 use crate::analysis::Analysis;
-use crate::search::holds::{HoldsPlan, plan_holds};
+use crate::search::holds::HoldsPlan;
 use crate::text;
 
 /// Holds at via points (two robots): the best plan, beside the best start delay and the
@@ -53,14 +53,8 @@ pub struct HoldReport {
 
 /// The holds of a two-robot analysis (None for three or more robots).
 #[must_use]
-pub fn holds_of(a: &Analysis) -> Option<HoldsPlan> {
-    let s = a.scenario();
-    if s.robots.len() != 2 {
-        return None;
-    }
-    let map = a.map(0, 1).ok()?;
-    let (ma, mb) = (&s.robots.first()?.motion, &s.robots.get(1)?.motion);
-    Some(plan_holds(a.tracks(), &map, (ma, mb), a.max_delay()))
+pub fn holds_of(a: &Analysis) -> Option<&HoldsPlan> {
+    a.holds.as_ref()
 }
 
 /// The JSON section.
@@ -122,7 +116,7 @@ pub fn holds_text(a: &Analysis) -> String {
         );
         return o;
     };
-    let _ = writeln!(o, "{}", text::holds_summary(s, &h));
+    let _ = writeln!(o, "{}", text::holds_summary(s, h));
     for hold in &h.holds {
         let _ = writeln!(o, "  {}", text::hold(s, hold));
     }
