@@ -383,12 +383,15 @@ pub fn holds_summary(s: &Scenario, h: &crate::search::holds::HoldsPlan) -> Strin
             )
         },
     );
-    let ideal = h
-        .ideal_makespan()
-        .map_or_else(|| "none".to_string(), |m| samples_with_seconds(s, m));
-    let ideal = format!(
-        "idealized bound {ideal} (stops at any sample: not executable without deceleration)"
-    );
+    let ideal = if h.ideal_computed {
+        let m = h
+            .ideal_makespan()
+            .map_or_else(|| "none".to_string(), |m| samples_with_seconds(s, m));
+        format!("idealized bound {m} (stops at any sample: not executable without deceleration)")
+    } else {
+        "idealized bound not computed (no via points and a map of more than 512 × 512 cells)"
+            .to_string()
+    };
     match (h.makespan(), &h.blocked) {
         _ if h.too_large => format!(
             "holds: not computed, the collision map has more than {} cells; {start}",

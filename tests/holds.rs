@@ -359,3 +359,89 @@ fn a_map_too_large_for_the_holds_says_not_computed_rather_than_nothing_works() {
     assert!(String::from_utf8_lossy(&text.stdout).contains("holds: not computed"));
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+/// A random map: `blocks` rectangles of collisions plus scattered cells.
+fn random_grid(
+    rows: usize,
+    cols: usize,
+    blocks: &[(usize, usize, usize, usize)],
+    scatter: &[(usize, usize)],
+) -> Vec<bool> {
+    let mut g = vec![false; rows * cols];
+    for &(i, j, h, w) in blocks {
+        for x in i % rows..(i % rows + h).min(rows) {
+            for y in j % cols..(j % cols + w).min(cols) {
+                g[x * cols + y] = true;
+            }
+        }
+    }
+    for &(i, j) in scatter {
+        g[(i % rows) * cols + j % cols] = true;
+    }
+    g
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The search that visits only the rows and columns with rest samples returns the dense
+    /// programme's path, cell for cell, and the two-pass idealized search its makespan.
+    #[test]
+    fn the_fast_holds_search_returns_the_dense_programmes_path(
+        rows in 1_usize..=70,
+        cols in 1_usize..=70,
+        blocks in prop::collection::vec((0_usize..70, 0_usize..70, 1_usize..20, 1_usize..20), 0..6),
+        scatter in prop::collection::vec((0_usize..70, 0_usize..70), 0..40),
+        rest_a in prop::collection::vec(prop::bool::weighted(0.15), 70),
+        rest_b in prop::collection::vec(prop::bool::weighted(0.15), 70),
+    ) {
+        use workcell::search::holds::{ideal_makespan, ideal_makespan_dense, solve, solve_dense};
+        let mut g = random_grid(rows, cols, &blocks, &scatter);
+        g[0] = false;
+        let collides = |i: usize, j: usize| g[i * cols + j];
+        let (ra, rb) = (&rest_a[..rows], &rest_b[..cols]);
+        prop_assert_eq!(solve(rows, cols, collides, ra, rb), solve_dense(rows, cols, collides, ra, rb));
+        prop_assert_eq!(ideal_makespan(rows, cols, collides), ideal_makespan_dense(rows, cols, collides));
+        // Every row and column at rest: every cell explicit.
+        let all = [true; 70];
+        prop_assert_eq!(
+            solve(rows, cols, collides, &all[..rows], &all[..cols]),
+            solve_dense(rows, cols, collides, &all[..rows], &all[..cols])
+        );
+        // The start blocked: nothing, both ways.
+        g[0] = true;
+        let collides = |i: usize, j: usize| g[i * cols + j];
+        prop_assert_eq!(solve(rows, cols, collides, ra, rb), None);
+        prop_assert_eq!(ideal_makespan(rows, cols, collides), ideal_makespan_dense(rows, cols, collides));
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(40))]
+
+    /// Robots without via points: the holds from the start delays alone equal the dense
+    /// programme's, path and all (ties among delays of equal makespan included).
+    #[test]
+    fn without_via_points_the_start_delays_give_the_dense_programmes_holds(
+        a in (-150_i32..=150, -150_i32..=150, 4_usize..=40),
+        b in (-150_i32..=150, -150_i32..=150, 4_usize..=40),
+        margin in 0_u32..=300,
+    ) {
+        use workcell::search::holds::{from_start_delays, rest_mask, solve_dense};
+        let text = format!(
+            "name = \"one move each\"\nmargin_mm = {margin}.0\n{}{}",
+            waist_programme("a", -600.0, f64::from(a.0), &[(f64::from(a.1), a.2)]),
+            waist_programme("b", 600.0, f64::from(b.0), &[(f64::from(b.1), b.2)]),
+        );
+        let s = parse_scenario(Path::new("random.toml"), &text).unwrap();
+        let an = Analysis::new(&s);
+        let map = an.map(0, 1).unwrap();
+        let (ma, mb) = (rest_mask(&s.robots[0].motion), rest_mask(&s.robots[1].motion));
+        let (rows, cols) = map.dims();
+        let fast = from_start_delays(&map, &ma, &mb).expect("no via points: it applies");
+        let dense = solve_dense(rows, cols, |i, j| map.collides(i, j), &ma, &mb);
+        prop_assert_eq!(&fast, &dense);
+        // And the analysis reports that answer.
+        prop_assert_eq!(holds_of(&an).unwrap().path.clone(), dense);
+    }
+}

@@ -27,6 +27,10 @@ pub struct HoldsReport {
     /// False when the collision map had more cells than the holds search takes (64 M): then
     /// nothing was searched, and a null makespan does not mean that nothing works.
     pub computed: bool,
+    /// False when the idealized bound was not computed (the map was too large, or neither
+    /// robot has via points and the map has more than 512 × 512 cells: the bound alone would
+    /// read every cell); then a null `ideal_makespan` does not mean that nothing works.
+    pub ideal_computed: bool,
 }
 
 /// One robot in [`HoldsReport`].
@@ -86,6 +90,7 @@ pub fn holds_report(a: &Analysis) -> Option<HoldsReport> {
         robots,
         blocked: h.blocked.as_ref().map(|b| text::holds_blocked(s, b)),
         computed: !h.too_large,
+        ideal_computed: h.ideal_computed,
     })
 }
 
