@@ -18,6 +18,7 @@ use crate::scenario::{DelayedRobot, RangeWarning, Scenario};
 use crate::search::heuristic::{HeuristicWarning, heuristic_by, judge};
 use crate::search::holds::{HoldsPlan, plan_holds};
 use crate::search::priority::{Schedule, best_order_with};
+use crate::search::priority_holds::{self, HoldsSchedule};
 use crate::search::waiting_robot::best_waiting_robot;
 use crate::search::{
     BlindResult, DelayFreedom, DelayProblem, ExactResult, HeuristicResult, NoDelayReason,
@@ -129,6 +130,8 @@ pub struct Analysis {
     /// Holds at via points (two robots): the best plan, beside the best start delay and the
     /// idealized bound.
     pub holds: Option<HoldsPlan>,
+    /// The prioritized schedule with holds at via points, for three or more robots.
+    pub holds_schedule: Option<HoldsSchedule>,
     /// Safety between samples of each proposed plan.
     pub certification: Certifications,
     /// The smallest free delay that is also certified clear between samples.
@@ -339,6 +342,9 @@ impl Analysis {
             (n >= 3).then(|| best_order_with(&PairFreedom::new(&tracks, &maps, fine), max_delay));
         check(0.6)?;
         let holds = holds_of(&scenario, &tracks, &maps);
+        let holds_schedule = schedule
+            .as_ref()
+            .map(|sch| holds_schedule_of(&scenario, &tracks, &maps, sch, fine.is_some()));
         check(0.7)?;
         let certifier = Certifier::new(&scenario, &tracks);
         let only = |d: usize| Delays::only(n, r, d);
@@ -379,6 +385,7 @@ impl Analysis {
             other_robots,
             schedule,
             holds,
+            holds_schedule,
             certification,
             certified_delay,
             range_warnings,
@@ -641,4 +648,19 @@ fn holds_of(scenario: &Scenario, tracks: &Tracks, maps: &MapCache) -> Option<Hol
         &scenario.robots.get(1)?.motion,
     );
     Some(plan_holds(tracks, &map, (ma, mb), scenario.max_delay))
+}
+
+/// The schedule with holds of three or more robots: from the start-delay schedule when no
+/// robot has via points and it was made at the samples (no substeps), else searched.
+fn holds_schedule_of(
+    scenario: &Scenario,
+    tracks: &Tracks,
+    maps: &MapCache,
+    schedule: &Schedule,
+    with_substeps: bool,
+) -> HoldsSchedule {
+    if !with_substeps && priority_holds::without_via_points(scenario) {
+        return priority_holds::from_start_delays(scenario, tracks, schedule);
+    }
+    priority_holds::schedule_holds(scenario, tracks, maps, Some(schedule))
 }

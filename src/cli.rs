@@ -7,7 +7,8 @@
 //!
 //! Exit status: 0 on success, 2 for bad input (file, key or flag), 1 when output fails;
 //! `plan` and `check` also say their verdict: 0 collision-free as programmed, 3 it collides
-//! and a delay (or the prioritized schedule) fixes it, 4 it collides and nothing works.
+//! and a delay (or the prioritized schedule) fixes it, 4 it collides and nothing works, 5 it
+//! collides, no start delay works, but holds at via points do.
 
 pub mod args;
 pub mod export_cmd;

@@ -26,6 +26,7 @@ pub mod explain;
 pub mod heuristic;
 pub mod holds;
 pub mod priority;
+pub mod priority_holds;
 pub mod reference;
 pub mod waiting_robot;
 

@@ -423,6 +423,89 @@ pub fn hold(s: &Scenario, h: &crate::search::holds::Hold) -> String {
     )
 }
 
+/// "holds at via points (prioritized, order left, right, top): makespan 62 samples, 2 holds;
+/// start-delay schedule makespan 70", or why nothing works.
+#[must_use]
+pub fn holds_schedule_summary(
+    s: &Scenario,
+    h: &crate::search::priority_holds::HoldsSchedule,
+    start_delay_makespan: Option<usize>,
+) -> String {
+    let start = start_delay_makespan.map_or_else(
+        || "no start-delay schedule works".to_string(),
+        |m| {
+            format!(
+                "start-delay schedule makespan {}",
+                samples_with_seconds(s, m)
+            )
+        },
+    );
+    let tried = if h.exhaustive {
+        format!("every order tried ({})", h.orders_tried)
+    } else {
+        "one order tried (the programmes of every order would pass the search's cell budget)"
+            .to_string()
+    };
+    if h.too_large {
+        return format!(
+            "holds: not computed, the search would pass {} cells; {start}",
+            crate::search::priority_holds::MAX_SCHEDULE_CELLS
+        );
+    }
+    match &h.best {
+        Some(b) => {
+            let order: Vec<String> = b.order.iter().map(|&r| robot_name(s, r)).collect();
+            let m = b.makespan.unwrap_or(0);
+            let how = if b.from_start_delays {
+                "; the start-delay schedule is best"
+            } else {
+                ""
+            };
+            format!(
+                "holds at via points (prioritized, order {}): makespan {}, {} hold{}; {start}{how}; {tried}",
+                order.join(", "),
+                samples_with_seconds(s, m),
+                b.holds.len(),
+                if b.holds.len() == 1 { "" } else { "s" }
+            )
+        }
+        None => {
+            let why = h
+                .first_blocked
+                .as_ref()
+                .and_then(|o| o.blocked.as_ref())
+                .map_or_else(String::new, |b| {
+                    format!(": {}", holds_schedule_blocked(s, b))
+                });
+            format!("holds at via points (prioritized): nothing works{why}; {start}; {tried}")
+        }
+    }
+}
+
+/// Why a robot cannot be scheduled with holds: how far it gets, and who is in its way.
+#[must_use]
+pub fn holds_schedule_blocked(
+    s: &Scenario,
+    b: &crate::search::priority_holds::HoldsBlocked,
+) -> String {
+    let by: Vec<String> = b.by.iter().map(|&r| robot_name(s, r)).collect();
+    let end = s.robots.get(b.robot).map_or(0, |x| x.motion.duration());
+    let place = if b.reached >= end {
+        "its end pose".to_string()
+    } else {
+        format!("its sample {} (past via point {})", b.reached, b.via_point)
+    };
+    let who = if by.is_empty() {
+        "the robots scheduled before it".to_string()
+    } else {
+        by.join(", ")
+    };
+    format!(
+        "{} gets no further than {place}, blocked by {who}",
+        robot_name(s, b.robot)
+    )
+}
+
 /// Where two robots block each other when no holds work.
 #[must_use]
 pub fn holds_blocked(s: &Scenario, b: &crate::search::holds::Blocked) -> String {

@@ -53,7 +53,7 @@ fn plan_json(path: &Path) -> Value {
         .output()
         .unwrap();
     assert!(
-        out.status.success() || out.status.code() == Some(3) || out.status.code() == Some(4),
+        out.status.success() || matches!(out.status.code(), Some(3..=5)),
         "{}: {}",
         path.display(),
         String::from_utf8_lossy(&out.stderr)

@@ -43,6 +43,31 @@ pub fn export(
             }
             by_delays(s, &delays)
         }
+        How::Holds if a.holds_schedule.is_some() => {
+            let h = a.holds_schedule.as_ref();
+            let own: Option<Vec<Vec<usize>>> = (0..s.robots.len())
+                .map(|r| h.and_then(|h| h.own_samples(r)))
+                .collect();
+            let Some(own) = own else {
+                let why = h
+                    .and_then(|h| h.first_blocked.as_ref())
+                    .and_then(|o| o.blocked.as_ref())
+                    .map_or_else(
+                        || "no holds make it collision-free".to_string(),
+                        |b| crate::text::holds_schedule_blocked(s, b),
+                    );
+                let why = if h.is_some_and(|h| h.too_large) {
+                    "the holds were not computed (the search is too large)".to_string()
+                } else {
+                    why
+                };
+                return Err(CliError::Flag(format!(
+                    "--holds: {}: nothing works: {why}",
+                    show_path(file)
+                )));
+            };
+            own.into_iter().map(|own| Retimed { own }).collect()
+        }
         How::Holds => {
             let Some(h) = holds_of(a) else {
                 return Err(CliError::Flag(format!(

@@ -7,10 +7,12 @@ use serde::Serialize;
 
 use crate::analysis::Analysis;
 use crate::search::holds::HoldsPlan;
+use crate::search::priority_holds::HoldsSchedule;
 use crate::text;
 
-/// Holds at via points (two robots): the best plan, beside the best start delay and the
-/// idealized bound. Every makespan is in global samples; null means nothing works.
+/// Holds at via points: the best plan (for three or more robots, the prioritized schedule
+/// with holds), beside the best start delay (schedule) and, for two robots, the idealized
+/// bound. Every makespan is in global samples; null means nothing works.
 #[derive(Debug, Clone, Serialize, JsonSchema)]
 pub struct HoldsReport {
     /// The smallest makespan with holds at rest samples.
@@ -31,6 +33,9 @@ pub struct HoldsReport {
     /// robot has via points and the map has more than 512 × 512 cells: the bound alone would
     /// read every cell); then a null `ideal_makespan` does not mean that nothing works.
     pub ideal_computed: bool,
+    /// For three or more robots: the priority order of the schedule with holds (names,
+    /// highest first); null for two robots.
+    pub order: Option<Vec<String>>,
 }
 
 /// One robot in [`HoldsReport`].
@@ -64,6 +69,9 @@ pub fn holds_of(a: &Analysis) -> Option<&HoldsPlan> {
 /// The JSON section.
 #[must_use]
 pub fn holds_report(a: &Analysis) -> Option<HoldsReport> {
+    if let Some(h) = &a.holds_schedule {
+        return Some(schedule_report(a, h));
+    }
     let s = a.scenario();
     let h = holds_of(a)?;
     let rest = [&h.rest_samples.0, &h.rest_samples.1];
@@ -91,7 +99,56 @@ pub fn holds_report(a: &Analysis) -> Option<HoldsReport> {
         blocked: h.blocked.as_ref().map(|b| text::holds_blocked(s, b)),
         computed: !h.too_large,
         ideal_computed: h.ideal_computed,
+        order: None,
     })
+}
+
+/// The JSON section of three or more robots.
+fn schedule_report(a: &Analysis, h: &HoldsSchedule) -> HoldsReport {
+    let s = a.scenario();
+    let robots = h
+        .rest_samples
+        .iter()
+        .enumerate()
+        .map(|(r, rest)| HoldsRobotReport {
+            name: text::robot_name(s, r),
+            holds: h
+                .holds_of(r)
+                .map(|x| HoldReport {
+                    via_point: x.via_point,
+                    after_sample: x.after_sample,
+                    samples: x.samples,
+                })
+                .collect(),
+            rest_samples: rest.clone(),
+        })
+        .collect();
+    let blocked = h
+        .first_blocked
+        .as_ref()
+        .and_then(|o| o.blocked.as_ref())
+        .map(|b| text::holds_schedule_blocked(s, b));
+    HoldsReport {
+        makespan: h.makespan(),
+        start_delay_makespan: schedule_makespan(a),
+        ideal_makespan: None,
+        robots,
+        blocked,
+        computed: !h.too_large,
+        ideal_computed: false,
+        order: h
+            .best
+            .as_ref()
+            .map(|b| b.order.iter().map(|&r| text::robot_name(s, r)).collect()),
+    }
+}
+
+/// The start-delay schedule's makespan (three or more robots).
+fn schedule_makespan(a: &Analysis) -> Option<usize> {
+    a.schedule
+        .as_ref()
+        .and_then(|x| x.best.as_ref())
+        .and_then(|b| b.makespan)
 }
 
 /// Whether any robot can be held somewhere other than its start and end (the text shows the
@@ -112,13 +169,18 @@ pub fn holds_text(a: &Analysis) -> String {
     if !has_via_points(a) {
         return o;
     }
-    let Some(h) = holds_of(a) else {
+    if let Some(h) = &a.holds_schedule {
         let _ = writeln!(
             o,
-            "holds: computed for two robots only (this scenario has {}); the prioritized \
-             schedule uses start delays",
-            s.robots.len()
+            "{}",
+            text::holds_schedule_summary(s, h, schedule_makespan(a))
         );
+        for hold in h.best.iter().flat_map(|b| b.holds.iter()) {
+            let _ = writeln!(o, "  {}", text::hold(s, hold));
+        }
+        return o;
+    }
+    let Some(h) = holds_of(a) else {
         return o;
     };
     let _ = writeln!(o, "{}", text::holds_summary(s, h));

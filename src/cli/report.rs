@@ -18,7 +18,9 @@ use crate::programme::{programme_text, schedule};
 use crate::scenario::Scenario;
 use crate::search::NoDelayReason;
 use crate::search::heuristic::{FreeShape, HeuristicWarning};
+use crate::search::holds::HoldsPlan;
 use crate::search::priority::{OrderResult, Schedule};
+use crate::search::priority_holds::HoldsSchedule;
 use crate::sweep;
 use crate::text::{self, delay_or_none, format_intervals, format_number, robot_name, volume_label};
 
@@ -245,8 +247,13 @@ pub enum Verdict {
     /// Exit 3: collides as programmed; a start delay (or, for three or more robots, the
     /// prioritized schedule) removes every collision.
     DelayFixes,
-    /// Exit 4: collides as programmed, and no delay up to `max_delay` (nor any schedule) helps.
+    /// Exit 4: collides as programmed, and no delay up to `max_delay` (nor any schedule) helps,
+    /// nor do holds at via points.
     NothingWorks,
+    /// Exit 5: collides as programmed; no start delay (nor start-delay schedule) helps, but
+    /// holds at via points past the start do (checked at the samples; never with
+    /// `--certified`).
+    HoldsFix,
 }
 
 impl Verdict {
@@ -268,8 +275,20 @@ impl Verdict {
         } else {
             a.exact.delay.is_some() || a.schedule_delays().is_some()
         };
+        // Holds fix it when their plan waits at a via point past the start (holds only at the
+        // start are start delays, which the verdict above already weighed).
+        let past_start = |h: &crate::search::holds::Hold| h.via_point > 0;
+        let holds_fix = a
+            .holds
+            .as_ref()
+            .is_some_and(|h| h.makespan().is_some() && h.holds.iter().any(past_start))
+            || a.holds_schedule.as_ref().is_some_and(|h| {
+                h.makespan().is_some() && h.best.iter().flat_map(|b| b.holds.iter()).any(past_start)
+            });
         if fixed {
             Self::DelayFixes
+        } else if holds_fix && !certified {
+            Self::HoldsFix
         } else {
             Self::NothingWorks
         }
@@ -282,6 +301,7 @@ impl Verdict {
             Self::CollisionFree => 0,
             Self::DelayFixes => 3,
             Self::NothingWorks => 4,
+            Self::HoldsFix => 5,
         }
     }
 }
@@ -1212,6 +1232,20 @@ fn verdict_text(a: &Analysis, v: Verdict) -> String {
             "collides as programmed, and no delay up to {} works",
             a.max_delay()
         ),
+        Verdict::HoldsFix => {
+            let m = a
+                .holds
+                .as_ref()
+                .and_then(HoldsPlan::makespan)
+                .or_else(|| a.holds_schedule.as_ref().and_then(HoldsSchedule::makespan))
+                .unwrap_or(0);
+            format!(
+                "collides as programmed; no delay up to {} works, but holds at via points do \
+                 (makespan {})",
+                a.max_delay(),
+                crate::text::samples_with_seconds(a.scenario(), m)
+            )
+        }
     }
 }
 

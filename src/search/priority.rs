@@ -220,7 +220,7 @@ pub fn best_order_with(freedom: &PairFreedom<'_>, max_delay: usize) -> Schedule 
 }
 
 /// All permutations of `0..n` in lexicographic order.
-fn permutations(n: usize) -> Vec<Vec<usize>> {
+pub(crate) fn permutations(n: usize) -> Vec<Vec<usize>> {
     let mut current: Vec<usize> = (0..n).collect();
     let mut out = vec![current.clone()];
     // Next lexicographic permutation (Knuth, TAOCP 4A, Algorithm 7.2.1.2 L).
