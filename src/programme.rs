@@ -99,9 +99,9 @@ pub fn programme_text(scenario: &Scenario, delays: &[usize], collision_free: boo
     };
     let _ = writeln!(
         out,
-        "{title} for '{}' (T = {} samples, margin {} mm): {verdict}",
+        "{title} for '{}' (T = {}, margin {} mm): {verdict}",
         scenario.name,
-        scenario.samples,
+        crate::text::samples_with_seconds(scenario, scenario.samples),
         format_number(scenario.margin_mm)
     );
     for robot in schedule(scenario, delays) {

@@ -40,6 +40,27 @@ pub fn delay_or_none(d: Option<usize>) -> String {
     d.map_or_else(|| "none found".to_string(), |d| d.to_string())
 }
 
+/// " (0.38 s)" after a sample count or index when the scenario has a sampling period, else
+/// nothing.
+#[must_use]
+pub fn seconds(s: &Scenario, n: usize) -> String {
+    s.period_s.map_or_else(String::new, |p| {
+        format!(
+            " ({} s)",
+            format_number((crate::motion::to_f64(n) * p * 1e6).round() / 1e6)
+        )
+    })
+}
+
+/// A delay found, with its seconds when the scenario has a sampling period, or "none found".
+#[must_use]
+pub fn delay_or_none_in(s: &Scenario, d: Option<usize>) -> String {
+    d.map_or_else(
+        || "none found".to_string(),
+        |d| format!("{d}{}", seconds(s, d)),
+    )
+}
+
 /// A robot's name, or "robot N" (1-based) when the scenario has no such robot.
 #[must_use]
 pub fn robot_name(s: &Scenario, r: usize) -> String {
@@ -124,9 +145,11 @@ pub fn no_delay_reason(
     max_delay: usize,
 ) -> String {
     let delayed = robot_name(s, delayed_robot);
+    let max_delay_s = seconds(s, max_delay);
     match reason {
         NoDelayReason::OthersCollide { k, pair } => format!(
-            "no delay of {delayed} works: robots that are not delayed collide with each other at sample {k}: {}",
+            "no delay of {delayed} works: robots that are not delayed collide with each other at sample {k}{}: {}",
+            seconds(s, *k),
             pair_text(s, pair)
         ),
         NoDelayReason::EndPoseOnPath {
@@ -134,9 +157,10 @@ pub fn no_delay_reason(
             sample,
             pair,
         } => format!(
-            "no delay of {delayed} up to {max_delay} works: {}'s end pose lies on {delayed}'s path \
-             (at {delayed}'s sample {sample}): {}",
+            "no delay of {delayed} up to {max_delay}{max_delay_s} works: {}'s end pose lies on {delayed}'s path \
+             (at {delayed}'s sample {sample}{}): {}",
             robot_name(s, *resting),
+            seconds(s, *sample),
             pair_text(s, pair)
         ),
         NoDelayReason::StartPoseOnPath {
@@ -144,19 +168,21 @@ pub fn no_delay_reason(
             sample,
             pair,
         } => format!(
-            "no delay of {delayed} up to {max_delay} works: {delayed}'s start pose lies on {}'s path \
-             (at its sample {sample}), so waiting there collides: {}",
+            "no delay of {delayed} up to {max_delay}{max_delay_s} works: {delayed}'s start pose lies on {}'s path \
+             (at its sample {sample}{}), so waiting there collides: {}",
             robot_name(s, *moving),
+            seconds(s, *sample),
             pair_text(s, pair)
         ),
         NoDelayReason::BetweenSamples { time, pair } => format!(
-            "no delay of {delayed} up to {max_delay} works between samples: at that delay it is \
+            "no delay of {delayed} up to {max_delay}{max_delay_s} works between samples: at that delay it is \
              clear at every sample but collides at t = {}: {}",
             format_number((time * 1000.0).round() / 1000.0),
             pair_text(s, pair)
         ),
         NoDelayReason::Other { k, pair } => format!(
-            "no delay of {delayed} up to {max_delay} works: at that delay it still collides at sample {k}: {}",
+            "no delay of {delayed} up to {max_delay}{max_delay_s} works: at that delay it still collides at sample {k}{}: {}",
+            seconds(s, *k),
             pair_text(s, pair)
         ),
     }
@@ -292,17 +318,22 @@ pub fn blocked(s: &Scenario, b: &Blocked) -> String {
                     format!("{name_r}'s start pose collides with {name_s}'s end pose")
                 }
                 BlockCause::EndPoseOnPath => format!(
-                    "{name_s}'s end pose lies on {name_r}'s path (at {name_r}'s sample {})",
-                    at.own_sample
+                    "{name_s}'s end pose lies on {name_r}'s path (at {name_r}'s sample {}{})",
+                    at.own_sample,
+                    seconds(s, at.own_sample)
                 ),
                 BlockCause::StartPoseOnPath => format!(
-                    "{name_r}'s start pose lies on {name_s}'s path (at {name_s}'s sample {}), so \
+                    "{name_r}'s start pose lies on {name_s}'s path (at {name_s}'s sample {}{}), so \
                      waiting there collides",
-                    at.other_sample
+                    at.other_sample,
+                    seconds(s, at.other_sample)
                 ),
                 BlockCause::BothMoving => format!(
-                    "even at delay {} it collides with {name_s} at global sample {}",
-                    at.delay, at.sample
+                    "even at delay {}{} it collides with {name_s} at global sample {}{}",
+                    at.delay,
+                    seconds(s, at.delay),
+                    at.sample,
+                    seconds(s, at.sample)
                 ),
             };
             let pair = at
@@ -331,13 +362,13 @@ pub fn order_result(s: &Scenario, o: &OrderResult) -> String {
                 .get(r)
                 .copied()
                 .flatten()
-                .map_or_else(|| "-".to_string(), |d| d.to_string());
+                .map_or_else(|| "-".to_string(), |d| format!("{d}{}", seconds(s, d)));
             format!("{} {d}", robot_name(s, r))
         })
         .collect::<Vec<_>>()
         .join(", ");
     match (&o.blocked, o.makespan) {
-        (None, Some(m)) => format!("{order}: delays {delays}; makespan {m}"),
+        (None, Some(m)) => format!("{order}: delays {delays}; makespan {m}{}", seconds(s, m)),
         (Some(why), _) => format!("{order}: infeasible: {}", blocked(s, why)),
         (None, None) => format!("{order}: infeasible"),
     }
@@ -415,11 +446,12 @@ pub fn holds_summary(s: &Scenario, h: &crate::search::holds::HoldsPlan) -> Strin
 #[must_use]
 pub fn hold(s: &Scenario, h: &crate::search::holds::Hold) -> String {
     format!(
-        "{} holds {} at via point {} (its sample {})",
+        "{} holds {} at via point {} (its sample {}{})",
         robot_name(s, h.robot),
         samples_with_seconds(s, h.samples),
         h.via_point,
-        h.after_sample
+        h.after_sample,
+        seconds(s, h.after_sample)
     )
 }
 

@@ -802,3 +802,31 @@ fn a_scenario_too_irregular_to_check_is_refused_with_exit_2_by_every_command() {
     assert_eq!(v["verdict"], "delay_fixes");
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn with_a_sampling_period_plan_and_check_give_seconds_next_to_samples() {
+    // period_s = 0.02: 25 samples are 0.5 s, 75 are 1.5 s, sample 19 is at 0.38 s.
+    let file = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/pick-and-place-hold.toml");
+    let plan = Command::new(env!("CARGO_BIN_EXE_workcell"))
+        .args(["plan", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&plan.stdout);
+    for want in [
+        "T = 25 samples (0.5 s)",
+        "max delay 75 (1.5 s)",
+        "at sample 19 (0.38 s)",
+        "up to 75 (1.5 s) works",
+        "at right's sample 10 (0.2 s)",
+        "left holds 7 samples (0.14 s) at via point 1 (its sample 10 (0.2 s))",
+    ] {
+        assert!(text.contains(want), "missing {want:?} in\n{text}");
+    }
+    let check = Command::new(env!("CARGO_BIN_EXE_workcell"))
+        .args(["check", file.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let text = String::from_utf8_lossy(&check.stdout);
+    assert!(text.contains("T = 25 samples (0.5 s)"), "{text}");
+    assert!(text.contains("makespan 27 samples (0.54 s)"), "{text}");
+}

@@ -22,7 +22,7 @@ use crate::search::holds::HoldsPlan;
 use crate::search::priority::{OrderResult, Schedule};
 use crate::search::priority_holds::HoldsSchedule;
 use crate::sweep;
-use crate::text::{self, delay_or_none, format_intervals, format_number, robot_name, volume_label};
+use crate::text::{self, format_intervals, format_number, robot_name, volume_label};
 
 /// Output format of commands that offer several.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -682,7 +682,7 @@ pub fn plan_text(a: &Analysis) -> String {
     let _ = writeln!(o, "scenario: {}", s.name);
     let _ = writeln!(
         o,
-        "T = {}, margin {} mm, delayed robot: {} ({}{}), max delay {}",
+        "T = {}, margin {} mm, delayed robot: {} ({}{}), max delay {}{}",
         text::samples_with_seconds(s, s.samples),
         format_number(s.margin_mm),
         robot_name(s, r),
@@ -692,7 +692,8 @@ pub fn plan_text(a: &Analysis) -> String {
         } else {
             ""
         },
-        a.max_delay()
+        a.max_delay(),
+        text::seconds(s, a.max_delay())
     );
     match a.as_programmed.worst {
         Some((k, pair)) => {
@@ -703,8 +704,9 @@ pub fn plan_text(a: &Analysis) -> String {
             };
             let _ = writeln!(
                 o,
-                "as programmed: {state}; min clearance {:.1} mm at sample {k} ({} vs {})",
+                "as programmed: {state}; min clearance {:.1} mm at sample {k}{} ({} vs {})",
                 a.as_programmed.min_clearance_mm(),
+                text::seconds(s, k),
                 volume_label(s, pair.a),
                 volume_label(s, pair.b)
             );
@@ -716,7 +718,7 @@ pub fn plan_text(a: &Analysis) -> String {
     let _ = writeln!(
         o,
         "blind search:     delay {} ({} checks)",
-        delay_or_none(a.blind.delay),
+        text::delay_or_none_in(s, a.blind.delay),
         a.blind.checks
     );
     let trace: Vec<String> = a
@@ -728,7 +730,7 @@ pub fn plan_text(a: &Analysis) -> String {
     let _ = writeln!(
         o,
         "heuristic search: delay {} ({} checks){}",
-        delay_or_none(a.heuristic.delay),
+        text::delay_or_none_in(s, a.heuristic.delay),
         a.heuristic.checks,
         if trace.is_empty() {
             String::new()
@@ -740,7 +742,7 @@ pub fn plan_text(a: &Analysis) -> String {
     let _ = writeln!(
         o,
         "exact search:     delay {}; free delays {}",
-        delay_or_none(a.exact.delay),
+        text::delay_or_none_in(s, a.exact.delay),
         if free.is_empty() {
             "none".to_string()
         } else {
@@ -755,7 +757,7 @@ pub fn plan_text(a: &Analysis) -> String {
             o,
             "delaying {} instead: delay {}",
             robot_name(s, alt.delayed_robot),
-            delay_or_none(alt.delay)
+            text::delay_or_none_in(s, alt.delay)
         );
     }
     if let Some(reason) = &a.no_delay_reason {
@@ -1197,10 +1199,10 @@ pub fn check(a: &Analysis, json: bool, certified: bool) -> String {
         });
     }
     let mut o = format!(
-        "{}: valid ({} robots, T = {} samples); {}\n",
+        "{}: valid ({} robots, T = {}); {}\n",
         s.name,
         s.robots.len(),
-        s.samples,
+        text::samples_with_seconds(s, s.samples),
         verdict_text(a, verdict)
     );
     for w in warnings {
@@ -1223,14 +1225,16 @@ fn verdict_text(a: &Analysis, v: Verdict) -> String {
                     .join("/")
             ),
             (_, Some(d)) => format!(
-                "collides as programmed; delaying {} by {d} samples fixes it",
-                robot_name(a.scenario(), a.delayed_robot())
+                "collides as programmed; delaying {} by {} fixes it",
+                robot_name(a.scenario(), a.delayed_robot()),
+                text::samples_with_seconds(a.scenario(), d)
             ),
             _ => "collides as programmed; a delay fixes it".to_string(),
         },
         Verdict::NothingWorks => format!(
-            "collides as programmed, and no delay up to {} works",
-            a.max_delay()
+            "collides as programmed, and no delay up to {}{} works",
+            a.max_delay(),
+            text::seconds(a.scenario(), a.max_delay())
         ),
         Verdict::HoldsFix => {
             let m = a
@@ -1240,9 +1244,10 @@ fn verdict_text(a: &Analysis, v: Verdict) -> String {
                 .or_else(|| a.holds_schedule.as_ref().and_then(HoldsSchedule::makespan))
                 .unwrap_or(0);
             format!(
-                "collides as programmed; no delay up to {} works, but holds at via points do \
+                "collides as programmed; no delay up to {}{} works, but holds at via points do \
                  (makespan {})",
                 a.max_delay(),
+                crate::text::seconds(a.scenario(), a.max_delay()),
                 crate::text::samples_with_seconds(a.scenario(), m)
             )
         }
