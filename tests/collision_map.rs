@@ -7,6 +7,9 @@
 //! - blind, heuristic and exact searches equal the reference searches, check counts and trace
 //!   included, on every paper scenario with either robot delayed and on random scenarios;
 //! - the plan's worst pair at delay 0 and a path's minimum equal a scan of every sample;
+//! - all of that for random motions of two Pandas and of two UR5s, whose many volume pairs
+//!   the map build drops from its active sets as it finds them free, with each path minimum's
+//!   pair checked too;
 //! - `workcell map` writes CSV, JSON and PGM and refuses bad `--robots`.
 
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
@@ -528,6 +531,123 @@ proptest! {
     #[test]
     fn random_maps_equal_brute_force(c in cell()) {
         check_scenario(&scenario(&c));
+    }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Random URDF arms: many volumes per robot (the build's active sets)
+// ---------------------------------------------------------------------------------------------
+
+/// Two shipped URDF arms of one kind (`panda`: 11 volumes each, 121 pairs; `ur5`), bases
+/// `distance_mm` apart along x, facing each other, each moving between two poses drawn as
+/// fractions of its joint ranges, over `samples` samples each.
+fn urdf_pair(
+    model: &str,
+    samples: [usize; 2],
+    margin_mm: f64,
+    distance_mm: f64,
+    yaw_deg: [f64; 2],
+    fractions: &[[Vec<f64>; 2]; 2],
+) -> Scenario {
+    let joints = workcell::model::builtin::builtin_model(model)
+        .unwrap()
+        .unwrap()
+        .joints;
+    let pose = |f: &[f64]| -> String {
+        let deg: Vec<String> = joints
+            .iter()
+            .zip(f)
+            .map(|(j, &t)| {
+                format!(
+                    "{:?}",
+                    j.range_deg[0] + t * (j.range_deg[1] - j.range_deg[0])
+                )
+            })
+            .collect();
+        format!("[{}]", deg.join(", "))
+    };
+    let mut text = format!("name = \"random {model}\"\nsamples = 10\nmargin_mm = {margin_mm:?}\n");
+    for r in 0..2 {
+        text.push_str(&format!(
+            "\n[[robot]]\nname = \"{model} {}\"\nmodel = \"{model}\"\nbase_mm = [{:?}, 0.0, 0.0]\n\
+             base_yaw_deg = {:?}\n[robot.motion]\nkind = \"cubic\"\nfrom_deg = {}\nto_deg = {}\n",
+            r + 1,
+            if r == 0 { 0.0 } else { distance_mm },
+            yaw_deg[r],
+            pose(&fractions[r][0]),
+            pose(&fractions[r][1]),
+        ));
+    }
+    let mut s = parse_scenario(Path::new("random.toml"), &text).unwrap();
+    retime(&mut s, &samples);
+    s
+}
+
+/// A path's minimum names the pair a scan of every pair of its cell finds first.
+fn check_path_pairs(tracks: &Tracks, map: &CollisionMap) {
+    let (a, b) = map.robots();
+    for d in [0, 3, map.cols() / 2, map.rows() + map.cols()] {
+        let got = map.path_min_clearance(d).unwrap();
+        let (i, j) = got.cell;
+        let (lo, si, hi, sj) = if a < b { (a, i, b, j) } else { (b, j, a, i) };
+        let want = tracks
+            .pairs_between(lo, si, hi, sj)
+            .reduce(|best, p| {
+                if p.clearance_mm() < best.clearance_mm() {
+                    p
+                } else {
+                    best
+                }
+            })
+            .unwrap();
+        assert_eq!(got.pair, want, "delay {d}");
+    }
+}
+
+fn fractions(joints: usize) -> impl Strategy<Value = [[Vec<f64>; 2]; 2]> {
+    let pose = move || proptest::collection::vec(0.0..=1.0_f64, joints);
+    [[pose(), pose()], [pose(), pose()]]
+}
+
+proptest! {
+    // Each case checks every cell of maps of up to 81 × 81 cells, both orientations, and
+    // every delay, against brute force over every volume pair.
+    #![proptest_config(ProptestConfig::with_cases(12))]
+
+    /// The map of two Pandas (121 volume pairs, most of them dropped from the active sets
+    /// near the top of the tree) equals brute force: every cell's decision, its clearance bit
+    /// for bit and inside the map's bounds, the grids, every delay, each path's minimum and pair.
+    #[test]
+    fn random_panda_maps_equal_brute_force(
+        samples in [8_usize..=80, 8_usize..=80],
+        margin_mm in 0.0..60.0_f64,
+        distance_mm in 300.0..1400.0_f64,
+        yaw_deg in [-180.0..180.0_f64, -180.0..180.0_f64],
+        f in fractions(7),
+    ) {
+        let s = urdf_pair("panda", samples, margin_mm, distance_mm, yaw_deg, &f);
+        let tracks = Tracks::new(&s);
+        check_maps(&tracks, s.max_delay, s.samples, Some(1e-3));
+        for (a, b) in [(0, 1), (1, 0)] {
+            check_path_pairs(&tracks, &CollisionMap::new(&tracks, a, b).unwrap());
+        }
+    }
+
+    /// The same for two UR5s.
+    #[test]
+    fn random_ur5_maps_equal_brute_force(
+        samples in [8_usize..=80, 8_usize..=80],
+        margin_mm in 0.0..60.0_f64,
+        distance_mm in 300.0..1400.0_f64,
+        yaw_deg in [-180.0..180.0_f64, -180.0..180.0_f64],
+        f in fractions(6),
+    ) {
+        let s = urdf_pair("ur5", samples, margin_mm, distance_mm, yaw_deg, &f);
+        let tracks = Tracks::new(&s);
+        check_maps(&tracks, s.max_delay, s.samples, Some(1e-3));
+        for (a, b) in [(0, 1), (1, 0)] {
+            check_path_pairs(&tracks, &CollisionMap::new(&tracks, a, b).unwrap());
+        }
     }
 }
 

@@ -250,6 +250,10 @@ pub(crate) struct BlockBounds {
     pub lower: [f64; LANES],
     /// Per lane, an upper bound on every cell's clearance, mm.
     pub upper: [f64; LANES],
+    /// Per lane, a lower bound on the clearance of every pair found certainly free here, mm
+    /// (never below 0; +∞ when none was): what the pairs that leave a block pair's active set
+    /// leave behind ([`Rules::bound_active`]).
+    pub floor: [f64; LANES],
 }
 
 impl BlockBounds {
@@ -259,7 +263,74 @@ impl BlockBounds {
         collide: 0,
         lower: [f64::NEG_INFINITY; LANES],
         upper: [f64::INFINITY; LANES],
+        floor: [f64::NEG_INFINITY; LANES],
     };
+}
+
+/// What [`Rules::decide`] has found so far over eight cells.
+#[derive(Clone, Copy, Debug, Default)]
+struct Decision {
+    /// Lanes that certainly collide.
+    collide: u32,
+    /// Lanes some pair left undecided.
+    unsure: u32,
+    /// A volume is missing: every lane undecided.
+    broken: bool,
+}
+
+impl Decision {
+    /// Adds one volume pair; false when nothing more can change (every lane collides, or a
+    /// volume is missing).
+    #[inline(always)]
+    fn add<L: Lanes, A: Load, B: Load>(
+        &mut self,
+        l: L,
+        rule: &Rule,
+        a: Side<'_, A>,
+        b: Side<'_, B>,
+    ) -> bool {
+        let (Some(x), Some(y)) = (a.tracks.get(rule.va), b.tracks.get(rule.vb)) else {
+            self.broken = true;
+            return false;
+        };
+        let (d2, well) = pair_distance2(l, x, a.fetch, y, b.fetch);
+        let free2 = match well {
+            Some(well) => l.select(well, l.splat(rule.free2), l.splat(rule.free2_parallel)),
+            None => l.splat(rule.free2),
+        };
+        let certain_collide = l.lt(d2, l.splat(rule.low2));
+        let certain_free = l.le(free2, d2);
+        self.collide |= l.bits(certain_collide);
+        // NaN fails both comparisons and so lands here too.
+        self.unsure |= !l.bits(l.or(certain_collide, certain_free)) & ALL;
+        // Once every lane collides, the other pairs cannot change that.
+        self.collide != ALL
+    }
+
+    /// `(collide, unsure)`.
+    #[inline(always)]
+    fn finish(self) -> (u32, u32) {
+        if self.broken {
+            (0, ALL)
+        } else if self.collide == ALL {
+            (ALL, 0)
+        } else {
+            (self.collide, self.unsure & !self.collide)
+        }
+    }
+}
+
+/// Per lane, −∞ where `lanes` has the lane's bit and +∞ elsewhere: the max with a bound
+/// keeps it on those lanes and takes it out of a minimum on the others.
+#[inline(always)]
+fn active_lanes_floor(lanes: u32) -> [f64; LANES] {
+    std::array::from_fn(|k| {
+        if lanes & (1 << k) != 0 {
+            f64::NEG_INFINITY
+        } else {
+            f64::INFINITY
+        }
+    })
 }
 
 /// Calls `$body` with `$a`, `$b` bound to the [`Load`] types that `$fa`, `$fb` name.
@@ -361,28 +432,39 @@ impl Rules {
         if !self.fast {
             return (0, ALL);
         }
-        let mut collide = 0_u32;
-        let mut unsure = 0_u32;
+        let mut acc = Decision::default();
         for rule in &self.pairs {
-            let (Some(x), Some(y)) = (a.tracks.get(rule.va), b.tracks.get(rule.vb)) else {
-                return (0, ALL);
-            };
-            let (d2, well) = pair_distance2(l, x, a.fetch, y, b.fetch);
-            let free2 = match well {
-                Some(well) => l.select(well, l.splat(rule.free2), l.splat(rule.free2_parallel)),
-                None => l.splat(rule.free2),
-            };
-            let certain_collide = l.lt(d2, l.splat(rule.low2));
-            let certain_free = l.le(free2, d2);
-            collide |= l.bits(certain_collide);
-            // NaN fails both comparisons and so lands here too.
-            unsure |= !l.bits(l.or(certain_collide, certain_free)) & ALL;
-            if collide == ALL {
-                // Every lane collides whatever the other pairs say.
-                return (ALL, 0);
+            if !acc.add(l, rule, a, b) {
+                break;
             }
         }
-        (collide, unsure & !collide)
+        acc.finish()
+    }
+
+    /// [`Self::decide`] over the volume pairs `listed` (indices into [`Self::pairs`]) only:
+    /// exact when every other pair is certainly free on these cells (the pairs that a block's
+    /// bounds left active, [`Self::bound_active`]).
+    #[inline(always)]
+    pub fn decide_listed<L: Lanes, A: Load, B: Load>(
+        &self,
+        l: L,
+        a: Side<'_, A>,
+        b: Side<'_, B>,
+        listed: &[usize],
+    ) -> (u32, u32) {
+        if !self.fast {
+            return (0, ALL);
+        }
+        let mut acc = Decision::default();
+        for &i in listed {
+            let Some(rule) = self.pairs.get(i) else {
+                return (0, ALL);
+            };
+            if !acc.add(l, rule, a, b) {
+                break;
+            }
+        }
+        acc.finish()
     }
 
     /// [`Self::decide`] for samples named at run time: one compiled kernel per access pattern.
@@ -466,16 +548,65 @@ impl Rules {
         b: Side<'_, Gather>,
         rho_b: &[[f64; LANES]],
     ) -> BlockBounds {
+        self.bound_pairs(l, a, rho_a, b, rho_b, None)
+    }
+
+    /// [`Self::bound`] over the volume pairs still *active* in each lane: bit `l` of
+    /// `active[p]` is set when pair `p` ([`Self::pairs`]) is not yet known to be free on lane
+    /// `l`'s cells. Pairs active in no lane are skipped; a pair inactive on a lane (certainly
+    /// free there, from an enclosing block pair's bounds) does not keep the lane from being
+    /// free. On return `active[p]` keeps the lanes where pair `p` is still not certainly free,
+    /// and [`BlockBounds::floor`] bounds from below the clearance of the pairs found free.
+    ///
+    /// A lane's lower bound then covers only the pairs active on that lane; the caller takes
+    /// the minimum with the floor of the pairs skipped (those an enclosing block pair found
+    /// free), so that a lane found free keeps a lower bound of at least 0. Its upper bound is
+    /// the minimum over every pair computed, and so never below [`Self::bound`]'s: both bound
+    /// the same cells' clearance, but not with the same numbers.
+    #[inline(always)]
+    pub fn bound_active<L: Lanes>(
+        &self,
+        l: L,
+        a: Side<'_, Gather>,
+        rho_a: &[[f64; LANES]],
+        b: Side<'_, Gather>,
+        rho_b: &[[f64; LANES]],
+        active: &mut [u32],
+    ) -> BlockBounds {
+        self.bound_pairs(l, a, rho_a, b, rho_b, Some(active))
+    }
+
+    /// [`Self::bound`] with every pair active on every lane (`None`), or
+    /// [`Self::bound_active`].
+    #[inline(always)]
+    fn bound_pairs<L: Lanes>(
+        &self,
+        l: L,
+        a: Side<'_, Gather>,
+        rho_a: &[[f64; LANES]],
+        b: Side<'_, Gather>,
+        rho_b: &[[f64; LANES]],
+        mut active: Option<&mut [u32]>,
+    ) -> BlockBounds {
         if !self.fast {
             return BlockBounds::UNKNOWN;
         }
         let (zero, band) = (l.splat(0.0), l.splat(self.band_mm));
+        let inf = l.splat(f64::INFINITY);
         let mut free = ALL;
         let mut collide = 0_u32;
         let mut nan = 0_u32;
-        let mut lower = l.splat(f64::INFINITY);
-        let mut upper = l.splat(f64::INFINITY);
-        for rule in &self.pairs {
+        let mut lower = inf;
+        let mut upper = inf;
+        let mut floor = inf;
+        for (p, rule) in self.pairs.iter().enumerate() {
+            let lanes = match active.as_deref() {
+                Some(active) => active.get(p).copied().unwrap_or(ALL),
+                None => ALL,
+            };
+            if lanes == 0 {
+                continue;
+            }
             let (Some(x), Some(y), Some(&ra), Some(&rb)) = (
                 a.tracks.get(rule.va),
                 b.tracks.get(rule.vb),
@@ -494,12 +625,28 @@ impl Rules {
             let threshold = l.splat(rule.threshold);
             let low = l.sub(l.sub(l.sub(l.sub(d, slack), spread), threshold), band);
             let high = l.add(l.sub(l.add(d, spread), threshold), band);
-            free &= l.bits(l.le(zero, low));
+            let pair_free = l.le(zero, low);
+            let free_bits = l.bits(pair_free);
+            // A lane where this pair is already known free stays free whatever it says here.
+            free &= free_bits | !lanes;
+            // A true bound on every lane, active or not.
             collide |= l.bits(l.lt(high, zero));
             // x ≤ x fails only for NaN.
             nan |= !l.bits(l.and(l.le(low, low), l.le(high, high))) & ALL;
-            lower = l.min(lower, low);
+            // The lower bound counts the lanes where the pair is active: on the others the
+            // caller's floor covers it, and a free lane keeps a lower bound of at least 0.
+            let counted = if lanes == ALL {
+                low
+            } else {
+                l.max(low, l.load(active_lanes_floor(lanes)))
+            };
+            lower = l.min(lower, counted);
+            // An upper bound of any pair bounds the minimum over pairs: every lane counts.
             upper = l.min(upper, high);
+            floor = l.min(floor, l.select(pair_free, low, inf));
+            if let Some(slot) = active.as_deref_mut().and_then(|a| a.get_mut(p)) {
+                *slot = lanes & !free_bits;
+            }
         }
         // NaN anywhere leaves a lane undecided with unbounded clearance.
         let mut out = BlockBounds {
@@ -507,11 +654,19 @@ impl Rules {
             collide: collide & !nan,
             lower: l.to_array(lower),
             upper: l.to_array(upper),
+            floor: l.to_array(floor),
         };
-        for (k, (lo, hi)) in out.lower.iter_mut().zip(&mut out.upper).enumerate() {
+        for (k, ((lo, hi), fl)) in out
+            .lower
+            .iter_mut()
+            .zip(&mut out.upper)
+            .zip(&mut out.floor)
+            .enumerate()
+        {
             if nan & (1 << k) != 0 {
                 *lo = f64::NEG_INFINITY;
                 *hi = f64::INFINITY;
+                *fl = f64::NEG_INFINITY;
             }
         }
         out

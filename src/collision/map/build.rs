@@ -16,6 +16,21 @@
 //! children of two block pairs at once, eight lanes. The top of the tree is cut into a
 //! frontier of independent subtrees that rayon spreads over the cores, each dispatched again
 //! on its worker.
+//!
+//! Each block pair carries an *active set* ([`Stack`]): the volume pairs not yet found
+//! certainly free on all its cells. A pair that a block pair's bounds find free is free on
+//! every cell below it, so neither the bounds ([`Rules::bound_active`]) nor the leaves
+//! ([`Rules::decide_listed`]) below compute it again: of two Pandas' 121 pairs, a handful near
+//! the contact stay active. What that changes and what it does not:
+//! - every cell's decision is the same: a skipped pair is free on the cell, so it can neither
+//!   make the cell collide nor leave it unsure, and the cells the kernel leaves unsure still go
+//!   to the reference, which measures every pair;
+//! - the clearances the map reports ([`super::CollisionMap::clearance`], the grids, a path's
+//!   minimum and its pair) are measured on demand over every pair, never from the build;
+//! - the bounds each decided block keeps ([`super::CollisionMap::clearance_bounds`]) are still
+//!   true bounds, with the right sign for blocks decided whole, but not the numbers a walk
+//!   over every pair would give: below a skipped pair the lower bound takes the least lower
+//!   bound of the pairs found free above (a node's `floor`) in place of that pair's own.
 
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicBool, AtomicU64, Ordering};
@@ -107,6 +122,9 @@ struct Node {
     kb: usize,
     lower: f64,
     upper: f64,
+    /// A lower bound on the clearance of the volume pairs an enclosing block pair found
+    /// certainly free (those not in this node's active set), mm.
+    floor: f64,
 }
 
 impl Node {
@@ -120,7 +138,83 @@ impl Node {
 struct Scratch {
     rho_a: Vec<[f64; LANES]>,
     rho_b: Vec<[f64; LANES]>,
+    /// Per volume pair, the lanes where it is active ([`Rules::bound_active`]).
+    lanes: Vec<u32>,
+    /// The active sets of the block pairs just popped, one after the other.
+    parents: Vec<u64>,
+    /// The active sets of the children [`Builder::expand`] returns, one after the other.
+    kids: Vec<u64>,
+    /// A leaf's active pairs, as indices.
+    listed: Vec<usize>,
     stats: MapStats,
+}
+
+/// Stacks of block pairs, each with its *active set*: a bit per volume pair, set while the
+/// pair is not known to be certainly free on every cell of the block pair. A pair that an
+/// enclosing block pair's bounds found free is free on every cell beneath it, so neither the
+/// bounds nor the leaves below compute it again: the pairs of two robots with many volumes
+/// (121 for two Pandas) fall to a handful near the contact.
+struct Stack {
+    /// `u64` words per active set.
+    words: usize,
+    nodes: Vec<Node>,
+    /// `sets[k * words..(k + 1) * words]` is `nodes[k]`'s active set.
+    sets: Vec<u64>,
+}
+
+impl Stack {
+    fn new(words: usize) -> Self {
+        Self {
+            words,
+            nodes: Vec::new(),
+            sets: Vec::new(),
+        }
+    }
+
+    fn push(&mut self, node: Node, set: &[u64]) {
+        self.nodes.push(node);
+        let words = self.words;
+        self.sets
+            .extend((0..words).map(|w| set.get(w).copied().unwrap_or(0)));
+    }
+
+    /// Pops the top node and appends its active set to `into`.
+    fn pop_into(&mut self, into: &mut Vec<u64>) -> Option<Node> {
+        let node = self.nodes.pop()?;
+        let from = self.nodes.len() * self.words;
+        into.extend(self.sets.drain(from..));
+        Some(node)
+    }
+
+    fn last(&self) -> Option<&Node> {
+        self.nodes.last()
+    }
+}
+
+/// The active set with every one of `pairs` volume pairs set, in `words` words.
+fn all_pairs(pairs: usize, words: usize) -> Vec<u64> {
+    (0..words)
+        .map(|w| {
+            let left = pairs.saturating_sub(64 * w);
+            if left >= 64 {
+                u64::MAX
+            } else {
+                (1_u64 << left) - 1
+            }
+        })
+        .collect()
+}
+
+/// Calls `f` with the index of every set bit of `set`, in order.
+#[inline(always)]
+fn each_bit(set: &[u64], mut f: impl FnMut(usize)) {
+    for (w, &word) in set.iter().enumerate() {
+        let mut bits = word;
+        while bits != 0 {
+            f(64 * w + bits.trailing_zeros() as usize);
+            bits &= bits - 1;
+        }
+    }
 }
 
 /// How many cells may still be decided one by one: shared by every map of one cache, and by
@@ -293,6 +387,8 @@ impl MapCore {
 struct Subtree<'a> {
     builder: &'a Builder<'a>,
     node: Node,
+    /// The root's active set.
+    set: &'a [u64],
 }
 
 impl Op for Subtree<'_> {
@@ -302,7 +398,8 @@ impl Op for Subtree<'_> {
     fn run<L: Lanes>(self, l: L) -> Self::Output {
         let mut scratch = Scratch::default();
         let mut out = Vec::new();
-        self.builder.refine(l, self.node, &mut scratch, &mut out);
+        self.builder
+            .refine(l, self.node, self.set, &mut scratch, &mut out);
         (out, scratch.stats)
     }
 }
@@ -313,27 +410,37 @@ struct Frontier<'a> {
 }
 
 impl Op for Frontier<'_> {
-    type Output = (Vec<Node>, Vec<Decided>, MapStats);
+    /// The subtrees, their active sets one after the other, what was decided above them.
+    type Output = (Vec<Node>, Vec<u64>, Vec<Decided>, MapStats);
 
     #[inline(always)]
     fn run<L: Lanes>(self, l: L) -> Self::Output {
         let b = self.builder;
+        let words = b.words();
         let mut scratch = Scratch::default();
         let mut out = Vec::new();
         let mut frontier = vec![b.root()];
+        let mut sets = b.root_set();
         while frontier.len() < FRONTIER && frontier.iter().any(|n| !n.is_leaf()) {
             let mut next = Vec::new();
-            for node in frontier {
+            let mut next_sets = Vec::new();
+            for (k, node) in frontier.into_iter().enumerate() {
+                let set = sets.get(k * words..(k + 1) * words).unwrap_or(&[]);
                 if node.is_leaf() {
                     next.push(node);
+                    next_sets.extend_from_slice(set);
                 } else {
+                    scratch.parents.clear();
+                    scratch.parents.extend_from_slice(set);
                     let (kids, count) = b.expand(l, &[node], &mut scratch, &mut out);
                     next.extend(kids.iter().take(count));
+                    next_sets.extend(scratch.kids.iter().take(count * words));
                 }
             }
             frontier = next;
+            sets = next_sets;
         }
-        (frontier, out, scratch.stats)
+        (frontier, sets, out, scratch.stats)
     }
 }
 
@@ -346,7 +453,18 @@ impl Builder<'_> {
             kb: 0,
             lower: f64::NEG_INFINITY,
             upper: f64::INFINITY,
+            floor: f64::INFINITY,
         }
+    }
+
+    /// Words per active set.
+    fn words(&self) -> usize {
+        self.rules.pairs.len().div_ceil(64)
+    }
+
+    /// The root's active set: every volume pair.
+    fn root_set(&self) -> Vec<u64> {
+        all_pairs(self.rules.pairs.len(), self.words())
     }
 
     fn run(&self, isa: Isa) -> (Vec<Decided>, MapStats) {
@@ -357,21 +475,26 @@ impl Builder<'_> {
                 Subtree {
                     builder: self,
                     node: self.root(),
+                    set: &self.root_set(),
                 },
             );
         }
-        let (frontier, mut out, mut stats) = simd::dispatch_on(isa, Frontier { builder: self });
+        let (frontier, sets, mut out, mut stats) =
+            simd::dispatch_on(isa, Frontier { builder: self });
+        let words = self.words();
         // Each subtree is dispatched again on its worker: the closure rayon runs is compiled
         // out of line, for the baseline.
         use rayon::prelude::*;
         let parts: Vec<(Vec<Decided>, MapStats)> = frontier
             .par_iter()
-            .map(|&node| {
+            .enumerate()
+            .map(|(k, &node)| {
                 simd::dispatch_on(
                     isa,
                     Subtree {
                         builder: self,
                         node,
+                        set: sets.get(k * words..(k + 1) * words).unwrap_or(&[]),
                     },
                 )
             })
@@ -383,37 +506,58 @@ impl Builder<'_> {
         (out, stats)
     }
 
-    /// Decides every cell under `root`, depth first: a loop over an explicit stack, so that
-    /// the whole walk is inlined into the dispatched function.
+    /// Decides every cell under `root` (whose active set is `set`), depth first: a loop over
+    /// an explicit stack, so that the whole walk is inlined into the dispatched function.
     #[inline(always)]
-    fn refine<L: Lanes>(&self, l: L, root: Node, scratch: &mut Scratch, out: &mut Vec<Decided>) {
-        let mut stack = vec![root];
-        while let Some(node) = stack.pop() {
+    fn refine<L: Lanes>(
+        &self,
+        l: L,
+        root: Node,
+        set: &[u64],
+        scratch: &mut Scratch,
+        out: &mut Vec<Decided>,
+    ) {
+        let words = self.words();
+        let mut stack = Stack::new(words);
+        stack.push(root, set);
+        let mut parents = std::mem::take(&mut scratch.parents);
+        loop {
+            parents.clear();
+            let Some(node) = stack.pop_into(&mut parents) else {
+                break;
+            };
             if node.is_leaf() {
                 // A leaf is at most LEAF × LEAF cells decided one by one.
                 if !self.budget.take((LEAF * LEAF) as u64) {
-                    return;
+                    break;
                 }
-                let leaf = self.leaf(l, node, scratch);
+                let leaf = self.leaf(l, node, &parents, scratch);
                 out.push(leaf);
                 continue;
             }
             // Two block pairs' children (up to four each) fill the eight lanes of one bound.
             let second = match stack.last() {
-                Some(next) if !next.is_leaf() => stack.pop(),
+                Some(next) if !next.is_leaf() => stack.pop_into(&mut parents),
                 _ => None,
             };
+            std::mem::swap(&mut scratch.parents, &mut parents);
             let (kids, count) = match second {
                 Some(next) => self.expand(l, &[node, next], scratch, out),
                 None => self.expand(l, &[node], scratch, out),
             };
+            std::mem::swap(&mut scratch.parents, &mut parents);
             // Reversed, so that the first child is refined first.
-            stack.extend(kids.iter().take(count).rev());
+            for (k, kid) in kids.iter().enumerate().take(count).rev() {
+                stack.push(*kid, scratch.kids.get(k * words..).unwrap_or(&[]));
+            }
         }
+        scratch.parents = parents;
     }
 
-    /// Bounds the children (up to four each) of one or two block pairs in one call; decided
-    /// ones go to `out`, the rest are returned, in order.
+    /// Bounds the children (up to four each) of one or two block pairs in one call, over the
+    /// pairs active in their parents (the parents' active sets one after the other in
+    /// `scratch.parents`); decided ones go to `out`, the rest are returned, in order, with
+    /// their active sets one after the other in `scratch.kids`.
     #[inline(always)]
     fn expand<L: Lanes>(
         &self,
@@ -422,8 +566,10 @@ impl Builder<'_> {
         scratch: &mut Scratch,
         out: &mut Vec<Decided>,
     ) -> ([Node; LANES], usize) {
+        let words = self.words();
         let mut combos = [(0, (0, 0), (0, 0)); LANES];
         let mut count = 0;
+        let mut lanes_of = [0_u32; 2];
         for (p, node) in parents.iter().enumerate() {
             let (ca, na) = self.ha.children(node.la, node.ka);
             let (cb, nb) = self.hb.children(node.lb, node.kb);
@@ -431,10 +577,28 @@ impl Builder<'_> {
                 for &b in cb.iter().take(nb) {
                     if let Some(slot) = combos.get_mut(count) {
                         *slot = (p, a, b);
+                        if let Some(m) = lanes_of.get_mut(p) {
+                            *m |= 1 << count;
+                        }
                         count += 1;
                     }
                 }
             }
+        }
+        // Each pair is active on the lanes of the parents it is active in.
+        scratch.lanes.clear();
+        scratch.lanes.resize(self.rules.pairs.len(), 0);
+        for (p, &m) in lanes_of.iter().enumerate().take(parents.len()) {
+            let set = scratch
+                .parents
+                .get(p * words..(p + 1) * words)
+                .unwrap_or(&[]);
+            let lanes = &mut scratch.lanes;
+            each_bit(set, |i| {
+                if let Some(x) = lanes.get_mut(i) {
+                    *x |= m;
+                }
+            });
         }
         // Unused lanes repeat the first block pair (their answers are ignored).
         let mut rep_a = [0; LANES];
@@ -457,7 +621,7 @@ impl Builder<'_> {
             let (_, _, (lb, kb)) = combos[used(k)];
             self.hb.rho(lb, kb, v)
         });
-        let bounds = self.rules.bound(
+        let bounds = self.rules.bound_active(
             l,
             Side {
                 tracks: &self.sa.volumes,
@@ -469,21 +633,26 @@ impl Builder<'_> {
                 fetch: Gather(rep_b),
             },
             &scratch.rho_b,
+            &mut scratch.lanes,
         );
         scratch.stats.blocks_bounded += count;
         let mut more = [self.root(); LANES];
         let mut undecided = 0;
+        scratch.kids.clear();
         for (k, &(p, (la, ka), (lb, kb))) in combos.iter().enumerate().take(count) {
             let Some(parent) = parents.get(p) else {
                 continue;
             };
+            // The pairs skipped here (found free above) have clearance at least the parent's
+            // floor; the rest at least this lane's lower bound.
             let child = Node {
                 la,
                 ka,
                 lb,
                 kb,
-                lower: bounds.lower[k].max(parent.lower),
+                lower: bounds.lower[k].min(parent.floor).max(parent.lower),
                 upper: bounds.upper[k].min(parent.upper),
+                floor: bounds.floor[k].min(parent.floor),
             };
             let bit = 1 << k;
             let kind = if bounds.free & bit != 0 {
@@ -494,6 +663,17 @@ impl Builder<'_> {
                 if let Some(slot) = more.get_mut(undecided) {
                     *slot = child;
                     undecided += 1;
+                    let from = scratch.kids.len();
+                    scratch.kids.resize(from + words, 0);
+                    if let Some(set) = scratch.kids.get_mut(from..) {
+                        for (i, &lanes) in scratch.lanes.iter().enumerate() {
+                            if lanes & bit != 0
+                                && let Some(w) = set.get_mut(i / 64)
+                            {
+                                *w |= 1 << (i % 64);
+                            }
+                        }
+                    }
                 }
                 continue;
             };
@@ -518,10 +698,11 @@ impl Builder<'_> {
         (more, undecided)
     }
 
-    /// Decides the cells of a leaf block pair one by one: one kernel call per row, the row's
-    /// sample broadcast against the column block (one aligned block of [`LANES`] samples).
+    /// Decides the cells of a leaf block pair one by one over its active pairs (`set`): one
+    /// kernel call per row, the row's sample broadcast against the column block (one aligned
+    /// block of [`LANES`] samples).
     #[inline(always)]
-    fn leaf<L: Lanes>(&self, l: L, node: Node, scratch: &mut Scratch) -> Decided {
+    fn leaf<L: Lanes>(&self, l: L, node: Node, set: &[u64], scratch: &mut Scratch) -> Decided {
         let (i0, i1) = self.ha.range(0, node.ka);
         let (j0, j1) = self.hb.range(0, node.kb);
         let valid = (1_u32 << (j1 - j0).min(LANES)) - 1;
@@ -529,13 +710,16 @@ impl Builder<'_> {
             tracks: &self.sb.volumes,
             fetch: Block(node.kb),
         };
+        let mut listed = std::mem::take(&mut scratch.listed);
+        listed.clear();
+        each_bit(set, |i| listed.push(i));
         let mut mask = 0_u64;
         for i in i0..i1 {
             let a = Side {
                 tracks: &self.sa.volumes,
                 fetch: Splat(i),
             };
-            let (collide, unsure) = self.rules.decide(l, a, b);
+            let (collide, unsure) = self.rules.decide_listed(l, a, b, &listed);
             let mut hits = collide & valid;
             let mut unsure = unsure & valid;
             while unsure != 0 {
@@ -548,6 +732,7 @@ impl Builder<'_> {
             }
             mask |= u64::from(hits) << ((i - i0) * LEAF);
         }
+        scratch.listed = listed;
         scratch.stats.by_kernel += (i1 - i0) * (j1 - j0);
         Decided {
             i0,

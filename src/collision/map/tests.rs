@@ -77,6 +77,12 @@ fn check_core(data: &Tracks, lo: usize, hi: usize, isa: Isa, every: usize) -> Ma
             "{d:?}"
         );
         let leaf = matches!(d.kind, Kind::Leaf(_));
+        // A block decided whole by its bounds says so by their sign.
+        match d.kind {
+            Kind::Free => assert!(d.lower >= 0.0, "{isa:?}: free block {d:?}"),
+            Kind::Collide => assert!(d.upper < 0.0, "{isa:?}: colliding block {d:?}"),
+            Kind::Leaf(_) => {}
+        }
         for i in d.i0..d.i1 {
             for j in d.j0..d.j1 {
                 covered[i * cols + j] += 1;
@@ -237,6 +243,21 @@ fn three_robots_on_every_instruction_set() {
     s.robots.push(third);
     retime(&mut s, &[50, 37, 44]);
     check_everywhere(&Tracks::new(&s));
+}
+
+#[test]
+fn shipped_urdf_pairs_on_every_instruction_set() {
+    // Two Pandas (121 volume pairs) and two UR5s: most pairs leave the active sets near the
+    // top of the tree, the rest decide the leaves near the contact.
+    for file in ["panda-pair.toml", "ur5-pair.toml"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("configs")
+            .join(file);
+        let mut s = Scenario::load(&path).unwrap();
+        retime(&mut s, &[120, 97]);
+        let stats = check_everywhere(&Tracks::new(&s));
+        assert!(stats.by_kernel > 0, "{file}: {stats:?}");
+    }
 }
 
 proptest! {
