@@ -7,7 +7,8 @@
 //! - [`robot_file`]: reading a robot model from TOML (raw serde structs, then validated types).
 //! - [`builtin`]: the models embedded in the binary (the PUMA560, UR5, Franka Panda).
 //! - [`urdf`]: reading a model from a URDF file; [`mesh`] its meshes, [`fit`] the collision
-//!   volumes fitted to its shapes, [`feature_edges`] the wireframes drawn of its meshes.
+//!   volumes fitted to its shapes, [`feature_edges`] the wireframes drawn of its meshes,
+//!   [`occluder`] the triangles that hide lines behind them.
 
 pub mod builtin;
 pub mod chain;
@@ -15,6 +16,7 @@ pub mod dh;
 pub mod feature_edges;
 pub mod fit;
 pub mod mesh;
+pub mod occluder;
 pub mod robot_file;
 pub mod robot_model;
 pub mod solid;

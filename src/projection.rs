@@ -21,4 +21,4 @@ pub use hidden_line::{
     DEPTH_BIAS_MM, DepthBuffer, EdgeSpan, HiddenLineRenderer, MAX_DEPTH_BUFFER_DOTS, depth_buffer,
     depth_tested_polyline_strokes, hidden_line_spans, hidden_line_strokes,
 };
-pub use strokes::{Mesh, Stroke, polyline_strokes, wireframe_strokes};
+pub use strokes::{Mesh, NO_EDGE_FACE, Stroke, polyline_strokes, wireframe_strokes};

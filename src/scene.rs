@@ -154,6 +154,52 @@ impl WorldSolids {
     }
 }
 
+/// One link mesh of a URDF model posed in the world: the triangles that hide lines and the
+/// feature edges drawn over them ([`crate::model::LinkMesh`]).
+#[derive(Debug, Clone)]
+struct WorldOccluder<'s> {
+    robot: usize,
+    vertices: Vec<Point3<f64>>,
+    faces: &'s [Vec<usize>],
+    edges: &'s [[usize; 2]],
+    edge_faces: &'s [[usize; 2]],
+}
+
+/// Every robot's link meshes at one global sample.
+#[derive(Debug, Clone, Default)]
+struct WorldOccluders<'s> {
+    links: Vec<WorldOccluder<'s>>,
+}
+
+impl<'s> WorldOccluders<'s> {
+    /// Poses every link mesh of every robot at global sample `k` under `delays`.
+    fn at(scenario: &'s Scenario, delays: &[usize], k: usize) -> Self {
+        let mut links = Vec::new();
+        for (r, robot) in scenario.robots.iter().enumerate() {
+            if robot.model.meshes.is_empty() {
+                continue;
+            }
+            let pose = scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), k);
+            let frames = robot.model.frames_deg(&pose);
+            let world_from_base = robot.world_from_base();
+            for mesh in &robot.model.meshes {
+                let Some(base_from_frame) = frames.get(mesh.frame) else {
+                    continue;
+                };
+                let world_from_frame = world_from_base * base_from_frame;
+                links.push(WorldOccluder {
+                    robot: r,
+                    vertices: mesh.vertices.iter().map(|v| world_from_frame * v).collect(),
+                    faces: &mesh.faces,
+                    edges: &mesh.edge_vertices,
+                    edge_faces: &mesh.edge_faces,
+                });
+            }
+        }
+        Self { links }
+    }
+}
+
 /// Points around a circle of `radius` about `centre` in the plane spanned by `u` and `v`.
 fn circle(
     centre: &Point3<f64>,
@@ -220,12 +266,25 @@ pub fn frame_strokes(
     for solid in &world.solids {
         styles.push(frame.style(StrokeKind::Robot(solid.robot)));
     }
-    let meshes: Vec<Mesh<'_>> = world
+    // With hidden lines, the meshes of URDF models hide lines too: their triangles go into the
+    // same depth buffer as the solids', and only their feature edges are drawn.
+    let occluders = if options.hidden_lines {
+        WorldOccluders::at(scenario, delays, k)
+    } else {
+        WorldOccluders::default()
+    };
+    let mut meshes: Vec<Mesh<'_>> = world
         .solids
         .iter()
         .zip(&styles)
         .map(|(solid, &style)| Mesh::new(&solid.vertices, &solid.faces, style))
         .collect();
+    for link in &occluders.links {
+        let style = frame.style(StrokeKind::Robot(link.robot));
+        meshes.push(
+            Mesh::new(&link.vertices, link.faces, style).with_edges(link.edges, link.edge_faces),
+        );
+    }
     let mut robot_strokes = Vec::new();
     if options.hidden_lines {
         renderer.render_strokes(&meshes, camera, vp, &mut robot_strokes);
@@ -284,9 +343,10 @@ pub fn frame_strokes(
         line(&mut frame, &[origin, origin + dir * AXIS_LENGTH_MM], style);
     }
     frame.strokes.extend(robot_strokes);
-    // Mesh wireframes (URDF models): feature edges, precomputed at load, posed here.
+    // Mesh wireframes (URDF models) without hidden lines: feature edges, precomputed at load,
+    // posed here (with hidden lines, the renderer drew them above).
     for (r, robot) in scenario.robots.iter().enumerate() {
-        if robot.model.meshes.is_empty() {
+        if options.hidden_lines || robot.model.meshes.is_empty() {
             continue;
         }
         let style = frame.style(StrokeKind::Robot(r));

@@ -712,6 +712,240 @@ fn hidden_line_output_is_deterministic_and_renderer_reuse_changes_nothing() {
     }
 }
 
+// ---------------------------------------------------------------------------------------------
+// Triangle meshes drawn by their listed (feature) edges
+// ---------------------------------------------------------------------------------------------
+
+/// A solid of quads as a triangle mesh: quad `q` (a, b, c, d) becomes triangles `2q` (a, b, c)
+/// and `2q + 1` (a, c, d), and the listed edges are the quads' sides, each with the two
+/// triangles beside it (the diagonals are not listed: they lie inside flat faces, as a mesh's
+/// feature edges leave them out).
+type TriangleMesh = (Vec<Vec<usize>>, Vec<[usize; 2]>, Vec<[usize; 2]>);
+
+fn triangulated(quads: &[Vec<usize>]) -> TriangleMesh {
+    let mut faces = Vec::new();
+    let mut sides: Vec<([usize; 2], Vec<usize>)> = Vec::new();
+    for (q, quad) in quads.iter().enumerate() {
+        let [a, b, c, d] = [quad[0], quad[1], quad[2], quad[3]];
+        faces.push(vec![a, b, c]);
+        faces.push(vec![a, c, d]);
+        for (x, y, t) in [
+            (a, b, 2 * q),
+            (b, c, 2 * q),
+            (c, d, 2 * q + 1),
+            (d, a, 2 * q + 1),
+        ] {
+            let key = [x.min(y), x.max(y)];
+            match sides.iter_mut().find(|(k, _)| *k == key) {
+                Some((_, ts)) => ts.push(t),
+                None => sides.push((key, vec![t])),
+            }
+        }
+    }
+    sides.sort();
+    let edges = sides.iter().map(|(k, _)| *k).collect();
+    let beside = sides
+        .iter()
+        .map(|(_, ts)| {
+            assert_eq!(ts.len(), 2, "a closed solid's side has two faces");
+            [ts[0], ts[1]]
+        })
+        .collect();
+    (faces, edges, beside)
+}
+
+/// The twelve edges of the paper's cube, 0-based, lower vertex first.
+fn cube_edges() -> BTreeSet<(usize, usize)> {
+    [
+        (0, 1),
+        (1, 2),
+        (2, 3),
+        (0, 3),
+        (4, 5),
+        (5, 6),
+        (6, 7),
+        (4, 7),
+        (0, 4),
+        (1, 5),
+        (2, 6),
+        (3, 7),
+    ]
+    .into()
+}
+
+#[test]
+fn a_triangulated_cube_lists_its_twelve_edges_and_the_plain_wireframe_draws_only_those() {
+    let (v, quads) = paper_cube();
+    let (faces, edges, beside) = triangulated(&quads);
+    assert_eq!(faces.len(), 12);
+    let listed: BTreeSet<(usize, usize)> = edges.iter().map(|&[a, b]| (a, b)).collect();
+    assert_eq!(listed, cube_edges());
+    let camera = Camera {
+        target: Point3::new(50.0, 50.0, 50.0),
+        zoom: 10.0,
+        ..Camera::preset(ViewPreset::Phi30)
+    };
+    let vp = braille();
+    let mesh = Mesh::new(&v, &faces, 0).with_edges(&edges, &beside);
+    // Without hidden lines every listed edge is drawn, and no diagonal.
+    let strokes = wireframe_strokes(&[mesh], &camera, &vp);
+    assert_eq!(strokes.len(), 12);
+    for s in &strokes {
+        assert!(
+            cube_edges().iter().any(|&e| lies_on(
+                s,
+                &wire_edge(&v, &camera, &vp, e).unwrap(),
+                1e-9
+            )),
+            "{s:?} is not a cube edge"
+        );
+    }
+}
+
+#[test]
+fn a_triangulated_cube_hides_its_back_corner_like_the_paper_cube() {
+    // The three-quarter view of the paper cube above: nine edges drawn whole, and the three
+    // edges at the back corner (vertex 2, between back triangles) hidden, although front
+    // triangles touch their far ends.
+    let (v, quads) = paper_cube();
+    let (faces, edges, beside) = triangulated(&quads);
+    for kind in [ProjectionKind::Orthographic, ProjectionKind::Perspective] {
+        let camera = Camera {
+            target: Point3::new(50.0, 50.0, 50.0),
+            zoom: 10.0,
+            kind,
+            eye_distance_mm: 1000.0,
+            ..Camera::preset(ViewPreset::Phi30)
+        };
+        let vp = braille();
+        let mesh = Mesh::new(&v, &faces, 0).with_edges(&edges, &beside);
+        let spans = hidden_line_spans(&[mesh], &camera, &vp);
+        let mut want = cube_edges();
+        for hidden in [(1, 2), (2, 3), (2, 6)] {
+            want.remove(&hidden);
+        }
+        assert_eq!(edge_set(&spans, 0), want, "{kind:?}");
+        assert_edges_whole(&spans, 0, &v, &camera, &vp);
+        // The same nine strokes as the paper cube drawn as a solid of quads.
+        let solid = hidden_line_strokes(&[Mesh::new(&v, &quads, 0)], &camera, &vp);
+        let mesh_strokes = hidden_line_strokes(&[mesh], &camera, &vp);
+        assert_eq!(mesh_strokes.len(), solid.len(), "{kind:?}");
+        for s in &mesh_strokes {
+            assert!(solid.iter().any(|t| lies_on(s, t, 1e-9)), "{kind:?}: {s:?}");
+        }
+    }
+}
+
+#[test]
+fn triangle_meshes_hide_each_other_and_solids_and_solids_hide_them() {
+    for kind in [ProjectionKind::Orthographic, ProjectionKind::Perspective] {
+        for preset in ViewPreset::ALL {
+            let camera = Camera {
+                target: Point3::new(200.0, -300.0, 400.0),
+                zoom: 4.0,
+                kind,
+                ..Camera::preset(preset)
+            };
+            let behind = camera.target + camera.view_direction() * 1000.0;
+            let (bv, bq) = cube(camera.target, 400.0);
+            let (sv, sq) = cube(behind, 100.0);
+            let (bf, be, bs) = triangulated(&bq);
+            let (sf, se, ss) = triangulated(&sq);
+            let big_mesh = Mesh::new(&bv, &bf, 0).with_edges(&be, &bs);
+            let small_mesh = Mesh::new(&sv, &sf, 1).with_edges(&se, &ss);
+            let big_solid = Mesh::new(&bv, &bq, 0);
+            let small_solid = Mesh::new(&sv, &sq, 1);
+            for (front, back, what) in [
+                (big_mesh, small_mesh, "mesh behind a mesh"),
+                (big_mesh, small_solid, "solid behind a mesh"),
+                (big_solid, small_mesh, "mesh behind a solid"),
+            ] {
+                let spans = hidden_line_spans(&[front, back], &camera, &braille());
+                assert!(
+                    edge_set(&spans, 1).is_empty(),
+                    "{preset:?} {kind:?} {what}: {:?}",
+                    edge_set(&spans, 1)
+                );
+                assert!(
+                    !edge_set(&spans, 0).is_empty(),
+                    "{preset:?} {kind:?} {what}"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn a_triangle_mesh_beside_another_shows_all_its_front_edges() {
+    for kind in [ProjectionKind::Orthographic, ProjectionKind::Perspective] {
+        let camera = Camera {
+            target: Point3::new(200.0, -300.0, 400.0),
+            zoom: 4.0,
+            kind,
+            ..Camera::preset(ViewPreset::Phi30)
+        };
+        let beside = camera.target + camera.view_direction() * 1000.0 + camera.right() * 500.0;
+        let (bv, bq) = cube(camera.target, 400.0);
+        let (sv, sq) = cube(beside, 100.0);
+        let (bf, be, bs) = triangulated(&bq);
+        let (sf, se, ss) = triangulated(&sq);
+        let meshes = [
+            Mesh::new(&bv, &bf, 0).with_edges(&be, &bs),
+            Mesh::new(&sv, &sf, 1).with_edges(&se, &ss),
+        ];
+        let vp = braille();
+        let spans = hidden_line_spans(&meshes, &camera, &vp);
+        let alone = hidden_line_spans(&[Mesh::new(&sv, &sq, 1)], &camera, &vp);
+        assert_eq!(edge_set(&spans, 1).len(), 9, "{kind:?}");
+        assert_eq!(edge_set(&spans, 1), edge_set(&alone, 0), "{kind:?}");
+        assert_edges_whole(&spans, 1, &sv, &camera, &vp);
+    }
+}
+
+#[test]
+fn a_partly_hidden_mesh_edge_is_cut_where_the_occluding_mesh_begins() {
+    // A 400 mm cube (a triangle mesh) in front of the middle of a 2,000 × 100 × 100 mm bar
+    // (a triangle mesh too), seen from the front: each of the bar's two long front edges is
+    // cut into two pieces with a gap where the cube is.
+    let camera = Camera {
+        target: Point3::new(0.0, 0.0, 0.0),
+        zoom: 2.0,
+        ..Camera::preset(ViewPreset::Front)
+    };
+    let (cv, cq) = cube(Point3::new(0.0, -500.0, 0.0), 400.0);
+    let (paper, bq) = paper_cube();
+    // The paper cube stretched into a bar along x: 2,000 × 100 × 100 mm, centred on the origin.
+    let bv: Vec<Point3<f64>> = paper
+        .iter()
+        .map(|p| Point3::new(p.x * 20.0 - 1000.0, p.y - 50.0, p.z - 50.0))
+        .collect();
+    let (cf, ce, cs) = triangulated(&cq);
+    let (bf, be, bs) = triangulated(&bq);
+    let meshes = [
+        Mesh::new(&cv, &cf, 0).with_edges(&ce, &cs),
+        Mesh::new(&bv, &bf, 1).with_edges(&be, &bs),
+    ];
+    let vp = braille();
+    let spans = hidden_line_spans(&meshes, &camera, &vp);
+    // The bar's front face is y = -50: vertices 0, 1, 4, 5; its long edges are (0, 1), (4, 5).
+    for edge in [(0, 1), (4, 5)] {
+        let pieces: Vec<&EdgeSpan> = spans
+            .iter()
+            .filter(|s| s.mesh == 1 && s.edge == edge)
+            .collect();
+        assert_eq!(pieces.len(), 2, "{edge:?}: {pieces:?}");
+        let whole = wire_edge(&bv, &camera, &vp, edge).unwrap();
+        let drawn: f64 = pieces.iter().map(|s| length(&s.stroke)).sum();
+        // The cube covers 400 mm of the bar's 2,000: a fifth of the edge, within a dot.
+        let dots_per_mm = length(&whole) / 2000.0;
+        assert!(
+            (length(&whole) - drawn - 400.0 * dots_per_mm).abs() <= 1.5,
+            "{edge:?}: {drawn} of {}",
+            length(&whole)
+        );
+    }
+}
+
 fn arb_box() -> impl Strategy<Value = (Vec<Point3<f64>>, Vec<Vec<usize>>)> {
     (
         (-800.0..800.0_f64, -800.0..800.0_f64, -600.0..900.0_f64),
@@ -833,5 +1067,42 @@ proptest! {
             }
         }
         prop_assert!(interior <= 3);
+    }
+
+    #[test]
+    fn a_lone_triangulated_box_draws_its_front_edges_whole_and_no_back_edge(
+        bx in arb_box(),
+        camera in arb_camera(),
+    ) {
+        // The property above for the box as a triangle mesh drawn by its listed edges: the
+        // triangles beside an edge decide whether it faces the eye.
+        let (v, quads) = &bx;
+        let (faces, edges, beside) = triangulated(quads);
+        let vp = Viewport::from_cells(120, 40, 2, 4);
+        let mesh = Mesh::new(v, &faces, 0).with_edges(&edges, &beside);
+        let spans = hidden_line_spans(&[mesh], &camera, &vp);
+        let facing = |face: &Vec<usize>| {
+            let n = (v[face[1]] - v[face[0]]).cross(&(v[face[2]] - v[face[0]]));
+            let sight = match camera.kind {
+                ProjectionKind::Orthographic => camera.view_direction(),
+                ProjectionKind::Perspective => (v[face[0]] - camera.eye()).normalize(),
+            };
+            n.normalize().dot(&sight)
+        };
+        for (k, &[a, b]) in edges.iter().enumerate() {
+            let cosines: Vec<f64> = beside[k].iter().map(|&t| facing(&faces[t])).collect();
+            let front = cosines.iter().filter(|&&c| c < -1e-3).count();
+            let back = cosines.iter().filter(|&&c| c > 1e-3).count();
+            let Some(wire) = wire_edge(v, &camera, &vp, (a, b)) else { continue };
+            let pieces: Vec<&EdgeSpan> = spans.iter().filter(|s| s.edge == (a, b)).collect();
+            if front == 2 {
+                prop_assert_eq!(pieces.len(), 1, "edge {:?}", (a, b));
+                prop_assert!((length(&pieces[0].stroke) - length(&wire)).abs() < 1e-9);
+            } else if back == 2 {
+                prop_assert!(pieces.is_empty(), "edge {:?} between back faces drawn", (a, b));
+            }
+        }
+        // No diagonal is ever drawn.
+        prop_assert!(spans.iter().all(|s| edges.contains(&[s.edge.0, s.edge.1])));
     }
 }

@@ -387,6 +387,67 @@ fn shipped_pair_scenarios_collide_and_a_delay_fixes_them() {
     }
 }
 
+/// The Panda pair's scene at sample 25 (the arms meet in the middle), close up, as text.
+fn panda_pair_scene(wireframe: bool) -> String {
+    use workcell::cli::render::{RenderOptions, app_for};
+    use workcell::tui::text_render::{buffer_to_text, render_buffer};
+    use workcell::tui::{ColorMode, MarkerKind};
+    let path = root().join("configs/panda-pair.toml");
+    let scenario = parse_scenario(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
+    let mut app = app_for(
+        scenario,
+        &RenderOptions {
+            sample: 25,
+            delay: None,
+            size: (120, 40),
+            view: None,
+            marker: MarkerKind::Braille,
+            wireframe,
+            volumes: false,
+            help_overlay: false,
+            show: workcell::tui::app::MainView::Scene,
+            ansi: false,
+            color: ColorMode::TrueColor,
+        },
+    );
+    // Closer than the default view of the whole cell: the arms fill the scene pane.
+    app.camera = workcell::projection::Camera {
+        target: Point3::new(550.0, 0.0, 450.0),
+        zoom: app.camera.zoom * 2.5,
+        ..app.camera
+    };
+    buffer_to_text(&render_buffer(&app, 120, 40))
+}
+
+#[test]
+fn panda_pair_frames_with_hidden_lines_and_as_plain_wireframes() {
+    // With hidden lines the arms' meshes hide their own far sides, each other and the floor
+    // grid; the plain wireframe draws every feature edge. Both are deterministic.
+    let hidden = panda_pair_scene(false);
+    let plain = panda_pair_scene(true);
+    assert_eq!(hidden, panda_pair_scene(false));
+    assert_ne!(hidden, plain);
+    // Hiding lines only takes dots away from the arms' wireframes: count lit braille dots.
+    let dots = |t: &str| -> u32 {
+        t.chars()
+            .filter_map(|c| {
+                let c = u32::from(c);
+                (0x2800..=0x28FF)
+                    .contains(&c)
+                    .then(|| (c - 0x2800).count_ones())
+            })
+            .sum()
+    };
+    assert!(
+        dots(&hidden) < dots(&plain),
+        "{} against {}",
+        dots(&hidden),
+        dots(&plain)
+    );
+    insta::assert_snapshot!("panda_pair_hidden_lines_at_sample_25", hidden);
+    insta::assert_snapshot!("panda_pair_plain_wireframe_at_sample_25", plain);
+}
+
 fn workcell(args: &[&str]) -> std::process::Output {
     Command::new(env!("CARGO_BIN_EXE_workcell"))
         .args(args)

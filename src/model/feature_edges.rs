@@ -20,6 +20,17 @@ pub const EDGE_BUDGET: usize = 1500;
 /// The feature edges of `mesh`, in its coordinates.
 #[must_use]
 pub fn feature_edges(mesh: &Mesh) -> Vec<[Point3<f64>; 2]> {
+    let (mesh, edges) = feature_edge_indices(mesh);
+    edges
+        .into_iter()
+        .filter_map(|[i, j]| Some([*mesh.vertices.get(i)?, *mesh.vertices.get(j)?]))
+        .collect()
+}
+
+/// The welded mesh ([`Mesh::welded`]) and its feature edges as vertex index pairs `[low, high]`
+/// into it, sorted: the edges drawn and the triangles that hide them share their vertices.
+#[must_use]
+pub fn feature_edge_indices(mesh: &Mesh) -> (Mesh, Vec<[usize; 2]>) {
     let mesh = mesh.welded();
     let cos_limit = FEATURE_ANGLE_DEG.to_radians().cos();
     let mut faces_of: HashMap<(usize, usize), Vec<Vector3<f64>>> = HashMap::new();
@@ -51,9 +62,8 @@ pub fn feature_edges(mesh: &Mesh) -> Vec<[Point3<f64>; 2]> {
         .map(|(k, _)| k)
         .collect();
     keys.sort_unstable();
-    keys.into_iter()
-        .filter_map(|(i, j)| Some([*mesh.vertices.get(i)?, *mesh.vertices.get(j)?]))
-        .collect()
+    let edges = keys.into_iter().map(|(i, j)| [i, j]).collect();
+    (mesh, edges)
 }
 
 #[cfg(test)]

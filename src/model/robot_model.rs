@@ -50,7 +50,8 @@ pub struct LinkFrame {
     pub frame_from_link: Isometry3<f64>,
 }
 
-/// A link's drawing: the feature edges of its mesh, in the coordinates of its chain frame, mm.
+/// A link's drawing: the feature edges of its mesh, and the triangles that hide lines behind
+/// them, in the coordinates of its chain frame, mm.
 #[derive(Debug, Clone, PartialEq)]
 pub struct LinkMesh {
     /// The link's name.
@@ -59,6 +60,18 @@ pub struct LinkMesh {
     pub frame: usize,
     /// Line segments to draw.
     pub edges: Vec<[Point3<f64>; 2]>,
+    /// The surfaces that hide lines (hidden-line removal): the vertices of the mesh's
+    /// triangles, welded, and fewer when the robot's meshes were simplified to the occluder
+    /// budget ([`crate::model::occluder`]).
+    pub vertices: Vec<Point3<f64>>,
+    /// The triangles over `vertices`, counter-clockwise seen from outside.
+    pub faces: Vec<Vec<usize>>,
+    /// For each of `edges`, its end vertices in `vertices` (on a simplified surface, the
+    /// vertices its ends were merged into; such an edge is drawn between them).
+    pub edge_vertices: Vec<[usize; 2]>,
+    /// For each of `edges`, the faces on either side of it in `faces` (`usize::MAX` for none):
+    /// with hidden lines, an edge between two back faces is not drawn.
+    pub edge_faces: Vec<[usize; 2]>,
 }
 
 /// How a collision volume was fitted to a URDF collision shape.

@@ -23,9 +23,10 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::error::{InputError, Location, quoted, read_bytes};
 use crate::limits::ANGLE_DEG;
 use crate::model::chain::{AxisJoint, Chain, JointKind};
-use crate::model::feature_edges::{EDGE_BUDGET, feature_edges};
+use crate::model::feature_edges::{EDGE_BUDGET, feature_edge_indices};
 use crate::model::fit::{fit_box, fit_cylinder, fit_points, fit_sphere};
 use crate::model::mesh::{Mesh, parse_mesh};
+use crate::model::occluder::{OCCLUDER_BUDGET, edge_faces, simplify_to_budget};
 use crate::model::robot_model::{Fit, Joint, LinkFrame, LinkMesh, LinkVolume, RobotModel};
 use crate::pose::MAX_JOINTS;
 
@@ -577,23 +578,46 @@ pub fn parse_urdf(
         } else {
             visual_meshes
         };
-        let mut edges = Vec::new();
+        let mut drawing = LinkMesh {
+            link: link.name.clone(),
+            frame,
+            edges: Vec::new(),
+            vertices: Vec::new(),
+            faces: Vec::new(),
+            edge_vertices: Vec::new(),
+            edge_faces: Vec::new(),
+        };
         for (frame_from_shape, mesh) in &drawn {
-            edges.extend(
-                feature_edges(mesh)
-                    .into_iter()
-                    .map(|[a, b]| [frame_from_shape * a, frame_from_shape * b]),
+            let (welded, edges) = feature_edge_indices(mesh);
+            let offset = drawing.vertices.len();
+            drawing
+                .vertices
+                .extend(welded.vertices.iter().map(|p| frame_from_shape * p));
+            drawing.faces.extend(
+                welded
+                    .triangles
+                    .iter()
+                    .map(|t| t.iter().map(|&i| offset + i).collect()),
             );
+            for [a, b] in edges {
+                if let (Some(&pa), Some(&pb)) = (
+                    drawing.vertices.get(offset + a),
+                    drawing.vertices.get(offset + b),
+                ) {
+                    drawing.edges.push([pa, pb]);
+                    drawing.edge_vertices.push([offset + a, offset + b]);
+                }
+            }
         }
-        if !edges.is_empty() {
-            meshes.push(LinkMesh {
-                link: link.name.clone(),
-                frame,
-                edges,
-            });
+        if !drawing.edges.is_empty() {
+            meshes.push(drawing);
         }
     }
     trim_to_budget(&mut meshes, EDGE_BUDGET);
+    simplify_to_budget(&mut meshes, OCCLUDER_BUDGET);
+    for m in &mut meshes {
+        m.edge_faces = edge_faces(&m.faces, &m.edge_vertices);
+    }
     if volumes.is_empty() {
         return Err(cx.err(
             None,
@@ -647,11 +671,19 @@ fn trim_to_budget(meshes: &mut [LinkMesh], budget: usize) {
         .unwrap_or(0.0);
     let mut kept = 0;
     for m in meshes.iter_mut() {
-        m.edges.retain(|[a, b]| {
-            let keep = (b - a).norm() >= cut && kept < budget;
-            kept += usize::from(keep);
-            keep
-        });
+        let (edges, ends): (Vec<_>, Vec<_>) = m
+            .edges
+            .iter()
+            .zip(&m.edge_vertices)
+            .filter(|([a, b], _)| {
+                let keep = (b - a).norm() >= cut && kept < budget;
+                kept += usize::from(keep);
+                keep
+            })
+            .map(|(e, v)| (*e, *v))
+            .unzip();
+        m.edges = edges;
+        m.edge_vertices = ends;
     }
 }
 

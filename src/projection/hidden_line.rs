@@ -19,6 +19,10 @@
 //! face seen almost edge-on may then be dropped in pieces, less than a dot from the near edge that
 //! is drawn.
 //!
+//! A mesh may list the edges to draw ([`Mesh::with_edges`], a triangle mesh's feature edges):
+//! all its triangles hide lines, its own listed edges included, and an edge is walked when a
+//! face beside it is a front face. Meshes and solids share one buffer, so each hides the others.
+//!
 //! Faces are rasterised as a fan when their projected polygon is convex and by ear clipping
 //! otherwise. If ear clipping finds no ear (a self-intersecting or degenerate outline), the rest of
 //! the outline is fanned, which can misfill that one face but never panics.
@@ -26,7 +30,7 @@
 use nalgebra::{Point2, Point3, Vector3};
 
 use super::camera::{Camera, ViewTransform, Viewport};
-use super::strokes::{Mesh, ScreenSegment, Stroke, screen_segment, unique_edges};
+use super::strokes::{Mesh, ScreenSegment, Stroke, screen_segment};
 
 /// How much farther than the nearest face (mm along the view) a dot of a line may be and still show.
 ///
@@ -341,8 +345,9 @@ impl HiddenLineRenderer {
                 continue;
             };
             let front = &s.front;
-            unique_edges(
-                mesh,
+            // A mesh's listed edges (a triangle mesh's feature edges) are walked when a face
+            // beside them is a front face, as a solid's edges are when their face is.
+            mesh.drawn_edges(
                 |f| front.get(f0 + f).copied().unwrap_or(false),
                 &mut s.edges,
             );

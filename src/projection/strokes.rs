@@ -16,7 +16,17 @@ pub struct Mesh<'a> {
     pub faces: &'a [Vec<usize>],
     /// Opaque id handed back on every stroke, for the caller's colour (e.g. robot index).
     pub style: usize,
+    /// The edges to draw, as vertex index pairs, when not every edge of the faces (a
+    /// triangle mesh's feature edges); the faces still hide what lies behind them.
+    pub edges: Option<&'a [[usize; 2]]>,
+    /// For each of `edges`, the faces on either side of it (an index past the face table, such
+    /// as [`NO_EDGE_FACE`], for none): with hidden lines, a listed edge is drawn when one of its
+    /// faces is a front face, or when it has none.
+    pub edge_faces: &'a [[usize; 2]],
 }
+
+/// No face, in [`Mesh::edge_faces`].
+pub const NO_EDGE_FACE: usize = usize::MAX;
 
 impl<'a> Mesh<'a> {
     /// A mesh over borrowed vertex and face tables.
@@ -26,7 +36,55 @@ impl<'a> Mesh<'a> {
             vertices,
             faces,
             style,
+            edges: None,
+            edge_faces: &[],
         }
+    }
+
+    /// The same mesh drawing only `edges` (vertex index pairs) of its faces, e.g. the feature
+    /// edges of a triangle mesh, each with the faces on either side of it (`faces`, see
+    /// [`Self::edge_faces`]): the faces hide lines but the other edges of the faces are not
+    /// drawn. With hidden lines, an edge between two back faces is not drawn (as a face's
+    /// edges are not, when the face is a back face).
+    #[must_use]
+    pub const fn with_edges(self, edges: &'a [[usize; 2]], faces: &'a [[usize; 2]]) -> Self {
+        Self {
+            edges: Some(edges),
+            edge_faces: faces,
+            ..self
+        }
+    }
+
+    /// The edges to draw, sorted and each once: the listed ones if any (those naming no
+    /// vertex, or one vertex twice, left out) beside a face that `keep` accepts or beside no
+    /// face, otherwise every distinct edge of the valid faces that `keep` accepts.
+    pub(crate) fn drawn_edges(
+        &self,
+        mut keep: impl FnMut(usize) -> bool,
+        out: &mut Vec<(usize, usize)>,
+    ) {
+        let Some(edges) = self.edges else {
+            unique_edges(self, keep, out);
+            return;
+        };
+        out.clear();
+        let n = self.vertices.len();
+        for (k, &[a, b]) in edges.iter().enumerate() {
+            if a == b || a >= n || b >= n {
+                continue;
+            }
+            let beside: &[usize] = match self.edge_faces.get(k) {
+                Some(faces) => faces,
+                None => &[],
+            };
+            let mut faces = beside.iter().filter(|&&f| f < self.faces.len()).peekable();
+            let drawn = faces.peek().is_none() || faces.any(|&f| keep(f));
+            if drawn {
+                out.push((a.min(b), a.max(b)));
+            }
+        }
+        out.sort_unstable();
+        out.dedup();
     }
 
     /// The face's indices, if every one of them names a vertex.
@@ -60,7 +118,7 @@ pub fn wireframe_strokes(meshes: &[Mesh], camera: &Camera, vp: &Viewport) -> Vec
     };
     let mut edges = Vec::new();
     for mesh in meshes {
-        unique_edges(mesh, |_| true, &mut edges);
+        mesh.drawn_edges(|_| true, &mut edges);
         for &(a, b) in &edges {
             let (Some(pa), Some(pb)) = (mesh.vertices.get(a), mesh.vertices.get(b)) else {
                 continue;
