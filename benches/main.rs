@@ -43,6 +43,12 @@
 //!   default scenario, hidden lines on), the same frame drawn through ratatui's `Terminal` on a
 //!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
 //!   edit at T = 5,000: `Planned::new` (tracks, plan, view bounds) then the frame.
+//! - `robots`: the URDF arms: loading the UR5 and the Panda, the exact all-delay search and
+//!   the `Analysis` of two Pandas at T = 1,000 (121 volume pairs), and one hidden-line frame
+//!   at 160×50 of the Panda pair and of the UR5 pair. Measured 2026-12-23 on the shared 2-core
+//!   machine under load ≈ 4–5, two runs each: exact_panda_pair 1.87 / 1.94 ms (34.6 / 38.7 ms
+//!   before the map build's active sets, same load); frame_panda_pair 1.33 / 1.98 ms with the
+//!   meshes hiding lines (1.17 / 1.00 ms before); frame_ur5_pair 1.66 / 1.81 ms.
 //!
 //! Results (median of criterion's estimate, one full `cargo bench --bench main` run; rows
 //! marked † re-measured after the port of the deciding kernel, see below):
@@ -677,7 +683,8 @@ fn shipped_over(file: &str, t: usize) -> Scenario {
 }
 
 /// URDF arms: loading (URDF, meshes, fits, wireframes), the all-delay analysis of two 7-joint
-/// Pandas (11 volumes each, 121 volume pairs), and one frame of them.
+/// Pandas (11 volumes each, 121 volume pairs), and one frame of them and of two UR5s, with
+/// hidden lines.
 fn robots(c: &mut Criterion) {
     let mut group = c.benchmark_group("robots");
     for name in ["ur5", "panda"] {
@@ -715,6 +722,12 @@ fn robots(c: &mut Criterion) {
     );
     let app = app_with_plan(shipped_over("panda-pair.toml", 50));
     group.bench_function(BenchmarkId::new("frame_panda_pair", "160x50"), |b| {
+        b.iter(|| render_buffer(black_box(&app), 160, 50));
+    });
+    // The UR5s' meshes have the most triangles of the shipped arms (about 5,300 each), all of
+    // them hiding lines.
+    let app = app_with_plan(shipped_over("ur5-pair.toml", 50));
+    group.bench_function(BenchmarkId::new("frame_ur5_pair", "160x50"), |b| {
         b.iter(|| render_buffer(black_box(&app), 160, 50));
     });
     group.finish();
