@@ -272,6 +272,36 @@ proptest! {
 }
 
 #[test]
+fn panda_pair_on_the_parallel_frontier_on_every_instruction_set() {
+    // T = 600 and 560: over the cells that go to rayon, so the frontier hands each subtree its
+    // active set. Blocks decided whole are spot-checked; every leaf in full. Every delay's
+    // answer from the summaries is the same on every instruction set, and a few against a
+    // scan of their paths.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/panda-pair.toml");
+    let mut s = Scenario::load(&path).unwrap();
+    retime(&mut s, &[600, 560]);
+    let tracks = Tracks::new(&s);
+    let data = &tracks;
+    let mut free = Vec::new();
+    for isa in Isa::available() {
+        let core = check_core(data, 0, 1, isa, 97);
+        assert!(core.rows * core.cols >= 1 << 18);
+        let stats = core.stats;
+        assert!(stats.by_kernel > 0 && stats.free_by_bounds > 0, "{stats:?}");
+        free.push(free_intervals(1_800, |d| core.summary.column_delay_free(d)));
+        for d in [0, 1, 150, 300, 600] {
+            let p = PairPath::new(data, 0, 0, 1, d);
+            assert_eq!(
+                core.summary.column_delay_free(d),
+                brute_first(data, &p).is_none(),
+                "{isa:?} delay {d}"
+            );
+        }
+    }
+    assert!(free.windows(2).all(|w| w[0] == w[1]));
+}
+
+#[test]
 fn long_motion_across_two_tiles_on_every_instruction_set() {
     // T = 9,000 and 8,500: deep trees, parallel subtrees on the rayon frontier, and rows of
     // more than one dense tile. Blocks decided whole are spot-checked; every leaf in full.
