@@ -77,6 +77,12 @@ fn check_core(data: &Tracks, lo: usize, hi: usize, isa: Isa, every: usize) -> Ma
             "{d:?}"
         );
         let leaf = matches!(d.kind, Kind::Leaf(_));
+        // A block decided whole by its bounds says so by their sign.
+        match d.kind {
+            Kind::Free => assert!(d.lower >= 0.0, "{isa:?}: free block {d:?}"),
+            Kind::Collide => assert!(d.upper < 0.0, "{isa:?}: colliding block {d:?}"),
+            Kind::Leaf(_) => {}
+        }
         for i in d.i0..d.i1 {
             for j in d.j0..d.j1 {
                 covered[i * cols + j] += 1;
@@ -239,6 +245,21 @@ fn three_robots_on_every_instruction_set() {
     check_everywhere(&Tracks::new(&s));
 }
 
+#[test]
+fn shipped_urdf_pairs_on_every_instruction_set() {
+    // Two Pandas (121 volume pairs) and two UR5s: most pairs leave the active sets near the
+    // top of the tree, the rest decide the leaves near the contact.
+    for file in ["panda-pair.toml", "ur5-pair.toml"] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("configs")
+            .join(file);
+        let mut s = Scenario::load(&path).unwrap();
+        retime(&mut s, &[120, 97]);
+        let stats = check_everywhere(&Tracks::new(&s));
+        assert!(stats.by_kernel > 0, "{file}: {stats:?}");
+    }
+}
+
 proptest! {
     #![proptest_config(ProptestConfig::with_cases(32))]
 
@@ -248,6 +269,36 @@ proptest! {
         retime(&mut s, &c.samples);
         check_everywhere(&Tracks::new(&s));
     }
+}
+
+#[test]
+fn panda_pair_on_the_parallel_frontier_on_every_instruction_set() {
+    // T = 600 and 560: over the cells that go to rayon, so the frontier hands each subtree its
+    // active set. Blocks decided whole are spot-checked; every leaf in full. Every delay's
+    // answer from the summaries is the same on every instruction set, and a few against a
+    // scan of their paths.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/panda-pair.toml");
+    let mut s = Scenario::load(&path).unwrap();
+    retime(&mut s, &[600, 560]);
+    let tracks = Tracks::new(&s);
+    let data = &tracks;
+    let mut free = Vec::new();
+    for isa in Isa::available() {
+        let core = check_core(data, 0, 1, isa, 97);
+        assert!(core.rows * core.cols >= 1 << 18);
+        let stats = core.stats;
+        assert!(stats.by_kernel > 0 && stats.free_by_bounds > 0, "{stats:?}");
+        free.push(free_intervals(1_800, |d| core.summary.column_delay_free(d)));
+        for d in [0, 1, 150, 300, 600] {
+            let p = PairPath::new(data, 0, 0, 1, d);
+            assert_eq!(
+                core.summary.column_delay_free(d),
+                brute_first(data, &p).is_none(),
+                "{isa:?} delay {d}"
+            );
+        }
+    }
+    assert!(free.windows(2).all(|w| w[0] == w[1]));
 }
 
 #[test]
