@@ -11,6 +11,8 @@
 //! - [`collision`]: volumes of every robot at every sample, pair tests, and the collision map
 //!   of two robots (the clearance of every sample pair; it answers every delay).
 //! - [`delays`]: per-robot start delays, local samples and the horizon.
+//! - [`retimed`]: a plan as each robot's own sample at every global sample (start delays, or
+//!   holds at via points).
 //! - [`search`]: blind, heuristic and exact start-delay searches, the waiting robot, and the
 //!   prioritized schedule of three or more robots.
 //! - [`analysis`]: everything one scenario's check produces, made in one place: the searches,
@@ -46,6 +48,7 @@ pub mod motion;
 pub mod pose;
 pub mod programme;
 pub mod projection;
+pub mod retimed;
 pub mod scenario;
 pub mod scene;
 pub mod search;

@@ -538,3 +538,163 @@ mod snapshots {
         insta::assert_snapshot!(screen(&app));
     }
 }
+
+mod moves {
+    use super::*;
+    use workcell::motion::Motion;
+    use workcell::motion::programme::Move;
+
+    /// Robot `r`'s moves as (samples, first target angle or None for a wait).
+    fn moves(app: &App, r: usize) -> Vec<(usize, Option<f64>)> {
+        let Motion::Programme(p) = &app.scenario.robots[r].motion else {
+            panic!("robot {r} runs no programme");
+        };
+        p.moves()
+            .iter()
+            .map(|m| match m {
+                Move::To {
+                    to_deg, samples, ..
+                } => (*samples, Some(to_deg.as_slice()[0])),
+                Move::Wait { samples } => (*samples, None),
+                Move::Trapezoidal { .. } => panic!("no trapezoidal move in this config"),
+            })
+            .collect()
+    }
+
+    fn key(app: &mut App, c: char) {
+        use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+        let action = workcell::tui::keymap::action_for(
+            app.key_context(),
+            KeyEvent::new(KeyCode::Char(c), KeyModifiers::NONE),
+        )
+        .unwrap();
+        app.update(action);
+    }
+
+    #[test]
+    fn add_wait_remove_reorder_and_retarget_moves_with_undo_and_a_lossless_save() {
+        let dir = TempDir::new("moves");
+        let path = dir.copy_in("configs/pick-and-place-hold.toml");
+        let original = std::fs::read_to_string(&path).unwrap();
+        let mut app = app_on(&path);
+        app.update(Action::EnterEdit);
+        // The file: left runs (10 samples to -90°), (10 samples to 90°).
+        assert_eq!(moves(&app, 0), vec![(10, Some(-90.0)), (10, Some(90.0))]);
+        let mut states = vec![text_of(&app)];
+        select(&mut app, FieldId::MoveSamples(0, 0));
+        key(&mut app, 'a'); // a copy of move 1 after it
+        assert_eq!(
+            moves(&app, 0),
+            vec![(10, Some(-90.0)), (10, Some(-90.0)), (10, Some(90.0))]
+        );
+        states.push(text_of(&app));
+        select(&mut app, FieldId::MoveSamples(0, 2));
+        key(&mut app, 'w'); // a wait before move 3
+        assert_eq!(
+            moves(&app, 0),
+            vec![
+                (10, Some(-90.0)),
+                (10, Some(-90.0)),
+                (5, None),
+                (10, Some(90.0))
+            ]
+        );
+        states.push(text_of(&app));
+        // The selection follows the wait; K moves it one earlier.
+        assert_eq!(app.selected_field(), Some(FieldId::MoveSamples(0, 2)));
+        key(&mut app, 'K');
+        assert_eq!(
+            moves(&app, 0),
+            vec![
+                (10, Some(-90.0)),
+                (5, None),
+                (10, Some(-90.0)),
+                (10, Some(90.0))
+            ]
+        );
+        assert_eq!(app.selected_field(), Some(FieldId::MoveSamples(0, 1)));
+        states.push(text_of(&app));
+        type_value(&mut app, "8");
+        assert_eq!(moves(&app, 0)[1], (8, None));
+        states.push(text_of(&app));
+        select(&mut app, FieldId::MoveTarget(0, 2, 0));
+        type_value(&mut app, "-45");
+        assert_eq!(moves(&app, 0)[2], (10, Some(-45.0)));
+        states.push(text_of(&app));
+        select(&mut app, FieldId::MoveSamples(0, 3));
+        key(&mut app, 'x'); // remove the last move
+        assert_eq!(
+            moves(&app, 0),
+            vec![(10, Some(-90.0)), (8, None), (10, Some(-45.0))]
+        );
+        states.push(text_of(&app));
+        select(&mut app, FieldId::MoveSamples(0, 0));
+        key(&mut app, 'J'); // move 1 one later
+        assert_eq!(
+            moves(&app, 0),
+            vec![(8, None), (10, Some(-90.0)), (10, Some(-45.0))]
+        );
+        states.push(text_of(&app));
+        assert_eq!(app.scenario.robots[0].motion.duration(), 28);
+        // The other robot is untouched.
+        assert_eq!(moves(&app, 1), vec![(15, Some(-150.0)), (10, Some(-15.0))]);
+        // Undo walks back through every state exactly, redo forward again.
+        for want in states.iter().rev().skip(1) {
+            key(&mut app, 'u');
+            assert_eq!(&text_of(&app), want);
+        }
+        assert_eq!(text_of(&app), original);
+        for want in states.iter().skip(1) {
+            key(&mut app, 'U');
+            assert_eq!(&text_of(&app), want);
+        }
+        // Saved and read back: the same scenario, and every comment of the file kept.
+        key(&mut app, 's');
+        assert!(!app.dirty(), "{:?}", app.message);
+        let saved = std::fs::read_to_string(&path).unwrap();
+        assert_eq!(Scenario::load(&path).unwrap(), app.scenario);
+        for line in original.lines().filter(|l| l.starts_with('#')) {
+            assert!(saved.contains(line), "comment lost: {line}");
+        }
+        assert!(saved.contains("# to the pick"), "{saved}");
+    }
+
+    #[test]
+    fn move_keys_off_a_move_row_or_past_the_ends_say_why_and_change_nothing() {
+        let dir = TempDir::new("moves-refused");
+        let path = dir.copy_in("configs/pick-and-place-hold.toml");
+        let mut app = app_on(&path);
+        app.update(Action::EnterEdit);
+        let before = text_of(&app);
+        select(&mut app, FieldId::Margin);
+        for c in ['a', 'w', 'x', 'K', 'J'] {
+            key(&mut app, c);
+            assert!(
+                app.message.as_deref().unwrap_or("").contains("move"),
+                "{c}: {:?}",
+                app.message
+            );
+        }
+        select(&mut app, FieldId::MoveSamples(1, 0));
+        key(&mut app, 'K'); // the first move has no earlier place
+        select(&mut app, FieldId::MoveTarget(1, 1, 3));
+        key(&mut app, 'J'); // nor the last a later one
+        key(&mut app, 'x');
+        select(&mut app, FieldId::MoveSamples(1, 0));
+        key(&mut app, 'x'); // the last move left: refused
+        // Its first move (15 samples) is all that is left.
+        assert_eq!(app.scenario.robots[1].motion.duration(), 15);
+        assert!(
+            app.message
+                .as_deref()
+                .unwrap_or("")
+                .contains("at least one move"),
+            "{:?}",
+            app.message
+        );
+        assert_ne!(text_of(&app), before);
+        key(&mut app, 'u');
+        assert_eq!(text_of(&app), before);
+        assert!(!app.dirty());
+    }
+}

@@ -461,7 +461,8 @@ mod snapshots {
                 ..options()
             },
         );
-        let screen = text(&app, 140, 45);
+        // Tall enough for every binding at once (smaller screens scroll the help).
+        let screen = text(&app, 140, 50);
         for b in BINDINGS.iter().chain(EDIT_BINDINGS) {
             assert!(
                 screen.contains(b.description),
@@ -1230,5 +1231,188 @@ mod palettes {
         app.colors = ColorMode::TrueColor;
         let ansi = workcell::tui::text_render::buffer_to_ansi(&render_buffer(&app, 120, 40));
         assert!(ansi.contains("48;2;"), "the heat map in 24-bit");
+    }
+}
+
+mod holds {
+    use super::*;
+    use workcell::tui::app::PlanKind;
+    use workcell::tui::bars::collides_now;
+    use workcell::tui::timeline::{Mark, marks};
+
+    fn app_on(config: &str) -> App {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("configs")
+            .join(config);
+        App::with_editor(Editor::open(&path).unwrap())
+    }
+
+    /// Steps the animation through every global sample of the plan in use and checks each
+    /// against the collision map of the two robots (the map, not the app's own check).
+    fn every_sample_is_free_on_the_map(app: &mut App) {
+        app.update(Action::JumpStart);
+        let analysis = app.analysis().unwrap();
+        let map = analysis.map(0, 1).unwrap();
+        let horizon = app.horizon();
+        for k in 0..=horizon {
+            assert_eq!(app.sample, k);
+            let (i, j) = (app.own_sample(0), app.own_sample(1));
+            assert!(
+                !map.collides(i, j),
+                "t = {k}: cell ({i}, {j}) collides on the map"
+            );
+            assert_eq!(collides_now(app), Some(false), "t = {k}");
+            app.update(Action::StepForward);
+        }
+        assert_eq!(app.sample, horizon, "stepping stops at the end");
+    }
+
+    #[test]
+    fn h_shows_the_holds_and_t_applies_them_where_no_start_delay_works() {
+        let mut app = app_on("pick-and-place-hold.toml");
+        let plan = app.holds_plan().cloned().unwrap();
+        assert_eq!(
+            plan.start_delay, None,
+            "the config's claim: no start delay works"
+        );
+        let makespan = plan.makespan().unwrap();
+        assert_eq!(view(press(KeyCode::Char('H'))), Some(Action::SwitchPlan));
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert!(!app.holds_applied());
+        app.update(Action::ToggleDelay);
+        assert!(app.holds_applied());
+        assert_eq!(app.horizon(), makespan);
+        let msg = app.message.clone().unwrap();
+        assert!(msg.contains("holds applied"), "{msg}");
+        // The config's comment: "left" holds 7 samples at its via point 1 (its sample 10).
+        assert_eq!(plan.holds.len(), 1);
+        assert_eq!(
+            (
+                plan.holds[0].robot,
+                plan.holds[0].via_point,
+                plan.holds[0].after_sample
+            ),
+            (0, 1, 10)
+        );
+        assert_eq!(plan.holds[0].samples, 7);
+        every_sample_is_free_on_the_map(&mut app);
+        // As programmed the robots collide somewhere, so holds are what makes it free.
+        app.update(Action::ToggleDelay);
+        assert!(!app.holds_applied());
+        assert!(!app.analysis().unwrap().as_programmed.collision_free);
+    }
+
+    #[test]
+    fn holds_beat_the_start_delay_and_both_plans_switch_back_and_forth() {
+        let mut app = app_on("holds-beat-delay.toml");
+        let plan = app.holds_plan().cloned().unwrap();
+        let (_, _, delay_makespan) = plan.start_delay.unwrap();
+        let makespan = plan.makespan().unwrap();
+        assert!(makespan < delay_makespan, "{makespan} vs {delay_makespan}");
+        app.update(Action::ToggleDelay);
+        assert!(app.delay_applied && !app.holds_applied());
+        let delayed_horizon = app.horizon();
+        every_sample_is_free_on_the_map(&mut app);
+        // H while applied: the holds are applied in its place.
+        app.update(Action::SwitchPlan);
+        assert!(app.holds_applied());
+        assert_eq!(app.horizon(), makespan);
+        every_sample_is_free_on_the_map(&mut app);
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        assert_eq!(app.horizon(), delayed_horizon);
+    }
+
+    #[test]
+    fn the_timeline_marks_each_held_sample_and_the_via_points() {
+        let mut app = app_on("holds-beat-delay.toml");
+        // As programmed, no holds: robot 0 is at rest at its two inner via points (samples 10
+        // and 30 of 40), robot 1 at one (10 of 20); as programmed own sample = global sample.
+        let m = marks(&app);
+        let vias = |r: usize| -> Vec<usize> {
+            m.iter()
+                .enumerate()
+                .filter(|(_, x)| **x == Some(Mark::Via(r)))
+                .map(|(k, _)| k)
+                .collect()
+        };
+        assert!(m.iter().all(|x| !matches!(x, Some(Mark::Hold(_)))));
+        assert_eq!(vias(0), vec![10, 30]);
+        // Robot 1's only one is at sample 10 too, where the first robot's mark is drawn.
+        assert_eq!(vias(1), Vec::<usize>::new());
+        app.update(Action::SwitchPlan);
+        app.update(Action::ToggleDelay);
+        let plan = app.holds_plan().cloned().unwrap();
+        let m = marks(&app);
+        for r in 0..2 {
+            let held = m.iter().filter(|x| **x == Some(Mark::Hold(r))).count();
+            let planned: usize = plan.holds_of(r).map(|h| h.samples).sum();
+            assert_eq!(held, planned, "robot {r}");
+        }
+    }
+
+    #[test]
+    fn i_writes_the_holds_as_waits_in_one_undoable_edit() {
+        let mut app = app_on("pick-and-place-hold.toml");
+        let before = app.editor.as_ref().unwrap().text().to_string();
+        assert_eq!(view(press(KeyCode::Char('I'))), Some(Action::HoldsToWaits));
+        app.update(Action::HoldsToWaits);
+        let after = app.editor.as_ref().unwrap().text().to_string();
+        assert!(
+            after.contains("{ wait = 7 }"),
+            "a wait of 7 samples in the file:\n{after}"
+        );
+        // The programme as written now is the plan with holds: free as programmed.
+        let analysis = app.analysis().unwrap();
+        assert!(analysis.as_programmed.collision_free, "{:?}", app.message);
+        assert_eq!(
+            app.scenario.robots[0].motion.duration(),
+            20 + 7,
+            "two moves of 10 and the wait"
+        );
+        assert!(!app.delay_applied);
+        app.update(Action::Undo);
+        assert_eq!(app.editor.as_ref().unwrap().text(), before);
+        app.update(Action::Redo);
+        assert_eq!(app.editor.as_ref().unwrap().text(), after);
+    }
+
+    #[test]
+    fn without_two_robots_h_says_why_and_changes_nothing() {
+        let mut app = app_on("three-arms.toml");
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        let msg = app.message.clone().unwrap();
+        assert!(msg.contains("two robots"), "{msg}");
+        app.update(Action::HoldsToWaits);
+        let msg = app.message.clone().unwrap();
+        assert!(msg.contains("no holds"), "{msg}");
+        assert!(!app.dirty());
+    }
+
+    fn screen(app: &App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_buffer(app, w, h))
+    }
+
+    #[test]
+    fn holds_applied_screens() {
+        for config in ["pick-and-place-hold.toml", "holds-beat-delay.toml"] {
+            let mut app = app_on(config);
+            app.update(Action::Resize(140, 44));
+            app.update(Action::SwitchPlan);
+            app.update(Action::ToggleDelay);
+            app.update(Action::JumpStart);
+            for _ in 0..12 {
+                app.update(Action::StepForward);
+            }
+            let name = config.trim_end_matches(".toml");
+            insta::assert_snapshot!(format!("{name}_holds_scene"), screen(&app, 140, 44));
+            app.update(Action::ToggleMapView);
+            // Without colour the paths are glyphs, which the text snapshot shows.
+            app.colors = workcell::tui::ColorMode::Mono;
+            app.prepare();
+            insta::assert_snapshot!(format!("{name}_holds_map"), screen(&app, 140, 44));
+        }
     }
 }

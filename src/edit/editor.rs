@@ -618,6 +618,31 @@ impl Editor {
 
     /// Writes one value into the document at the field's place.
     fn write(&mut self, id: FieldId, value: Value) -> Result<(), EditError> {
+        match id {
+            FieldId::MoveSamples(r, k) => {
+                let n = value
+                    .as_integer()
+                    .and_then(|n| usize::try_from(n).ok())
+                    .ok_or_else(|| EditError::NotAValue {
+                        text: value.to_string(),
+                        expected: "a whole number of samples".into(),
+                    })?;
+                return self.set_move_samples(r, k, n);
+            }
+            FieldId::MoveTarget(r, k, j) => {
+                let v = value.as_float().ok_or_else(|| EditError::NotAValue {
+                    text: value.to_string(),
+                    expected: "an angle in degrees".into(),
+                })?;
+                let mut pose = self.move_target(r, k)?;
+                let slot = pose.get_mut(j).ok_or_else(|| {
+                    EditError::Unsupported(format!("move {} has no joint {}", k + 1, j + 1))
+                })?;
+                *slot = v;
+                return self.set_move_target(r, k, &pose);
+            }
+            _ => {}
+        }
         self.apply(|doc| {
             let slot = match id {
                 FieldId::Name => top(doc, "name"),
@@ -650,6 +675,11 @@ impl Editor {
                 FieldId::Csv(r) => motion_key(doc, r, "csv")?,
                 FieldId::MotionKind(_) => {
                     return Err(EditError::Unsupported("use set_motion_kind".into()));
+                }
+                FieldId::MoveSamples(..) | FieldId::MoveTarget(..) => {
+                    return Err(EditError::Unsupported(
+                        "a move's field is written above".into(),
+                    ));
                 }
             };
             set_item(slot, value);

@@ -2,6 +2,7 @@
 
 use crate::limits::{COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MOTION_ANGLE_DEG, SAMPLES};
 use crate::motion::Motion;
+use crate::motion::programme::Move;
 use crate::scenario::Scenario;
 
 /// Which field.
@@ -37,6 +38,21 @@ pub enum FieldId {
     Coefficient(usize, usize, usize),
     /// Robot `r`'s CSV path.
     Csv(usize),
+    /// Robot `r`'s move `k` (0-based): its duration, samples (`samples`, or `wait` of a wait).
+    MoveSamples(usize, usize),
+    /// Robot `r`'s move `k`: its target angle of joint `j`, degrees.
+    MoveTarget(usize, usize, usize),
+}
+
+impl FieldId {
+    /// The robot and move this field belongs to, when it is a move's.
+    #[must_use]
+    pub fn move_of(self) -> Option<(usize, usize)> {
+        match self {
+            Self::MoveSamples(r, k) | Self::MoveTarget(r, k, _) => Some((r, k)),
+            _ => None,
+        }
+    }
 }
 
 /// What kind of value a field holds.
@@ -105,6 +121,11 @@ const COEFFICIENT_STEPS: [(f64, f64); 4] =
 /// Formats a value for the form.
 fn num(x: f64) -> String {
     crate::text::format_number(x)
+}
+
+/// `R1 `: the label prefix of robot `r`'s fields.
+fn p_label(r: usize) -> String {
+    format!("R{} ", r + 1)
 }
 
 /// The form's fields for a scenario, in order.
@@ -271,8 +292,55 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
                     FieldKind::Text,
                 ));
             }
-            // A programme's moves are edited in the file (the editor shows the motion kind).
-            Motion::Programme(_) => {}
+            // A programme: its start pose, then each move's duration and target.
+            Motion::Programme(p) => {
+                for (j, v) in p.from_deg().as_slice().iter().enumerate() {
+                    out.push(row(
+                        FieldId::From(r, j),
+                        format!("{p}from θ{}", j + 1, p = p_label(r)),
+                        num(*v),
+                        ANGLE,
+                    ));
+                }
+                for (k, m) in p.moves().iter().enumerate() {
+                    let name = format!("{}move {}", p_label(r), k + 1);
+                    let duration = |samples: usize, what: &str| {
+                        row(
+                            FieldId::MoveSamples(r, k),
+                            format!("{name} {what}"),
+                            samples.to_string(),
+                            FieldKind::Integer {
+                                step: 1,
+                                large: 10,
+                                min: 1,
+                                max: SAMPLES.max,
+                            },
+                        )
+                    };
+                    let target = match m {
+                        Move::To {
+                            to_deg, samples, ..
+                        } => {
+                            out.push(duration(*samples, "samples"));
+                            Some(to_deg)
+                        }
+                        Move::Wait { samples } => {
+                            out.push(duration(*samples, "wait"));
+                            None
+                        }
+                        // Timed by its limits: only the target is a field here.
+                        Move::Trapezoidal { to_deg, .. } => Some(to_deg),
+                    };
+                    for (j, v) in target.iter().flat_map(|t| t.as_slice().iter().enumerate()) {
+                        out.push(row(
+                            FieldId::MoveTarget(r, k, j),
+                            format!("{name} to θ{}", j + 1),
+                            num(*v),
+                            ANGLE,
+                        ));
+                    }
+                }
+            }
         }
     }
     out

@@ -143,6 +143,11 @@ pub enum Action {
     RunSearch(SearchKind),
     /// Apply the found delay or go back to the plan as programmed (Fig. 4.2 / Fig. 4.1).
     ToggleDelay,
+    /// Show (and apply, when a plan is applied) the holds at via points instead of the start
+    /// delay, or back.
+    SwitchPlan,
+    /// Write the holds plan into the scenario as waits (one undoable edit).
+    HoldsToWaits,
     /// Delay the next robot instead.
     NextDelayedRobot,
     /// Change the margin, mm.
@@ -184,6 +189,17 @@ pub enum Action {
     AddRobot,
     /// Remove the selected robot.
     RemoveRobot,
+    /// Add a copy of the selected move right after it.
+    AddMove,
+    /// Add a wait before the selected move.
+    AddWait,
+    /// Remove the selected move.
+    RemoveMove,
+    /// Move the selected move one place earlier (true) or later.
+    ReorderMove {
+        /// Earlier (true) or later.
+        earlier: bool,
+    },
     /// Save to the scenario's file (asks for a path when it has none).
     Save,
     /// Save to a new path.

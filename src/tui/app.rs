@@ -10,8 +10,10 @@ use crate::certify::Certification;
 use crate::delays::Delays;
 use crate::edit::{EditError, Editor, FieldId, SaveError};
 use crate::projection::{Camera, HiddenLineRenderer, ProjectionKind};
+use crate::retimed::Retiming;
 use crate::scenario::{DelayedRobot, Scenario};
 use crate::scene::{CellBounds, cell_bounds};
+use crate::search::holds::HoldsPlan;
 use crate::tui::action::{Action, SearchKind};
 use crate::tui::jobs::{Job, Poll};
 use crate::tui::palette::ColorMode;
@@ -116,6 +118,26 @@ pub fn start_camera() -> Camera {
     }
 }
 
+/// Which plan the keys show and apply: the start delay (the paper's) or holds at via points.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PlanKind {
+    /// The found start delay (or the N-robot schedule's delays).
+    StartDelay,
+    /// The holds at via points of two robots ([`crate::search::holds::HoldsPlan`]).
+    Holds,
+}
+
+impl PlanKind {
+    /// Name for display.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::StartDelay => "start delay",
+            Self::Holds => "holds",
+        }
+    }
+}
+
 /// What the main area shows.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum MainView {
@@ -204,8 +226,11 @@ pub struct App {
     pending_sweep: Option<Job<Result<Vec<crate::sweep::SweepRow>, String>>>,
     /// The global sample shown.
     pub sample: usize,
-    /// Whether the found delay is applied (Fig. 4.2) or not (Fig. 4.1).
+    /// Whether the shown plan (the found delay, Fig. 4.2, or the holds) is applied, or the
+    /// plan as programmed (Fig. 4.1).
     pub delay_applied: bool,
+    /// Which plan is shown and applied: the start delay or the holds.
+    pub shown_plan: PlanKind,
     /// The last search's result.
     pub found: Option<Found>,
     /// Playing or paused.
@@ -233,6 +258,8 @@ pub struct App {
     /// The last certification computed for delays the analysis had not stored, and those
     /// delays (only `render --delay` gives such delays).
     certification_cache: RefCell<Option<(Delays, Certification)>>,
+    /// The clearance timeline of the holds plan, computed once per analysis.
+    holds_timeline: RefCell<Option<Arc<Vec<f64>>>>,
     /// Whether the message was set by the latest action (a stale one may give way to others
     /// in a narrow status line; the log keeps every message).
     pub message_fresh: bool,
@@ -304,6 +331,7 @@ impl App {
             pending_sweep: None,
             sample: 0,
             delay_applied: false,
+            shown_plan: PlanKind::StartDelay,
             found: None,
             play: PlayState::Paused,
             speed_index: 3,
@@ -317,6 +345,7 @@ impl App {
             should_quit: false,
             renderer: RefCell::new(HiddenLineRenderer::new()),
             certification_cache: RefCell::new(None),
+            holds_timeline: RefCell::new(None),
             message_fresh: false,
             log: Vec::new(),
             show_log: false,
@@ -449,6 +478,10 @@ impl App {
     /// it did not propose) computed once and cached.
     #[must_use]
     pub fn certification(&self) -> Option<Certification> {
+        if self.holds_applied() {
+            // The certifier bounds start delays only; the holds are checked at samples.
+            return None;
+        }
         let analysis = self.analysis()?;
         let delays = self.delays();
         if let Some(c) = analysis.stored_certification(&delays) {
@@ -468,10 +501,17 @@ impl App {
     /// The per-robot delays in use now.
     #[must_use]
     pub fn delays(&self) -> Delays {
-        let n = self.scenario.robots.len();
-        if !self.delay_applied {
-            return Delays::none(n);
+        if !self.delay_applied || self.holds_applied() {
+            return Delays::none(self.scenario.robots.len());
         }
+        self.start_delays()
+    }
+
+    /// The start delays `t` applies when the start delay is the plan shown: the schedule's,
+    /// or the found delay of the delayed robot (none when nothing was found).
+    #[must_use]
+    pub fn start_delays(&self) -> Delays {
+        let n = self.scenario.robots.len();
         if let Some(delays) = self.schedule_delays() {
             return delays;
         }
@@ -492,8 +532,103 @@ impl App {
     pub fn horizon(&self) -> usize {
         self.analysis().map_or_else(
             || self.scenario.longest_motion(),
-            |a| a.horizon(&self.delays()),
+            |a| self.retiming().horizon(&Retiming::durations(a.tracks())),
         )
+    }
+
+    /// The analysis's holds plan (two robots), when it made one.
+    #[must_use]
+    pub fn holds_plan(&self) -> Option<&HoldsPlan> {
+        self.analysis().and_then(|a| a.holds.as_ref())
+    }
+
+    /// The plan with holds as own samples per robot, when there is one that works.
+    #[must_use]
+    pub fn holds_retiming(&self) -> Option<Retiming> {
+        self.holds_plan()
+            .and_then(|h| Retiming::holds(h, self.scenario.robots.len()))
+    }
+
+    /// Whether the holds plan is the one applied now.
+    #[must_use]
+    pub fn holds_applied(&self) -> bool {
+        self.delay_applied
+            && self.shown_plan == PlanKind::Holds
+            && self.holds_plan().is_some_and(|h| h.path.is_some())
+    }
+
+    /// How global samples map to each robot's own samples now: the holds when they are
+    /// applied, else the delays in use.
+    #[must_use]
+    pub fn retiming(&self) -> Retiming {
+        if self.holds_applied()
+            && let Some(r) = self.holds_retiming()
+        {
+            return r;
+        }
+        Retiming::Delays(self.delays())
+    }
+
+    /// Whether the plan in use moves any robot off the as-programmed timing.
+    #[must_use]
+    pub fn retimed(&self) -> bool {
+        match self.retiming() {
+            Retiming::Delays(d) => !d.is_zero(),
+            Retiming::Samples(_) => true,
+        }
+    }
+
+    /// Robot `r`'s own sample at the global sample shown.
+    #[must_use]
+    pub fn own_sample(&self, r: usize) -> usize {
+        let duration = self
+            .scenario
+            .robots
+            .get(r)
+            .map_or(0, |x| x.motion.duration());
+        self.retiming().own_sample(r, self.sample, duration)
+    }
+
+    /// Start delays and a global sample that put every robot at its own sample of global
+    /// sample `k` of the plan in use (see [`Retiming::at`]): what the pose, the distances and
+    /// the 3-D view read.
+    #[must_use]
+    pub fn frame_at(&self, k: usize) -> (Delays, usize) {
+        let durations: Vec<usize> = self
+            .scenario
+            .robots
+            .iter()
+            .map(|r| r.motion.duration())
+            .collect();
+        self.retiming().at(k, &durations)
+    }
+
+    /// The smallest clearance over robot pairs at each global sample of the plan in use.
+    #[must_use]
+    pub fn timeline(&self) -> Option<Arc<Vec<f64>>> {
+        let analysis = self.analysis()?;
+        if !self.holds_applied() {
+            return Some(analysis.timeline(&self.delays()));
+        }
+        if let Some(t) = self.holds_timeline.borrow().as_ref() {
+            return Some(Arc::clone(t));
+        }
+        let t = Arc::new(self.retiming().clearances(analysis.tracks()));
+        self.holds_timeline.replace(Some(Arc::clone(&t)));
+        Some(t)
+    }
+
+    /// A global or own sample as shown: `27`, or `27 (0.54 s)` when the scenario has a
+    /// sampling period.
+    #[must_use]
+    pub fn sample_text(&self, k: usize) -> String {
+        match self.scenario.period_s {
+            Some(p) => format!(
+                "{k} ({} s)",
+                crate::text::format_number((crate::motion::to_f64(k) * p * 1e6).round() / 1e6)
+            ),
+            None => k.to_string(),
+        }
     }
 
     /// Playback speed, samples per second.
@@ -597,6 +732,7 @@ impl App {
         self.last_analysis = Some(Arc::clone(&planned.analysis));
         self.planned = Some(planned);
         self.certification_cache.replace(None);
+        self.holds_timeline.replace(None);
         if self.main_view == MainView::Sweep {
             self.compute_sweep();
         }
@@ -768,6 +904,8 @@ impl App {
             Action::ToggleVolumes => self.show_volumes = !self.show_volumes,
             Action::RunSearch(kind) => self.run_search(kind),
             Action::ToggleDelay => self.toggle_delay(),
+            Action::SwitchPlan => self.switch_plan(),
+            Action::HoldsToWaits => self.holds_to_waits(),
             Action::NextDelayedRobot => {
                 let n = self.scenario.robots.len().max(1);
                 let next = (self.delayed_robot() + 1) % n;
@@ -994,6 +1132,10 @@ impl App {
                     self.message = Some(format!("removed {name}"));
                 }
             }
+            (Mode::Edit, Action::AddMove | Action::AddWait | Action::RemoveMove) => {
+                self.edit_move(action);
+            }
+            (Mode::Edit, Action::ReorderMove { earlier }) => self.reorder_move(earlier),
             (_, Action::Undo) => {
                 if self.editor.as_mut().is_some_and(Editor::undo) {
                     self.sync_from_editor();
@@ -1022,6 +1164,80 @@ impl App {
             _ => return false,
         }
         true
+    }
+
+    /// The robot and move of the selected form row, or a message saying to select one.
+    fn selected_move(&mut self) -> Option<(usize, usize)> {
+        let m = self.selected_field().and_then(FieldId::move_of);
+        if m.is_none() {
+            self.message =
+                Some("select a move's row first (a programme's \"R1 move 1 …\" rows)".to_string());
+        }
+        m
+    }
+
+    /// Adds a copy of the selected move after it, a wait before it, or removes it.
+    fn edit_move(&mut self, action: Action) {
+        let Some((r, k)) = self.selected_move() else {
+            return;
+        };
+        let name = self.robot_name(r);
+        let (done, message) = match action {
+            Action::AddMove => (
+                self.edit(|e| e.duplicate_move(r, k)),
+                format!("{name}: move {} added, a copy of move {}", k + 2, k + 1),
+            ),
+            Action::AddWait => (
+                self.edit(|e| e.insert_wait(r, k, 5)),
+                format!("{name}: a wait of 5 samples added as move {}", k + 1),
+            ),
+            _ => (
+                self.edit(|e| e.remove_move(r, k)),
+                format!("{name}: move {} removed", k + 1),
+            ),
+        };
+        if done {
+            self.message = Some(message);
+            self.select_move(r, k);
+        }
+    }
+
+    /// Moves the selected move one place earlier or later; the selection follows it.
+    fn reorder_move(&mut self, earlier: bool) {
+        let Some((r, k)) = self.selected_move() else {
+            return;
+        };
+        let (first, to) = if earlier {
+            if k == 0 {
+                self.message = Some("this is the first move already".to_string());
+                return;
+            }
+            (k - 1, k - 1)
+        } else {
+            (k, k + 1)
+        };
+        let name = self.robot_name(r);
+        if self.edit(|e| e.swap_moves(r, first)) {
+            self.message = Some(format!("{name}: move {} is now move {}", k + 1, to + 1));
+            self.select_move(r, to);
+        }
+    }
+
+    /// Selects the first form row of robot `r`'s move `k` (or its last move's).
+    fn select_move(&mut self, r: usize, k: usize) {
+        let Some(editor) = &self.editor else { return };
+        let fields = editor.fields();
+        let row = fields
+            .iter()
+            .position(|f| f.id.move_of() == Some((r, k)))
+            .or_else(|| {
+                fields
+                    .iter()
+                    .rposition(|f| f.id.move_of().is_some_and(|m| m.0 == r))
+            });
+        if let Some(row) = row {
+            self.selected = row;
+        }
     }
 
     fn update_quit_request(&mut self) {
@@ -1132,6 +1348,7 @@ impl App {
             }
         };
         let (delay, checks) = analysis.found(core);
+        self.shown_plan = PlanKind::StartDelay;
         let found = Found {
             kind: match core {
                 crate::search::SearchKind::Heuristic => SearchKind::Heuristic,
@@ -1157,7 +1374,148 @@ impl App {
         self.sample = self.sample.min(self.horizon());
     }
 
+    /// Words on the holds plan for the status line and the log: its makespan beside the start
+    /// delay's and the idealized bound, or plainly why there is none.
+    #[must_use]
+    pub fn holds_text(&self) -> String {
+        let s = &self.scenario;
+        let Some(h) = self.holds_plan() else {
+            return if self.analysis().is_none() {
+                "holds: still planning".to_string()
+            } else if s.robots.len() == 2 {
+                "no holds plan: the collision map of the two robots could not be built".to_string()
+            } else {
+                format!(
+                    "no holds plan: holds are found for two robots, and this scenario has {}",
+                    s.robots.len()
+                )
+            };
+        };
+        let start = h.start_delay.map_or_else(
+            || "no start delay works".to_string(),
+            |(r, d, m)| {
+                format!(
+                    "start delay {} {d}: makespan {}",
+                    crate::text::robot_name(s, r),
+                    self.sample_text(m)
+                )
+            },
+        );
+        let ideal = h.ideal_makespan().map_or_else(
+            || "no idealized bound".to_string(),
+            |m| format!("idealized {} (not executable)", self.sample_text(m)),
+        );
+        if h.too_large {
+            return format!(
+                "no holds plan: the collision map is too large to search (over {} cells); {start}",
+                crate::search::holds::MAX_HOLD_CELLS
+            );
+        }
+        match (h.makespan(), &h.blocked) {
+            (Some(m), _) => format!(
+                "holds: makespan {}, {} hold{} · {start} · {ideal}",
+                self.sample_text(m),
+                h.holds.len(),
+                if h.holds.len() == 1 { "" } else { "s" }
+            ),
+            (None, Some(b)) => format!(
+                "no holds plan works: {} · {start}",
+                crate::text::holds_blocked(s, b)
+            ),
+            (None, None) => format!("no holds plan works · {start}"),
+        }
+    }
+
+    /// Switches the plan shown (and applied, when one is) between the start delay and holds.
+    fn switch_plan(&mut self) {
+        if self.shown_plan == PlanKind::StartDelay && self.holds_retiming().is_none() {
+            // Nothing to show: say why, and stay with the start delay.
+            self.message = Some(self.holds_text());
+            return;
+        }
+        self.shown_plan = match self.shown_plan {
+            PlanKind::StartDelay => PlanKind::Holds,
+            PlanKind::Holds => PlanKind::StartDelay,
+        };
+        let applied = if self.delay_applied {
+            "applied"
+        } else {
+            "t applies"
+        };
+        self.message = Some(match self.shown_plan {
+            PlanKind::Holds if self.holds_retiming().is_some() => {
+                format!("showing {} ({applied})", self.holds_text())
+            }
+            PlanKind::Holds => format!("showing holds: {}", self.holds_text()),
+            PlanKind::StartDelay => format!("showing the start delay ({applied})"),
+        });
+        self.sample = self.sample.min(self.horizon());
+    }
+
+    /// Writes the holds plan into the programmes as waits, one undoable edit; the plan as
+    /// programmed then is the plan with holds, so nothing stays applied.
+    fn holds_to_waits(&mut self) {
+        let Some(plan) = self.holds_plan().filter(|h| h.path.is_some()).cloned() else {
+            self.message = Some(format!("no holds to insert: {}", self.holds_text()));
+            return;
+        };
+        if plan.holds.is_empty() {
+            self.message = Some("the holds plan holds no robot: nothing to insert".to_string());
+            return;
+        }
+        let waits: Vec<(usize, usize, usize)> = plan
+            .holds
+            .iter()
+            .map(|h| (h.robot, h.after_sample, h.samples))
+            .collect();
+        let words: Vec<String> = plan
+            .holds
+            .iter()
+            .map(|h| crate::text::hold(&self.scenario, h))
+            .collect();
+        if self.edit(|e| e.insert_waits(&waits)) {
+            self.delay_applied = false;
+            self.shown_plan = PlanKind::StartDelay;
+            self.message = Some(format!(
+                "inserted as waits: {} (u undoes)",
+                words.join(", ")
+            ));
+        }
+    }
+
     fn toggle_delay(&mut self) {
+        if self.shown_plan == PlanKind::Holds {
+            if self.holds_retiming().is_some() {
+                self.delay_applied = !self.delay_applied;
+                self.message = Some(if self.delay_applied {
+                    let holds: Vec<String> = self
+                        .holds_plan()
+                        .map(|h| {
+                            h.holds
+                                .iter()
+                                .map(|x| crate::text::hold(&self.scenario, x))
+                                .collect()
+                        })
+                        .unwrap_or_default();
+                    format!(
+                        "holds applied: {}; {}",
+                        if holds.is_empty() {
+                            "no hold needed".to_string()
+                        } else {
+                            holds.join(", ")
+                        },
+                        self.holds_text()
+                    )
+                } else {
+                    "holds removed: the plan as programmed".to_string()
+                });
+                self.sample = self.sample.min(self.horizon());
+            } else {
+                self.delay_applied = false;
+                self.message = Some(format!("no holds to apply: {}", self.holds_text()));
+            }
+            return;
+        }
         if let Some(delays) = self.schedule_delays() {
             self.delay_applied = !self.delay_applied;
             let order = self

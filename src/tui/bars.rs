@@ -13,7 +13,7 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::projection::{Camera, ViewPreset};
-use crate::tui::app::{App, MainView, Mode, PlayState, Question, Typing};
+use crate::tui::app::{App, MainView, Mode, PlanKind, PlayState, Question, Typing};
 use crate::tui::fit;
 
 /// One part of the status line.
@@ -161,9 +161,8 @@ pub fn view_name(camera: &Camera) -> String {
 #[must_use]
 pub fn collides_now(app: &App) -> Option<bool> {
     let analysis = app.analysis()?;
-    let pairs = analysis
-        .tracks()
-        .pairs_at(app.delays().as_slice(), app.sample);
+    let (delays, k) = app.frame_at(app.sample);
+    let pairs = analysis.tracks().pairs_at(delays.as_slice(), k);
     Some(pairs.iter().any(crate::collision::PairDistance::collided))
 }
 
@@ -182,7 +181,10 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let delays = app.delays();
     let horizon = app.horizon();
-    let timing = if delays.as_slice().iter().filter(|d| **d > 0).count() > 1 {
+    let timing = if app.holds_applied() {
+        let holds = app.holds_plan().map_or(0, |h| h.holds.len());
+        format!("(holds: {holds} hold{})", if holds == 1 { "" } else { "s" })
+    } else if delays.as_slice().iter().filter(|d| **d > 0).count() > 1 {
         let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
         format!("(delays {})", list.join("/"))
     } else {
@@ -190,11 +192,15 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     };
     parts.push(
         Part::new(
-            format!("t = {} of {horizon} {timing}", app.sample),
+            format!(
+                "t = {} of {} {timing}",
+                app.sample_text(app.sample),
+                app.sample_text(horizon)
+            ),
             Style::default().add_modifier(Modifier::BOLD),
             0,
         )
-        .short(format!("t = {} of {horizon}", app.sample)),
+        .short(format!("t = {} of {horizon}", app.sample_text(app.sample))),
     );
     match collides_now(app) {
         Some(true) => parts.push(
@@ -222,8 +228,36 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
             ..Part::new(msg.clone(), Style::default().fg(Color::LightCyan), 2)
         });
     }
-    let figure = if app.delay_applied {
+    let figure = if app.holds_applied() {
+        let m = app
+            .holds_plan()
+            .and_then(|h| h.makespan())
+            .unwrap_or(horizon);
+        let start = app
+            .holds_plan()
+            .and_then(|h| h.start_delay)
+            .map_or_else(|| "none works".to_string(), |(_, _, m)| m.to_string());
+        let ideal = app
+            .holds_plan()
+            .and_then(|h| h.ideal_makespan())
+            .map_or_else(|| "none".to_string(), |m| m.to_string());
+        Part::new(
+            format!(
+                "HOLDS applied: makespan {m} · start delay {start} · ideal {ideal} (not executable)"
+            ),
+            Style::default().add_modifier(Modifier::BOLD),
+            1,
+        )
+        .short(format!("HOLDS {m}"))
+    } else if app.delay_applied {
         Part::new("delay applied (Fig. 4.2)", Style::default(), 3).short("delayed")
+    } else if app.shown_plan == PlanKind::Holds {
+        Part::new(
+            "as programmed · holds shown (t applies)",
+            Style::default(),
+            3,
+        )
+        .short("programmed")
     } else {
         Part::new("as programmed (Fig. 4.1)", Style::default(), 3).short("programmed")
     };
@@ -281,6 +315,23 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     Paragraph::new(line)
         .style(Style::default().bg(Color::Black))
         .render(area, buf);
+}
+
+/// Whether the hint bar offers `H` (and the search pane shows the holds): the holds are
+/// shown, they hold a robot somewhere other than at its start (where a start delay would
+/// do), or one of two robots has via points between its start and end.
+#[must_use]
+pub fn holds_worth_a_key(app: &App) -> bool {
+    app.shown_plan == PlanKind::Holds
+        || app
+            .holds_plan()
+            .is_some_and(|h| h.holds.iter().any(|x| x.via_point > 0))
+        || (app.scenario.robots.len() == 2
+            && app
+                .scenario
+                .robots
+                .iter()
+                .any(|r| r.motion.via_points().len() > 2))
 }
 
 /// The keys of what is open now: (keys, what, priority), `? help` not included.
@@ -382,14 +433,23 @@ fn hints(app: &App) -> Vec<(&'static str, &'static str, u8)> {
         ("←→", "step", 1),
         (
             "t",
-            if app.delay_applied {
-                "remove delay"
-            } else {
-                "apply delay"
+            match (app.delay_applied, app.shown_plan) {
+                (true, PlanKind::Holds) => "remove holds",
+                (false, PlanKind::Holds) => "apply holds",
+                (true, PlanKind::StartDelay) => "remove delay",
+                (false, PlanKind::StartDelay) => "apply delay",
             },
             1,
         ),
         ("} {", "collision", 2),
+        (
+            "H",
+            match app.shown_plan {
+                PlanKind::Holds => "start delay",
+                PlanKind::StartDelay => "holds",
+            },
+            2,
+        ),
         ("PgDn", "+10%", 4),
         ("W", "worst", 3),
         ("m", "map", 3),
@@ -401,6 +461,9 @@ fn hints(app: &App) -> Vec<(&'static str, &'static str, u8)> {
     ]);
     if app.main_view != MainView::Scene {
         out.retain(|(k, _, _)| !matches!(*k, "m" | "c"));
+    }
+    if !holds_worth_a_key(app) {
+        out.retain(|(k, _, _)| *k != "H");
     }
     if app.focus.is_some() {
         out.retain(|(k, w, _)| !(*k == "Tab" && *w == "panes"));

@@ -17,7 +17,7 @@ use crate::tui::pane::{self, PaneReport};
 const SECTIONS: &[(&str, usize)] = &[
     ("time", 11),
     ("camera and drawing", 11),
-    ("searches", 6),
+    ("searches", 8),
     ("views and panes", 7),
     ("files", 4),
     ("the app", 4),
@@ -272,5 +272,20 @@ pub fn render(app: &crate::tui::app::App, area: Rect, buf: &mut Buffer) -> PaneR
         rows: g.rows,
         first: scroll,
         shown,
+    }
+}
+
+#[cfg(test)]
+mod section_tests {
+    use super::*;
+
+    #[test]
+    fn the_sections_cover_every_binding_exactly() {
+        let counted: usize = SECTIONS.iter().map(|(_, n)| n).sum();
+        assert_eq!(
+            counted,
+            BINDINGS.len(),
+            "a binding added without its section's count"
+        );
     }
 }

@@ -173,7 +173,17 @@ pub const BINDINGS: &[Binding] = &[
     Binding {
         keys: "t",
         example: key(KeyCode::Char('t')),
-        description: "apply / remove the found delay",
+        description: "apply / remove the shown plan (start delay or holds)",
+    },
+    Binding {
+        keys: "H",
+        example: key(KeyCode::Char('H')),
+        description: "show the holds at via points / the start delay",
+    },
+    Binding {
+        keys: "I",
+        example: key(KeyCode::Char('I')),
+        description: "insert the holds into the scenario as waits",
     },
     Binding {
         keys: "n",
@@ -323,6 +333,16 @@ pub const EDIT_BINDINGS: &[Binding] = &[
         description: "add a copy of this robot / remove it",
     },
     Binding {
+        keys: "a w x",
+        example: key(KeyCode::Char('a')),
+        description: "on a move: copy it after / wait before / remove",
+    },
+    Binding {
+        keys: "K J",
+        example: key(KeyCode::Char('K')),
+        description: "on a move: move it earlier / later",
+    },
+    Binding {
         keys: "u ^R",
         example: key(KeyCode::Char('u')),
         description: "undo / redo",
@@ -425,6 +445,11 @@ fn edit_action(key: KeyEvent) -> Option<Action> {
         KeyCode::Enter => Action::StartTyping,
         KeyCode::Char('A') => Action::AddRobot,
         KeyCode::Char('D') => Action::RemoveRobot,
+        KeyCode::Char('a') => Action::AddMove,
+        KeyCode::Char('w') => Action::AddWait,
+        KeyCode::Char('x') => Action::RemoveMove,
+        KeyCode::Char('K') => Action::ReorderMove { earlier: true },
+        KeyCode::Char('J') => Action::ReorderMove { earlier: false },
         KeyCode::Char('u') => Action::Undo,
         KeyCode::Char('U') => Action::Redo,
         KeyCode::Char('s') => Action::Save,
@@ -489,6 +514,8 @@ fn view_action(key: KeyEvent) -> Option<Action> {
         KeyCode::Char('b') => Action::RunSearch(SearchKind::Blind),
         KeyCode::Char('e') => Action::RunSearch(SearchKind::Exact),
         KeyCode::Char('t') => Action::ToggleDelay,
+        KeyCode::Char('H') => Action::SwitchPlan,
+        KeyCode::Char('I') => Action::HoldsToWaits,
         KeyCode::Char('n') => Action::NextDelayedRobot,
         KeyCode::Char('+' | '=') => Action::AdjustMargin(MARGIN_STEP_MM),
         KeyCode::Char('-' | '_') => Action::AdjustMargin(-MARGIN_STEP_MM),

@@ -18,8 +18,9 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
 use crate::analysis::{Analysis, Observer};
+use crate::retimed::Retiming;
 use crate::text::{format_intervals, format_number, robot_name};
-use crate::tui::app::{App, MainView, Runner};
+use crate::tui::app::{App, MainView, PlanKind, Runner};
 use crate::tui::fit;
 use crate::tui::jobs::{Job, Poll, Progress};
 use crate::tui::palette::{ColorMode, HEAT_GLYPHS, HEAT_RAMP_16, heat, heat_level};
@@ -381,24 +382,38 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let (a, b) = g.robots;
     let (ta, tb) = g.durations;
     let (cols, pixel_rows) = g.grid_size();
-    // The current delays' path and the cursor on it, as pixels.
+    // The path of the plan in use and the cursor on it, as pixels; with the holds shown,
+    // the holds' path and the start delay's beside it.
     let delays = app.delays();
     let pixel_of = |i: usize, j: usize| {
         let px = (i * cols / (ta + 1)).min(cols - 1);
         let py = pixel_rows - 1 - (j * pixel_rows / (tb + 1)).min(pixel_rows - 1);
         (px, py)
     };
-    let mut path = vec![false; cols * pixel_rows];
-    for k in 0..=tracks.horizon(delays.as_slice()) {
-        let (px, py) = pixel_of(
-            tracks.local_sample(a, delays.of(a), k),
-            tracks.local_sample(b, delays.of(b), k),
-        );
-        path[py * cols + px] = true;
+    let durations = Retiming::durations(tracks);
+    let in_use = app.retiming();
+    let mut path = vec![Layer::None; cols * pixel_rows];
+    let mut trace = |plan: &Retiming, layer: Layer| {
+        for k in 0..=plan.horizon(&durations) {
+            let (px, py) = pixel_of(plan.own_sample(a, k, ta), plan.own_sample(b, k, tb));
+            if let Some(slot) = path.get_mut(py * cols + px) {
+                *slot = (*slot).max(layer);
+            }
+        }
+    };
+    let holds_shown = app.shown_plan == PlanKind::Holds;
+    // The start delay found, when one works (else there is no diagonal to compare with).
+    let start_found = app.found.is_some_and(|f| f.delay.is_some());
+    if holds_shown && start_found {
+        trace(&Retiming::Delays(app.start_delays()), Layer::StartDelay);
+    }
+    trace(&in_use, Layer::InUse);
+    if holds_shown && let Some(holds) = app.holds_retiming() {
+        trace(&holds, Layer::Holds);
     }
     let cursor = pixel_of(
-        tracks.local_sample(a, delays.of(a), app.sample),
-        tracks.local_sample(b, delays.of(b), app.sample),
+        in_use.own_sample(a, app.sample, ta),
+        in_use.own_sample(b, app.sample, tb),
     );
     let value = |px: usize, py: usize| grid.values.get(py * cols + px).copied();
     let mode = app.colors;
@@ -410,10 +425,11 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 continue;
             };
             if mode.glyphs() {
+                let layer = path.get(row * cols + col).copied().unwrap_or(Layer::None);
                 let (symbol, style) = if (col, row) == cursor {
                     ("◆", Style::default())
-                } else if path[row * cols + col] {
-                    ("•", Style::default())
+                } else if let Some(glyph) = layer.glyph() {
+                    (glyph, Style::default())
                 } else {
                     match value(col, row) {
                         Some(c) if c < 0.0 => ("╳", Style::default()),
@@ -424,10 +440,11 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 cell.set_symbol(symbol).set_style(style);
             } else {
                 let colour_at = |py: usize| {
+                    let layer = path.get(py * cols + col).copied().unwrap_or(Layer::None);
                     if (col, py) == cursor {
                         Color::Yellow
-                    } else if path[py * cols + col] {
-                        Color::White
+                    } else if let Some(c) = layer.color() {
+                        c
                     } else {
                         value(col, py).map_or(Color::Reset, |c| heat_color(c, grid.top, mode))
                     }
@@ -467,7 +484,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         let delay = sample_of(col, cols, ta);
         let x = g.plot.x + u16::try_from(col).unwrap_or(0);
         if let Some(cell) = buf.cell_mut((x, g.edge_y)) {
-            if delay == d && app.delay_applied {
+            if delay == d && app.delay_applied && !app.holds_applied() {
                 cell.set_symbol("▲")
                     .set_style(Style::default().fg(Color::Yellow));
             } else if is_free(delay) {
@@ -483,10 +500,43 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         render_a_ticks(app, &g, y, buf);
     }
     if let Some(y) = g.legend_y {
-        let line = legend(mode, grid.top, &grid);
+        let line = legend(mode, grid.top, &grid, holds_shown);
         let x = g.margin.x;
         let width = g.plot.width + g.margin.width;
         buf.set_line(x, y, &fit::truncate(&line, usize::from(width)), width);
+    }
+}
+
+/// Which path a map pixel is on, the later drawn over the earlier.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+enum Layer {
+    /// On no path.
+    None,
+    /// The start delay's path, drawn beside the holds'.
+    StartDelay,
+    /// The path of the plan in use.
+    InUse,
+    /// The holds' path: along the axes where a robot is held at a via point.
+    Holds,
+}
+
+impl Layer {
+    fn glyph(self) -> Option<&'static str> {
+        match self {
+            Self::None => None,
+            Self::StartDelay => Some("·"),
+            Self::InUse => Some("•"),
+            Self::Holds => Some("○"),
+        }
+    }
+
+    fn color(self) -> Option<Color> {
+        match self {
+            Self::None => None,
+            Self::StartDelay => Some(Color::Cyan),
+            Self::InUse => Some(Color::White),
+            Self::Holds => Some(Color::Magenta),
+        }
     }
 }
 
@@ -544,7 +594,7 @@ fn render_a_ticks(app: &App, g: &MapGeometry, y: u16, buf: &mut Buffer) {
 
 /// The map's legend: the colour (or glyph) scale with its unit, collision, path, cursor and
 /// the free-delay marks.
-fn legend(mode: ColorMode, top: f64, grid: &MapGrid) -> Line<'static> {
+fn legend(mode: ColorMode, top: f64, grid: &MapGrid, holds_shown: bool) -> Line<'static> {
     let dim = Style::default().fg(Color::DarkGray);
     let mut spans = vec![Span::styled(" clearance 0 ", dim)];
     if mode.glyphs() {
@@ -572,6 +622,27 @@ fn legend(mode: ColorMode, top: f64, grid: &MapGrid) -> Line<'static> {
     spans.push(Span::styled(" collision · ", dim));
     spans.push(Span::styled(path, Style::default().fg(Color::White)));
     spans.push(Span::styled(" path · ", dim));
+    if holds_shown {
+        for layer in [Layer::Holds, Layer::StartDelay] {
+            let (glyph, color) = (layer.glyph(), layer.color());
+            spans.push(Span::styled(
+                if mode.glyphs() {
+                    glyph.unwrap_or(" ")
+                } else {
+                    "█"
+                },
+                Style::default().fg(color.unwrap_or(Color::Reset)),
+            ));
+            spans.push(Span::styled(
+                if layer == Layer::Holds {
+                    " holds · "
+                } else {
+                    " start delay · "
+                },
+                dim,
+            ));
+        }
+    }
     spans.push(Span::styled(now, Style::default().fg(Color::Yellow)));
     spans.push(Span::styled(" now · d: ", dim));
     spans.push(Span::styled("▴", Style::default().fg(Color::Green)));

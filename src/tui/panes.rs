@@ -8,7 +8,7 @@ use ratatui::text::{Line, Span};
 use crate::collision::PairDistance;
 use crate::geometry::Volume;
 use crate::text::{self, format_intervals, format_number, robot_name, volume_short};
-use crate::tui::app::{App, PaneId};
+use crate::tui::app::{App, PaneId, PlanKind};
 use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
 
@@ -21,7 +21,7 @@ const BOLD: Style = Style::new().add_modifier(Modifier::BOLD);
 #[must_use]
 pub fn title(app: &App, id: PaneId) -> String {
     match id {
-        PaneId::Summary => format!(" summary at t = {} ", app.sample),
+        PaneId::Summary => format!(" summary at t = {} ", app.sample_text(app.sample)),
         PaneId::Search => {
             if app.schedule_delays().is_some() {
                 format!(
@@ -38,7 +38,7 @@ pub fn title(app: &App, id: PaneId) -> String {
         PaneId::Joints => " joint angles, degrees ".to_string(),
         PaneId::Distances => format!(
             " distances at t = {} · margin {} mm ",
-            app.sample,
+            app.sample_text(app.sample),
             format_number(app.scenario.margin_mm)
         ),
         PaneId::Warnings => " warnings ".to_string(),
@@ -66,9 +66,8 @@ fn pairs_now(app: &App) -> Vec<PairDistance> {
     let Some(analysis) = app.analysis() else {
         return Vec::new();
     };
-    let mut pairs = analysis
-        .tracks()
-        .pairs_at(app.delays().as_slice(), app.sample);
+    let (delays, k) = app.frame_at(app.sample);
+    let mut pairs = analysis.tracks().pairs_at(delays.as_slice(), k);
     pairs.sort_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
     pairs
 }
@@ -104,14 +103,14 @@ fn show_tenths(t: i64) -> String {
 #[must_use]
 pub fn worst_over_run(app: &App) -> Option<(usize, f64, Option<PairDistance>)> {
     let analysis = app.analysis()?;
-    let delays = app.delays();
-    let timeline = analysis.timeline(&delays);
+    let timeline = app.timeline()?;
     let (k, c) = timeline
         .iter()
         .enumerate()
         .min_by(|a, b| a.1.total_cmp(b.1))
         .map(|(k, c)| (k, *c))?;
-    let pair = crate::scene::worst_pair(analysis.tracks(), delays.as_slice(), k);
+    let (delays, at) = app.frame_at(k);
+    let pair = crate::scene::worst_pair(analysis.tracks(), delays.as_slice(), at);
     Some((k, c, pair))
 }
 
@@ -180,6 +179,14 @@ fn answer(app: &App) -> Line<'static> {
                 .add_modifier(Modifier::BOLD),
         ));
     }
+    if app.shown_plan == PlanKind::Holds {
+        return Line::from(Span::styled(
+            format!(" answer: {} · {applied}", app.holds_text()),
+            Style::default()
+                .fg(Color::Magenta)
+                .add_modifier(Modifier::BOLD),
+        ));
+    }
     if analysis.as_programmed.collision_free {
         return Line::from(Span::styled(
             " answer: no delay needed, collision-free as programmed",
@@ -191,7 +198,7 @@ fn answer(app: &App) -> Line<'static> {
             format!(
                 " answer: delay {} by {} · {applied}",
                 robot_name(&app.scenario, app.delayed_robot()),
-                delay_text(found.delay),
+                seconds_text(app, found.delay),
             ),
             Style::default()
                 .fg(Color::Cyan)
@@ -242,12 +249,11 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
             let mut spans = vec![
                 Span::raw(" worst: "),
                 Span::styled(format!("{} mm", format_number(c.round())), style),
-                Span::raw(format!(" at t = {k}{label}")),
+                Span::raw(format!(" at t = {}{label}", app.sample_text(k))),
             ];
             if c < 0.0
-                && let Some(analysis) = app.analysis()
+                && let Some(timeline) = app.timeline()
             {
-                let timeline = analysis.timeline(&app.delays());
                 let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
                 spans.push(Span::raw(format!(
                     "; collides at t = {}",
@@ -259,7 +265,7 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
     }
     if compact {
         let r = app.shown_robot();
-        let delays = app.delays();
+        let (delays, at) = app.frame_at(app.sample);
         let mut spans = vec![Span::styled(
             format!(" {} θ:", robot_name(&app.scenario, r)),
             Style::default()
@@ -267,7 +273,7 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
                 .add_modifier(Modifier::BOLD),
         )];
         if let Some(robot) = app.scenario.robots.get(r) {
-            let pose = app.scenario.pose_at(r, delays.of(r), app.sample);
+            let pose = app.scenario.pose_at(r, delays.of(r), at);
             for (j, now) in pose.iter().enumerate() {
                 let in_range = robot.model.joints.get(j).is_none_or(|jt| jt.in_range(*now));
                 spans.push(Span::styled(
@@ -319,7 +325,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
                         order.join(">"),
                         delays.join("/"),
                         best.makespan
-                            .map_or_else(|| "?".to_string(), |m| m.to_string()),
+                            .map_or_else(|| "?".to_string(), |m| app.sample_text(m)),
                         if app.delay_applied {
                             " (applied)"
                         } else {
@@ -470,7 +476,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
             format!(
                 " found by {}: {} — {applied}",
                 found.kind.name(),
-                delay_text(found.delay)
+                seconds_text(app, found.delay)
             )
         };
         lines.push(Line::from(Span::styled(
@@ -478,11 +484,33 @@ fn search(app: &App) -> Vec<Line<'static>> {
             if secondary { DIM } else { BOLD },
         )));
     }
+    // Holds at via points (two robots) when they hold a robot past its start: beside the
+    // start delay, or why there are none.
+    if crate::tui::bars::holds_worth_a_key(app) {
+        let shown = app.shown_plan == PlanKind::Holds;
+        lines.push(Line::from(Span::styled(
+            format!(
+                " {}{}",
+                app.holds_text(),
+                if shown { "" } else { " (H shows)" }
+            ),
+            if shown {
+                Style::default().fg(Color::Magenta)
+            } else {
+                DIM
+            },
+        )));
+    }
     lines
 }
 
+/// A delay as shown where there is room: `7`, `7 (0.14 s)` with a sampling period, `none`.
+fn seconds_text(app: &App, d: Option<usize>) -> String {
+    d.map_or_else(|| "none".to_string(), |d| app.sample_text(d))
+}
+
 fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
-    let delays = app.delays();
+    let (delays, at) = app.frame_at(app.sample);
     let robots = &app.scenario.robots;
     let n = robots.len().max(1);
     let selected = app.shown_robot();
@@ -496,7 +524,7 @@ fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
         s
     };
     let value = |r: usize, j: usize| -> (f64, bool) {
-        let now = app.scenario.pose_at(r, delays.of(r), app.sample)[j];
+        let now = app.scenario.pose_at(r, delays.of(r), at)[j];
         let ok = robots
             .get(r)
             .and_then(|robot| robot.model.joints.get(j))

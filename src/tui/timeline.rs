@@ -1,4 +1,6 @@
-//! The timeline strip: minimum clearance over time, collision intervals, and the cursor.
+//! The timeline strip: minimum clearance over time, collision intervals, the cursor, and on
+//! its axis each robot's via points (`┴`, its rest samples between start and end: via points
+//! and waits) and, under applied holds, its holds (`═`), in the robot's colour.
 
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
@@ -8,7 +10,7 @@ use ratatui::widgets::{Block, Widget};
 use crate::search::exact::intervals;
 use crate::text::format_intervals;
 use crate::tui::app::App;
-use crate::tui::palette::COLLISION_COLOR;
+use crate::tui::palette::{COLLISION_COLOR, robot_color};
 use crate::tui::pane;
 
 /// The sample under a column of the strip drawn in `area`, if the column is on the strip.
@@ -25,9 +27,61 @@ pub fn sample_at(app: &App, area: Rect, column: u16) -> Option<usize> {
 
 const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"];
 
+/// What the axis marks at one global sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mark {
+    /// The robot is held there (the applied holds plan keeps it at its own sample).
+    Hold(usize),
+    /// The robot is at rest at one of its via points or in one of its waits.
+    Via(usize),
+}
+
+/// The axis mark of every global sample `0..=horizon` under the plan in use: a robot held
+/// there (first robot first), else a robot at a via point other than its start and end.
+#[must_use]
+pub fn marks(app: &App) -> Vec<Option<Mark>> {
+    let horizon = app.horizon();
+    let plan = app.retiming();
+    let holds = app.holds_applied();
+    let mut out = vec![None; horizon + 1];
+    for (r, robot) in app.scenario.robots.iter().enumerate() {
+        let t = robot.motion.duration();
+        let mut rest = vec![false; t + 1];
+        for s in robot.motion.rest_samples() {
+            if s > 0
+                && s < t
+                && let Some(slot) = rest.get_mut(s)
+            {
+                *slot = true;
+            }
+        }
+        let mut before = None;
+        for (k, slot) in out.iter_mut().enumerate() {
+            let own = plan.own_sample(r, k, t);
+            let held = holds && before == Some(own) && own < t;
+            before = Some(own);
+            let mark = if held {
+                Some(Mark::Hold(r))
+            } else if rest.get(own).copied().unwrap_or(false) {
+                Some(Mark::Via(r))
+            } else {
+                None
+            };
+            *slot = match (*slot, mark) {
+                (Some(Mark::Hold(x)), _) => Some(Mark::Hold(x)),
+                (_, Some(Mark::Hold(x))) => Some(Mark::Hold(x)),
+                (None, m) => m,
+                (m, _) => m,
+            };
+        }
+    }
+    out
+}
+
 /// Draws the strip into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
-    let Some(planned) = &app.planned else {
+    let clearance = app.planned.as_ref().and(app.timeline());
+    let Some(clearance) = clearance else {
         pane::block(
             &format!(" clearance over time: {} ", app.working_text()),
             area.width,
@@ -36,8 +90,6 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .render(area, buf);
         return;
     };
-    let delays = app.delays();
-    let clearance = planned.analysis.timeline(&delays);
     let collisions = intervals(clearance.iter().map(|c| *c < 0.0));
     let worst = clearance
         .iter()
@@ -46,7 +98,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|(k, c)| (k, *c));
     let mut title = String::from(" min clearance over time");
     if let Some((k, c)) = worst {
-        title.push_str(&format!(": worst {c:.0} mm at t = {k}"));
+        title.push_str(&format!(": worst {c:.0} mm at t = {}", app.sample_text(k)));
     }
     if collisions.is_empty() {
         title.push_str("; no collision ");
@@ -75,6 +127,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let span = (top - bottom).max(1.0);
     let bar_rows = usize::from(inner.height - 1);
     let cursor_col = app.sample.min(n - 1) * width / n;
+    let marks = marks(app);
+    let glyphs = app.colors.glyphs();
     for col in 0..width {
         let from = col * n / width;
         let to = ((col + 1) * n / width).max(from + 1).min(n);
@@ -85,6 +139,14 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             continue;
         };
         let collided = value < 0.0;
+        // A hold anywhere under the column wins over a via point.
+        let mark = marks.get(from..to).and_then(|m| {
+            m.iter()
+                .flatten()
+                .copied()
+                .find(|x| matches!(x, Mark::Hold(_)))
+                .or_else(|| m.iter().flatten().copied().next())
+        });
         let color = if collided {
             COLLISION_COLOR
         } else {
@@ -110,12 +172,26 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
                 cell.set_symbol("▲")
                     .set_style(Style::default().fg(Color::White));
             } else if collided {
-                cell.set_symbol(if app.colors.glyphs() { "×" } else { "━" })
+                cell.set_symbol(if glyphs { "×" } else { "━" })
                     .set_style(Style::default().fg(COLLISION_COLOR));
+            } else if let Some(Mark::Hold(r)) = mark {
+                // Without colour the robot shows as its number.
+                let symbol = if glyphs { hold_digit(r) } else { "═" };
+                cell.set_symbol(symbol)
+                    .set_style(Style::default().fg(robot_color(r)));
+            } else if let Some(Mark::Via(r)) = mark {
+                cell.set_symbol("┴")
+                    .set_style(Style::default().fg(robot_color(r)));
             } else {
                 cell.set_symbol("─")
                     .set_style(Style::default().fg(Color::DarkGray));
             }
         }
     }
+}
+
+/// A robot's number as a one-cell symbol, for holds drawn without colour.
+fn hold_digit(r: usize) -> &'static str {
+    const DIGITS: [&str; 9] = ["1", "2", "3", "4", "5", "6", "7", "8", "9"];
+    DIGITS.get(r).copied().unwrap_or("═")
 }

@@ -126,8 +126,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         bounds: planned.bounds,
     };
     let camera = fitted_camera(&app.camera, &vp, &planned.bounds);
-    let delays = app.delays();
-    let ghost = if app.ghost && delays.as_slice().iter().any(|d| *d > 0) {
+    let (delays, at) = app.frame_at(app.sample);
+    let ghost = if app.ghost && app.retimed() {
         let mut renderer = app.renderer.borrow_mut();
         let zero = vec![0; delays.as_slice().len()];
         let mut g = frame_strokes(
@@ -157,7 +157,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             &app.scenario,
             planned.analysis.tracks(),
             delays.as_slice(),
-            app.sample,
+            at,
             &camera,
             &vp,
             options,

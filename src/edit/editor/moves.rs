@@ -47,6 +47,33 @@ impl Editor {
         }
     }
 
+    /// Move `k`'s target pose, degrees (a wait has none).
+    ///
+    /// # Errors
+    /// No such move, or a wait.
+    pub fn move_target(&self, r: usize, k: usize) -> Result<Vec<f64>, EditError> {
+        use crate::motion::{Motion, programme::Move};
+        let Some(Motion::Programme(p)) = self.scenario.robots.get(r).map(|x| &x.motion) else {
+            return Err(EditError::Unsupported(format!(
+                "robot {}'s motion is no programme",
+                r + 1
+            )));
+        };
+        match p.moves().get(k) {
+            Some(Move::To { to_deg, .. } | Move::Trapezoidal { to_deg, .. }) => {
+                Ok(to_deg.as_slice().to_vec())
+            }
+            Some(Move::Wait { .. }) => Err(EditError::Unsupported(format!(
+                "move {} is a wait, which has no target",
+                k + 1
+            ))),
+            None => Err(EditError::Unsupported(format!(
+                "there is no move {}",
+                k + 1
+            ))),
+        }
+    }
+
     /// Sets move `k`'s target pose (not a wait).
     ///
     /// # Errors
@@ -177,6 +204,76 @@ impl Editor {
             *b.decor_mut() = da;
             moves.replace_formatted(k, b);
             moves.replace_formatted(k + 1, a);
+            Ok(())
+        })
+    }
+}
+
+impl Editor {
+    /// Inserts waits into the programmes, all as one undo step: each `(robot, after_sample,
+    /// samples)` holds that robot `samples` more samples at its own rest sample
+    /// `after_sample` (a wait at the start comes first; elsewhere it follows the move or wait
+    /// that ends at or holds that sample, as [`crate::motion::Programme::with_wait`]).
+    ///
+    /// # Errors
+    /// A robot whose motion is no programme, a sample at which it is not at rest, or a
+    /// programme the scenario refuses; nothing is changed then.
+    pub fn insert_waits(&mut self, waits: &[(usize, usize, usize)]) -> Result<(), EditError> {
+        use crate::motion::Motion;
+        // (robot, move index, samples), from the programmes as they are now.
+        let mut at: Vec<(usize, usize, usize)> = Vec::new();
+        for &(r, after, samples) in waits {
+            if samples == 0 {
+                continue;
+            }
+            let Some(Motion::Programme(p)) = self.scenario.robots.get(r).map(|x| &x.motion) else {
+                return Err(EditError::Unsupported(format!(
+                    "robot {}'s motion is no programme, so a wait cannot be written into it \
+                     (workcell export --holds --toml writes the scenario as programmes)",
+                    r + 1
+                )));
+            };
+            if !p.rest_samples().contains(&after) {
+                return Err(EditError::Invalid(format!(
+                    "robot {} is not at rest at its sample {after}",
+                    r + 1
+                )));
+            }
+            let mut start = 0;
+            let mut index = p.moves().len();
+            for (k, n) in p.move_samples().into_iter().enumerate() {
+                if start >= after {
+                    index = k;
+                    break;
+                }
+                start += n;
+            }
+            at.push((r, index, samples));
+        }
+        if at.is_empty() {
+            return Ok(());
+        }
+        // Later places first, so that each index still names the move it was computed for.
+        at.sort_by(|x, y| (x.0, y.1).cmp(&(y.0, x.1)));
+        self.apply(move |doc| {
+            for (r, k, n) in at {
+                let n = i64::try_from(n).unwrap_or(i64::MAX);
+                let moves = moves_of(doc, r)?;
+                if k > moves.len() {
+                    return Err(EditError::Unsupported(format!(
+                        "robot {} has no move {}",
+                        r + 1,
+                        k + 1
+                    )));
+                }
+                let mut wait = InlineTable::new();
+                wait.insert("wait", Value::from(n));
+                let mut value = Value::InlineTable(wait);
+                if let Some(next) = moves.get(k.min(moves.len().saturating_sub(1))) {
+                    *value.decor_mut() = next.decor().clone();
+                }
+                moves.insert_formatted(k, value);
+            }
             Ok(())
         })
     }

@@ -131,11 +131,6 @@ impl App {
         self.selected_robot.unwrap_or_else(|| self.delayed_robot()) % n
     }
 
-    /// The clearance timeline under the delays in use, when the analysis is ready.
-    fn timeline(&self) -> Option<std::sync::Arc<Vec<f64>>> {
-        self.analysis().map(|a| a.timeline(&self.delays()))
-    }
-
     /// Handles the keys of the open help; false when the action closes it.
     pub(crate) fn help_action(&mut self, action: Action) -> bool {
         if self.help_typing {
@@ -261,7 +256,7 @@ impl App {
                 self.ghost = !self.ghost;
                 self.message = Some(if !self.ghost {
                     "ghost off".to_string()
-                } else if self.delays().as_slice().iter().any(|d| *d > 0) {
+                } else if self.retimed() {
                     "ghost on: the as-programmed poses, faint, behind the delayed ones".to_string()
                 } else {
                     "ghost on: it shows once a delay is applied (t); now both poses coincide"
@@ -513,8 +508,10 @@ impl App {
     fn jump_to_cell(&mut self, i: usize, j: usize) {
         let (a, b) = map_view::map_robots(self);
         let name = |r: usize| crate::text::robot_name(&self.scenario, r);
-        let single = self.schedule_delays().is_none() && b == self.delayed_robot();
+        let single =
+            self.schedule_delays().is_none() && b == self.delayed_robot() && !self.holds_applied();
         if single && i >= j {
+            self.shown_plan = crate::tui::app::PlanKind::StartDelay;
             let d = i - j;
             self.found = Some(Found {
                 kind: SearchKind::Map,
@@ -535,17 +532,20 @@ impl App {
             return;
         };
         let tracks = analysis.tracks();
-        let delays = self.delays();
-        let best = (0..=tracks.horizon(delays.as_slice())).min_by_key(|&k| {
-            let la = tracks.local_sample(a, delays.of(a), k);
-            let lb = tracks.local_sample(b, delays.of(b), k);
+        let plan = self.retiming();
+        let durations = crate::retimed::Retiming::durations(tracks);
+        let (ta, tb) = (tracks.duration(a), tracks.duration(b));
+        let best = (0..=plan.horizon(&durations)).min_by_key(|&k| {
+            let la = plan.own_sample(a, k, ta);
+            let lb = plan.own_sample(b, k, tb);
             la.abs_diff(i) + lb.abs_diff(j)
         });
         if let Some(k) = best {
             self.play = PlayState::Paused;
             self.sample = k;
             self.message = Some(format!(
-                "map: t = {k} is where the delays in use come nearest to {} at {i}, {} at {j}",
+                "map: t = {} is where the plan in use comes nearest to {} at {i}, {} at {j}",
+                self.sample_text(k),
                 name(a),
                 name(b)
             ));
