@@ -173,7 +173,7 @@ pub const BINDINGS: &[Binding] = &[
     Binding {
         keys: "t",
         example: key(KeyCode::Char('t')),
-        description: "apply / remove the shown plan (start delay or holds)",
+        description: "apply / remove the shown plan (delay or holds)",
     },
     Binding {
         keys: "H",

@@ -500,7 +500,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         render_a_ticks(app, &g, y, buf);
     }
     if let Some(y) = g.legend_y {
-        let line = legend(mode, grid.top, &grid, holds_shown);
+        let line = legend(mode, grid.top, &grid, holds_shown, start_found);
         let x = g.margin.x;
         let width = g.plot.width + g.margin.width;
         buf.set_line(x, y, &fit::truncate(&line, usize::from(width)), width);
@@ -594,7 +594,13 @@ fn render_a_ticks(app: &App, g: &MapGeometry, y: u16, buf: &mut Buffer) {
 
 /// The map's legend: the colour (or glyph) scale with its unit, collision, path, cursor and
 /// the free-delay marks.
-fn legend(mode: ColorMode, top: f64, grid: &MapGrid, holds_shown: bool) -> Line<'static> {
+fn legend(
+    mode: ColorMode,
+    top: f64,
+    grid: &MapGrid,
+    holds_shown: bool,
+    start_found: bool,
+) -> Line<'static> {
     let dim = Style::default().fg(Color::DarkGray);
     let mut spans = vec![Span::styled(" clearance 0 ", dim)];
     if mode.glyphs() {
@@ -623,7 +629,12 @@ fn legend(mode: ColorMode, top: f64, grid: &MapGrid, holds_shown: bool) -> Line<
     spans.push(Span::styled(path, Style::default().fg(Color::White)));
     spans.push(Span::styled(" path · ", dim));
     if holds_shown {
-        for layer in [Layer::Holds, Layer::StartDelay] {
+        let layers: &[Layer] = if start_found {
+            &[Layer::Holds, Layer::StartDelay]
+        } else {
+            &[Layer::Holds]
+        };
+        for &layer in layers {
             let (glyph, color) = (layer.glyph(), layer.color());
             spans.push(Span::styled(
                 if mode.glyphs() {

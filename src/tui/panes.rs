@@ -115,7 +115,7 @@ pub fn worst_over_run(app: &App) -> Option<(usize, f64, Option<PairDistance>)> {
 }
 
 /// What would work when nothing does for the delayed robot: another robot's delay (with the
-/// presses of `n` it takes), or a hint at the limits.
+/// presses of `n` it takes), else holds at via points when they work, or a hint at the limits.
 #[must_use]
 pub fn what_might_work(app: &App) -> Option<String> {
     let analysis = app.analysis()?;
@@ -144,11 +144,18 @@ pub fn what_might_work(app: &App) -> Option<String> {
                 name(r)
             )
         }
-        None => format!(
-            "no delay of any robot up to {} works — try a larger max delay (E) or the bases \
-             further apart (c: the sweep)",
-            analysis.max_delay()
-        ),
+        None => match app.holds_plan().and_then(|h| h.makespan()) {
+            Some(m) => format!(
+                "no start delay works, holds at via points do (makespan {}): H shows them, t \
+                 applies them",
+                app.sample_text(m)
+            ),
+            None => format!(
+                "no delay of any robot up to {} works — try a larger max delay (E) or the \
+                 bases further apart (c: the sweep)",
+                analysis.max_delay()
+            ),
+        },
     })
 }
 
@@ -468,7 +475,9 @@ fn search(app: &App) -> Vec<Line<'static>> {
                 delay_text(found.delay)
             )
         } else {
-            let applied = if app.delay_applied {
+            let applied = if app.holds_applied() {
+                "not applied (the holds are)"
+            } else if app.delay_applied {
                 "applied"
             } else {
                 "not applied (t)"
