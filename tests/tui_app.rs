@@ -1353,6 +1353,63 @@ mod holds {
     }
 
     #[test]
+    fn shown_but_not_applied_the_timeline_marks_where_each_hold_would_begin() {
+        let mut app = app_on("pick-and-place-hold.toml");
+        app.update(Action::SwitchPlan);
+        assert!(!app.holds_applied());
+        let m = marks(&app);
+        // As programmed, own sample = global sample: "left" would be held at its sample 10.
+        let held: Vec<usize> = (0..m.len())
+            .filter(|&k| matches!(m[k], Some(Mark::Hold(_))))
+            .collect();
+        assert_eq!(held, vec![10]);
+        assert_eq!(m[10], Some(Mark::Hold(0)));
+    }
+
+    #[test]
+    fn seconds_follow_samples_when_the_scenario_has_a_period() {
+        let app = app_on("pick-and-place-hold.toml");
+        // period_s = 0.02: 12 samples are 0.24 s; the run as programmed is 25 samples, 0.5 s.
+        assert_eq!(app.sample_text(12), "12 (0.24 s)");
+        let status = screen(&app, 160, 50);
+        assert!(status.contains("t = 0 (0 s) of 25 (0.5 s)"), "{status}");
+        let plain = app_on("holds-beat-delay.toml");
+        assert_eq!(plain.sample_text(12), "12");
+        assert!(screen(&plain, 160, 50).contains("t = 0 of 40 "));
+    }
+
+    #[test]
+    fn random_keys_on_a_holds_scenario_never_panic() {
+        let mut app = app_on("pick-and-place-hold.toml");
+        let keys: Vec<KeyEvent> = "HtIuUm.,}{WgGEawxKJjkhl\x1b"
+            .chars()
+            .map(|c| press(KeyCode::Char(c)))
+            .chain([
+                press(KeyCode::Esc),
+                press(KeyCode::Right),
+                press(KeyCode::Down),
+            ])
+            .collect();
+        let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+        for step in 0..600 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let key = keys[(state % keys.len() as u64) as usize];
+            if let Some(action) = action_for(app.key_context(), key)
+                .filter(|a| !matches!(a, Action::Quit | Action::Save | Action::SaveAs))
+            {
+                app.update(action);
+            }
+            if step % 20 == 0 {
+                let w = 60 + (state % 120) as u16;
+                let h = 20 + ((state >> 8) % 40) as u16;
+                let _ = render_buffer(&app, w, h);
+            }
+        }
+    }
+
+    #[test]
     fn i_writes_the_holds_as_waits_in_one_undoable_edit() {
         let mut app = app_on("pick-and-place-hold.toml");
         let before = app.editor.as_ref().unwrap().text().to_string();

@@ -9,7 +9,7 @@ use ratatui::widgets::{Block, Widget};
 
 use crate::search::exact::intervals;
 use crate::text::format_intervals;
-use crate::tui::app::App;
+use crate::tui::app::{App, PlanKind};
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
 use crate::tui::pane;
 
@@ -37,12 +37,15 @@ pub enum Mark {
 }
 
 /// The axis mark of every global sample `0..=horizon` under the plan in use: a robot held
-/// there (first robot first), else a robot at a via point other than its start and end.
+/// there (first robot first), else a robot at a via point other than its start and end. With
+/// the holds shown but not applied, each hold is marked once, where its robot reaches the
+/// sample it would be held at.
 #[must_use]
 pub fn marks(app: &App) -> Vec<Option<Mark>> {
     let horizon = app.horizon();
     let plan = app.retiming();
     let holds = app.holds_applied();
+    let shown = app.shown_plan == PlanKind::Holds && !holds;
     let mut out = vec![None; horizon + 1];
     for (r, robot) in app.scenario.robots.iter().enumerate() {
         let t = robot.motion.duration();
@@ -66,6 +69,14 @@ pub fn marks(app: &App) -> Vec<Option<Mark>> {
                 Some(Mark::Via(r))
             } else {
                 None
+            };
+            let mark = if shown
+                && before_hold(app, r, own)
+                && (k == 0 || plan.own_sample(r, k - 1, t) != own)
+            {
+                Some(Mark::Hold(r))
+            } else {
+                mark
             };
             *slot = match (*slot, mark) {
                 (Some(Mark::Hold(x)), _) => Some(Mark::Hold(x)),
@@ -188,6 +199,12 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             }
         }
     }
+}
+
+/// Whether the holds plan holds robot `r` at its own sample `own`.
+fn before_hold(app: &App, r: usize, own: usize) -> bool {
+    app.holds_plan()
+        .is_some_and(|h| h.holds_of(r).any(|x| x.after_sample == own))
 }
 
 /// A robot's number as a one-cell symbol, for holds drawn without colour.

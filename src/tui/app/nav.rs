@@ -365,7 +365,7 @@ impl App {
                 self.message = Some(format!(
                     "no collision {} t = {}",
                     if forward { "after" } else { "before" },
-                    self.sample
+                    self.sample_text(self.sample)
                 ));
             }
         }
@@ -384,7 +384,8 @@ impl App {
             self.play = PlayState::Paused;
             self.sample = k;
             self.message = Some(format!(
-                "worst sample: t = {k}, clearance {} mm",
+                "worst sample: t = {}, clearance {} mm",
+                self.sample_text(k),
                 crate::text::format_number(c.round())
             ));
         }
