@@ -1436,6 +1436,39 @@ mod holds {
     }
 
     #[test]
+    fn when_no_holds_work_h_and_i_say_why_and_change_nothing() {
+        // The pick-and-place programmes with the bases 100 mm apart: the arms overlap at
+        // their start poses, so no plan of any kind works.
+        let src = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("configs/pick-and-place-hold.toml");
+        let text = std::fs::read_to_string(src)
+            .unwrap()
+            .replace("[0.0, -600.0, 0.0]", "[0.0, -50.0, 0.0]")
+            .replace("[0.0, 600.0, 0.0]", "[0.0, 50.0, 0.0]");
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR"))
+            .join(format!("no-holds-{}.toml", std::process::id()));
+        std::fs::write(&path, text).unwrap();
+        let mut app = App::with_editor(Editor::open(&path).unwrap());
+        let _ = std::fs::remove_file(&path);
+        assert!(app.holds_plan().is_none_or(|h| h.path.is_none()));
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        let msg = app.message.clone().unwrap();
+        assert!(msg.starts_with("no holds plan"), "{msg}");
+        app.update(Action::ToggleDelay);
+        assert!(!app.holds_applied());
+        app.update(Action::HoldsToWaits);
+        assert!(
+            app.message
+                .clone()
+                .unwrap()
+                .starts_with("no holds to insert")
+        );
+        assert!(!app.dirty());
+        let _ = render_buffer(&app, 80, 24);
+    }
+
+    #[test]
     fn without_two_robots_h_says_why_and_changes_nothing() {
         let mut app = app_on("three-arms.toml");
         app.update(Action::SwitchPlan);
