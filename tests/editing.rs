@@ -636,6 +636,14 @@ mod moves {
         );
         states.push(text_of(&app));
         assert_eq!(app.scenario.robots[0].motion.duration(), 28);
+        // The programme's start pose is a field too.
+        select(&mut app, FieldId::From(0, 0));
+        type_value(&mut app, "80");
+        let Motion::Programme(p) = &app.scenario.robots[0].motion else {
+            panic!("still a programme");
+        };
+        assert_eq!(p.from_deg().as_slice()[0], 80.0);
+        states.push(text_of(&app));
         // The other robot is untouched.
         assert_eq!(moves(&app, 1), vec![(15, Some(-150.0)), (10, Some(-15.0))]);
         // Undo walks back through every state exactly, redo forward again.

@@ -448,7 +448,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
     lines.push(Line::from(Span::styled(
         format!(
             "{indent}exact     delay {:>4}  free {}",
-            delay_text(plan.exact.delay),
+            seconds_text(app, plan.exact.delay),
             if free.is_empty() {
                 "none".to_string()
             } else {
@@ -462,7 +462,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
             format!(
                 "{indent}delaying {} instead: {}",
                 robot_name(&app.scenario, alt.delayed_robot),
-                delay_text(alt.delay)
+                seconds_text(app, alt.delay)
             ),
             DIM,
         )));
