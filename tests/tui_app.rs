@@ -1304,6 +1304,47 @@ mod holds {
     }
 
     #[test]
+    fn three_robots_h_and_t_apply_the_schedule_with_holds() {
+        let mut app = app_on("three-arm-pick-and-place.toml");
+        assert!(app.holds_plan().is_none(), "two-robot holds only for two");
+        let makespan = app.holds_makespan().unwrap();
+        assert_eq!(
+            app.holds_start_makespan(),
+            None,
+            "no start-delay schedule works"
+        );
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::Holds);
+        app.update(Action::ToggleDelay);
+        assert!(app.holds_applied());
+        assert_eq!(app.horizon(), makespan);
+        let msg = app.message.clone().unwrap();
+        assert!(msg.contains("left holds 7 samples"), "{msg}");
+        // Every global sample, every pair, checked on the tracks directly.
+        app.update(Action::JumpStart);
+        let tracks = app.analysis().unwrap().tracks().clone();
+        for k in 0..=makespan {
+            assert_eq!(app.sample, k);
+            let own: Vec<usize> = (0..3).map(|r| app.own_sample(r)).collect();
+            for r in 0..3 {
+                for q in r + 1..3 {
+                    assert!(
+                        !tracks.robots_collide(r, own[r], q, own[q]),
+                        "t = {k}: robots {r} and {q} collide"
+                    );
+                }
+            }
+            assert_eq!(collides_now(&app), Some(false), "t = {k}");
+            app.update(Action::StepForward);
+        }
+        // I writes both holds as waits: the scenario is then collision-free as programmed.
+        app.update(Action::HoldsToWaits);
+        let msg = app.message.clone().unwrap();
+        assert!(msg.contains("inserted as waits"), "{msg}");
+        assert!(app.analysis().unwrap().as_programmed.collision_free);
+    }
+
+    #[test]
     fn holds_beat_the_start_delay_and_both_plans_switch_back_and_forth() {
         let mut app = app_on("holds-beat-delay.toml");
         let plan = app.holds_plan().cloned().unwrap();

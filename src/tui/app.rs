@@ -13,7 +13,8 @@ use crate::projection::{Camera, HiddenLineRenderer, ProjectionKind};
 use crate::retimed::Retiming;
 use crate::scenario::{DelayedRobot, Scenario};
 use crate::scene::{CellBounds, cell_bounds};
-use crate::search::holds::HoldsPlan;
+use crate::search::holds::{Hold, HoldsPlan};
+use crate::search::priority_holds::HoldsSchedule;
 use crate::tui::action::{Action, SearchKind};
 use crate::tui::jobs::{Job, Poll};
 use crate::tui::palette::ColorMode;
@@ -542,19 +543,61 @@ impl App {
         self.analysis().and_then(|a| a.holds.as_ref())
     }
 
+    /// The analysis's prioritized schedule with holds (three or more robots), when it made one.
+    #[must_use]
+    pub fn holds_schedule(&self) -> Option<&HoldsSchedule> {
+        self.analysis().and_then(|a| a.holds_schedule.as_ref())
+    }
+
+    /// The holds of the plan with holds (two robots, or the schedule of three or more).
+    #[must_use]
+    pub fn holds_list(&self) -> &[Hold] {
+        if let Some(h) = self.holds_plan() {
+            return &h.holds;
+        }
+        self.holds_schedule()
+            .and_then(|h| h.best.as_ref())
+            .map_or(&[], |b| b.holds.as_slice())
+    }
+
+    /// The makespan with holds, when holds work.
+    #[must_use]
+    pub fn holds_makespan(&self) -> Option<usize> {
+        self.holds_plan().map_or_else(
+            || self.holds_schedule().and_then(HoldsSchedule::makespan),
+            HoldsPlan::makespan,
+        )
+    }
+
+    /// The makespan of the best start delay (two robots) or start-delay schedule beside it.
+    #[must_use]
+    pub fn holds_start_makespan(&self) -> Option<usize> {
+        match self.holds_plan() {
+            Some(h) => h.start_delay.map(|(_, _, m)| m),
+            None => self
+                .analysis()
+                .and_then(|a| a.schedule.as_ref())
+                .and_then(|x| x.best.as_ref())
+                .and_then(|b| b.makespan),
+        }
+    }
+
     /// The plan with holds as own samples per robot, when there is one that works.
     #[must_use]
     pub fn holds_retiming(&self) -> Option<Retiming> {
-        self.holds_plan()
-            .and_then(|h| Retiming::holds(h, self.scenario.robots.len()))
+        let robots = self.scenario.robots.len();
+        if let Some(h) = self.holds_plan() {
+            return Retiming::holds(h, robots);
+        }
+        let h = self.holds_schedule()?;
+        let own: Option<Vec<Vec<usize>>> = (0..robots).map(|r| h.own_samples(r)).collect();
+        own.filter(|o| !o.is_empty()).map(Retiming::Samples)
     }
 
     /// Whether the holds plan is the one applied now.
     #[must_use]
     pub fn holds_applied(&self) -> bool {
-        self.delay_applied
-            && self.shown_plan == PlanKind::Holds
-            && self.holds_plan().is_some_and(|h| h.path.is_some())
+        self.delay_applied && self.shown_plan == PlanKind::Holds && self.holds_retiming().is_some()
     }
 
     /// How global samples map to each robot's own samples now: the holds when they are
@@ -1379,6 +1422,9 @@ impl App {
     #[must_use]
     pub fn holds_text(&self) -> String {
         let s = &self.scenario;
+        if let Some(h) = self.holds_schedule() {
+            return crate::text::holds_schedule_summary(s, h, self.holds_start_makespan());
+        }
         let Some(h) = self.holds_plan() else {
             return if self.analysis().is_none() {
                 "holds: still planning".to_string()
@@ -1455,21 +1501,20 @@ impl App {
     /// Writes the holds plan into the programmes as waits, one undoable edit; the plan as
     /// programmed then is the plan with holds, so nothing stays applied.
     fn holds_to_waits(&mut self) {
-        let Some(plan) = self.holds_plan().filter(|h| h.path.is_some()).cloned() else {
+        if self.holds_retiming().is_none() {
             self.message = Some(format!("no holds to insert: {}", self.holds_text()));
             return;
-        };
-        if plan.holds.is_empty() {
+        }
+        let holds = self.holds_list().to_vec();
+        if holds.is_empty() {
             self.message = Some("the holds plan holds no robot: nothing to insert".to_string());
             return;
         }
-        let waits: Vec<(usize, usize, usize)> = plan
-            .holds
+        let waits: Vec<(usize, usize, usize)> = holds
             .iter()
             .map(|h| (h.robot, h.after_sample, h.samples))
             .collect();
-        let words: Vec<String> = plan
-            .holds
+        let words: Vec<String> = holds
             .iter()
             .map(|h| crate::text::hold(&self.scenario, h))
             .collect();
@@ -1489,14 +1534,10 @@ impl App {
                 self.delay_applied = !self.delay_applied;
                 self.message = Some(if self.delay_applied {
                     let holds: Vec<String> = self
-                        .holds_plan()
-                        .map(|h| {
-                            h.holds
-                                .iter()
-                                .map(|x| crate::text::hold(&self.scenario, x))
-                                .collect()
-                        })
-                        .unwrap_or_default();
+                        .holds_list()
+                        .iter()
+                        .map(|x| crate::text::hold(&self.scenario, x))
+                        .collect();
                     format!(
                         "holds applied: {}; {}",
                         if holds.is_empty() {

@@ -182,7 +182,7 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     let delays = app.delays();
     let horizon = app.horizon();
     let timing = if app.holds_applied() {
-        let holds = app.holds_plan().map_or(0, |h| h.holds.len());
+        let holds = app.holds_list().len();
         format!("(holds: {holds} hold{})", if holds == 1 { "" } else { "s" })
     } else if delays.as_slice().iter().filter(|d| **d > 0).count() > 1 {
         let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
@@ -229,22 +229,20 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
         });
     }
     let figure = if app.holds_applied() {
-        let m = app
-            .holds_plan()
-            .and_then(|h| h.makespan())
-            .unwrap_or(horizon);
+        let m = app.holds_makespan().unwrap_or(horizon);
         let start = app
-            .holds_plan()
-            .and_then(|h| h.start_delay)
-            .map_or_else(|| "none works".to_string(), |(_, _, m)| m.to_string());
-        let ideal = app
-            .holds_plan()
-            .and_then(|h| h.ideal_makespan())
-            .map_or_else(|| "none".to_string(), |m| m.to_string());
-        Part::new(
-            format!(
-                "HOLDS applied: makespan {m} · start delay {start} · ideal {ideal} (not executable)"
+            .holds_start_makespan()
+            .map_or_else(|| "none works".to_string(), |m| m.to_string());
+        let ideal = match app.holds_plan() {
+            Some(h) => format!(
+                " · ideal {} (not executable)",
+                h.ideal_makespan()
+                    .map_or_else(|| "none".to_string(), |m| m.to_string())
             ),
+            None => String::new(),
+        };
+        Part::new(
+            format!("HOLDS applied: makespan {m} · start delay {start}{ideal}"),
             Style::default().add_modifier(Modifier::BOLD),
             1,
         )
@@ -323,10 +321,8 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
 #[must_use]
 pub fn holds_worth_a_key(app: &App) -> bool {
     app.shown_plan == PlanKind::Holds
-        || app
-            .holds_plan()
-            .is_some_and(|h| h.holds.iter().any(|x| x.via_point > 0))
-        || (app.scenario.robots.len() == 2
+        || app.holds_list().iter().any(|x| x.via_point > 0)
+        || (app.scenario.robots.len() >= 2
             && app
                 .scenario
                 .robots

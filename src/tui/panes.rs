@@ -144,7 +144,7 @@ pub fn what_might_work(app: &App) -> Option<String> {
                 name(r)
             )
         }
-        None => match app.holds_plan().and_then(|h| h.makespan()) {
+        None => match app.holds_makespan() {
             Some(m) => format!(
                 "no start delay works, holds at via points do (makespan {}): H shows them, t \
                  applies them",

@@ -203,8 +203,9 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
 
 /// Whether the holds plan holds robot `r` at its own sample `own`.
 fn before_hold(app: &App, r: usize, own: usize) -> bool {
-    app.holds_plan()
-        .is_some_and(|h| h.holds_of(r).any(|x| x.after_sample == own))
+    app.holds_list()
+        .iter()
+        .any(|x| x.robot == r && x.after_sample == own)
 }
 
 /// A robot's number as a one-cell symbol, for holds drawn without colour.
