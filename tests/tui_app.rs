@@ -1510,15 +1510,24 @@ mod holds {
     }
 
     #[test]
-    fn without_two_robots_h_says_why_and_changes_nothing() {
+    fn three_robots_without_via_points_hold_only_at_their_starts() {
+        // No via points: the schedule with holds is the start-delay schedule (delays 5/0/11,
+        // makespan 61, the config's comment), each delay a hold at the start.
         let mut app = app_on("three-arms.toml");
+        assert_eq!(app.holds_start_makespan(), Some(61));
+        assert_eq!(app.holds_makespan(), Some(61));
+        assert!(app.holds_list().iter().all(|h| h.via_point == 0));
+        let held: Vec<(usize, usize)> = app
+            .holds_list()
+            .iter()
+            .map(|h| (h.robot, h.samples))
+            .collect();
+        assert_eq!(held, vec![(0, 5), (2, 11)]);
         app.update(Action::SwitchPlan);
-        assert_eq!(app.shown_plan, PlanKind::StartDelay);
-        let msg = app.message.clone().unwrap();
-        assert!(msg.contains("two robots"), "{msg}");
-        app.update(Action::HoldsToWaits);
-        let msg = app.message.clone().unwrap();
-        assert!(msg.contains("no holds"), "{msg}");
+        assert_eq!(app.shown_plan, PlanKind::Holds);
+        app.update(Action::ToggleDelay);
+        assert!(app.holds_applied());
+        assert_eq!(app.horizon(), 61);
         assert!(!app.dirty());
     }
 
