@@ -38,7 +38,10 @@
 //!   grid, the search with holds at via points, the idealized bound and the start-delay
 //!   comparison; and `collision_bits`, the grid alone. Measured 2026-12-21 on the shared 2-core
 //!   Xeon while other builds ran (load ≈ 2): plan_holds 56.8 ms median (53.8–59.7), above the
-//!   50 ms target; collision_bits 0.56 ms. The cost is the dynamic programme over the cells.
+//!   50 ms target; collision_bits 0.56 ms. The cost was the dynamic programme over the cells.
+//!   2026-12-23, the same Xeon, quiet, after the search moved to the rest rows and columns
+//!   (diagonal runs between them): plan_holds 10.4 ms (17.7 ms under load ≈ 5.7);
+//!   collision_bits 0.72 ms.
 //! - `frame`: one TUI frame at 160×50 (`text_render::render_buffer` of `App::new` on the
 //!   default scenario, hidden lines on), the same frame drawn through ratatui's `Terminal` on a
 //!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
@@ -48,7 +51,9 @@
 //!   at 160×50 of the Panda pair and of the UR5 pair. Measured 2026-12-23 on the shared 2-core
 //!   machine under load ≈ 4–5, two runs each: exact_panda_pair 1.87 / 1.94 ms (34.6 / 38.7 ms
 //!   before the map build's active sets, same load); frame_panda_pair 1.33 / 1.98 ms with the
-//!   meshes hiding lines (1.17 / 1.00 ms before); frame_ur5_pair 1.66 / 1.81 ms.
+//!   meshes hiding lines (1.17 / 1.00 ms before); frame_ur5_pair 1.66 / 1.81 ms. The same
+//!   day, quiet (load ≈ 0.1): load ur5 14.1 ms, panda 7.0 ms; exact_panda_pair 0.92 ms;
+//!   analysis_panda_pair 8.6 ms; frame_panda_pair 1.44 ms; frame_ur5_pair 1.73 ms.
 //!
 //! Results (median of criterion's estimate, one full `cargo bench --bench main` run; rows
 //! marked † re-measured after the port of the deciding kernel, see below):
