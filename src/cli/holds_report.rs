@@ -60,6 +60,16 @@ pub struct HoldReport {
     pub samples: usize,
 }
 
+impl HoldReport {
+    fn of(h: &crate::search::holds::Hold) -> Self {
+        Self {
+            via_point: h.via_point,
+            after_sample: h.after_sample,
+            samples: h.samples,
+        }
+    }
+}
+
 /// The holds of a two-robot analysis (None for three or more robots).
 #[must_use]
 pub fn holds_of(a: &Analysis) -> Option<&HoldsPlan> {
@@ -80,14 +90,7 @@ pub fn holds_report(a: &Analysis) -> Option<HoldsReport> {
         .zip(rest)
         .map(|(&r, rest)| HoldsRobotReport {
             name: text::robot_name(s, r),
-            holds: h
-                .holds_of(r)
-                .map(|x| HoldReport {
-                    via_point: x.via_point,
-                    after_sample: x.after_sample,
-                    samples: x.samples,
-                })
-                .collect(),
+            holds: h.holds_of(r).map(HoldReport::of).collect(),
             rest_samples: rest.clone(),
         })
         .collect();
@@ -112,14 +115,7 @@ fn schedule_report(a: &Analysis, h: &HoldsSchedule) -> HoldsReport {
         .enumerate()
         .map(|(r, rest)| HoldsRobotReport {
             name: text::robot_name(s, r),
-            holds: h
-                .holds_of(r)
-                .map(|x| HoldReport {
-                    via_point: x.via_point,
-                    after_sample: x.after_sample,
-                    samples: x.samples,
-                })
-                .collect(),
+            holds: h.holds_of(r).map(HoldReport::of).collect(),
             rest_samples: rest.clone(),
         })
         .collect();

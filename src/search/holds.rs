@@ -129,7 +129,7 @@ pub fn grid_of(rows: usize, cols: usize, collides: impl Fn(usize, usize) -> bool
 
 /// Bits `start..start + len` of `grid` (`len ≤ 64`), bit `start` lowest; missing words read
 /// as set (colliding), as cells outside the grid do.
-fn bits_at(grid: &[u64], start: usize, len: usize) -> u64 {
+pub(crate) fn bits_at(grid: &[u64], start: usize, len: usize) -> u64 {
     let (w, s) = (start / 64, start % 64);
     let lo = grid.get(w).copied().unwrap_or(u64::MAX) >> s;
     let hi = if s > 0 {

@@ -21,7 +21,7 @@
 
 use crate::collision::{MapCache, Tracks};
 use crate::scenario::Scenario;
-use crate::search::holds::{Hold, MAX_HOLD_CELLS, rest_mask, via_point_of};
+use crate::search::holds::{Hold, MAX_HOLD_CELLS, bits_at, rest_mask, via_point_of};
 use crate::search::priority::{MAX_EXHAUSTIVE_ROBOTS, Schedule, permutations};
 
 /// The most (global sample × own sample) cells the programmes of all orders tried may take.
@@ -103,24 +103,6 @@ impl HoldsSchedule {
     #[must_use]
     pub fn own_samples(&self, r: usize) -> Option<Vec<usize>> {
         self.best.as_ref().and_then(|b| b.own.get(r).cloned())
-    }
-}
-
-/// Bits `start..start + len` (`len ≤ 64`) of `grid`, bit `start` lowest; missing words read as
-/// set.
-fn bits_at(grid: &[u64], start: usize, len: usize) -> u64 {
-    let (w, s) = (start / 64, start % 64);
-    let lo = grid.get(w).copied().unwrap_or(u64::MAX) >> s;
-    let hi = if s > 0 {
-        grid.get(w + 1).copied().unwrap_or(u64::MAX) << (64 - s)
-    } else {
-        0
-    };
-    let v = lo | hi;
-    if len >= 64 {
-        v
-    } else {
-        v & ((1_u64 << len) - 1)
     }
 }
 
