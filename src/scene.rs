@@ -5,7 +5,7 @@
 //! viewports but nothing of terminals: the TUI turns [`FrameStrokes`] into canvas lines and maps
 //! each [`StrokeKind`] to a colour.
 
-use nalgebra::{Point2, Point3, Vector3};
+use nalgebra::{Isometry3, Point2, Point3, Vector3};
 
 use crate::collision::{PairDistance, Tracks};
 use crate::geometry::Volume;
@@ -112,16 +112,17 @@ impl WorldSolids {
     /// Poses every link solid of every robot at global sample `k` under `delays`.
     #[must_use]
     pub fn at(scenario: &Scenario, delays: &[usize], k: usize) -> Self {
+        Self::posed(scenario, &world_frames(scenario, delays, k))
+    }
+
+    /// Every link solid posed by `frames` ([`world_frames`]).
+    fn posed(scenario: &Scenario, frames: &[Vec<Isometry3<f64>>]) -> Self {
         let mut solids = Vec::new();
-        for (r, robot) in scenario.robots.iter().enumerate() {
-            let pose = scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), k);
-            let frames = robot.model.frames_deg(&pose);
-            let world_from_base = robot.world_from_base();
+        for ((r, robot), frames) in scenario.robots.iter().enumerate().zip(frames) {
             for link in &robot.model.links {
-                let Some(base_from_frame) = frames.get(link.frame) else {
+                let Some(world_from_frame) = frames.get(link.frame) else {
                     continue;
                 };
-                let world_from_frame = world_from_base * base_from_frame;
                 let vertices = link
                     .solid
                     .vertices
@@ -172,21 +173,14 @@ struct WorldOccluders<'s> {
 }
 
 impl<'s> WorldOccluders<'s> {
-    /// Poses every link mesh of every robot at global sample `k` under `delays`.
-    fn at(scenario: &'s Scenario, delays: &[usize], k: usize) -> Self {
+    /// Every link mesh of every robot posed by `frames` ([`world_frames`]).
+    fn posed(scenario: &'s Scenario, frames: &[Vec<Isometry3<f64>>]) -> Self {
         let mut links = Vec::new();
-        for (r, robot) in scenario.robots.iter().enumerate() {
-            if robot.model.meshes.is_empty() {
-                continue;
-            }
-            let pose = scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), k);
-            let frames = robot.model.frames_deg(&pose);
-            let world_from_base = robot.world_from_base();
+        for ((r, robot), frames) in scenario.robots.iter().enumerate().zip(frames) {
             for mesh in &robot.model.meshes {
-                let Some(base_from_frame) = frames.get(mesh.frame) else {
+                let Some(world_from_frame) = frames.get(mesh.frame) else {
                     continue;
                 };
-                let world_from_frame = world_from_base * base_from_frame;
                 links.push(WorldOccluder {
                     robot: r,
                     vertices: mesh.vertices.iter().map(|v| world_from_frame * v).collect(),
@@ -198,6 +192,27 @@ impl<'s> WorldOccluders<'s> {
         }
         Self { links }
     }
+}
+
+/// Every robot's link frames in the world (`world_from_frame`, by frame index) at global
+/// sample `k` under `delays`: one forward-kinematics pass per robot, shared by its solids and
+/// its meshes.
+fn world_frames(scenario: &Scenario, delays: &[usize], k: usize) -> Vec<Vec<Isometry3<f64>>> {
+    scenario
+        .robots
+        .iter()
+        .enumerate()
+        .map(|(r, robot)| {
+            let pose = scenario.pose_at(r, delays.get(r).copied().unwrap_or(0), k);
+            let world_from_base = robot.world_from_base();
+            robot
+                .model
+                .frames_deg(&pose)
+                .iter()
+                .map(|base_from_frame| world_from_base * base_from_frame)
+                .collect()
+        })
+        .collect()
 }
 
 /// Points around a circle of `radius` about `centre` in the plane spanned by `u` and `v`.
@@ -261,7 +276,8 @@ pub fn frame_strokes(
     if !vp.is_drawable() {
         return frame;
     }
-    let world = WorldSolids::at(scenario, delays, k);
+    let frames = world_frames(scenario, delays, k);
+    let world = WorldSolids::posed(scenario, &frames);
     let mut styles = Vec::with_capacity(world.solids.len());
     for solid in &world.solids {
         styles.push(frame.style(StrokeKind::Robot(solid.robot)));
@@ -269,7 +285,7 @@ pub fn frame_strokes(
     // With hidden lines, the meshes of URDF models hide lines too: their triangles go into the
     // same depth buffer as the solids', and only their feature edges are drawn.
     let occluders = if options.hidden_lines {
-        WorldOccluders::at(scenario, delays, k)
+        WorldOccluders::posed(scenario, &frames)
     } else {
         WorldOccluders::default()
     };

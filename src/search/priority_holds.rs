@@ -190,6 +190,8 @@ fn walk(
     // `held[i]`: having just stayed.
     let mut arrived = vec![INF; width];
     let mut held = vec![INF; width];
+    // The next row's, swapped in after each global sample.
+    let (mut next_arrived, mut next_held) = (vec![INF; width], vec![INF; width]);
     let mut picks: Vec<u8> = Vec::with_capacity(width * (last_g + 1));
     let mut farthest = (0_usize, 0_usize);
     if free_at(0, 0) {
@@ -199,8 +201,8 @@ fn walk(
     let mut finish = None;
     for g in 0..=last_g {
         if g > 0 {
-            let mut next_arrived = vec![INF; width];
-            let mut next_held = vec![INF; width];
+            next_arrived.fill(INF);
+            next_held.fill(INF);
             let row = picks.len();
             picks.resize(row + width, 0);
             let mut i0 = 0;
@@ -239,8 +241,8 @@ fn walk(
                 }
                 i0 += 64;
             }
-            arrived = next_arrived;
-            held = next_held;
+            std::mem::swap(&mut arrived, &mut next_arrived);
+            std::mem::swap(&mut held, &mut next_held);
         }
         for i in (farthest.1 + 1..width).rev() {
             if arrived[i] != INF || held[i] != INF {

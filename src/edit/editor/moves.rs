@@ -6,6 +6,22 @@ use toml_edit::{Array, DocumentMut, InlineTable, Value};
 
 use super::{EditError, Editor, motion_table, pose_array};
 
+/// Inserts `{ wait = n }` before move `k` of `moves` (`k` = the count: at the end), laid out
+/// like the move it goes before; false when `k` is past the end.
+fn wait_before(moves: &mut Array, k: usize, n: usize) -> bool {
+    if k > moves.len() {
+        return false;
+    }
+    let mut wait = InlineTable::new();
+    wait.insert("wait", Value::from(i64::try_from(n).unwrap_or(i64::MAX)));
+    let mut value = Value::InlineTable(wait);
+    if let Some(next) = moves.get(k.min(moves.len().saturating_sub(1))) {
+        *value.decor_mut() = next.decor().clone();
+    }
+    moves.insert_formatted(k, value);
+    true
+}
+
 /// The `moves` array of robot `r`.
 fn moves_of(doc: &mut DocumentMut, r: usize) -> Result<&mut Array, EditError> {
     motion_table(doc, r)?
@@ -137,23 +153,15 @@ impl Editor {
     /// # Errors
     /// `k` past the end, or a wait the scenario refuses.
     pub fn insert_wait(&mut self, r: usize, k: usize, n: usize) -> Result<(), EditError> {
-        let n = i64::try_from(n).unwrap_or(i64::MAX);
         self.apply(move |doc| {
-            let moves = moves_of(doc, r)?;
-            if k > moves.len() {
-                return Err(EditError::Unsupported(format!(
+            if wait_before(moves_of(doc, r)?, k, n) {
+                Ok(())
+            } else {
+                Err(EditError::Unsupported(format!(
                     "there is no move {}",
                     k + 1
-                )));
+                )))
             }
-            let mut wait = InlineTable::new();
-            wait.insert("wait", Value::from(n));
-            let mut value = Value::InlineTable(wait);
-            if let Some(next) = moves.get(k.min(moves.len().saturating_sub(1))) {
-                *value.decor_mut() = next.decor().clone();
-            }
-            moves.insert_formatted(k, value);
-            Ok(())
         })
     }
 
@@ -257,22 +265,13 @@ impl Editor {
         at.sort_by(|x, y| (x.0, y.1).cmp(&(y.0, x.1)));
         self.apply(move |doc| {
             for (r, k, n) in at {
-                let n = i64::try_from(n).unwrap_or(i64::MAX);
-                let moves = moves_of(doc, r)?;
-                if k > moves.len() {
+                if !wait_before(moves_of(doc, r)?, k, n) {
                     return Err(EditError::Unsupported(format!(
                         "robot {} has no move {}",
                         r + 1,
                         k + 1
                     )));
                 }
-                let mut wait = InlineTable::new();
-                wait.insert("wait", Value::from(n));
-                let mut value = Value::InlineTable(wait);
-                if let Some(next) = moves.get(k.min(moves.len().saturating_sub(1))) {
-                    *value.decor_mut() = next.decor().clone();
-                }
-                moves.insert_formatted(k, value);
             }
             Ok(())
         })
