@@ -202,13 +202,14 @@ use ratatui::Terminal;
 use ratatui::backend::TestBackend;
 use workcell::analysis::Analysis;
 use workcell::certify::Certifier;
-use workcell::collision::Tracks;
 use workcell::collision::map::CollisionMap;
+use workcell::collision::{PosePairs, Tracks};
 use workcell::delays::Delays;
 use workcell::geometry::{
     Capsule, Segment, Sphere, Volume, axis_distance, distance_point_segment,
     distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
 };
+use workcell::model::FitMode;
 use workcell::model::builtin::builtin_model;
 use workcell::scenario::Scenario;
 use workcell::scenario::builtin::default_scenario;
@@ -687,6 +688,48 @@ fn shipped_over(file: &str, t: usize) -> Scenario {
     workcell::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
 }
 
+/// A shipped scenario over `t` samples with every robot's volumes of `fit`.
+fn shipped_fit_over(file: &str, t: usize, fit: &str) -> Scenario {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("configs")
+        .join(file);
+    let text = std::fs::read_to_string(&path)
+        .expect("a shipped scenario")
+        .replace("samples = 50", &format!("samples = {t}"))
+        .replace("\nmodel = ", &format!("\nfit = \"{fit}\"\nmodel = "));
+    workcell::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
+}
+
+/// Configuration pairs in the pose-pair benches.
+const POSE_PAIRS: usize = 4_096;
+
+/// `n` random configurations for each of two arms of `model`, within its joint ranges
+/// (a fixed linear congruential sequence, so every run sees the same ones).
+fn random_configurations(
+    model: &workcell::model::RobotModel,
+    n: usize,
+) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
+    let mut state = 0x2545_f491_4f6c_dd1d_u64;
+    let mut next = move || {
+        state = state
+            .wrapping_mul(6_364_136_223_846_793_005)
+            .wrapping_add(1_442_695_040_888_963_407);
+        #[allow(clippy::cast_precision_loss)]
+        let u = (state >> 11) as f64 / (1_u64 << 53) as f64;
+        u
+    };
+    let mut one = || -> Vec<f64> {
+        model
+            .joints
+            .iter()
+            .map(|j| j.range_deg[0] + (j.range_deg[1] - j.range_deg[0]) * next())
+            .collect()
+    };
+    let a = (0..n).map(|_| one()).collect();
+    let b = (0..n).map(|_| one()).collect();
+    (a, b)
+}
+
 /// URDF arms: loading (URDF, meshes, fits, wireframes), the all-delay analysis of two 7-joint
 /// Pandas (11 volumes each, 121 volume pairs), and one frame of them and of two UR5s, with
 /// hidden lines.
@@ -725,6 +768,64 @@ fn robots(c: &mut Criterion) {
             b.iter(|| Analysis::new(black_box(s)));
         },
     );
+    // The same with one capsule per collision shape (the fit before the tight volumes), and
+    // the UR5 pair both ways.
+    for (id, file, fit) in [
+        ("analysis_panda_pair_single", "panda-pair.toml", "single"),
+        ("analysis_ur5_pair", "ur5-pair.toml", "tight"),
+        ("analysis_ur5_pair_single", "ur5-pair.toml", "single"),
+    ] {
+        let scenario = shipped_fit_over(file, 1_000, fit);
+        group.bench_with_input(BenchmarkId::new(id, 1_000), &scenario, |b, s| {
+            b.iter(|| Analysis::new(black_box(s)));
+        });
+    }
+    // One two-Panda configuration against another, every volume pair decided against the
+    // threshold (groups first): 4,096 random configuration pairs near each other (bases
+    // 1,100 mm apart facing, random joint values), eight to a kernel call, and one at a time
+    // (every lane reading the one pair). Throughput in configuration pairs.
+    let panda = builtin_model("panda").expect("built in").expect("loads");
+    for fit in [FitMode::Tight, FitMode::Single] {
+        let model = panda.clone().with_fit(fit);
+        let (qa, qb) = random_configurations(&model, POSE_PAIRS);
+        let facing = Isometry3::from_parts(
+            Translation3::new(1_100.0, 0.0, 0.0),
+            nalgebra::UnitQuaternion::from_axis_angle(
+                &nalgebra::Vector3::z_axis(),
+                std::f64::consts::PI,
+            ),
+        );
+        let tracks = Tracks::from_poses(
+            &[
+                (&model, Isometry3::identity(), qa.as_slice()),
+                (&model, facing, qb.as_slice()),
+            ],
+            20.0,
+        );
+        let pairs = PosePairs::new(&tracks, 0, 1);
+        group.throughput(Throughput::Elements(POSE_PAIRS as u64));
+        group.bench_function(
+            BenchmarkId::new(format!("pose_pairs_lanes/{}", fit.name()), POSE_PAIRS),
+            |b| {
+                b.iter(|| {
+                    (0..POSE_PAIRS / 8)
+                        .map(|q| black_box(&pairs).collide_block(q).count_ones())
+                        .sum::<u32>()
+                });
+            },
+        );
+        group.bench_function(
+            BenchmarkId::new(format!("pose_pairs_one/{}", fit.name()), POSE_PAIRS),
+            |b| {
+                b.iter(|| {
+                    (0..POSE_PAIRS)
+                        .filter(|&k| black_box(&pairs).collides(k, k))
+                        .count()
+                });
+            },
+        );
+    }
+    group.throughput(Throughput::Elements(1));
     let app = app_with_plan(shipped_over("panda-pair.toml", 50));
     group.bench_function(BenchmarkId::new("frame_panda_pair", "160x50"), |b| {
         b.iter(|| render_buffer(black_box(&app), 160, 50));

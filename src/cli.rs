@@ -192,8 +192,9 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Some(Command::Model {
             file,
             joints_deg,
+            fit,
             json,
-        }) => model_cmd::model(&file, joints_deg.as_deref(), json)?,
+        }) => model_cmd::model(&file, joints_deg.as_deref(), fit.as_deref(), json)?,
         Some(Command::Plan {
             print_schema: true, ..
         }) => report::plan_schema(),

@@ -25,6 +25,7 @@ mod cache;
 pub(crate) mod dense;
 pub mod map;
 pub(crate) mod path;
+pub mod pose_pairs;
 pub mod reference;
 pub(crate) mod rules;
 pub(crate) mod soa;
@@ -36,6 +37,7 @@ use crate::geometry::{ClosestPoints, Volume, axis_distance};
 
 pub use cache::MapCache;
 pub use map::{CollisionMap, MapError};
+pub use pose_pairs::PosePairs;
 pub use tracks::Tracks;
 
 /// Identifies one collision volume of one robot (0-based indices).

@@ -4,6 +4,7 @@
 //! - [`Capsule`], [`Sphere`] and [`Volume`]: the bounding volumes that stand in for links.
 //! - [`ClosestPoints`] and the `distance_*` queries: exact closest points between segments and
 //!   points, with squared variants for quick yes/no tests.
+//! - [`distance_point_triangle`]: from a point to a triangle (fits and their reports).
 //! - [`axis_distance`]: the distance between the core shapes (axes and centres) of two volumes,
 //!   which the caller compares against `r_a + r_b + margin`.
 //!
@@ -15,6 +16,7 @@ mod distance;
 pub(crate) mod lanes;
 mod segment;
 mod shape;
+mod triangle;
 
 pub use batch::{distances_segment_segment, distances_segment_segment_into};
 pub use distance::{
@@ -23,3 +25,4 @@ pub use distance::{
 };
 pub use segment::Segment;
 pub use shape::{Capsule, Sphere, Volume, axis_distance};
+pub use triangle::{closest_point_triangle, distance_point_triangle};

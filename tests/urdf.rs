@@ -625,6 +625,7 @@ fn ignored_pairs_are_never_checked_by_the_kernel_the_reference_or_the_certificat
     let timeline = analysis.timeline(&delays);
     // Brute force over every pair that is not ignored, from the posed volumes.
     let margin = scenario.margin_mm;
+    let link = |r: usize, v: usize| scenario.robots[r].model.volumes[v].link.as_str();
     for (k, &kernel) in timeline.iter().enumerate() {
         let s = |r: usize| k.min(scenario.robots[r].motion.duration());
         let va = scenario.robots[0].model.world_volumes(
@@ -638,7 +639,9 @@ fn ignored_pairs_are_never_checked_by_the_kernel_the_reference_or_the_certificat
         let mut want = f64::INFINITY;
         for (i, a) in va.iter().enumerate() {
             for (j, b) in vb.iter().enumerate() {
-                if (i, j) == (fa, fb) || (i, j) == (index(0, "base_link"), index(1, "base_link")) {
+                // An entry naming links ignores every volume of those links (their pieces).
+                let pair = (link(0, i), link(1, j));
+                if pair == ("forearm_link", "forearm_link") || pair == ("base_link", "base_link") {
                     continue;
                 }
                 let d = workcell::geometry::axis_distance(a, b).distance;
@@ -652,11 +655,10 @@ fn ignored_pairs_are_never_checked_by_the_kernel_the_reference_or_the_certificat
     }
     // Nothing reported names the ignored pair, and the certification agrees on the delay.
     let reference = analysis.tracks().pairs_at(delays.as_slice(), 25);
-    assert!(
-        !reference
-            .iter()
-            .any(|p| p.a.volume == fa && p.b.volume == fb)
-    );
+    assert!(!reference.iter().any(|p| {
+        link(p.a.robot, p.a.volume) == "forearm_link"
+            && link(p.b.robot, p.b.volume) == "forearm_link"
+    }));
     // A bad entry is refused with its reason.
     let bad =
         format!("ignore_pairs = [[\"left UR5/no_such_link\", \"right UR5/base_link\"]]\n{text}");

@@ -88,6 +88,10 @@ pub enum Command {
         /// Joint values, degrees (mm for prismatic joints), comma-separated (default: all 0).
         #[arg(long, value_name = "A,B,...", allow_hyphen_values = true)]
         joints_deg: Option<String>,
+        /// Which volumes to list: `tight` (several per shape, the default) or `single` (one
+        /// capsule per shape). Default: the model file's `fit`.
+        #[arg(long, value_name = "tight|single")]
+        fit: Option<String>,
         /// JSON instead of text.
         #[arg(long)]
         json: bool,

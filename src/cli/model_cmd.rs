@@ -11,6 +11,7 @@ use crate::error::{InputError, read_text};
 use crate::geometry::Volume;
 use crate::model::RobotModel;
 use crate::model::builtin::builtin_model;
+use crate::model::containment::link_fits;
 use crate::model::robot_file::parse_robot_model;
 use crate::model::urdf::{Resolver, parse_urdf};
 
@@ -95,11 +96,11 @@ pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
         .zip(&world)
         .map(|(v, w)| match w {
             Volume::Capsule(c) => json!({
-                "link": v.link, "kind": "capsule", "radius_mm": c.radius,
+                "name": v.name, "link": v.link, "kind": "capsule", "radius_mm": c.radius,
                 "from_mm": point(&c.axis.start), "to_mm": point(&c.axis.end)
             }),
             Volume::Sphere(s) => json!({
-                "link": v.link, "kind": "sphere", "radius_mm": s.radius,
+                "name": v.name, "link": v.link, "kind": "sphere", "radius_mm": s.radius,
                 "centre_mm": point(&s.centre)
             }),
         })
@@ -113,6 +114,12 @@ pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
         "volumes": volumes,
         "fits": model.fits.iter().map(|f| json!({
             "link": f.link, "source": f.source, "added_volume_fraction": f.added_volume_fraction
+        })).collect::<Vec<_>>(),
+        "fit": model.fit.name(),
+        "link_fits": link_fits(model).iter().map(|f| json!({
+            "link": f.link, "volumes": f.volumes,
+            "added_volume_fraction": f.added_volume_fraction,
+            "stick_out_mm": f.stick_out_mm
         })).collect::<Vec<_>>(),
     })
 }
@@ -181,8 +188,34 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
             ),
         };
     }
+    let per_link = link_fits(model);
+    if !per_link.is_empty() {
+        let _ = writeln!(
+            out,
+            "volumes per link (fit {}; volume added over the URDF shapes', and the farthest \
+             the volumes stick out beyond them):",
+            model.fit.name()
+        );
+        for f in &per_link {
+            let added = f.added_volume_fraction.map_or_else(
+                || "n/a (open mesh)".to_owned(),
+                |a| format!("{:+.1} %", a * 100.0),
+            );
+            let _ = writeln!(
+                out,
+                "  {:<28} {:>2} volume{}  added {added:>9}  sticks out {:.1} mm",
+                f.link,
+                f.volumes,
+                if f.volumes == 1 { " " } else { "s" },
+                f.stick_out_mm
+            );
+        }
+    }
     if !model.fits.is_empty() {
-        let _ = writeln!(out, "fits (volume added over the shape's own):");
+        let _ = writeln!(
+            out,
+            "single fits (one capsule per shape; volume added over the shape's own):"
+        );
         for f in &model.fits {
             let added = f.added_volume_fraction.map_or_else(
                 || "n/a (open mesh)".to_owned(),
@@ -198,8 +231,22 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
 ///
 /// # Errors
 /// A bad file or flag.
-pub fn model(file: &Path, joints_deg: Option<&str>, json: bool) -> Result<String, CliError> {
-    let model = load_model(file)?;
+pub fn model(
+    file: &Path,
+    joints_deg: Option<&str>,
+    fit: Option<&str>,
+    json: bool,
+) -> Result<String, CliError> {
+    let mut model = load_model(file)?;
+    if let Some(name) = fit {
+        let mode = crate::model::FitMode::from_name(name).ok_or_else(|| {
+            CliError::Flag(format!(
+                "--fit {}: use 'tight' or 'single'",
+                crate::error::quoted(name)
+            ))
+        })?;
+        model = model.with_fit(mode);
+    }
     let q = parse_joints(joints_deg, model.joints.len())?;
     Ok(if json {
         let mut s = serde_json::to_string_pretty(&model_json(&model, &q))

@@ -900,7 +900,7 @@ pub fn distances(
             writeln!(out, "{open},\"samples\":[")?;
             for k in 0..=horizon {
                 let pairs: Vec<PairReport> = tracks
-                    .pairs_at(delays.as_slice(), k)
+                    .group_pairs_at(delays.as_slice(), k)
                     .iter()
                     .map(|p| pair_report(s, p))
                     .collect();
@@ -924,7 +924,7 @@ pub fn distances(
         Format::Csv => {
             writeln!(out, "k,a,b,distance_mm,threshold_mm,clearance_mm,collided")?;
             for k in 0..=horizon {
-                for p in tracks.pairs_at(delays.as_slice(), k) {
+                for p in tracks.group_pairs_at(delays.as_slice(), k) {
                     let m = Measured::of(&p);
                     let num = |x: Mm| x.rounded().map_or_else(String::new, |v| format!("{v:.6}"));
                     line.clear();

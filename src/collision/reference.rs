@@ -83,6 +83,54 @@ impl Tracks {
         out
     }
 
+    /// Like [`Self::pairs_at`], with one pair per pair of volume groups (a link's pieces against
+    /// another link's): the nearest of its member pairs, the first of equal ones. This is the
+    /// distance table's view; robots without groups keep every pair.
+    #[must_use]
+    pub fn group_pairs_at(&self, delays: &[usize], k: usize) -> Vec<PairDistance> {
+        // Each volume's group, numbered from 0 per robot (a lone volume is a group of its own).
+        let group_of = |r: usize| -> (Vec<usize>, usize) {
+            let Some(v) = self.geometry.volumes.get(r) else {
+                return (Vec::new(), 0);
+            };
+            if v.groups.is_empty() {
+                return ((0..v.per_sample).collect(), v.per_sample);
+            }
+            let mut of = vec![0; v.per_sample];
+            for (g, m) in v.groups.iter().enumerate() {
+                for i in m.clone() {
+                    if let Some(slot) = of.get_mut(i) {
+                        *slot = g;
+                    }
+                }
+            }
+            (of, v.groups.len())
+        };
+        let mut out: Vec<PairDistance> = Vec::new();
+        for ra in 0..self.robots() {
+            let (ga, na) = group_of(ra);
+            for rb in ra + 1..self.robots() {
+                let (gb, nb) = group_of(rb);
+                let sa = self.local_sample(ra, delays::of(delays, ra), k);
+                let sb = self.local_sample(rb, delays::of(delays, rb), k);
+                let mut nearest: Vec<Option<PairDistance>> = vec![None; na * nb];
+                for p in self.pairs_between(ra, sa, rb, sb) {
+                    let (Some(&x), Some(&y)) = (ga.get(p.a.volume), gb.get(p.b.volume)) else {
+                        continue;
+                    };
+                    if let Some(slot) = nearest.get_mut(x * nb + y) {
+                        match slot {
+                            Some(best) if p.clearance_mm() >= best.clearance_mm() => {}
+                            _ => *slot = Some(p),
+                        }
+                    }
+                }
+                out.extend(nearest.into_iter().flatten());
+            }
+        }
+        out
+    }
+
     /// Whether robots `ra` at `sa` and `rb` at `sb` collide anywhere.
     #[must_use]
     pub fn robots_collide(&self, ra: usize, sa: usize, rb: usize, sb: usize) -> bool {

@@ -40,7 +40,7 @@
 //! colliding" side needs none, since no lane underestimates. A cell is therefore decided by
 //! the kernel only where the reference's comparison cannot come out the other way.
 
-use crate::collision::soa::{CapsuleTrack, Column, SphereTrack, VolumeTrack};
+use crate::collision::soa::{CapsuleTrack, Column, RobotSoa, SphereTrack, VolumeTrack};
 use crate::geometry::lanes::{PARALLEL_SLACK, SegL, point_point2, point_seg2, seg_seg2};
 use crate::simd::{LANES, Lanes};
 
@@ -227,11 +227,28 @@ pub(crate) struct Rule {
     slack: f64,
 }
 
-/// The volume-pair rules of two robots, in the reference's order (A's volumes outer).
+/// The pairs of one group of A against one group of B (a link's pieces against another's):
+/// their holding volumes' rule, tested first, and the range of [`Rules::pairs`] beneath it.
+#[derive(Clone, Debug)]
+pub(crate) struct GroupRule {
+    /// The rule of the two groups' holding volumes (track indices past the pieces); `None`
+    /// when the groups hold one pair only, which is then tested directly.
+    pub outer: Option<Rule>,
+    /// The member pairs: indices into [`Rules::pairs`].
+    pub pairs: std::ops::Range<usize>,
+}
+
+/// The volume-pair rules of two robots, group pair by group pair (for robots without groups,
+/// the reference's order: A's volumes outer).
 #[derive(Clone, Debug)]
 pub(crate) struct Rules {
     /// One per volume pair.
     pub pairs: Vec<Rule>,
+    /// The outer level: every pair of [`Self::pairs`] lies in exactly one group pair's range,
+    /// in order. A member pair can only collide where its group pair's holding volumes come
+    /// within their threshold (they contain the members), so [`Self::decide`] and
+    /// [`Self::clearance`] skip the members of a group pair certainly free on every lane.
+    pub groups: Vec<GroupRule>,
     /// Half-width of the band around each threshold where the reference decides, mm.
     pub band_mm: f64,
     /// Whether the fast path may decide at all (false for absurd coordinates: then every cell
@@ -378,45 +395,122 @@ macro_rules! with_loads {
 }
 
 impl Rules {
-    /// The rules for volumes `a` of one robot against `b` of another.
+    /// One volume pair's rule: threshold `r_x + r_y + margin` and its band.
+    fn rule(
+        va: usize,
+        vb: usize,
+        x: &VolumeTrack,
+        y: &VolumeTrack,
+        margin_mm: f64,
+        band_mm: f64,
+    ) -> Rule {
+        // The reference sums the radii first, then the margin.
+        let threshold = x.radius() + y.radius() + margin_mm;
+        let low = threshold - band_mm;
+        let high = threshold + band_mm;
+        // Only a capsule pair has near-parallel lanes; NaN lengths leave them undecided.
+        let slack = match (x, y) {
+            (VolumeTrack::Capsule(_), VolumeTrack::Capsule(_)) => {
+                PARALLEL_SLACK * (x.max_len() + y.max_len())
+            }
+            _ => 0.0,
+        };
+        let wide = high + slack;
+        Rule {
+            va,
+            vb,
+            threshold,
+            low2: if low > 0.0 { low * low } else { -1.0 },
+            free2: high * high,
+            free2_parallel: wide * wide,
+            slack,
+        }
+    }
+
+    /// The rules for robot `a`'s volumes against robot `b`'s, the pairs `ignored(va, vb)`
+    /// left out, grouped by the robots' outer levels ([`RobotSoa::groups`]).
     pub fn new(
-        a: &[VolumeTrack],
-        b: &[VolumeTrack],
+        a: &RobotSoa,
+        b: &RobotSoa,
         margin_mm: f64,
         band_mm: f64,
         fast: bool,
+        ignored: &dyn Fn(usize, usize) -> bool,
     ) -> Self {
-        let mut pairs = Vec::with_capacity(a.len() * b.len());
-        for (va, x) in a.iter().enumerate() {
-            for (vb, y) in b.iter().enumerate() {
-                // The reference sums the radii first, then the margin.
-                let threshold = x.radius() + y.radius() + margin_mm;
-                let low = threshold - band_mm;
-                let high = threshold + band_mm;
-                // Only a capsule pair has near-parallel lanes; NaN lengths leave them undecided.
-                let slack = match (x, y) {
-                    (VolumeTrack::Capsule(_), VolumeTrack::Capsule(_)) => {
-                        PARALLEL_SLACK * (x.max_len() + y.max_len())
+        // Each side's groups, each with the track that holds it: a lone volume holds itself.
+        let groups_of = |r: &RobotSoa| -> Vec<(std::ops::Range<usize>, usize)> {
+            if r.groups.is_empty() {
+                (0..r.pieces).map(|v| (v..v + 1, v)).collect()
+            } else {
+                r.groups
+                    .iter()
+                    .enumerate()
+                    .map(|(g, m)| {
+                        let holder = if m.len() == 1 { m.start } else { r.pieces + g };
+                        (m.clone(), holder)
+                    })
+                    .collect()
+            }
+        };
+        let (ga, gb) = (groups_of(a), groups_of(b));
+        let mut pairs = Vec::with_capacity(a.pieces * b.pieces);
+        let mut groups = Vec::with_capacity(ga.len() * gb.len());
+        for (ma, ha) in &ga {
+            for (mb, hb) in &gb {
+                let from = pairs.len();
+                for va in ma.clone() {
+                    for vb in mb.clone() {
+                        if ignored(va, vb) {
+                            continue;
+                        }
+                        if let (Some(x), Some(y)) = (a.volumes.get(va), b.volumes.get(vb)) {
+                            pairs.push(Self::rule(va, vb, x, y, margin_mm, band_mm));
+                        }
                     }
-                    _ => 0.0,
+                }
+                let to = pairs.len();
+                if to == from {
+                    continue;
+                }
+                let outer = if to - from > 1 {
+                    match (a.volumes.get(*ha), b.volumes.get(*hb)) {
+                        (Some(x), Some(y)) => Some(Self::rule(*ha, *hb, x, y, margin_mm, band_mm)),
+                        _ => None,
+                    }
+                } else {
+                    None
                 };
-                let wide = high + slack;
-                pairs.push(Rule {
-                    va,
-                    vb,
-                    threshold,
-                    low2: if low > 0.0 { low * low } else { -1.0 },
-                    free2: high * high,
-                    free2_parallel: wide * wide,
-                    slack,
+                groups.push(GroupRule {
+                    outer,
+                    pairs: from..to,
                 });
             }
         }
         Self {
             pairs,
+            groups,
             band_mm,
             fast,
         }
+    }
+
+    /// Whether the holding volumes' rule `outer` is certainly free on every lane.
+    #[inline(always)]
+    fn all_free<L: Lanes, A: Load, B: Load>(
+        l: L,
+        outer: &Rule,
+        a: Side<'_, A>,
+        b: Side<'_, B>,
+    ) -> bool {
+        let (Some(x), Some(y)) = (a.tracks.get(outer.va), b.tracks.get(outer.vb)) else {
+            return false;
+        };
+        let (d2, well) = pair_distance2(l, x, a.fetch, y, b.fetch);
+        let free2 = match well {
+            Some(well) => l.select(well, l.splat(outer.free2), l.splat(outer.free2_parallel)),
+            None => l.splat(outer.free2),
+        };
+        l.bits(l.le(free2, d2)) == ALL
     }
 
     /// Decides eight cells: bit `l` of the first mask is set when lane `l` certainly collides,
@@ -433,9 +527,17 @@ impl Rules {
             return (0, ALL);
         }
         let mut acc = Decision::default();
-        for rule in &self.pairs {
-            if !acc.add(l, rule, a, b) {
-                break;
+        for g in &self.groups {
+            // The members cannot collide where their holders are certainly free.
+            if let Some(outer) = &g.outer
+                && Self::all_free(l, outer, a, b)
+            {
+                continue;
+            }
+            for rule in self.pairs.get(g.pairs.clone()).unwrap_or_default() {
+                if !acc.add(l, rule, a, b) {
+                    return acc.finish();
+                }
             }
         }
         acc.finish()
@@ -501,12 +603,31 @@ impl Rules {
         b: Side<'_, B>,
     ) -> [f64; LANES] {
         let mut out = l.splat(f64::INFINITY);
-        for rule in &self.pairs {
-            let (Some(x), Some(y)) = (a.tracks.get(rule.va), b.tracks.get(rule.vb)) else {
-                return [f64::NAN; LANES];
-            };
-            let (d2, _) = pair_distance2(l, x, a.fetch, y, b.fetch);
-            out = l.min(out, l.sub(l.sqrt(d2), l.splat(rule.threshold)));
+        let band = l.splat(self.band_mm);
+        for g in &self.groups {
+            // The members' clearance is at least the holders' (they contain them): where the
+            // holders' clearance, less the band, is no lower than the minimum so far on every
+            // lane, the members cannot lower it.
+            if let Some(outer) = &g.outer {
+                let (Some(x), Some(y)) = (a.tracks.get(outer.va), b.tracks.get(outer.vb)) else {
+                    return [f64::NAN; LANES];
+                };
+                let (d2, _) = pair_distance2(l, x, a.fetch, y, b.fetch);
+                let held = l.sub(
+                    l.sub(l.sqrt(d2), l.splat(outer.threshold + outer.slack)),
+                    band,
+                );
+                if l.bits(l.le(out, held)) == ALL {
+                    continue;
+                }
+            }
+            for rule in self.pairs.get(g.pairs.clone()).unwrap_or_default() {
+                let (Some(x), Some(y)) = (a.tracks.get(rule.va), b.tracks.get(rule.vb)) else {
+                    return [f64::NAN; LANES];
+                };
+                let (d2, _) = pair_distance2(l, x, a.fetch, y, b.fetch);
+                out = l.min(out, l.sub(l.sqrt(d2), l.splat(rule.threshold)));
+            }
         }
         l.to_array(out)
     }

@@ -134,8 +134,14 @@ impl VolumeTrack {
 pub(crate) struct RobotSoa {
     /// Number of real samples, `T + 1`.
     pub samples: usize,
-    /// One track per volume of the model.
+    /// One track per volume of the model (the first [`Self::pieces`]), then one per group's
+    /// holding volume ([`Self::groups`]).
     pub volumes: Vec<VolumeTrack>,
+    /// How many of [`Self::volumes`] are the model's own.
+    pub pieces: usize,
+    /// The outer level: group `g` holds the volumes `groups[g]`, and its holding volume is
+    /// track `pieces + g`. Empty when every volume stands alone.
+    pub groups: Vec<std::ops::Range<usize>>,
     /// Largest absolute coordinate of any core point at any sample, mm.
     pub extent_mm: f64,
 }
@@ -146,78 +152,112 @@ fn columns(v: &[Vec<f64>; 3]) -> [Column; 3] {
     [Column::new(x), Column::new(y), Column::new(z)]
 }
 
+/// The track of one volume over `samples`, `at(s)` giving it at sample `s` (a volume whose kind
+/// changed between samples, which no model does, gets NaN there: the kernels leave NaN
+/// undecided and send it to the scalar reference). Widens `extent_mm` to its core points.
+fn track<'a>(
+    first: &Volume,
+    samples: usize,
+    at: impl Fn(usize) -> Option<&'a Volume>,
+    extent_mm: &mut f64,
+) -> VolumeTrack {
+    let nan = nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN);
+    match first {
+        Volume::Capsule(first) => {
+            let mut start: [Vec<f64>; 3] = Default::default();
+            let mut dir: [Vec<f64>; 3] = Default::default();
+            let (mut len2s, mut inv) = (Vec::new(), Vec::new());
+            let mut max_len = 0.0_f64;
+            for s in 0..samples {
+                let (a, b) = match at(s) {
+                    Some(Volume::Capsule(c)) => (c.axis.start, c.axis.end),
+                    _ => (nan, nan),
+                };
+                let d = b - a;
+                let len2 = d.norm_squared();
+                for k in 0..3 {
+                    start[k].push(a[k]);
+                    dir[k].push(d[k]);
+                    *extent_mm = extent_mm.max(a[k].abs()).max(b[k].abs());
+                }
+                len2s.push(len2);
+                inv.push(if len2 > 0.0 { 1.0 / len2 } else { 0.0 });
+                let len = len2.sqrt();
+                max_len = if len > max_len || len.is_nan() {
+                    len
+                } else {
+                    max_len
+                };
+            }
+            VolumeTrack::Capsule(CapsuleTrack {
+                radius: first.radius,
+                start: columns(&start),
+                dir: columns(&dir),
+                len2: Column::new(&len2s),
+                inv_len2: Column::new(&inv),
+                max_len,
+            })
+        }
+        Volume::Sphere(first) => {
+            let mut centre: [Vec<f64>; 3] = Default::default();
+            for s in 0..samples {
+                let c = match at(s) {
+                    Some(Volume::Sphere(sp)) => sp.centre,
+                    _ => nan,
+                };
+                for k in 0..3 {
+                    centre[k].push(c[k]);
+                    *extent_mm = extent_mm.max(c[k].abs());
+                }
+            }
+            VolumeTrack::Sphere(SphereTrack {
+                radius: first.radius,
+                centre: columns(&centre),
+            })
+        }
+    }
+}
+
 impl RobotSoa {
-    /// Transposes one robot's volumes (sample-major) into one track per volume.
-    ///
-    /// A volume whose kind changed between samples (no model does that) would get NaN there,
-    /// which the kernels treat as "undecided" and send to the scalar reference.
+    /// Transposes one robot's volumes (sample-major) into one track per volume, then one per
+    /// group's holding volume.
     pub fn new(robot: &RobotVolumes) -> Self {
         let samples = robot.samples;
-        let kinds = robot.at(0);
         let mut extent_mm = 0.0_f64;
-        let nan = nalgebra::Point3::new(f64::NAN, f64::NAN, f64::NAN);
-        let volumes = kinds
+        let mut volumes: Vec<VolumeTrack> = robot
+            .at(0)
             .iter()
             .enumerate()
-            .map(|(v, kind)| match kind {
-                Volume::Capsule(first) => {
-                    let mut start: [Vec<f64>; 3] = Default::default();
-                    let mut dir: [Vec<f64>; 3] = Default::default();
-                    let (mut len2s, mut inv) = (Vec::new(), Vec::new());
-                    let mut max_len = 0.0_f64;
-                    for s in 0..samples {
-                        let (a, b) = match robot.at(s).get(v) {
-                            Some(Volume::Capsule(c)) => (c.axis.start, c.axis.end),
-                            _ => (nan, nan),
-                        };
-                        let d = b - a;
-                        let len2 = d.norm_squared();
-                        for k in 0..3 {
-                            start[k].push(a[k]);
-                            dir[k].push(d[k]);
-                            extent_mm = extent_mm.max(a[k].abs()).max(b[k].abs());
-                        }
-                        len2s.push(len2);
-                        inv.push(if len2 > 0.0 { 1.0 / len2 } else { 0.0 });
-                        let len = len2.sqrt();
-                        max_len = if len > max_len || len.is_nan() {
-                            len
-                        } else {
-                            max_len
-                        };
-                    }
-                    VolumeTrack::Capsule(CapsuleTrack {
-                        radius: first.radius,
-                        start: columns(&start),
-                        dir: columns(&dir),
-                        len2: Column::new(&len2s),
-                        inv_len2: Column::new(&inv),
-                        max_len,
-                    })
-                }
-                Volume::Sphere(first) => {
-                    let mut centre: [Vec<f64>; 3] = Default::default();
-                    for s in 0..samples {
-                        let c = match robot.at(s).get(v) {
-                            Some(Volume::Sphere(sp)) => sp.centre,
-                            _ => nan,
-                        };
-                        for k in 0..3 {
-                            centre[k].push(c[k]);
-                            extent_mm = extent_mm.max(c[k].abs());
-                        }
-                    }
-                    VolumeTrack::Sphere(SphereTrack {
-                        radius: first.radius,
-                        centre: columns(&centre),
-                    })
-                }
-            })
+            .map(|(v, first)| track(first, samples, |s| robot.at(s).get(v), &mut extent_mm))
             .collect();
+        let pieces = volumes.len();
+        volumes.extend(
+            robot.outer_at(0).iter().enumerate().map(|(g, first)| {
+                track(first, samples, |s| robot.outer_at(s).get(g), &mut extent_mm)
+            }),
+        );
+        let groups = if volumes.len() > pieces {
+            robot.groups.clone()
+        } else {
+            Vec::new()
+        };
         Self {
             samples,
             volumes,
+            pieces,
+            groups,
             extent_mm,
+        }
+    }
+
+    /// No robot: no volumes.
+    pub fn empty() -> Self {
+        Self {
+            samples: 0,
+            volumes: Vec::new(),
+            pieces: 0,
+            groups: Vec::new(),
+            extent_mm: 0.0,
         }
     }
 }

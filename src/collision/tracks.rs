@@ -88,37 +88,13 @@ impl Tracks {
             .robots
             .iter()
             .map(|robot| {
-                let model = &robot.model;
-                let world_from_base = robot.world_from_base();
-                let frames_needed = model.last_volume_frame() + 1;
-                let per_sample = model.volumes.len();
-                let samples = robot.motion.duration() + 1;
-                let mut flat: Vec<Volume> = (0..samples)
-                    .flat_map(|_| model.volumes.iter().map(|v| v.shape))
-                    .collect();
-                let fill = |(s, out): (usize, &mut [Volume])| {
-                    let mut frames = [Isometry3::identity(); MAX_JOINTS + 1];
-                    let frames = frames.get_mut(..frames_needed).unwrap_or_default();
-                    model.write_world_volumes(
-                        &world_from_base,
-                        &robot.motion.pose_deg(s),
-                        frames,
-                        out,
-                    );
-                };
-                if per_sample > 0 {
-                    if total > PARALLEL_FK_SAMPLES {
-                        use rayon::prelude::*;
-                        flat.par_chunks_mut(per_sample).enumerate().for_each(fill);
-                    } else {
-                        flat.chunks_mut(per_sample).enumerate().for_each(fill);
-                    }
-                }
-                RobotVolumes {
-                    per_sample,
-                    samples,
-                    flat,
-                }
+                robot_volumes(
+                    &robot.model,
+                    &robot.world_from_base(),
+                    robot.motion.duration() + 1,
+                    &|s| robot.motion.pose_deg(s),
+                    total > PARALLEL_FK_SAMPLES,
+                )
             })
             .collect();
         let mut tracks = Self::from_robots(volumes, scenario.margin_mm);
@@ -136,6 +112,30 @@ impl Tracks {
         crate::scenario::is_ignored(&self.geometry.ignored, ra, va, rb, vb)
     }
 
+    /// Tracks of robots at given configurations rather than along motions: robot `r` is
+    /// `robots[r].0` with its base at `robots[r].1`, and its sample `s` is the joint values
+    /// `robots[r].2[s]` (degrees; mm for sliding joints). Every robot needs the same number
+    /// of configurations for [`Self::decide_pose_pairs`] to pair them.
+    #[must_use]
+    pub fn from_poses(
+        robots: &[(&crate::model::RobotModel, Isometry3<f64>, &[Vec<f64>])],
+        margin_mm: f64,
+    ) -> Self {
+        let volumes = robots
+            .iter()
+            .map(|(model, world_from_base, poses)| {
+                robot_volumes(
+                    model,
+                    world_from_base,
+                    poses.len(),
+                    &|s| crate::pose::Pose::from_slice(poses.get(s).map_or(&[], Vec::as_slice)),
+                    false,
+                )
+            })
+            .collect();
+        Self::from_robots(volumes, margin_mm)
+    }
+
     /// Tracks from volumes already in the world: `volumes[robot][sample][volume]` (every
     /// sample of a robot with the same volumes, as a model gives them).
     #[must_use]
@@ -146,6 +146,8 @@ impl Tracks {
                 per_sample: per_sample.first().map_or(0, Vec::len),
                 samples: per_sample.len(),
                 flat: per_sample.into_iter().flatten().collect(),
+                groups: Vec::new(),
+                outer: Vec::new(),
             })
             .collect();
         Self::from_robots(robots, margin_mm)
@@ -222,20 +224,22 @@ impl Tracks {
     pub(crate) fn rules(&self, ra: usize, rb: usize) -> Rules {
         let g = &self.geometry;
         match (g.soa.get(ra), g.soa.get(rb)) {
-            (Some(a), Some(b)) => {
-                let mut rules = Rules::new(
-                    &a.volumes,
-                    &b.volumes,
-                    self.margin_mm,
-                    self.band_mm(),
-                    self.fast(),
-                );
-                if !g.ignored.is_empty() {
-                    rules.pairs.retain(|r| !self.ignored(ra, r.va, rb, r.vb));
-                }
-                rules
-            }
-            _ => Rules::new(&[], &[], self.margin_mm, self.band_mm(), false),
+            (Some(a), Some(b)) => Rules::new(
+                a,
+                b,
+                self.margin_mm,
+                self.band_mm(),
+                self.fast(),
+                &|va, vb| !g.ignored.is_empty() && self.ignored(ra, va, rb, vb),
+            ),
+            _ => Rules::new(
+                &RobotSoa::empty(),
+                &RobotSoa::empty(),
+                self.margin_mm,
+                self.band_mm(),
+                false,
+                &|_, _| false,
+            ),
         }
     }
 
@@ -274,5 +278,77 @@ impl Tracks {
     #[must_use]
     pub fn volumes_at(&self, r: usize, s: usize) -> &[Volume] {
         self.geometry.volumes_at(r, s)
+    }
+}
+
+/// One robot's volumes (and its groups' holding volumes) at `samples` samples, sample `s` at
+/// the joint values `pose_at(s)`, the base at `world_from_base`; on every core if `parallel`.
+pub(crate) fn robot_volumes(
+    model: &crate::model::RobotModel,
+    world_from_base: &Isometry3<f64>,
+    samples: usize,
+    pose_at: &(dyn Fn(usize) -> crate::pose::Pose + Sync),
+    parallel: bool,
+) -> RobotVolumes {
+    let frames_needed = model.last_volume_frame() + 1;
+    let per_sample = model.volumes.len();
+    // The outer level only where some group has more than one member.
+    let groups = model.volume_groups();
+    let grouped = groups.iter().any(|g| g.members.len() > 1);
+    let n_outer = if grouped { groups.len() } else { 0 };
+    let stride = per_sample + n_outer;
+    let mut flat: Vec<Volume> = (0..samples)
+        .flat_map(|_| {
+            model
+                .volumes
+                .iter()
+                .map(|v| v.shape)
+                .chain(groups.iter().take(n_outer).map(|g| g.shape))
+        })
+        .collect();
+    let fill = |(s, out): (usize, &mut [Volume])| {
+        let mut frames = [Isometry3::identity(); MAX_JOINTS + 1];
+        let frames = frames.get_mut(..frames_needed).unwrap_or_default();
+        let (pieces, outer) = out.split_at_mut(per_sample.min(out.len()));
+        model.write_world_volumes(&world_from_base, &pose_at(s), frames, pieces);
+        for (slot, g) in outer.iter_mut().zip(&groups) {
+            let world_from_frame = world_from_base
+                * frames
+                    .get(g.frame)
+                    .copied()
+                    .unwrap_or_else(Isometry3::identity);
+            *slot = g.shape.transformed(&world_from_frame);
+        }
+    };
+    if stride > 0 {
+        if parallel {
+            use rayon::prelude::*;
+            flat.par_chunks_mut(stride).enumerate().for_each(fill);
+        } else {
+            flat.chunks_mut(stride).enumerate().for_each(fill);
+        }
+    }
+    let (flat, outer) = if n_outer > 0 {
+        let mut pieces = Vec::with_capacity(samples * per_sample);
+        let mut outer = Vec::with_capacity(samples * n_outer);
+        for chunk in flat.chunks(stride) {
+            let (p, o) = chunk.split_at(per_sample.min(chunk.len()));
+            pieces.extend_from_slice(p);
+            outer.extend_from_slice(o);
+        }
+        (pieces, outer)
+    } else {
+        (flat, Vec::new())
+    };
+    RobotVolumes {
+        per_sample,
+        samples,
+        flat,
+        groups: if n_outer > 0 {
+            groups.iter().map(|g| g.members.clone()).collect()
+        } else {
+            Vec::new()
+        },
+        outer,
     }
 }

@@ -12,6 +12,11 @@ pub(crate) struct RobotVolumes {
     pub samples: usize,
     /// All samples' volumes.
     pub flat: Vec<Volume>,
+    /// The outer level: runs of consecutive volumes (a link's pieces), each held by one
+    /// volume of [`Self::outer`]. Empty when every volume stands alone.
+    pub groups: Vec<std::ops::Range<usize>>,
+    /// The groups' holding volumes at every sample, `groups.len()` per sample.
+    pub outer: Vec<Volume>,
 }
 
 impl RobotVolumes {
@@ -21,5 +26,12 @@ impl RobotVolumes {
         self.flat
             .get(s * self.per_sample..(s + 1) * self.per_sample)
             .unwrap_or(&[])
+    }
+
+    /// The groups' holding volumes at sample `s`, clamped to the last sample.
+    pub fn outer_at(&self, s: usize) -> &[Volume] {
+        let n = self.groups.len();
+        let s = s.min(self.samples.saturating_sub(1));
+        self.outer.get(s * n..(s + 1) * n).unwrap_or(&[])
     }
 }

@@ -144,6 +144,20 @@ pub fn fit_box(size_mm: [f64; 3]) -> Fitted {
 /// shape they bound (for the report). `None` when there are no points.
 #[must_use]
 pub fn fit_points(points: &[Point3<f64>], enclosed_mm3: f64) -> Option<Fitted> {
+    let shape = fit_points_in_steps(points, RADIUS_STEPS)?;
+    Some(Fitted {
+        shape,
+        added_volume_fraction: fraction(volume_of(&shape), enclosed_mm3.abs()),
+    })
+}
+
+/// Radii tried past the tightest, along each axis.
+const RADIUS_STEPS: u32 = 64;
+
+/// [`fit_points`]'s capsule with `steps` radii tried along each axis (fewer: faster, a little
+/// larger).
+#[must_use]
+pub fn fit_points_in_steps(points: &[Point3<f64>], steps: u32) -> Option<Volume> {
     let n = points.len();
     if n == 0 {
         return None;
@@ -169,20 +183,22 @@ pub fn fit_points(points: &[Point3<f64>], enclosed_mm3: f64) -> Option<Fitted> {
         } else {
             Vector3::z()
         };
-        let shape = fit_along(points, &centroid, &axis);
+        let shape = fit_along(points, &centroid, &axis, steps);
         if best.is_none_or(|b| volume_of(&shape) < volume_of(&b)) {
             best = Some(shape);
         }
     }
-    let shape = best?;
-    Some(Fitted {
-        shape,
-        added_volume_fraction: fraction(volume_of(&shape), enclosed_mm3.abs()),
-    })
+    best
 }
 
-/// The smallest capsule on the line `centroid + t·axis` containing every point.
-fn fit_along(points: &[Point3<f64>], centroid: &Vector3<f64>, axis: &Vector3<f64>) -> Volume {
+/// The smallest capsule on the line `centroid + t·axis` containing every point (`axis` a unit
+/// vector; `centroid` any point of the line), `steps` radii tried past the tightest.
+pub(crate) fn fit_along(
+    points: &[Point3<f64>],
+    centroid: &Vector3<f64>,
+    axis: &Vector3<f64>,
+    steps: u32,
+) -> Volume {
     let placed: Vec<(f64, f64)> = points
         .iter()
         .map(|p| {
@@ -211,8 +227,8 @@ fn fit_along(points: &[Point3<f64>], centroid: &Vector3<f64>, axis: &Vector3<f64
     };
     let mut best = (tightest, ends(tightest));
     let cost = |r: f64, (lo, hi): (f64, f64)| capsule_volume(r, hi - lo);
-    for step in 1..=64 {
-        let r = tightest + (span + tightest) * f64::from(step) / 64.0;
+    for step in 1..=steps {
+        let r = tightest + (span + tightest) * f64::from(step) / f64::from(steps.max(1));
         let e = ends(r);
         if cost(r, e) < cost(best.0, best.1) {
             best = (r, e);

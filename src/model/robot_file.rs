@@ -35,6 +35,8 @@ struct RawRobotFile {
     /// Folders searched for the URDF's `package://` meshes, relative to this file.
     #[serde(default)]
     package_paths: Vec<String>,
+    /// `tight` (the default) or `single`: the volumes fitted to the URDF's collision shapes.
+    fit: Option<String>,
     #[serde(default)]
     joint: Vec<RawJoint>,
     #[serde(default)]
@@ -152,9 +154,10 @@ pub fn parse_robot_model_in(
     if let Some(urdf) = &raw.urdf {
         return with_urdf(file, source, files, &raw, urdf);
     }
-    for key in ["tip_link", "package_paths"] {
+    for key in ["tip_link", "package_paths", "fit"] {
         let given = match key {
             "tip_link" => raw.tip_link.is_some(),
+            "fit" => raw.fit.is_some(),
             _ => !raw.package_paths.is_empty(),
         };
         if given {
@@ -453,10 +456,20 @@ fn with_urdf(
                 )
             })
     })?;
-    let replaced: Vec<String> = own.iter().map(|v| v.link.clone()).collect();
-    model.volumes.retain(|v| !replaced.contains(&v.link));
-    model.fits.retain(|f| !replaced.contains(&f.link));
-    model.volumes.extend(own);
+    check_contains(file, source, &raw.volume, &own, &model)?;
+    model.replace_volumes(&own);
+    if let Some(fit) = &raw.fit {
+        let mode = crate::model::FitMode::from_name(fit).ok_or_else(|| {
+            bad(
+                "fit",
+                quoted(fit),
+                "use 'tight' (several volumes per collision shape, the default) or 'single' \
+                 (one capsule per shape)"
+                    .into(),
+            )
+        })?;
+        model = model.with_fit(mode);
+    }
     if model.volumes.is_empty() {
         return Err(bad(
             "name",
@@ -465,6 +478,65 @@ fn with_urdf(
         ));
     }
     Ok(model)
+}
+
+/// Every link whose volumes the file writes by hand must still contain that link's URDF
+/// collision shapes ([`crate::model::containment::worst_escape`]): otherwise a collision of the
+/// real geometry could be reported clear.
+fn check_contains(
+    file: &Path,
+    source: &str,
+    raw: &[RawVolume],
+    own: &[LinkVolume],
+    model: &RobotModel,
+) -> Result<(), InputError> {
+    let mut links: Vec<&str> = own.iter().map(|v| v.link.as_str()).collect();
+    links.dedup();
+    for link in links {
+        let shapes: Vec<_> = model
+            .collision_shapes
+            .iter()
+            .filter(|s| s.link == link)
+            .collect();
+        let volumes: Vec<Volume> = own
+            .iter()
+            .filter(|v| v.link == link)
+            .map(|v| v.shape)
+            .collect();
+        let Some(escape) = crate::model::containment::worst_escape(&shapes, &volumes) else {
+            continue;
+        };
+        let i = own.iter().position(|v| v.link == link).unwrap_or(0);
+        let name = raw.get(i).map_or("", |v| v.name.as_str());
+        // In the link's own frame, as the volumes are written.
+        let p = model
+            .link_frames
+            .iter()
+            .find(|l| l.name == link)
+            .map_or(escape.point, |l| {
+                l.frame_from_link.inverse_transform_point(&escape.point)
+            });
+        let mm = |x: f64| format!("{x:.2}");
+        return Err(invalid(
+            file,
+            source,
+            &[KeySeg::Key("volume"), KeySeg::Index(i), KeySeg::Key("link")],
+            quoted(link),
+            format!(
+                "volume {} and the link's other volumes do not contain its URDF collision \
+                 geometry: the point ({}, {}, {}) mm (link frame) of its {} lies {} mm outside \
+                 them; make the volumes cover the URDF's shapes, or remove them to use the \
+                 fitted ones",
+                quoted(name),
+                mm(p.x),
+                mm(p.y),
+                mm(p.z),
+                escape.shape,
+                mm(escape.outside_mm),
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// An embedded file's bytes.

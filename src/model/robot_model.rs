@@ -5,6 +5,7 @@ use nalgebra::{Isometry3, Point3};
 
 use crate::geometry::Volume;
 use crate::model::chain::{Chain, JointKind};
+use crate::model::collision_shape::CollisionShape;
 use crate::model::dh::DhJoint;
 use crate::model::solid::Solid;
 use crate::pose::MAX_JOINTS;
@@ -99,6 +100,84 @@ pub struct LinkVolume {
     pub shape: Volume,
 }
 
+/// How a URDF arm's collision volumes hold its collision shapes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum FitMode {
+    /// Several capsules and spheres per shape, each holding one part of it
+    /// ([`crate::model::piece_fit`]): the default.
+    #[default]
+    Tight,
+    /// One capsule (or sphere) per shape ([`crate::model::fit`]).
+    Single,
+}
+
+impl FitMode {
+    /// The name used in files (`tight`, `single`).
+    #[must_use]
+    pub const fn name(self) -> &'static str {
+        match self {
+            Self::Tight => "tight",
+            Self::Single => "single",
+        }
+    }
+
+    /// The mode a file names, if any.
+    #[must_use]
+    pub fn from_name(name: &str) -> Option<Self> {
+        match name {
+            "tight" => Some(Self::Tight),
+            "single" => Some(Self::Single),
+            _ => None,
+        }
+    }
+}
+
+/// The outer level of the volumes of one link: one volume, in their chain frame, that holds
+/// a run of consecutive volumes of the model (a link's tight pieces). The collision kernels
+/// test it first and descend to its members only where it comes within the threshold.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VolumeGroup {
+    /// The chain frame its members move with.
+    pub frame: usize,
+    /// A volume holding every member.
+    pub shape: Volume,
+    /// The members: indices into [`RobotModel::volumes`].
+    pub members: std::ops::Range<usize>,
+}
+
+/// The least capsule found holding every volume of `members`: fitted to their cores' end points
+/// and centres, its radius grown to hold each member whole (a capsule holds another when it
+/// holds both its end balls, being convex).
+fn outer_volume(members: &[LinkVolume]) -> Option<Volume> {
+    if let [one] = members {
+        return Some(one.shape);
+    }
+    let points: Vec<Point3<f64>> = members
+        .iter()
+        .flat_map(|v| match v.shape {
+            Volume::Capsule(c) => vec![c.axis.start, c.axis.end],
+            Volume::Sphere(s) => vec![s.centre],
+        })
+        .collect();
+    let fit = crate::model::fit::fit_points(&points, 0.0)?;
+    let Volume::Capsule(mut outer) = fit.shape else {
+        return Some(fit.shape);
+    };
+    let mut radius = outer.radius;
+    for v in members {
+        let (ends, r) = match v.shape {
+            Volume::Capsule(c) => ([c.axis.start, c.axis.end], c.radius),
+            Volume::Sphere(s) => ([s.centre, s.centre], s.radius),
+        };
+        for e in ends {
+            let d = crate::geometry::distance_point_segment(&e, &outer.axis).distance;
+            radius = radius.max(d + r);
+        }
+    }
+    outer.radius = radius * (1.0 + 1e-12) + 1e-9;
+    Some(Volume::Capsule(outer))
+}
+
 /// A serial arm of 1 to [`MAX_JOINTS`] movable joints.
 #[derive(Debug, Clone, PartialEq)]
 pub struct RobotModel {
@@ -114,10 +193,18 @@ pub struct RobotModel {
     pub links: Vec<LinkSolid>,
     /// Mesh wireframes for drawing (URDF models).
     pub meshes: Vec<LinkMesh>,
-    /// Volumes for collision checks.
+    /// Volumes for collision checks: those of [`Self::fit`].
     pub volumes: Vec<LinkVolume>,
     /// How the volumes fitted from URDF shapes were made (empty for DH models).
     pub fits: Vec<Fit>,
+    /// Which fit [`Self::volumes`] are.
+    pub fit: FitMode,
+    /// The volumes of each fit: `(single, tight)`; the same for DH models, whose volumes are
+    /// written by hand.
+    pub fitted: (Vec<LinkVolume>, Vec<LinkVolume>),
+    /// The URDF's collision shapes, per link, in their chain frames (empty for DH models):
+    /// what the volumes contain.
+    pub collision_shapes: Vec<CollisionShape>,
     /// The joints, prepared for forward kinematics.
     chain: Chain,
 }
@@ -180,8 +267,11 @@ impl RobotModel {
             dh,
             links,
             meshes: Vec::new(),
+            fitted: (volumes.clone(), volumes.clone()),
             volumes,
             fits: Vec::new(),
+            fit: FitMode::Tight,
+            collision_shapes: Vec::new(),
             chain,
         }
     }
@@ -194,8 +284,9 @@ impl RobotModel {
         chain: Chain,
         link_frames: Vec<LinkFrame>,
         meshes: Vec<LinkMesh>,
-        volumes: Vec<LinkVolume>,
+        fitted: (Vec<LinkVolume>, Vec<LinkVolume>),
         fits: Vec<Fit>,
+        collision_shapes: Vec<CollisionShape>,
     ) -> Self {
         Self {
             name,
@@ -204,10 +295,69 @@ impl RobotModel {
             link_frames,
             links: Vec::new(),
             meshes,
-            volumes,
+            volumes: fitted.1.clone(),
+            fitted,
             fits,
+            fit: FitMode::Tight,
+            collision_shapes,
             chain,
         }
+    }
+
+    /// The same model with the volumes of `fit`.
+    #[must_use]
+    pub fn with_fit(mut self, fit: FitMode) -> Self {
+        self.volumes = match fit {
+            FitMode::Single => self.fitted.0.clone(),
+            FitMode::Tight => self.fitted.1.clone(),
+        };
+        self.fit = fit;
+        self
+    }
+
+    /// The volumes in groups, one per run of consecutive volumes on the same link and frame
+    /// (a link's tight pieces; a single volume is a group of its own).
+    #[must_use]
+    pub fn volume_groups(&self) -> Vec<VolumeGroup> {
+        let mut out = Vec::new();
+        let mut start = 0;
+        while start < self.volumes.len() {
+            let Some(first) = self.volumes.get(start) else {
+                break;
+            };
+            let end = self
+                .volumes
+                .iter()
+                .skip(start)
+                .position(|v| v.link != first.link || v.frame != first.frame)
+                .map_or(self.volumes.len(), |k| start + k);
+            let members = self.volumes.get(start..end).unwrap_or_default();
+            if let Some(shape) = outer_volume(members) {
+                out.push(VolumeGroup {
+                    frame: first.frame,
+                    shape,
+                    members: start..end,
+                });
+            } else {
+                out.extend(members.iter().enumerate().map(|(k, v)| VolumeGroup {
+                    frame: v.frame,
+                    shape: v.shape,
+                    members: start + k..start + k + 1,
+                }));
+            }
+            start = end.max(start + 1);
+        }
+        out
+    }
+
+    /// Replaces the volumes of the links that `own` names, in both fits.
+    pub fn replace_volumes(&mut self, own: &[LinkVolume]) {
+        let replaced: Vec<&str> = own.iter().map(|v| v.link.as_str()).collect();
+        for list in [&mut self.fitted.0, &mut self.fitted.1, &mut self.volumes] {
+            list.retain(|v| !replaced.contains(&v.link.as_str()));
+            list.extend(own.iter().cloned());
+        }
+        self.fits.retain(|f| !replaced.contains(&f.link.as_str()));
     }
 
     /// The prepared kinematic chain (the one forward kinematics of the crate).

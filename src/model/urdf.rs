@@ -23,10 +23,12 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 use crate::error::{InputError, Location, quoted, read_bytes};
 use crate::limits::ANGLE_DEG;
 use crate::model::chain::{AxisJoint, Chain, JointKind};
+use crate::model::collision_shape::{CollisionShape, ShapeKind};
 use crate::model::feature_edges::{EDGE_BUDGET, feature_edge_indices};
 use crate::model::fit::{fit_box, fit_cylinder, fit_points, fit_sphere};
 use crate::model::mesh::{Mesh, parse_mesh};
 use crate::model::occluder::{OCCLUDER_BUDGET, edge_faces, simplify_to_budget};
+use crate::model::piece_fit::{PIECES_PER_SHAPE, fit_pieces};
 use crate::model::robot_model::{Fit, Joint, LinkFrame, LinkMesh, LinkVolume, RobotModel};
 use crate::pose::MAX_JOINTS;
 
@@ -483,6 +485,7 @@ pub fn parse_urdf(
 
     let mut link_frames = Vec::new();
     let mut volumes = Vec::new();
+    let mut shapes = Vec::new();
     let mut fits = Vec::new();
     let mut meshes = Vec::new();
     for &l in &order {
@@ -500,38 +503,66 @@ pub fn parse_urdf(
         for (k, c) in link.collision.iter().enumerate() {
             let link_from_shape = cx.pose(&link.name, "collision origin", &c.origin)?;
             let frame_from_shape = frame_from_link * link_from_shape;
-            let (source, fitted) = match &c.geometry {
+            let (source, fitted, kind) = match &c.geometry {
                 urdf_rs::Geometry::Sphere { radius } => {
                     cx.finite(&link.name, "sphere radius", &[*radius])?;
-                    ("sphere".to_owned(), Some(fit_sphere(radius * MM_PER_M)))
+                    let radius_mm = radius * MM_PER_M;
+                    (
+                        "sphere".to_owned(),
+                        Some(fit_sphere(radius_mm)),
+                        ShapeKind::Sphere { radius_mm },
+                    )
                 }
                 urdf_rs::Geometry::Cylinder { radius, length } => {
                     cx.finite(&link.name, "cylinder size", &[*radius, *length])?;
+                    let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
                     (
                         "cylinder".to_owned(),
-                        Some(fit_cylinder(radius * MM_PER_M, length * MM_PER_M)),
+                        Some(fit_cylinder(radius_mm, length_mm)),
+                        ShapeKind::Cylinder {
+                            radius_mm,
+                            length_mm,
+                        },
                     )
                 }
                 urdf_rs::Geometry::Capsule { radius, length } => {
                     cx.finite(&link.name, "capsule size", &[*radius, *length])?;
+                    let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
                     // Exact: a capsule is one.
-                    let mut f = fit_cylinder(radius * MM_PER_M, length * MM_PER_M);
-                    f.shape = capsule_z(radius * MM_PER_M, length * MM_PER_M);
+                    let mut f = fit_cylinder(radius_mm, length_mm);
+                    f.shape = capsule_z(radius_mm, length_mm);
                     f.added_volume_fraction = Some(0.0);
-                    ("capsule".to_owned(), Some(f))
+                    (
+                        "capsule".to_owned(),
+                        Some(f),
+                        ShapeKind::Capsule {
+                            radius_mm,
+                            length_mm,
+                        },
+                    )
                 }
                 urdf_rs::Geometry::Box { size } => {
                     cx.finite(&link.name, "box size", &size.0)?;
+                    let size_mm = size.0.map(|s| s * MM_PER_M);
                     (
                         "box".to_owned(),
-                        Some(fit_box(size.0.map(|s| s * MM_PER_M))),
+                        Some(fit_box(size_mm)),
+                        ShapeKind::Box { size_mm },
                     )
                 }
                 urdf_rs::Geometry::Mesh { filename, scale } => {
                     let (name, mesh) = cx.mesh(&link.name, filename, scale.as_ref())?;
                     let fitted = fit_points(&mesh.vertices, mesh.signed_volume());
+                    let welded = mesh.welded();
                     collision_meshes.push((frame_from_shape, mesh));
-                    (format!("mesh {name}"), fitted)
+                    (
+                        format!("mesh {name}"),
+                        fitted,
+                        ShapeKind::Mesh {
+                            vertices: welded.vertices,
+                            triangles: welded.triangles,
+                        },
+                    )
                 }
             };
             let Some(fitted) = fitted else { continue };
@@ -553,17 +584,26 @@ pub fn parse_urdf(
                     ),
                 ));
             }
-            volumes.push(LinkVolume {
+            let shape = CollisionShape {
+                link: link.name.clone(),
+                frame,
+                source: source.clone(),
+                frame_from_shape,
+                kind,
+            };
+            let single = LinkVolume {
                 name: format!("{} {}", link.name, k + 1),
                 link: link.name.clone(),
                 frame,
                 shape: fitted.shape.transformed(&frame_from_shape),
-            });
+            };
+            volumes.push(single);
             fits.push(Fit {
                 link: link.name.clone(),
                 source,
                 added_volume_fraction: fitted.added_volume_fraction,
             });
+            shapes.push(shape);
         }
         let mut visual_meshes = Vec::new();
         for v in &link.visual {
@@ -613,6 +653,7 @@ pub fn parse_urdf(
             meshes.push(drawing);
         }
     }
+    let tight = tight_volumes(&shapes, &volumes);
     trim_to_budget(&mut meshes, EDGE_BUDGET);
     simplify_to_budget(&mut meshes, OCCLUDER_BUDGET);
     for m in &mut meshes {
@@ -638,9 +679,42 @@ pub fn parse_urdf(
         chain,
         link_frames,
         meshes,
-        volumes,
+        (volumes, tight),
         fits,
+        shapes,
     ))
+}
+
+/// The tight volumes of every collision shape ([`fit_pieces`], the shapes fitted on every
+/// core): `single[k]` is shape `k`'s single fit, kept where the shape is a sphere or a capsule
+/// (exact already) or no piece could be fitted. Pieces are named `LINK K.P`.
+fn tight_volumes(shapes: &[CollisionShape], single: &[LinkVolume]) -> Vec<LinkVolume> {
+    use rayon::prelude::*;
+    let pieces: Vec<Vec<crate::geometry::Volume>> = shapes
+        .par_iter()
+        .map(|s| {
+            s.hull_triangles()
+                .map(|t| fit_pieces(&t, PIECES_PER_SHAPE))
+                .unwrap_or_default()
+        })
+        .collect();
+    let mut out = Vec::new();
+    for (one, p) in single.iter().zip(&pieces) {
+        match p.as_slice() {
+            [] => out.push(one.clone()),
+            [v] => out.push(LinkVolume {
+                shape: *v,
+                ..one.clone()
+            }),
+            many => out.extend(many.iter().enumerate().map(|(i, v)| LinkVolume {
+                name: format!("{}.{}", one.name, i + 1),
+                link: one.link.clone(),
+                frame: one.frame,
+                shape: *v,
+            })),
+        }
+    }
+    out
 }
 
 /// The capsule of a URDF `<capsule>`: radius `r`, cylinder length `l` along z.

@@ -72,6 +72,9 @@ pub struct RawRobot {
     /// Fixed-length lists are read as plain values, so that their length is checked first.
     pub base_mm: Vec<toml::Value>,
     pub base_yaw_deg: Option<f64>,
+    /// `tight` (the default) or `single`: which collision volumes a URDF arm gets.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fit: Option<String>,
     pub motion: RawMotion,
 }
 

@@ -456,7 +456,21 @@ impl Validator<'_> {
 
     fn robot(&self, i: usize, r: &RawRobot, samples: usize) -> Result<Robot, InputError> {
         let at = |key: &'static str| [KeySeg::Key("robot"), KeySeg::Index(i), KeySeg::Key(key)];
-        let model = self.model(&at("model"), &r.model)?;
+        let mut model = self.model(&at("model"), &r.model)?;
+        if let Some(fit) = &r.fit {
+            let Some(mode) = crate::model::FitMode::from_name(fit) else {
+                return Err(self.bad(
+                    &at("fit"),
+                    quoted(fit),
+                    "use 'tight' (several volumes per collision shape, the default) or \
+                     'single' (one capsule per shape)"
+                        .to_owned(),
+                ));
+            };
+            if model.fit != mode {
+                model = Arc::new((*model).clone().with_fit(mode));
+            }
+        }
         let [x, y, z] = self.numbers::<3>(
             &at("base_mm"),
             &r.base_mm,

@@ -67,7 +67,7 @@ fn pairs_now(app: &App) -> Vec<PairDistance> {
         return Vec::new();
     };
     let (delays, k) = app.frame_at(app.sample);
-    let mut pairs = analysis.tracks().pairs_at(delays.as_slice(), k);
+    let mut pairs = analysis.tracks().group_pairs_at(delays.as_slice(), k);
     pairs.sort_by(|a, b| a.clearance_mm().total_cmp(&b.clearance_mm()));
     pairs
 }
