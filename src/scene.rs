@@ -384,8 +384,9 @@ pub fn frame_strokes(
         }
     }
 
-    // Volumes and the closest pair go on top: they are what the user is checking.
-    let pairs = tracks.pairs_at(delays, k);
+    // Volumes and the closest pair go on top: they are what the user is checking. Of a link's
+    // tight pieces, the nearest colliding pair of each link pair is drawn, not every piece.
+    let pairs = tracks.group_pairs_at(delays, k);
     let colliding: Vec<(usize, usize)> = pairs
         .iter()
         .filter(|p| p.collided())

@@ -532,3 +532,68 @@ fn the_panda_right_finger_volume_holds_the_right_finger_boxes() {
         }
     }
 }
+
+/// `fit` in a scenario's `[[robot]]` chooses the volumes; a bad value names the key.
+#[test]
+fn a_scenario_chooses_the_fit_per_robot() {
+    let path = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/panda-pair.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    // The first robot single, the second as the default.
+    let single = text.replacen(
+        "model = \"panda\"",
+        "model = \"panda\"\nfit = \"single\"",
+        1,
+    );
+    let s = workcell::scenario::parse_scenario(&path, &single).unwrap();
+    assert_eq!(s.robots[0].model.fit, FitMode::Single);
+    assert_eq!(s.robots[1].model.fit, FitMode::Tight);
+    // Single: the URDF's nine meshes one capsule each, plus the file's two finger capsules.
+    assert_eq!(s.robots[0].model.volumes.len(), 11);
+    assert!(s.robots[1].model.volumes.len() > 11);
+    let bad = text.replacen("model = \"panda\"", "model = \"panda\"\nfit = \"snug\"", 1);
+    let e = workcell::scenario::parse_scenario(&path, &bad)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.contains("fit") && e.contains("snug") && e.contains("tight"),
+        "{e}"
+    );
+}
+
+/// A model file whose hand-written volume misses part of its link's URDF geometry is refused,
+/// naming the link, the point and how far outside it lies: the right finger written as a copy
+/// of the left one (the shipped file's old mistake) leaves the right finger's boxes outside.
+#[test]
+fn a_volume_that_misses_its_links_geometry_is_refused() {
+    let dir = std::env::temp_dir().join(format!("workcell-tight-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let vendor = vendor();
+    let file = dir.join("panda-copy.toml");
+    let text = format!(
+        "name = \"panda copy\"\nurdf = \"{}\"\ntip_link = \"panda_hand\"\npackage_paths = [\"{}\"]\n\
+         fit = \"single\"\n\n\
+         [[volume]]\nname = \"right finger\"\nkind = \"capsule\"\nlink = \"panda_rightfinger\"\n\
+         from_mm = [0.0, 15.0, 5.0]\nto_mm = [0.0, 9.0, 43.0]\nradius_mm = 17.5\n",
+        vendor
+            .join("example-robot-data/robots/panda_description/urdf/panda.urdf")
+            .display(),
+        vendor.display()
+    );
+    std::fs::write(&file, &text).unwrap();
+    let e = workcell::model::robot_file::parse_robot_model(&file, &text)
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("panda-copy.toml"), "{e}");
+    assert!(
+        e.contains("panda_rightfinger") && e.contains("right finger"),
+        "{e}"
+    );
+    assert!(e.contains("mm outside"), "{e}");
+    // The mirrored capsule, as shipped, loads; so does the default fit.
+    let fixed = text
+        .replace("[0.0, 15.0, 5.0]", "[0.0, -15.0, 5.0]")
+        .replace("[0.0, 9.0, 43.0]", "[0.0, -9.0, 43.0]");
+    let model = workcell::model::robot_file::parse_robot_model(&file, &fixed).unwrap();
+    assert_eq!(model.fit, FitMode::Single);
+    let _ = std::fs::remove_dir_all(&dir);
+}
