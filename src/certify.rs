@@ -416,18 +416,133 @@ impl<'a> Certifier<'a> {
     ) -> bool {
         let tracks = self.tracks;
         let (ra, rb) = (path.ra, path.rb);
-        let (ta, tb) = (tracks.duration(ra), tracks.duration(rb));
         let k0 = c * CHUNK;
         let k1 = ((c + 1) * CHUNK - 1).min(path.horizon);
-        let margin = self.margin_mm;
         let volumes_a = self.volumes.get(ra).copied().unwrap_or(0);
         let volumes_b = self.volumes.get(rb).copied().unwrap_or(0);
         let mut ok = true;
-        for va in 0..volumes_a {
-            for vb in 0..volumes_b {
-                if tracks.ignored(ra, va, rb, vb) {
+        let (groups_a, groups_b) = (self.groups(ra, volumes_a), self.groups(rb, volumes_b));
+        for (ga, members_a) in groups_a.iter().enumerate() {
+            for (gb, members_b) in groups_b.iter().enumerate() {
+                if members_a.len() * members_b.len() > 1
+                    && self.group_pair_settled(delays, path, horizon, (k0, k1), (ga, gb), out)
+                {
                     continue;
                 }
+                for va in members_a.clone() {
+                    for vb in members_b.clone() {
+                        if tracks.ignored(ra, va, rb, vb) {
+                            continue;
+                        }
+                        ok &= self.pair_in_chunk(
+                            delays,
+                            path,
+                            horizon,
+                            (k0, k1),
+                            (va, vb),
+                            out,
+                            stop_early,
+                        );
+                        if stop_early && !ok {
+                            return false;
+                        }
+                    }
+                }
+            }
+        }
+        ok
+    }
+
+    /// Robot `r`'s volume groups (a link's tight pieces; each volume its own group when the
+    /// robot has none).
+    fn groups(&self, r: usize, volumes: usize) -> Vec<std::ops::Range<usize>> {
+        match self.tracks.geometry.volumes.get(r) {
+            Some(v) if !v.groups.is_empty() => v.groups.clone(),
+            _ => (0..volumes).map(|v| v..v + 1).collect(),
+        }
+    }
+
+    /// Whether no member pair of groups `ga` of the path's robot a and `gb` of robot b can
+    /// change the scan over the chunk's samples `k0..=k1` and the intervals starting there:
+    /// a lower bound on all their sample clearances and interval bounds is above zero, above
+    /// the least interval bound and the least sample clearance found so far (both only ever
+    /// fall, and ties go to the smaller key, so a strictly larger value never counts).
+    ///
+    /// The bound: a member's clearance at a sample is at least its group pair's holding
+    /// volumes' (they contain the members), less the decisions' band for rounding; an interval's
+    /// bound is at least the smaller end's clearance less half the step, and a member's step is
+    /// at most its robot's largest.
+    fn group_pair_settled(
+        &self,
+        delays: &Delays,
+        path: &PairPath,
+        horizon: usize,
+        (k0, k1): (usize, usize),
+        (ga, gb): (usize, usize),
+        out: &Scan,
+    ) -> bool {
+        let Some((worst, _)) = out.worst else {
+            return false;
+        };
+        let floor = worst.min(out.min_at_samples.0).min(0.0);
+        if !floor.is_finite() {
+            return false;
+        }
+        let tracks = self.tracks;
+        let (ra, rb) = (path.ra, path.rb);
+        let (ta, tb) = (tracks.duration(ra), tracks.duration(rb));
+        let geometry = &tracks.geometry;
+        let (Some(va), Some(vb)) = (geometry.volumes.get(ra), geometry.volumes.get(rb)) else {
+            return false;
+        };
+        let band = tracks.band_mm();
+        let margin = self.margin_mm;
+        let held = |k: usize| -> f64 {
+            let sa = delays.local_sample(ra, k, ta);
+            let sb = delays.local_sample(rb, k, tb);
+            match (va.outer_at(sa).get(ga), vb.outer_at(sb).get(gb)) {
+                (Some(a), Some(b)) => {
+                    let d = crate::geometry::axis_distance(a, b).distance;
+                    d - (a.radius() + b.radius() + margin) - band
+                }
+                _ => f64::NAN,
+            }
+        };
+        let last = (k1 + 1).min(horizon).max(k0);
+        let mut previous = held(k0);
+        if !(previous > floor) {
+            return false;
+        }
+        for k in k0..last {
+            let next = held(k + 1);
+            let step = self.max_step(delays, ra, k) + self.max_step(delays, rb, k);
+            if !(next > floor) || !(previous.min(next) - step / 2.0 > floor) {
+                return false;
+            }
+            previous = next;
+        }
+        true
+    }
+
+    /// One volume pair over the chunk's samples `k0..=k1` and the intervals starting there.
+    #[allow(clippy::too_many_arguments)]
+    fn pair_in_chunk(
+        &self,
+        delays: &Delays,
+        path: &PairPath,
+        horizon: usize,
+        (k0, k1): (usize, usize),
+        (va, vb): (usize, usize),
+        out: &mut Scan,
+        stop_early: bool,
+    ) -> bool {
+        let tracks = self.tracks;
+        let (ra, rb) = (path.ra, path.rb);
+        let (ta, tb) = (tracks.duration(ra), tracks.duration(rb));
+        let margin = self.margin_mm;
+        let mut ok = true;
+        {
+            {
                 let ids = (
                     VolumeId {
                         robot: ra,

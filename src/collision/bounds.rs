@@ -74,13 +74,69 @@ pub(crate) fn deviation2(track: &VolumeTrack, s: usize, m: usize) -> f64 {
     }
 }
 
-/// Largest deviation of each volume over samples `from..to` from sample `rep`, mm.
+/// Largest deviation of each volume over samples `from..to` from sample `rep`, mm: the same
+/// arithmetic as [`deviation2`], over each column's contiguous samples.
 pub(crate) fn spread(soa: &RobotSoa, from: usize, to: usize, rep: usize, out: &mut Vec<f64>) {
     out.clear();
+    let worst_of = |worst: f64, x: f64| if x > worst || x.is_nan() { x } else { worst };
     for track in &soa.volumes {
-        let worst = (from..to)
-            .map(|s| deviation2(track, s, rep))
-            .fold(0.0_f64, |m, x| if x > m || x.is_nan() { x } else { m });
+        let worst = match track {
+            VolumeTrack::Capsule(c) => {
+                let cols: [&[f64]; 6] = [
+                    c.start[0].flat(),
+                    c.start[1].flat(),
+                    c.start[2].flat(),
+                    c.dir[0].flat(),
+                    c.dir[1].flat(),
+                    c.dir[2].flat(),
+                ];
+                let run = |k: usize| cols[k].get(from..to);
+                let mid = |k: usize| cols[k].get(rep).copied().unwrap_or(f64::NAN);
+                let (Some(px), Some(py), Some(pz), Some(dx), Some(dy), Some(dz)) =
+                    (run(0), run(1), run(2), run(3), run(4), run(5))
+                else {
+                    out.push(f64::NAN);
+                    continue;
+                };
+                let m = [mid(0), mid(1), mid(2), mid(3), mid(4), mid(5)];
+                let mut worst = 0.0_f64;
+                for i in 0..px
+                    .len()
+                    .min(py.len())
+                    .min(pz.len())
+                    .min(dx.len())
+                    .min(dy.len())
+                    .min(dz.len())
+                {
+                    let (sx, sy, sz) = (px[i] - m[0], py[i] - m[1], pz[i] - m[2]);
+                    let (ex, ey, ez) = (
+                        sx + (dx[i] - m[3]),
+                        sy + (dy[i] - m[4]),
+                        sz + (dz[i] - m[5]),
+                    );
+                    let start = sx * sx + sy * sy + sz * sz;
+                    let end = ex * ex + ey * ey + ez * ez;
+                    worst = worst_of(worst, f64::max(start, end));
+                }
+                worst
+            }
+            VolumeTrack::Sphere(sp) => {
+                let cols: [&[f64]; 3] = std::array::from_fn(|k| sp.centre[k].flat());
+                let run = |k: usize| cols[k].get(from..to);
+                let mid = |k: usize| cols[k].get(rep).copied().unwrap_or(f64::NAN);
+                let (Some(cx), Some(cy), Some(cz)) = (run(0), run(1), run(2)) else {
+                    out.push(f64::NAN);
+                    continue;
+                };
+                let m = [mid(0), mid(1), mid(2)];
+                let mut worst = 0.0_f64;
+                for i in 0..cx.len().min(cy.len()).min(cz.len()) {
+                    let (x, y, z) = (cx[i] - m[0], cy[i] - m[1], cz[i] - m[2]);
+                    worst = worst_of(worst, x * x + y * y + z * z);
+                }
+                worst
+            }
+        };
         // Rounding of the squares and the root is far inside the decisions' band.
         out.push(worst.sqrt());
     }

@@ -720,11 +720,64 @@ impl Rules {
         let mut lower = inf;
         let mut upper = inf;
         let mut floor = inf;
+        // The lanes where the current group pair's holding volumes are certainly free: there its
+        // members are free too, and are not measured.
+        let mut group_free = 0_u32;
+        let mut next_group = 0_usize;
         for (p, rule) in self.pairs.iter().enumerate() {
-            let lanes = match active.as_deref() {
+            if let Some(g) = self.groups.get(next_group)
+                && g.pairs.start == p
+            {
+                next_group += 1;
+                group_free = 0;
+                if let Some(outer) = &g.outer {
+                    let any_active = match active.as_deref() {
+                        Some(active) => active
+                            .get(g.pairs.clone())
+                            .map_or(ALL, |s| s.iter().fold(0, |m, &x| m | x)),
+                        None => ALL,
+                    };
+                    if any_active != 0
+                        && let (Some(x), Some(y), Some(&ra), Some(&rb)) = (
+                            a.tracks.get(outer.va),
+                            b.tracks.get(outer.vb),
+                            rho_a.get(outer.va),
+                            rho_b.get(outer.vb),
+                        )
+                    {
+                        let (d2, well) = pair_distance2(l, x, a.fetch, y, b.fetch);
+                        let d = l.sqrt(d2);
+                        let slack = match well {
+                            Some(well) => l.select(well, zero, l.splat(outer.slack)),
+                            None => zero,
+                        };
+                        let spread = l.add(l.load(ra), l.load(rb));
+                        let low = l.sub(
+                            l.sub(l.sub(l.sub(d, slack), spread), l.splat(outer.threshold)),
+                            band,
+                        );
+                        let held_free = l.le(zero, low);
+                        group_free = l.bits(held_free) & any_active;
+                        if group_free != 0 {
+                            // The members left out keep a lower bound: the holders'.
+                            let kept = l.select(held_free, low, inf);
+                            let kept = l.max(kept, l.load(active_lanes_floor(group_free)));
+                            floor = l.min(floor, kept);
+                            lower = l.min(lower, kept);
+                        }
+                    }
+                }
+            }
+            let listed = match active.as_deref() {
                 Some(active) => active.get(p).copied().unwrap_or(ALL),
                 None => ALL,
             };
+            let lanes = listed & !group_free;
+            if lanes != listed
+                && let Some(slot) = active.as_deref_mut().and_then(|a| a.get_mut(p))
+            {
+                *slot = lanes;
+            }
             if lanes == 0 {
                 continue;
             }

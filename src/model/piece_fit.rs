@@ -37,7 +37,7 @@ use crate::geometry::{Sphere, Volume};
 use crate::model::fit::volume_of;
 
 /// The most pieces one collision shape is split into.
-pub const PIECES_PER_SHAPE: usize = 8;
+pub const PIECES_PER_SHAPE: usize = 5;
 
 /// A split must take at least this fraction off the whole shape's overhang.
 pub const MIN_SAVING: f64 = 0.01;
