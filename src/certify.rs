@@ -510,13 +510,15 @@ impl<'a> Certifier<'a> {
         };
         let last = (k1 + 1).min(horizon).max(k0);
         let mut previous = held(k0);
-        if !(previous > floor) {
+        if previous.partial_cmp(&floor) != Some(std::cmp::Ordering::Greater) {
             return false;
         }
         for k in k0..last {
             let next = held(k + 1);
             let step = self.max_step(delays, ra, k) + self.max_step(delays, rb, k);
-            if !(next > floor) || !(previous.min(next) - step / 2.0 > floor) {
+            let interval = previous.min(next) - step / 2.0;
+            let above = |x: f64| x.partial_cmp(&floor) == Some(std::cmp::Ordering::Greater);
+            if !above(next) || !above(interval) {
                 return false;
             }
             previous = next;

@@ -28,6 +28,10 @@ use crate::scenario::Scenario;
 /// Above this many samples in all, forward kinematics runs on every core.
 const PARALLEL_FK_SAMPLES: usize = 2_000;
 
+/// A robot at given configurations ([`Tracks::from_poses`]): its model, `world_from_base`, and
+/// one list of joint values per sample.
+pub type PosedRobot<'a> = (&'a crate::model::RobotModel, Isometry3<f64>, &'a [Vec<f64>]);
+
 /// World-frame collision volumes per robot per local sample, at one margin.
 #[derive(Debug, Clone)]
 pub struct Tracks {
@@ -117,10 +121,7 @@ impl Tracks {
     /// `robots[r].2[s]` (degrees; mm for sliding joints). Every robot needs the same number
     /// of configurations for [`Self::decide_pose_pairs`] to pair them.
     #[must_use]
-    pub fn from_poses(
-        robots: &[(&crate::model::RobotModel, Isometry3<f64>, &[Vec<f64>])],
-        margin_mm: f64,
-    ) -> Self {
+    pub fn from_poses(robots: &[PosedRobot<'_>], margin_mm: f64) -> Self {
         let volumes = robots
             .iter()
             .map(|(model, world_from_base, poses)| {
@@ -310,7 +311,7 @@ pub(crate) fn robot_volumes(
         let mut frames = [Isometry3::identity(); MAX_JOINTS + 1];
         let frames = frames.get_mut(..frames_needed).unwrap_or_default();
         let (pieces, outer) = out.split_at_mut(per_sample.min(out.len()));
-        model.write_world_volumes(&world_from_base, &pose_at(s), frames, pieces);
+        model.write_world_volumes(world_from_base, &pose_at(s), frames, pieces);
         for (slot, g) in outer.iter_mut().zip(&groups) {
             let world_from_frame = world_from_base
                 * frames

@@ -272,7 +272,7 @@ fn samples_of(polygons: &[Polygon]) -> Vec<Sample> {
         for w in poly.corners.windows(2).skip(1) {
             let (b, c) = (w[0], w[1]);
             let area = (b - first).cross(&(c - first)).norm() / 2.0;
-            if !(area > 0.0) {
+            if area.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
                 continue;
             }
             let longest = (b - first)
@@ -467,7 +467,7 @@ fn best_split(p: &Piece) -> Option<Split> {
                 let t = n.dot(&q.coords);
                 (lo.min(t), hi.max(t))
             });
-        if !(hi - lo > 1e-6) {
+        if (hi - lo).partial_cmp(&1e-6) != Some(std::cmp::Ordering::Greater) {
             continue;
         }
         for f in [0.25, 0.5, 0.75] {

@@ -278,6 +278,7 @@ impl RobotModel {
 
     /// A model of a prepared chain (URDF models): `joints` must match the chain's joints.
     #[must_use]
+    #[allow(clippy::too_many_arguments)]
     pub fn from_chain(
         name: String,
         joints: Vec<Joint>,
