@@ -54,6 +54,17 @@
 //!   meshes hiding lines (1.17 / 1.00 ms before); frame_ur5_pair 1.66 / 1.81 ms. The same
 //!   day, quiet (load ≈ 0.1): load ur5 14.1 ms, panda 7.0 ms; exact_panda_pair 0.92 ms;
 //!   analysis_panda_pair 8.6 ms; frame_panda_pair 1.44 ms; frame_ur5_pair 1.73 ms.
+//!   Since 2026-12-24 the built-in arms default to the tight fit (up to 5 pieces per shape
+//!   under one capsule per link), and the group also times `analysis_panda_pair_single`,
+//!   `analysis_ur5_pair` and `analysis_ur5_pair_single` (the same at T = 1,000 with
+//!   `fit = "single"` or the UR5s), and `pose_pairs_lanes` / `pose_pairs_one` (4,096 random
+//!   two-Panda configuration pairs, bases 1,100 mm apart facing, decided by `PosePairs` eight
+//!   to a call or one at a time; throughput in pairs) for each fit. Measured 2026-12-24 on the
+//!   2-core AMD EPYC, load 1–2: load ur5 97 ms, panda 84 ms; exact_panda_pair 2.67 ms;
+//!   analysis_panda_pair 16.7 ms (22.5 ms in a second run), _single 4.19 ms; analysis_ur5_pair
+//!   12.3 ms (13.9), _single 3.31 ms; pose_pairs_lanes tight 0.80 ms (0.19 µs a pair), single
+//!   0.94 ms; pose_pairs_one tight 5.07 ms (1.24 µs a pair), single 14.5 ms; frame_panda_pair
+//!   0.87 ms; frame_ur5_pair 1.08 ms.
 //!
 //! Results (median of criterion's estimate, one full `cargo bench --bench main` run; rows
 //! marked † re-measured after the port of the deciding kernel, see below):
