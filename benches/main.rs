@@ -749,7 +749,7 @@ fn robots(c: &mut Criterion) {
     for name in ["ur5", "panda"] {
         group.bench_function(BenchmarkId::new("load", name), |b| {
             b.iter(|| {
-                builtin_model(black_box(name))
+                workcell::model::builtin::parse_builtin_model(black_box(name))
                     .expect("built in")
                     .expect("loads")
             });

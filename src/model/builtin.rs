@@ -152,6 +152,27 @@ pub const BUILTIN_MODELS: &[&str] = &["puma560", "puma560-full", "ur5", "panda"]
 /// # Errors
 /// Only if the embedded file itself were broken, which a test rules out.
 pub fn builtin_model(name: &str) -> Option<Result<RobotModel, InputError>> {
+    // Loaded once per process: fitting the URDF arms' tight volumes takes tens of ms.
+    static LOADED: std::sync::OnceLock<
+        std::sync::Mutex<std::collections::HashMap<String, RobotModel>>,
+    > = std::sync::OnceLock::new();
+    let cache = LOADED.get_or_init(Default::default);
+    if let Some(model) = cache.lock().ok().and_then(|c| c.get(name).cloned()) {
+        return Some(Ok(model));
+    }
+    let loaded = parse_builtin_model(name)?;
+    if let (Ok(model), Ok(mut c)) = (&loaded, cache.lock()) {
+        c.insert(name.to_owned(), model.clone());
+    }
+    Some(loaded)
+}
+
+/// Parses the built-in model called `name` from its embedded files, every time (what
+/// [`builtin_model`] does once per process).
+///
+/// # Errors
+/// Only if the embedded file itself were broken, which a test rules out.
+pub fn parse_builtin_model(name: &str) -> Option<Result<RobotModel, InputError>> {
     match name {
         "puma560" => Some(parse_robot_model(
             Path::new("<built-in>/configs/robots/puma560.toml"),
