@@ -507,7 +507,8 @@ impl CellBounds {
     }
 }
 
-/// The box around every collision volume at every sample, and every base-frame solid.
+/// The box around the robots over their whole motion: every collision volume at every sample,
+/// every base-frame solid, and the link solids and meshes at evenly spaced samples.
 #[must_use]
 pub fn cell_bounds(scenario: &Scenario, tracks: &Tracks) -> CellBounds {
     let mut min = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
@@ -539,19 +540,45 @@ pub fn cell_bounds(scenario: &Scenario, tracks: &Tracks) -> CellBounds {
             }
         }
     }
+    // The drawn link solids and meshes too, where they reach past the volumes (a volume need
+    // not cover every link): at evenly spaced samples over the longest motion.
+    let longest = scenario.longest_motion();
+    let zero = vec![0; scenario.robots.len()];
+    let count = longest.min(BOUNDS_SAMPLES);
+    for i in 0..=count {
+        let k = if count == 0 { 0 } else { i * longest / count };
+        let frames = world_frames(scenario, &zero, k);
+        for (robot, frames) in scenario.robots.iter().zip(&frames) {
+            for link in &robot.model.links {
+                if let Some(f) = frames.get(link.frame) {
+                    for v in &link.solid.vertices {
+                        grow(&(f * v), 0.0);
+                    }
+                }
+            }
+            for mesh in &robot.model.meshes {
+                if let Some(f) = frames.get(mesh.frame) {
+                    for v in &mesh.vertices {
+                        grow(&(f * v), 0.0);
+                    }
+                }
+            }
+        }
+    }
     if !(min.x.is_finite() && max.x.is_finite()) {
         return CellBounds {
             min: Point3::new(-1000.0, -1000.0, -700.0),
             max: Point3::new(1000.0, 1000.0, 1000.0),
         };
     }
-    // The floor grid spans the footprint snapped outwards; the view fits the grid too.
-    let (lo, hi) = grid_extent(&CellBounds { min, max });
-    CellBounds {
-        min: Point3::new(lo.x, lo.y, min.z),
-        max: Point3::new(hi.x, hi.y, max.z),
-    }
+    // The robots' own box, over their whole motion: the view fits it (the floor grid spans
+    // its footprint snapped outwards to whole grid steps, and may run past the view's edges).
+    CellBounds { min, max }
 }
+
+/// How many evenly spaced samples [`cell_bounds`] poses the link solids at (every sample of a
+/// motion this short or shorter; the volumes it takes at every sample).
+const BOUNDS_SAMPLES: usize = 64;
 
 /// The camera as drawn: centred on the cell and scaled so the cell fills the viewport at zoom 1.
 ///
@@ -583,6 +610,139 @@ pub fn fitted_camera(camera: &Camera, vp: &Viewport, bounds: &CellBounds) -> Cam
         } else {
             1.0
         };
+    out
+}
+
+/// Points around the robots over their whole motion, to fit the view to ([`fitted_camera_to`]):
+/// each collision volume's ends or centre with points at its radius around them (along the
+/// axes and the diagonals), every link solid's vertices, and each link mesh's box corners, at
+/// evenly spaced samples (every sample of a short motion).
+#[must_use]
+pub fn fit_points(scenario: &Scenario, tracks: &Tracks) -> Vec<Point3<f64>> {
+    const VOLUME_SAMPLES: usize = 256;
+    let d = 1.0 / 3.0_f64.sqrt();
+    let around: [Vector3<f64>; 14] = [
+        Vector3::x(),
+        -Vector3::x(),
+        Vector3::y(),
+        -Vector3::y(),
+        Vector3::z(),
+        -Vector3::z(),
+        Vector3::new(d, d, d),
+        Vector3::new(d, d, -d),
+        Vector3::new(d, -d, d),
+        Vector3::new(d, -d, -d),
+        Vector3::new(-d, d, d),
+        Vector3::new(-d, d, -d),
+        Vector3::new(-d, -d, d),
+        Vector3::new(-d, -d, -d),
+    ];
+    let mut out = Vec::new();
+    let ball = |out: &mut Vec<Point3<f64>>, c: &Point3<f64>, r: f64| {
+        out.extend(around.iter().map(|u| c + u * r));
+    };
+    let spaced = |n: usize, most: usize| {
+        let count = n.min(most);
+        (0..=count).map(move |i| if count == 0 { 0 } else { i * n / count })
+    };
+    for r in 0..tracks.robots() {
+        for s in spaced(tracks.duration(r), VOLUME_SAMPLES) {
+            for v in tracks.volumes_at(r, s) {
+                match v {
+                    Volume::Capsule(c) => {
+                        ball(&mut out, &c.axis.start, c.radius);
+                        ball(&mut out, &c.axis.end, c.radius);
+                    }
+                    Volume::Sphere(sp) => ball(&mut out, &sp.centre, sp.radius),
+                }
+            }
+        }
+    }
+    let zero = vec![0; scenario.robots.len()];
+    for k in spaced(scenario.longest_motion(), BOUNDS_SAMPLES) {
+        let frames = world_frames(scenario, &zero, k);
+        for (robot, frames) in scenario.robots.iter().zip(&frames) {
+            for link in &robot.model.links {
+                if let Some(f) = frames.get(link.frame) {
+                    out.extend(link.solid.vertices.iter().map(|v| f * v));
+                }
+            }
+            for mesh in &robot.model.meshes {
+                let Some(f) = frames.get(mesh.frame) else {
+                    continue;
+                };
+                let mut lo = Point3::new(f64::INFINITY, f64::INFINITY, f64::INFINITY);
+                let mut hi = Point3::new(f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
+                for v in &mesh.vertices {
+                    for i in 0..3 {
+                        lo[i] = lo[i].min(v[i]);
+                        hi[i] = hi[i].max(v[i]);
+                    }
+                }
+                if lo.x.is_finite() && hi.x.is_finite() {
+                    let corners = CellBounds { min: lo, max: hi }.corners();
+                    out.extend(corners.iter().map(|c| f * c));
+                }
+            }
+        }
+    }
+    out.retain(|p| p.coords.iter().all(|v| v.is_finite()));
+    out
+}
+
+/// The camera as drawn, fitted to `points` (the robots over their motion, [`fit_points`]):
+/// their projection fills the viewport at zoom 1 (to 95 %) and is centred in it; the target
+/// is the box's centre, and `camera.zoom` and `camera.pan` act on top. Without points, as
+/// [`fitted_camera`].
+#[must_use]
+pub fn fitted_camera_to(
+    camera: &Camera,
+    vp: &Viewport,
+    bounds: &CellBounds,
+    points: &[Point3<f64>],
+) -> Camera {
+    let mut probe = *camera;
+    probe.target = bounds.centre();
+    probe.zoom = 1.0;
+    probe.pan = nalgebra::Vector2::zeros();
+    probe.kind = crate::projection::ProjectionKind::Orthographic;
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
+    for p in points {
+        if let Some(q) = probe.project(p, vp) {
+            (x0, x1, y0, y1) = (x0.min(q.x), x1.max(q.x), y0.min(q.y), y1.max(q.y));
+        }
+    }
+    let (w, h) = (x1 - x0, y1 - y0);
+    if !(w.is_finite() && h.is_finite()) || w <= 0.0 && h <= 0.0 {
+        return fitted_camera(camera, vp, bounds);
+    }
+    let fit_x = if w > 0.0 {
+        0.95 * vp.width_dots / w
+    } else {
+        f64::INFINITY
+    };
+    let fit_y = if h > 0.0 {
+        0.95 * vp.height_dots / h
+    } else {
+        f64::INFINITY
+    };
+    let fit = fit_x.min(fit_y);
+    if !(fit.is_finite() && fit > 0.0) {
+        return fitted_camera(camera, vp, bounds);
+    }
+    let centre = vp.center();
+    let mid = nalgebra::Vector2::new((x0 + x1) / 2.0 - centre.x, (y0 + y1) / 2.0 - centre.y);
+    let mut out = *camera;
+    out.target = bounds.centre();
+    out.zoom = camera.zoom * fit;
+    // Offsets from the centre grow with the zoom (parallel rays): move the robots' middle to
+    // the viewport's, at the zoom drawn.
+    out.pan = camera.pan - mid * out.zoom;
     out
 }
 

@@ -84,18 +84,52 @@ pub fn volume_label(s: &Scenario, id: VolumeId) -> String {
     format!("{} {}", robot_name(s, id.robot), volume_name(s, id))
 }
 
-/// "1:L3-4": robot number and a short volume name, for narrow tables.
+/// A volume's short name: "L3-4" for "links 3-4", else its own name.
 #[must_use]
-pub fn volume_short(s: &Scenario, id: VolumeId) -> String {
-    let vol = s
-        .robots
+pub fn volume_abbrev(s: &Scenario, id: VolumeId) -> String {
+    s.robots
         .get(id.robot)
         .and_then(|r| r.model.volumes.get(id.volume))
         .map_or_else(
             || format!("v{}", id.volume + 1),
             |v| v.name.replace("links ", "L"),
-        );
-    format!("{}:{vol}", id.robot + 1)
+        )
+}
+
+/// "left/L3-4": the robot's name and the volume's short name, for tables (the robot by name,
+/// so that no number can be read as a robot's and a volume's at once).
+#[must_use]
+pub fn volume_short(s: &Scenario, id: VolumeId) -> String {
+    format!("{}/{}", robot_name(s, id.robot), volume_abbrev(s, id))
+}
+
+/// A priority order and its delays by robot name: ("robot 2 > robot 1 > robot 3",
+/// "robot 2 0, robot 1 5, robot 3 11"), each robot's delay listed in the order's order;
+/// `-` for a robot that could not be scheduled.
+#[must_use]
+pub fn order_and_delays(
+    s: &Scenario,
+    order: &[usize],
+    delays: &[Option<usize>],
+) -> (String, String) {
+    let names = order
+        .iter()
+        .map(|&r| robot_name(s, r))
+        .collect::<Vec<_>>()
+        .join(" > ");
+    let delays = order
+        .iter()
+        .map(|&r| {
+            let d = delays
+                .get(r)
+                .copied()
+                .flatten()
+                .map_or_else(|| "-".to_string(), |d| format!("{d}{}", seconds(s, d)));
+            format!("{} {d}", robot_name(s, r))
+        })
+        .collect::<Vec<_>>()
+        .join(", ");
+    (names, delays)
 }
 
 /// "robot 1 links 3-4 vs robot 2 links 5-6 (12.0 mm apart, threshold 292.9 mm)".
@@ -347,26 +381,7 @@ pub fn blocked(s: &Scenario, b: &Blocked) -> String {
 /// One line on a priority order: the order by name, the delays and the makespan, or why not.
 #[must_use]
 pub fn order_result(s: &Scenario, o: &OrderResult) -> String {
-    let order = o
-        .order
-        .iter()
-        .map(|&r| robot_name(s, r))
-        .collect::<Vec<_>>()
-        .join(" > ");
-    let delays = o
-        .order
-        .iter()
-        .map(|&r| {
-            let d = o
-                .delays
-                .get(r)
-                .copied()
-                .flatten()
-                .map_or_else(|| "-".to_string(), |d| format!("{d}{}", seconds(s, d)));
-            format!("{} {d}", robot_name(s, r))
-        })
-        .collect::<Vec<_>>()
-        .join(", ");
+    let (order, delays) = order_and_delays(s, &o.order, &o.delays);
     match (&o.blocked, o.makespan) {
         (None, Some(m)) => format!("{order}: delays {delays}; makespan {m}{}", seconds(s, m)),
         (Some(why), _) => format!("{order}: infeasible: {}", blocked(s, why)),

@@ -7,6 +7,7 @@
 //! - [`ui`]: `impl Widget for &App` and the layout.
 //! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`], [`help`],
 //!   [`overlay`], [`bars`]: the parts of the screen.
+//! - [`line_edit`]: the line being typed (a value or a path), with its cursor.
 //! - [`pane`], [`fit`]: scrolling panes that say what they hide; text that wraps or ends in `…`.
 //! - [`palette`]: the colours and the colour depth.
 //! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
@@ -21,6 +22,7 @@ pub mod form;
 pub mod help;
 pub mod jobs;
 pub mod keymap;
+pub mod line_edit;
 pub mod map_view;
 pub mod overlay;
 pub mod palette;

@@ -175,7 +175,7 @@ fn refused_input_leaves_the_state_unchanged() {
         (
             FieldId::MotionKind(0),
             "spline",
-            "'cubic', 'polynomial' or 'samples FILE'",
+            "'cubic', 'polynomial', 'programme' or 'samples FILE'",
         ),
     ];
     for (id, text, expected) in cases {
@@ -446,11 +446,367 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
             assert!((after.pose_deg(s)[j] - before.pose_deg(s)[j]).abs() < 1e-9);
         }
     }
+    // Then a programme of one cubic move over the same 50 samples, the same poses exactly.
+    app.update(Action::Step {
+        up: true,
+        large: false,
+    });
+    let programme = app.scenario.robots[0].motion.clone();
+    assert_eq!(programme.kind_name(), "programme");
+    for s in 0..=50 {
+        for j in 0..6 {
+            assert!((programme.pose_deg(s)[j] - before.pose_deg(s)[j]).abs() < 1e-9);
+        }
+    }
+    // And round to the cubic it was.
     app.update(Action::Step {
         up: true,
         large: false,
     });
     assert_eq!(app.scenario.robots[0].motion, before);
+}
+
+mod motion_kinds {
+    use super::*;
+    use workcell::motion::Motion;
+    use workcell::motion::programme::{Move, Profile};
+
+    /// The paper's rest-to-rest cubic, θ0 + (θf − θ0)(3u² − 2u³), u = s/T.
+    fn paper_cubic(from: f64, to: f64, s: usize, t: usize) -> f64 {
+        let u = s as f64 / t as f64;
+        from + (to - from) * (3.0 * u * u - 2.0 * u * u * u)
+    }
+
+    #[test]
+    fn a_cubic_typed_into_a_programme_is_one_move_and_goes_back_exactly() {
+        let dir = TempDir::new("to-programme");
+        let path = dir.copy_in("configs/paper/table1.toml");
+        let mut app = app_on(&path);
+        let before = app.scenario.robots[0].motion.clone();
+        let Motion::Cubic {
+            from_deg, to_deg, ..
+        } = before.clone()
+        else {
+            panic!("table 1's robot 1 is a cubic");
+        };
+        app.update(Action::EnterEdit);
+        select(&mut app, FieldId::MotionKind(0));
+        type_value(&mut app, "Programme");
+        let Motion::Programme(p) = &app.scenario.robots[0].motion else {
+            panic!("not a programme: {:?}", app.message);
+        };
+        assert_eq!(p.from_deg(), from_deg);
+        assert_eq!(
+            p.moves(),
+            &[Move::To {
+                to_deg,
+                samples: 50,
+                profile: Profile::Cubic
+            }]
+        );
+        let motion = &app.scenario.robots[0].motion;
+        for s in 0..=50 {
+            for j in 0..6 {
+                let want = paper_cubic(from_deg[j], to_deg[j], s, 50);
+                assert!((motion.pose_deg(s)[j] - want).abs() < 1e-9, "s {s} θ{j}");
+            }
+        }
+        let text = text_of(&app);
+        assert!(text.contains("kind = \"programme\""), "{text}");
+        assert!(text.contains("moves = ["), "{text}");
+        // Its move rows are fields of the form now, and `w` adds a wait before the move.
+        select(&mut app, FieldId::MoveSamples(0, 0));
+        app.update(Action::AddWait);
+        assert_eq!(app.scenario.robots[0].motion.duration(), 55);
+        // Back to a cubic would lose the wait: refused, with why, and nothing changes.
+        let with_wait = text_of(&app);
+        select(&mut app, FieldId::MotionKind(0));
+        app.update(Action::Step {
+            up: false,
+            large: false,
+        });
+        let message = app.message.clone().unwrap_or_default();
+        assert!(
+            message.contains("stays a programme")
+                && message.contains("2 moves (one of them a wait)"),
+            "{message}"
+        );
+        assert_eq!(text_of(&app), with_wait);
+        // Without the wait it goes back, the cubic it was (programme → cubic is down).
+        app.update(Action::Undo);
+        select(&mut app, FieldId::MotionKind(0));
+        app.update(Action::Step {
+            up: true,
+            large: false,
+        });
+        assert_eq!(app.scenario.robots[0].motion, before, "{:?}", app.message);
+        // `program` is accepted too, and saving writes a file that loads as the scenario.
+        type_value(&mut app, "program");
+        assert_eq!(app.scenario.robots[0].motion.kind_name(), "programme");
+        app.update(Action::Save);
+        assert_eq!(Scenario::load(&path).unwrap(), app.scenario);
+    }
+
+    #[test]
+    fn a_programme_that_would_lose_something_stays_a_programme() {
+        let dir = TempDir::new("stays");
+        let path = dir.copy_in("configs/holds-beat-delay.toml");
+        let mut app = app_on(&path);
+        app.update(Action::EnterEdit);
+        let before = text_of(&app);
+        // "left" runs three moves.
+        for kind in ["cubic", "polynomial"] {
+            select(&mut app, FieldId::MotionKind(0));
+            type_value(&mut app, kind);
+            let message = app.message.clone().unwrap_or_default();
+            assert!(message.contains("has 3 moves"), "{kind}: {message}");
+            app.update(Action::Cancel);
+            assert_eq!(text_of(&app), before);
+        }
+        // One move of 20 samples where T (the longest motion, "left") is 40: a cubic would
+        // take 40, so it is refused too.
+        select(&mut app, FieldId::MoveSamples(1, 1));
+        app.update(Action::RemoveMove);
+        assert_eq!(app.scenario.robots[1].motion.duration(), 10);
+        select(&mut app, FieldId::MotionKind(1));
+        type_value(&mut app, "cubic");
+        let message = app.message.clone().unwrap_or_default();
+        assert!(
+            message.contains("its move takes 10 samples, not T = 40"),
+            "{message}"
+        );
+        app.update(Action::Cancel);
+        // Retimed to 40 it goes: the file had no samples, so samples = 40 is written (the T
+        // it had), and the other robot's programme is untouched.
+        type_value_at(&mut app, FieldId::MoveSamples(1, 0), "40");
+        select(&mut app, FieldId::MotionKind(1));
+        type_value(&mut app, "cubic");
+        assert_eq!(
+            app.scenario.robots[1].motion.kind_name(),
+            "cubic",
+            "{:?}",
+            app.message
+        );
+        assert_eq!(app.scenario.samples, 40);
+        assert!(text_of(&app).contains("samples = 40"));
+        assert_eq!(app.scenario.robots[0].motion.duration(), 40);
+        assert_eq!(app.scenario.robots[0].motion.kind_name(), "programme");
+    }
+
+    fn type_value_at(app: &mut App, id: FieldId, text: &str) {
+        select(app, id);
+        type_value(app, text);
+    }
+
+    #[test]
+    fn a_polynomial_becomes_a_programme_only_when_it_is_rest_to_rest() {
+        let dir = TempDir::new("poly");
+        let path = dir.copy_in("configs/paper/table1.toml");
+        let mut app = app_on(&path);
+        app.update(Action::EnterEdit);
+        select(&mut app, FieldId::MotionKind(0));
+        type_value(&mut app, "polynomial");
+        assert_eq!(app.scenario.robots[0].motion.kind_name(), "polynomial");
+        // Not rest to rest any more: c1 of θ1 = 1 (moving at the start).
+        type_value_at(&mut app, FieldId::Coefficient(0, 0, 1), "1");
+        let before = text_of(&app);
+        select(&mut app, FieldId::MotionKind(0));
+        type_value(&mut app, "programme");
+        let message = app.message.clone().unwrap_or_default();
+        assert!(message.contains("not a rest-to-rest cubic"), "{message}");
+        app.update(Action::Cancel);
+        assert_eq!(text_of(&app), before);
+    }
+}
+
+mod models {
+    use super::*;
+
+    fn model_step(app: &mut App, up: bool) {
+        select(app, FieldId::RobotModel(0));
+        app.update(Action::Step { up, large: false });
+    }
+
+    #[test]
+    fn the_model_field_cycles_the_builtin_models_and_resizes_the_poses() {
+        let dir = TempDir::new("models");
+        let path = dir.copy_in("configs/paper/table1.toml");
+        let mut app = app_on(&path);
+        let before = app.scenario.robots[0].motion.clone();
+        let original = text_of(&app);
+        app.update(Action::EnterEdit);
+        let mut seen = Vec::new();
+        for _ in 0..4 {
+            model_step(&mut app, true);
+            seen.push(app.scenario.robots[0].model_ref.clone());
+            if app.scenario.robots[0].model_ref == "panda" {
+                // The Panda has 7 joints: θ7 added at 0°, θ1..θ6 kept.
+                let motion = &app.scenario.robots[0].motion;
+                assert_eq!(motion.joints(), 7, "{:?}", app.message);
+                assert_eq!(
+                    motion.start_deg().as_slice()[..6],
+                    before.start_deg().as_slice()[..]
+                );
+                assert_eq!(motion.start_deg().as_slice()[6], 0.0);
+                assert_eq!(motion.end_deg().as_slice()[6], 0.0);
+            }
+        }
+        assert_eq!(seen, ["puma560-full", "ur5", "panda", "puma560"]);
+        // Round again: the 6-joint motion it had, exactly.
+        assert_eq!(app.scenario.robots[0].motion, before);
+        // Down from the first goes to the last.
+        model_step(&mut app, false);
+        assert_eq!(app.scenario.robots[0].model_ref, "panda");
+        // Names in any case are the built-in models, written as they are spelled.
+        for (typed, written) in [("PUMA560", "puma560"), ("Panda", "panda"), ("UR5", "ur5")] {
+            select(&mut app, FieldId::RobotModel(0));
+            type_value(&mut app, typed);
+            assert_eq!(
+                app.scenario.robots[0].model_ref, written,
+                "{:?}",
+                app.message
+            );
+            assert!(text_of(&app).contains(&format!("model = \"{written}\"")));
+        }
+        // Undo walks it all back.
+        while app.editor.as_mut().unwrap().undo() {}
+        assert_eq!(app.editor.as_ref().unwrap().text(), original);
+    }
+}
+
+mod typing {
+    use super::*;
+    use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+    use workcell::tui::keymap::{KeyContext, action_for};
+
+    fn press(app: &mut App, code: KeyCode, modifiers: KeyModifiers) {
+        let action = action_for(app.key_context(), KeyEvent::new(code, modifiers)).unwrap();
+        app.update(action);
+    }
+
+    fn chars(app: &mut App, text: &str) {
+        for c in text.chars() {
+            press(app, KeyCode::Char(c), KeyModifiers::NONE);
+        }
+    }
+
+    #[test]
+    fn the_first_key_typed_replaces_the_value() {
+        let dir = TempDir::new("replace");
+        let path = dir.copy_in("configs/paper/table1.toml");
+        let mut app = app_on(&path);
+        app.update(Action::EnterEdit);
+        select(&mut app, FieldId::Margin);
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        chars(&mut app, "150");
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(app.scenario.margin_mm, 150.0);
+        // Enter on 150, then 80: 80 mm, not 15080.
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        chars(&mut app, "80");
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(app.scenario.margin_mm, 80.0, "{:?}", app.message);
+        // End keeps the value: 80 then 5 is 805.
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        press(&mut app, KeyCode::End, KeyModifiers::NONE);
+        chars(&mut app, "5");
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(app.scenario.margin_mm, 805.0);
+        // Home, then a digit before it; Left and Right move over the characters.
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Home, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Right, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Delete, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(app.scenario.margin_mm, 85.0);
+        // Ctrl-U clears what is before the cursor (the whole value, the cursor at its end).
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        press(&mut app, KeyCode::End, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Char('u'), KeyModifiers::CONTROL);
+        chars(&mut app, "90");
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(app.scenario.margin_mm, 90.0);
+        // A robot's name: Ctrl-W takes the last word.
+        select(&mut app, FieldId::RobotName(1));
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        press(&mut app, KeyCode::End, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Char('w'), KeyModifiers::CONTROL);
+        chars(&mut app, "B");
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(app.scenario.robots[1].name, "robot B");
+    }
+
+    #[test]
+    fn save_as_renames_with_one_ctrl_w() {
+        let dir = TempDir::new("rename");
+        let path = dir.copy_in("configs/paper/table1.toml");
+        let mut app = app_on(&path);
+        app.update(Action::AdjustMargin(10.0));
+        app.update(Action::SaveAs);
+        assert_eq!(app.key_context(), KeyContext::Typing);
+        // The prompt holds the file's path; End, ^W drops its name, and a new name follows.
+        press(&mut app, KeyCode::End, KeyModifiers::NONE);
+        press(&mut app, KeyCode::Char('w'), KeyModifiers::CONTROL);
+        chars(&mut app, "renamed.toml");
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        let target = path.with_file_name("renamed.toml");
+        assert_eq!(
+            app.message.as_deref(),
+            Some(format!("saved {}", target.display()).as_str())
+        );
+        assert_eq!(Scenario::load(&target).unwrap().margin_mm, 110.0);
+        // Typing a whole new path replaces the suggestion at the first key.
+        let other = dir.0.join("other.toml");
+        app.update(Action::AdjustMargin(10.0));
+        app.update(Action::SaveAs);
+        chars(&mut app, &other.display().to_string());
+        press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
+        assert_eq!(Scenario::load(&other).unwrap().margin_mm, 120.0);
+    }
+}
+
+mod samples_warning {
+    use super::*;
+
+    #[test]
+    fn a_wait_added_to_a_programme_warns_that_samples_no_longer_matches() {
+        let dir = TempDir::new("warn");
+        let path = dir.copy_in("configs/paper/table1.toml");
+        let mut app = app_on(&path);
+        app.update(Action::EnterEdit);
+        select(&mut app, FieldId::MotionKind(0));
+        type_value(&mut app, "programme");
+        // One move of 50 samples, T = 50: they agree.
+        assert!(
+            app.scenario.load_warnings.is_empty(),
+            "{:?}",
+            app.scenario.load_warnings
+        );
+        select(&mut app, FieldId::MoveSamples(0, 0));
+        app.update(Action::AddWait);
+        let w = app.scenario.load_warnings.join("\n");
+        assert!(
+            w.contains("samples = 50, but the programme of 'robot 1' lasts 55 samples"),
+            "{w}"
+        );
+        // The message says it at once, next to the field and in the status line.
+        let message = app.message.clone().unwrap_or_default();
+        assert!(
+            message.contains("added as move 1")
+                && message.contains("warning: samples = 50, but the programme of"),
+            "{message}"
+        );
+        // And the warnings pane, once the form is closed.
+        app.update(Action::Cancel);
+        let screen = buffer_to_text(&render_buffer(&app, 200, 60));
+        assert!(
+            screen.contains("samples = 50, but the programme of"),
+            "{screen}"
+        );
+        app.update(Action::EnterEdit);
+        app.update(Action::Undo);
+        assert!(app.scenario.load_warnings.is_empty());
+    }
 }
 
 #[test]

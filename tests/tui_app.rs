@@ -31,6 +31,20 @@ fn press(code: KeyCode) -> KeyEvent {
     KeyEvent::new(code, KeyModifiers::NONE)
 }
 
+/// Every pane's logical lines (before wrapping), one a line: what a pane says, whatever its
+/// width wraps.
+fn pane_lines(app: &App, w: u16, h: u16) -> String {
+    let mut buf = ratatui::buffer::Buffer::empty(ratatui::layout::Rect::new(0, 0, w, h));
+    let report =
+        workcell::tui::ui::render_report(app, ratatui::layout::Rect::new(0, 0, w, h), &mut buf);
+    report
+        .panes
+        .iter()
+        .flat_map(|p| p.sources.iter().cloned())
+        .collect::<Vec<_>>()
+        .join("\n")
+}
+
 /// The parts of the state a key can change, for before/after comparisons.
 fn fingerprint(app: &App) -> String {
     format!(
@@ -533,9 +547,14 @@ mod snapshots {
         );
         app.sample = 40;
         let screen = text(&app, 140, 45);
+        // The order by priority and each robot's delay, by name (2 > 1 > 3: robot 2 first).
+        let lines = pane_lines(&app, 140, 45);
         assert!(
-            screen.contains("schedule 2>1>3: delays 5/0/11 · makespan 61 (applied)"),
-            "{screen}"
+            lines.contains(
+                "schedule robot 2 > robot 1 > robot 3, delays robot 2 0, robot 1 5, robot 3 11 \
+                 · makespan 61 (applied)"
+            ),
+            "{lines}"
         );
         assert!(screen.contains("(delays 5/0/11)"));
         insta::assert_snapshot!(screen);
@@ -867,13 +886,21 @@ mod navigation {
         // Focused, the search pane gets all the rows it wants.
         app.focus = Some(PaneId::Search);
         let s = screen(&app, 200, 60);
+        // Delays by robot index 5/7/0/10, listed in the priority order 3 > 1 > 2 > 4.
+        let lines = pane_lines(&app, 200, 60);
         assert!(
-            s.contains("answer: schedule 3>1>2>4, delays 5/7/0/10 (applied)"),
-            "{s}"
+            lines.contains(
+                "answer: schedule robot 3 > robot 1 > robot 2 > robot 4, delays robot 3 0, \
+                 robot 1 5, robot 2 7, robot 4 10 · applied"
+            ),
+            "{lines}"
         );
         assert!(
-            s.contains("schedule 3>1>2>4: delays 5/7/0/10 · makespan 60 (applied)"),
-            "{s}"
+            lines.contains(
+                "schedule robot 3 > robot 1 > robot 2 > robot 4, delays robot 3 0, robot 1 5, \
+                 robot 2 7, robot 4 10 · makespan 60 (applied)"
+            ),
+            "{lines}"
         );
         assert!(!s.contains("NO DELAY WORKS"), "{s}");
         assert!(!s.contains("— applied"), "{s}");
@@ -883,10 +910,10 @@ mod navigation {
         );
         assert!(s.contains("delaying robot 4 alone"), "{s}");
         assert!(
-            app.message
-                .as_deref()
-                .unwrap()
-                .starts_with("schedule 3>1>2>4 applied"),
+            app.message.as_deref().unwrap().starts_with(
+                "schedule applied: priority robot 3 > robot 1 > robot 2 > robot 4; start \
+                     delays robot 3 0, robot 1 5, robot 2 7, robot 4 10"
+            ),
             "{:?}",
             app.message
         );
@@ -940,9 +967,12 @@ mod navigation {
         assert!(s.contains("320.3 − 369.7 = -49.4"), "{s}");
         let s = screen(&app, 200, 60);
         assert!(
-            s.contains("1:L3-4 = robot 1 links 3-4"),
+            s.contains("L3-4 = links 3-4; L5-6 = links 5-6"),
             "the labels' legend: {s}"
         );
+        // The robots by name, above their volumes: no number is both a robot's and a volume's.
+        assert!(s.contains("robot 1 ↔ robot 2"), "{s}");
+        assert!(!s.contains("1:L3-4"), "{s}");
     }
 
     #[test]
@@ -1268,7 +1298,7 @@ mod holds {
     }
 
     #[test]
-    fn h_shows_the_holds_and_t_applies_them_where_no_start_delay_works() {
+    fn where_no_start_delay_works_the_holds_are_shown_first_and_t_applies_them() {
         let mut app = app_on("pick-and-place-hold.toml");
         let plan = app.holds_plan().cloned().unwrap();
         assert_eq!(
@@ -1276,10 +1306,18 @@ mod holds {
             "the config's claim: no start delay works"
         );
         let makespan = plan.makespan().unwrap();
-        assert_eq!(view(press(KeyCode::Char('H'))), Some(Action::SwitchPlan));
-        app.update(Action::SwitchPlan);
+        // The only fix is the answer shown, before any key.
+        assert!(app.holds_best());
         assert_eq!(app.shown_plan, PlanKind::Holds);
         assert!(!app.holds_applied());
+        // H shows the start delay (none works: t has nothing to apply) and back.
+        assert_eq!(view(press(KeyCode::Char('H'))), Some(Action::SwitchPlan));
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        assert_eq!(app.t_offer(), None);
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.t_offer(), Some("apply holds"));
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
         assert_eq!(app.horizon(), makespan);
@@ -1313,7 +1351,7 @@ mod holds {
             None,
             "no start-delay schedule works"
         );
-        app.update(Action::SwitchPlan);
+        // The holds are the only fix: shown first.
         assert_eq!(app.shown_plan, PlanKind::Holds);
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
@@ -1351,25 +1389,88 @@ mod holds {
         let (_, _, delay_makespan) = plan.start_delay.unwrap();
         let makespan = plan.makespan().unwrap();
         assert!(makespan < delay_makespan, "{makespan} vs {delay_makespan}");
+        // The config's numbers: holds finish at 40, the best start delay (right waits 29)
+        // at 49; so the holds are shown first, and t applies them.
+        assert_eq!((makespan, delay_makespan), (40, 49));
+        assert_eq!(app.shown_plan, PlanKind::Holds);
         app.update(Action::ToggleDelay);
-        assert!(app.delay_applied && !app.holds_applied());
-        let delayed_horizon = app.horizon();
-        every_sample_is_free_on_the_map(&mut app);
-        // H while applied: the holds are applied in its place.
-        app.update(Action::SwitchPlan);
         assert!(app.holds_applied());
         assert_eq!(app.horizon(), makespan);
         every_sample_is_free_on_the_map(&mut app);
+        // H while applied: the start delay is applied in its place.
         app.update(Action::SwitchPlan);
+        assert!(app.delay_applied && !app.holds_applied());
         assert_eq!(app.shown_plan, PlanKind::StartDelay);
-        assert_eq!(app.horizon(), delayed_horizon);
+        assert_eq!(app.delays().as_slice(), &[0, 29]);
+        assert_eq!(app.horizon(), delay_makespan);
+        every_sample_is_free_on_the_map(&mut app);
+        app.update(Action::SwitchPlan);
+        assert!(app.holds_applied());
+        assert_eq!(app.horizon(), makespan);
+    }
+
+    #[test]
+    fn the_summary_leads_with_the_holds_when_they_beat_the_start_delay() {
+        let app = app_on("holds-beat-delay.toml");
+        // The plan's holds, from the plan (which tests/holds.rs checks by brute force).
+        let holds: Vec<(usize, usize, usize, usize)> = app
+            .holds_list()
+            .iter()
+            .map(|h| (h.robot, h.via_point, h.after_sample, h.samples))
+            .collect();
+        assert_eq!(holds, vec![(1, 0, 0, 8), (1, 1, 10, 9)]);
+        let lines = pane_lines(&app, 160, 50);
+        let summary: Vec<&str> = lines
+            .lines()
+            .skip_while(|l| !l.starts_with(" now:"))
+            .take(5)
+            .collect();
+        assert_eq!(
+            summary[1..],
+            [
+                " answer: holds at via points, makespan 40 (a start delay: 49) · t applies",
+                "   right holds 8 samples at via point 0 (its sample 0)",
+                "   right holds 9 samples at via point 1 (its sample 10)",
+                " or: delay right by 29 (makespan 49) · H shows",
+            ],
+            "{lines}"
+        );
+        // The compact layout says it in one row a line.
+        let lines = pane_lines(&app, 80, 24);
+        for needle in [
+            " answer: holds, makespan 40 vs 49 · t applies",
+            "   right 8 at its start",
+            "   right 9 at via point 1 (its sample 10)",
+            " or: delay right 29 (makespan 49) · H shows",
+        ] {
+            assert!(lines.contains(needle), "{needle:?} in\n{lines}");
+        }
+        let screen = screen(&app, 80, 24);
+        assert!(
+            screen.contains("right 9 at via point 1 (its sample 10)"),
+            "{screen}"
+        );
+        let mut buf = ratatui::buffer::Buffer::empty(ratatui::layout::Rect::new(0, 0, 80, 24));
+        let report = workcell::tui::ui::render_report(
+            &app,
+            ratatui::layout::Rect::new(0, 0, 80, 24),
+            &mut buf,
+        );
+        let summary = report.panes.iter().find(|p| p.name == "summary").unwrap();
+        assert!(
+            !summary.hides_rows(),
+            "the compact summary is whole:\n{screen}"
+        );
     }
 
     #[test]
     fn the_timeline_marks_each_held_sample_and_the_via_points() {
         let mut app = app_on("holds-beat-delay.toml");
-        // As programmed, no holds: robot 0 is at rest at its two inner via points (samples 10
+        // The start delay shown (H), as programmed: no holds; robot 0 is at rest at its two
+        // inner via points (samples 10
         // and 30 of 40), robot 1 at one (10 of 20); as programmed own sample = global sample.
+        app.update(Action::SwitchPlan);
+        assert_eq!(app.shown_plan, PlanKind::StartDelay);
         let m = marks(&app);
         let vias = |r: usize| -> Vec<usize> {
             m.iter()
@@ -1395,8 +1496,9 @@ mod holds {
 
     #[test]
     fn shown_but_not_applied_the_timeline_marks_where_each_hold_would_begin() {
-        let mut app = app_on("pick-and-place-hold.toml");
-        app.update(Action::SwitchPlan);
+        let app = app_on("pick-and-place-hold.toml");
+        // Shown first (no start delay works), not applied.
+        assert_eq!(app.shown_plan, PlanKind::Holds);
         assert!(!app.holds_applied());
         let m = marks(&app);
         // As programmed, own sample = global sample: "left" would be held at its sample 10.
@@ -1540,8 +1642,10 @@ mod holds {
         for config in ["pick-and-place-hold.toml", "holds-beat-delay.toml"] {
             let mut app = app_on(config);
             app.update(Action::Resize(140, 44));
-            app.update(Action::SwitchPlan);
+            // Both configs' holds beat (or are the only fix): shown first.
+            assert_eq!(app.shown_plan, PlanKind::Holds, "{config}");
             app.update(Action::ToggleDelay);
+            assert!(app.holds_applied(), "{config}");
             app.update(Action::JumpStart);
             for _ in 0..12 {
                 app.update(Action::StepForward);
@@ -1553,6 +1657,639 @@ mod holds {
             app.colors = workcell::tui::ColorMode::Mono;
             app.prepare();
             insta::assert_snapshot!(format!("{name}_holds_map"), screen(&app, 140, 44));
+        }
+    }
+}
+
+/// The hint bar is built from the key map with each key's availability now: a key it offers
+/// acts, and one that would not act (or only refuse) is not offered.
+mod hints {
+    use super::*;
+    use workcell::edit::FieldId;
+    use workcell::tui::app::{MainView, PaneId, PlanKind};
+    use workcell::tui::bars::{Offer, hints};
+    use workcell::tui::keymap::{
+        Binding, EDIT_BINDINGS, HELP_BINDINGS, LOG_BINDINGS, PANE_BINDINGS, QUESTION_BINDINGS,
+        TYPING_BINDINGS,
+    };
+
+    /// The config, opened from a fresh copy (a key offered may save it).
+    fn config(name: &str) -> App {
+        use std::sync::atomic::{AtomicUsize, Ordering};
+        static COPIES: AtomicUsize = AtomicUsize::new(0);
+        let from = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(name);
+        let n = COPIES.fetch_add(1, Ordering::Relaxed);
+        let path = std::path::Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!(
+            "hints-{}-{n}-{}",
+            std::process::id(),
+            from.file_name().unwrap().to_string_lossy()
+        ));
+        std::fs::copy(&from, &path).unwrap();
+        App::with_editor(Editor::open(&path).unwrap())
+    }
+
+    fn keys_of(app: &App) -> Vec<(String, String)> {
+        hints(app).into_iter().map(|o| (o.keys, o.what)).collect()
+    }
+
+    fn has(app: &App, keys: &str) -> bool {
+        hints(app).iter().any(|o| o.keys == keys)
+    }
+
+    /// The binding an offer came from, in the tables of the app's context.
+    fn binding(app: &App, offer: &Offer) -> Binding {
+        let tables: [&[Binding]; 7] = [
+            PANE_BINDINGS,
+            BINDINGS,
+            EDIT_BINDINGS,
+            TYPING_BINDINGS,
+            QUESTION_BINDINGS,
+            HELP_BINDINGS,
+            LOG_BINDINGS,
+        ];
+        tables
+            .iter()
+            .flat_map(|t| t.iter())
+            .find(|b| {
+                b.keys == offer.binding
+                    && b.hint.is_some_and(|h| h.keys == offer.keys)
+                    && action_for(app.key_context(), b.example).is_some()
+            })
+            .or_else(|| {
+                tables
+                    .iter()
+                    .flat_map(|t| t.iter())
+                    .find(|b| b.keys == offer.binding)
+            })
+            .copied()
+            .unwrap_or_else(|| panic!("no binding {:?}", offer.binding))
+    }
+
+    /// Every key the bar offers in the state `make` builds changes the state, and says no
+    /// refusal.
+    fn every_offer_acts(name: &str, make: &dyn Fn() -> App) {
+        let app = make();
+        let offers = hints(&app);
+        assert!(!offers.is_empty(), "{name}: no hints at all");
+        for offer in offers.iter().filter(|o| !o.binding.is_empty()) {
+            let b = binding(&app, offer);
+            let action = action_for(app.key_context(), b.example)
+                .unwrap_or_else(|| panic!("{name}: {} maps to nothing", offer.keys));
+            let mut fresh = make();
+            let before = fingerprint(&fresh);
+            fresh.update(action);
+            assert_ne!(
+                fingerprint(&fresh),
+                before,
+                "{name}: '{} {}' is offered but does nothing",
+                offer.keys,
+                offer.what
+            );
+            let said = fresh.message.clone().unwrap_or_default();
+            for refusal in [
+                "nothing to apply",
+                "no delay to apply",
+                "no holds to",
+                "read-only",
+                "select a move",
+                "Tab picks a pane",
+                "still planning",
+            ] {
+                assert!(
+                    !said.starts_with(refusal),
+                    "{name}: '{} {}' is offered but refuses: {said}",
+                    offer.keys,
+                    offer.what
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn every_key_the_bar_offers_acts_in_every_state() {
+        let states: Vec<(&str, Box<dyn Fn() -> App>)> = vec![
+            ("default", Box::new(default_app)),
+            (
+                "delay applied",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::ToggleDelay);
+                    a
+                }),
+            ),
+            (
+                "no delay of robot 1 works",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::NextDelayedRobot);
+                    a
+                }),
+            ),
+            (
+                "holds beat the delay",
+                Box::new(|| config("configs/holds-beat-delay.toml")),
+            ),
+            (
+                "holds inserted",
+                Box::new(|| {
+                    let mut a = config("configs/pick-and-place-hold.toml");
+                    a.update(Action::HoldsToWaits);
+                    a
+                }),
+            ),
+            ("three arms", Box::new(|| config("configs/three-arms.toml"))),
+            (
+                "map",
+                Box::new(|| {
+                    let mut a = config("configs/three-arms.toml");
+                    a.update(Action::ToggleMapView);
+                    a
+                }),
+            ),
+            (
+                "pane focused",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::Resize(120, 40));
+                    a.update(Action::FocusNext);
+                    a.update(Action::FocusNext);
+                    a
+                }),
+            ),
+            (
+                "form on a number",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::EnterEdit);
+                    a.update(Action::AdjustMargin(10.0));
+                    a.selected = 2;
+                    a
+                }),
+            ),
+            (
+                "form on a name",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::EnterEdit);
+                    a.selected = 0;
+                    a
+                }),
+            ),
+            (
+                "form on a move",
+                Box::new(|| {
+                    let mut a = config("configs/holds-beat-delay.toml");
+                    a.update(Action::EnterEdit);
+                    let fields = a.editor.as_ref().unwrap().fields();
+                    a.selected = fields
+                        .iter()
+                        .position(|f| f.id == FieldId::MoveSamples(0, 1))
+                        .unwrap();
+                    a
+                }),
+            ),
+            (
+                "typing",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::EnterEdit);
+                    a.selected = 2;
+                    a.update(Action::StartTyping);
+                    a
+                }),
+            ),
+            (
+                "typing, edited",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::EnterEdit);
+                    a.selected = 2;
+                    a.update(Action::StartTyping);
+                    a.update(Action::TypeChar('7'));
+                    a
+                }),
+            ),
+            (
+                "quit question",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::AdjustMargin(10.0));
+                    a.update(Action::Quit);
+                    a
+                }),
+            ),
+            (
+                "help",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::ToggleHelp);
+                    a
+                }),
+            ),
+            (
+                "log",
+                Box::new(|| {
+                    let mut a = default_app();
+                    a.update(Action::AdjustMargin(10.0));
+                    a.update(Action::AdjustMargin(10.0));
+                    a.update(Action::ToggleLog);
+                    a
+                }),
+            ),
+        ];
+        for (name, make) in &states {
+            every_offer_acts(name, make.as_ref());
+        }
+    }
+
+    #[test]
+    fn where_no_start_delay_works_t_is_not_offered_but_n_is() {
+        let mut app = default_app();
+        assert!(keys_of(&app).contains(&("t".into(), "apply delay".into())));
+        app.update(Action::NextDelayedRobot);
+        assert_eq!(app.found.unwrap().delay, None, "no delay of robot 1 works");
+        assert!(!has(&app, "t"), "{:?}", keys_of(&app));
+        assert!(
+            keys_of(&app).contains(&("n".into(), "delay robot 2".into())),
+            "{:?}",
+            keys_of(&app)
+        );
+        // And t, pressed anyway, applies nothing.
+        app.update(Action::ToggleDelay);
+        assert!(!app.delay_applied);
+    }
+
+    #[test]
+    fn after_i_a_collision_free_cell_offers_no_t_and_says_no_t_applies() {
+        for config_name in [
+            "configs/pick-and-place-hold.toml",
+            "configs/three-arm-pick-and-place.toml",
+        ] {
+            let mut app = config(config_name);
+            app.update(Action::HoldsToWaits);
+            assert!(
+                app.analysis().unwrap().as_programmed.collision_free,
+                "{config_name}"
+            );
+            assert_eq!(app.t_offer(), None, "{config_name}");
+            assert!(!has(&app, "t"), "{config_name}: {:?}", keys_of(&app));
+            for (w, h) in [(80, 24), (120, 40), (200, 60)] {
+                let s = buffer_to_text(&render_buffer(&app, w, h));
+                assert!(!s.contains("t applies"), "{config_name} {w}×{h}:\n{s}");
+            }
+            let lines = pane_lines(&app, 200, 60);
+            assert!(
+                lines.contains("answer: no delay needed, collision-free as programmed"),
+                "{lines}"
+            );
+            app.update(Action::ToggleDelay);
+            assert!(!app.delay_applied);
+            assert_eq!(
+                app.message.as_deref(),
+                Some("nothing to apply: the plan as programmed is collision-free already")
+            );
+        }
+    }
+
+    #[test]
+    fn the_offers_follow_the_state() {
+        let mut app = config("configs/holds-beat-delay.toml");
+        let k = keys_of(&app);
+        assert!(k.contains(&("t".into(), "apply holds".into())), "{k:?}");
+        assert!(k.contains(&("H".into(), "start delay".into())), "{k:?}");
+        assert!(k.contains(&("I".into(), "holds as waits".into())), "{k:?}");
+        app.update(Action::SwitchPlan);
+        let k = keys_of(&app);
+        assert!(k.contains(&("t".into(), "apply delay".into())), "{k:?}");
+        assert!(k.contains(&("H".into(), "holds".into())), "{k:?}");
+        assert!(!has(&app, "I"), "I writes the holds shown only: {k:?}");
+        app.update(Action::ToggleDelay);
+        assert!(keys_of(&app).contains(&("t".into(), "remove delay".into())));
+        // Three robots: no chart (it sweeps the distance of two bases).
+        let three = config("configs/three-arms.toml");
+        assert!(!has(&three, "c"), "{:?}", keys_of(&three));
+        assert!(has(&default_app(), "c"));
+        // In the map, M and m back; Esc only with a pane focused.
+        let mut map = config("configs/three-arms.toml");
+        map.update(Action::ToggleMapView);
+        assert_eq!(map.main_view, MainView::Map);
+        let k = keys_of(&map);
+        assert!(k.contains(&("M".into(), "next pair".into())), "{k:?}");
+        assert!(k.contains(&("m".into(), "back".into())), "{k:?}");
+        // A focused pane: scrolling keys; PgDn pages the pane instead of stepping in time.
+        let mut focused = config("configs/four-arm-cell.toml");
+        focused.update(Action::Resize(80, 24));
+        focused.update(Action::FocusNext);
+        assert_eq!(focused.focus, Some(PaneId::Search));
+        let k = keys_of(&focused);
+        for want in [("↓↑", "scroll"), ("PgDn PgUp", "page"), ("Esc", "release")] {
+            assert!(k.contains(&(want.0.into(), want.1.into())), "{k:?}");
+        }
+        assert!(
+            !k.iter()
+                .any(|(keys, what)| keys == "PgDn" && what == "+10%")
+        );
+        // Collisions: only where the plan in use has one.
+        let mut clear = default_app();
+        assert!(has(&clear, "} {"));
+        clear.update(Action::ToggleDelay);
+        assert!(!has(&clear, "} {"), "delay 2 is collision-free");
+        // The edit form: stepping only where a field steps.
+        let mut form = default_app();
+        form.update(Action::EnterEdit);
+        form.selected = 0; // the name: text
+        assert!(
+            !has(&form, "←→") && !has(&form, "H L"),
+            "{:?}",
+            keys_of(&form)
+        );
+        form.selected = 2; // the margin
+        assert!(has(&form, "←→") && has(&form, "H L"));
+        assert!(!has(&form, "a w x"), "no move selected");
+        assert_eq!(form.scenario.robots.len(), 2);
+        assert!(keys_of(&form).contains(&("A".into(), "add robot".into())));
+        let _ = PlanKind::Holds;
+    }
+}
+
+/// The status line gives a fresh result its room: the mode texts shorten, then give way.
+mod status_line {
+    use super::*;
+
+    fn status(app: &App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_buffer(app, w, h))
+            .lines()
+            .nth(usize::from(h) - 2)
+            .unwrap()
+            .to_string()
+    }
+
+    #[test]
+    fn a_fresh_result_comes_before_the_mode_texts() {
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/holds-beat-delay.toml");
+        let mut app = App::with_editor(Editor::open(&path).unwrap());
+        app.update(Action::ToggleDelay);
+        assert!(app.holds_applied());
+        let message = app.message.clone().unwrap();
+        assert!(
+            message.starts_with("holds applied, makespan 40 (a start delay: 49): right holds 8"),
+            "{message}"
+        );
+        // Wide: everything, the message whole.
+        let wide = status(&app, 400, 60);
+        assert!(wide.contains(&message), "{wide}");
+        assert!(
+            wide.contains("paused") && wide.contains("view 3/4"),
+            "{wide}"
+        );
+        // 120 columns: the play state and the view give way, the plan's text shortens, and the
+        // message keeps the rest of the line.
+        let s = status(&app, 120, 40);
+        let parts: Vec<&str> = s.trim().split(" │ ").collect();
+        assert_eq!(parts[0], "t = 0 of 40", "{s}");
+        assert_eq!(parts[1], "clear", "{s}");
+        assert!(
+            message.starts_with(parts[2].trim_end_matches('…')),
+            "the message third: {s}"
+        );
+        assert!(parts[2].len() > 70, "the message has the room: {s}");
+        assert_eq!(parts.get(3), Some(&"HOLDS 40"), "{s}");
+        assert_eq!(parts.len(), 4, "no play state, no view: {s}");
+        // Once stale, the message gives way to them again.
+        app.update(Action::StepForward);
+        let s = status(&app, 120, 40);
+        assert!(s.contains("⏸") && s.contains("3/4"), "{s}");
+        assert!(!s.contains("holds applied,"), "{s}");
+    }
+}
+
+/// The side column grows with the terminal; the robots fill the 3-D view; at 80×24 a focused
+/// pane grows, and PgDn scrolls it.
+mod space {
+    use super::*;
+    use ratatui::layout::Rect;
+    use workcell::tui::app::PaneId;
+    use workcell::tui::ui::{screen_layout, side_panes};
+
+    #[test]
+    fn the_side_column_is_two_fifths_of_the_terminal_with_a_floor() {
+        for (w, h, side) in [
+            (80, 24, 46),
+            (100, 34, 46),
+            (120, 40, 48),
+            (160, 50, 64),
+            (200, 60, 80),
+            (300, 80, 110),
+        ] {
+            let l = screen_layout(Rect::new(0, 0, w, h)).unwrap();
+            assert_eq!(l.side.width, side, "{w}×{h}");
+            assert_eq!(l.view.width + l.side.width, w, "{w}×{h}");
+        }
+        // At 200×60 the distance rows of the default scenario fit on one row each.
+        let mut app = default_app();
+        app.update(Action::Resize(200, 60));
+        app.update(Action::JumpWorst);
+        let l = screen_layout(app.area()).unwrap();
+        let panes = side_panes(&app, l.side, l.compact);
+        let distances = panes.iter().find(|p| p.id == PaneId::Distances).unwrap();
+        let mut pair_rows = 0;
+        for (i, line) in distances.lines.iter().enumerate() {
+            let text = workcell::tui::fit::line_text(line);
+            if text.contains(" − ") && text.contains(" = ") && !text.contains("dist") {
+                pair_rows += 1;
+                let rows = distances.rows.iter().filter(|r| r.source == i).count();
+                assert_eq!(rows, 1, "{text:?} wraps");
+            }
+        }
+        assert_eq!(pair_rows, 4, "two capsule-sphere robots: four pairs");
+    }
+
+    #[test]
+    fn the_default_zoom_fits_the_robots_over_their_motion_not_the_floor_grid() {
+        use workcell::geometry::Volume;
+        use workcell::projection::Viewport;
+        use workcell::scene::{CellBounds, WorldSolids, fitted_camera, fitted_camera_to};
+        let app = default_app();
+        let planned = app.planned.as_ref().unwrap();
+        let bounds = planned.bounds;
+        // The robots' box, computed here from every volume and every link solid at every
+        // sample (T = 50).
+        let tracks = planned.analysis.tracks();
+        let mut lo = [f64::INFINITY; 3];
+        let mut hi = [f64::NEG_INFINITY; 3];
+        let mut grow = |p: [f64; 3], r: f64| {
+            for i in 0..3 {
+                lo[i] = lo[i].min(p[i] - r);
+                hi[i] = hi[i].max(p[i] + r);
+            }
+        };
+        for r in 0..tracks.robots() {
+            for s in 0..=tracks.duration(r) {
+                for v in tracks.volumes_at(r, s) {
+                    match v {
+                        Volume::Capsule(c) => {
+                            grow(c.axis.start.coords.into(), c.radius);
+                            grow(c.axis.end.coords.into(), c.radius);
+                        }
+                        Volume::Sphere(sp) => grow(sp.centre.coords.into(), sp.radius),
+                    }
+                }
+            }
+        }
+        for k in 0..=50 {
+            for solid in WorldSolids::at(&app.scenario, &[0, 0], k).solids {
+                for v in solid.vertices {
+                    grow(v.coords.into(), 0.0);
+                }
+            }
+        }
+        for i in 0..3 {
+            assert!(
+                (bounds.min[i] - lo[i]).abs() < 1e-9,
+                "min {i}: {bounds:?} {lo:?}"
+            );
+            assert!(
+                (bounds.max[i] - hi[i]).abs() < 1e-9,
+                "max {i}: {bounds:?} {hi:?}"
+            );
+        }
+        // The floor grid's footprint (snapped out to 500 mm) is larger, and the view zooms in
+        // past it: the robots, not the grid, fill the view.
+        let snap = |v: f64, up: bool| {
+            if up {
+                (v / 500.0).ceil() * 500.0
+            } else {
+                (v / 500.0).floor() * 500.0
+            }
+        };
+        let mut grid = bounds;
+        for i in 0..2 {
+            grid.min[i] = snap(bounds.min[i], false);
+            grid.max[i] = snap(bounds.max[i], true);
+        }
+        let grid: CellBounds = grid;
+        let vp = Viewport::from_cells(72, 30, 2, 4);
+        let robots = fitted_camera_to(&app.camera, &vp, &bounds, &planned.fit_points).zoom;
+        let floor = fitted_camera(&app.camera, &vp, &grid).zoom;
+        assert!(robots > floor * 1.2, "robots {robots} vs grid {floor}");
+    }
+
+    /// The first and last columns and rows of the 3-D view's inside that hold a robot's colour.
+    fn robot_extent(app: &App, w: u16, h: u16) -> (u16, u16, u16, u16) {
+        use workcell::tui::palette::robot_color;
+        let buf = render_buffer(app, w, h);
+        let view = screen_layout(Rect::new(0, 0, w, h)).unwrap().view;
+        let colours: Vec<_> = (0..app.scenario.robots.len()).map(robot_color).collect();
+        let (mut x0, mut x1, mut y0, mut y1) = (u16::MAX, 0, u16::MAX, 0);
+        for y in view.y + 1..view.bottom() - 1 {
+            for x in view.x + 1..view.right() - 1 {
+                let cell = buf.cell((x, y)).unwrap();
+                if colours.contains(&cell.fg) && cell.symbol() != " " {
+                    (x0, x1, y0, y1) = (x0.min(x), x1.max(x), y0.min(y), y1.max(y));
+                }
+            }
+        }
+        (x0, x1, y0, y1)
+    }
+
+    #[test]
+    fn over_their_motion_the_robots_span_the_view_and_are_centred_in_it() {
+        for config in [
+            "",
+            "configs/holds-beat-delay.toml",
+            "configs/three-arms.toml",
+        ] {
+            for (w, h) in [(120, 40), (200, 60)] {
+                let mut app = if config.is_empty() {
+                    default_app()
+                } else {
+                    App::with_editor(
+                        Editor::open(
+                            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join(config),
+                        )
+                        .unwrap(),
+                    )
+                };
+                app.update(Action::Resize(w, h));
+                let mut u = (u16::MAX, 0, u16::MAX, 0);
+                for k in 0..=app.horizon() {
+                    app.sample = k;
+                    let (x0, x1, y0, y1) = robot_extent(&app, w, h);
+                    u = (u.0.min(x0), u.1.max(x1), u.2.min(y0), u.3.max(y1));
+                }
+                let view = screen_layout(Rect::new(0, 0, w, h)).unwrap().view;
+                let (inner_w, inner_h) = (f64::from(view.width - 2), f64::from(view.height - 2));
+                let across = f64::from(u.1 - u.0 + 1) / inner_w;
+                let down = f64::from(u.3 - u.2 + 1) / inner_h;
+                assert!(
+                    across > 0.85 || down > 0.85,
+                    "{config} {w}×{h}: the robots span {across:.2} × {down:.2} of the view"
+                );
+                // Centred: as much room on either side, to a few cells.
+                let (left, right) = (u.0 - view.x - 1, view.right() - 2 - u.1);
+                let (top, bottom) = (u.2 - view.y - 1, view.bottom() - 2 - u.3);
+                assert!(
+                    left.abs_diff(right) <= 4,
+                    "{config} {w}×{h}: {left} | {right}"
+                );
+                assert!(
+                    top.abs_diff(bottom) <= 4,
+                    "{config} {w}×{h}: {top} / {bottom}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn at_80x24_a_focused_pane_grows_and_pgdn_scrolls_it() {
+        // Four arms: the search pane (the schedule, the single-robot searches) is long.
+        let path =
+            std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/four-arm-cell.toml");
+        let mut app = App::with_editor(Editor::open(&path).unwrap());
+        app.update(Action::Resize(80, 24));
+        let l = screen_layout(app.area()).unwrap();
+        assert!(l.compact);
+        let height = |app: &App, id: PaneId| {
+            side_panes(app, l.side, true)
+                .into_iter()
+                .find(|p| p.id == id)
+                .map(|p| p.area.height)
+                .unwrap()
+        };
+        let before = height(&app, PaneId::Search);
+        keys(&mut app, &[press(KeyCode::Tab)]);
+        assert_eq!(app.focus, Some(PaneId::Search));
+        let grown = height(&app, PaneId::Search);
+        assert!(grown > before, "{before} → {grown}");
+        assert!(
+            height(&app, PaneId::Summary) >= 3,
+            "the summary keeps a row"
+        );
+        // PgDn scrolls the focused pane a page, and leaves time alone.
+        let sample = app.sample;
+        keys(&mut app, &[press(KeyCode::PageDown)]);
+        assert_eq!(app.sample, sample);
+        let page = usize::from(grown - 2) - 1;
+        assert_eq!(
+            app.pane_scroll[PaneId::Search.index()],
+            page.max(1)
+                .min(workcell::tui::ui::pane_max_scroll(&app, PaneId::Search))
+        );
+        assert!(app.pane_scroll[PaneId::Search.index()] > 0);
+        keys(&mut app, &[press(KeyCode::PageUp)]);
+        assert_eq!(app.pane_scroll[PaneId::Search.index()], 0);
+        // Released, PgDn steps a tenth of the run again.
+        keys(&mut app, &[press(KeyCode::Esc), press(KeyCode::PageDown)]);
+        assert_eq!(app.focus, None);
+        assert_eq!(app.sample, sample + 5);
+    }
+
+    fn keys(app: &mut App, codes: &[KeyEvent]) {
+        for key in codes {
+            if let Some(a) = action_for(app.key_context(), *key) {
+                app.update(a);
+            }
         }
     }
 }

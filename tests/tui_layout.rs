@@ -198,11 +198,22 @@ fn the_compact_layout_still_says_collision_delay_worst_pair_and_joint_angles() {
     for needle in [
         "now: COLLISION",
         "answer: delay robot 2 by 2",
-        "worst: -49 mm at t = 36, 1:L3-4↔2:L3-4",
+        "worst: -49 mm at t = 36, robot 1/L3-4 ↔",
         "robot 2 θ: -54.9 -8.6 62.2",
     ] {
         assert!(screen.contains(needle), "missing {needle:?}\n{screen}");
     }
+    // The worst pair in full, by robot name, as the summary says it (wrapped on screen).
+    let summary = report.panes.iter().find(|p| p.name == "summary").unwrap();
+    assert!(
+        summary
+            .sources
+            .iter()
+            .any(|l| l.contains("worst: -49 mm at t = 36, robot 1/L3-4 ↔ robot 2/L3-4")),
+        "{:?}",
+        summary.sources
+    );
+    assert!(!summary.hides_rows(), "the compact summary is whole");
 }
 
 #[test]

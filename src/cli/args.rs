@@ -136,7 +136,9 @@ pub enum Command {
     /// Check for collisions and search for the smallest start delay (blind, heuristic, exact).
     ///
     /// Exit status: 0 collision-free as programmed, 3 it collides and a delay (or schedule)
-    /// fixes it, 4 it collides and nothing up to max_delay works, 2 bad input.
+    /// fixes it, 4 it collides and nothing up to max_delay works (nor do holds at via points),
+    /// 5 it collides, no start delay works, but holds at via points past the start do (never
+    /// with --certified), 2 bad input, 1 the output failed.
     Plan {
         /// Scenario file (default: the built-in scenario).
         file: Option<PathBuf>,
@@ -200,7 +202,9 @@ pub enum Command {
     },
     /// Validate a scenario, print its warnings and whether it collides.
     ///
-    /// Exit status as `plan`: 0 collision-free, 3 a delay fixes it, 4 nothing works, 2 bad input.
+    /// Exit status as `plan`: 0 collision-free, 3 a delay (or schedule) fixes it, 4 nothing
+    /// works, 5 only holds at via points past the start fix it (never with --certified), 2 bad
+    /// input, 1 the output failed.
     Check {
         /// Scenario file (default: the built-in scenario).
         file: Option<PathBuf>,
@@ -232,13 +236,17 @@ pub enum Command {
     },
     /// Write what a controller needs: one CSV per robot (every global sample of the retimed
     /// plan) and, with --toml, the retimed scenario as programmes (refuses to overwrite files).
+    ///
+    /// The retiming is one of two modes: --delay D or --holds.
+    #[command(group(clap::ArgGroup::new("mode").required(true).args(["delay", "holds"])))]
     Export {
         /// Scenario file.
         file: PathBuf,
-        /// Retime by this start delay of the delayed robot.
-        #[arg(long, conflicts_with = "holds", required_unless_present = "holds")]
+        /// Mode: retime by this start delay of the delayed robot.
+        #[arg(long, value_name = "D")]
         delay: Option<usize>,
-        /// Retime by the holds at via points (two robots).
+        /// Mode: retime by the holds at via points (two robots: the holds plan; three or more:
+        /// the prioritized schedule with holds).
         #[arg(long)]
         holds: bool,
         /// Folder for the CSVs (made if missing), one per robot named after it.

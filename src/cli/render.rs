@@ -57,6 +57,8 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
             checks: 0,
         });
         app.delay_applied = true;
+        app.shown_plan = crate::tui::app::PlanKind::StartDelay;
+        app.plan_chosen = true;
     }
     app.sample = o.sample.min(app.horizon());
     match o.show {

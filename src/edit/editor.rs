@@ -20,7 +20,7 @@ use crate::edit::field::{Field, FieldId, FieldKind, fields};
 use crate::edit::save::{OnDisk, SaveError, SaveLock, on_disk, real_path, write_atomically};
 use crate::edit::template::TEMPLATE_TOML;
 use crate::error::{InputError, read_text};
-use crate::model::builtin::builtin_model;
+use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::motion::Motion;
 use crate::scenario::Scenario;
 use crate::scenario::builtin::DEFAULT_SCENARIO_TOML;
@@ -194,6 +194,9 @@ pub struct Editor {
     dropped: usize,
     dropped_reported: usize,
 }
+
+/// The motion kinds the form's motion field steps through, in order.
+pub const MOTION_KINDS: [&str; 3] = ["cubic", "polynomial", "programme"];
 
 /// The name used for messages and relative paths before a scenario has a file.
 const UNSAVED_LABEL: &str = "untitled.toml";
@@ -491,7 +494,11 @@ impl Editor {
                 expected: "a robot number, a robot name or 'auto'".into(),
             });
         }
+        if matches!(id, FieldId::MotionKind(_)) {
+            return self.set_motion_kind(id, text);
+        }
         match field.kind {
+            FieldKind::Model => self.set_model(id, text),
             FieldKind::Text => {
                 if text.is_empty() {
                     return Err(EditError::NotAValue {
@@ -539,6 +546,45 @@ impl Editor {
             }
             FieldKind::Choice => self.set_motion_kind(id, text),
         }
+    }
+
+    /// Sets robot `r`'s model: a built-in model's name in any case (written as the built-in
+    /// spells it), or a model file's path. A built-in model with another number of joints
+    /// than the motion's resizes the motion's poses (new joints at 0°, extra ones dropped),
+    /// in the same undo step; a CSV motion cannot be resized and is refused.
+    fn set_model(&mut self, id: FieldId, text: &str) -> Result<(), EditError> {
+        let FieldId::RobotModel(r) = id else {
+            return Err(EditError::Unsupported("not a model field".into()));
+        };
+        let text = text.trim();
+        if text.is_empty() {
+            return Err(EditError::NotAValue {
+                text: text.into(),
+                expected: format!(
+                    "a built-in model ({}) or a model file's path",
+                    BUILTIN_MODELS.join(", ")
+                ),
+            });
+        }
+        let builtin = BUILTIN_MODELS
+            .iter()
+            .find(|m| m.eq_ignore_ascii_case(text))
+            .copied();
+        let name = builtin.unwrap_or(text).to_string();
+        let joints = builtin
+            .and_then(builtin_model)
+            .and_then(Result::ok)
+            .map(|m| m.joints.len());
+        let now = self.scenario.robots.get(r).map_or(0, |x| x.motion.joints());
+        self.apply(move |doc| {
+            if let Some(n) = joints
+                && n != now
+            {
+                resize_poses(motion_table(doc, r)?, n);
+            }
+            set_item(robot_key(doc, r, "model")?, Value::from(name.as_str()));
+            Ok(())
+        })
     }
 
     /// Moves a field by one small or large step up (`up`) or down.
@@ -598,11 +644,31 @@ impl Editor {
                 self.set_text(id, &fmt(next.clamp(min, max)))
             }
             FieldKind::Choice => {
-                let next = match field.value.as_str() {
-                    "cubic" => "polynomial",
-                    _ => "cubic",
+                // cubic → polynomial → programme → cubic (up), the other way down; a CSV
+                // motion steps to the cubic between its ends.
+                let at = MOTION_KINDS.iter().position(|k| *k == field.value);
+                let next = match at {
+                    Some(i) if up => MOTION_KINDS[(i + 1) % MOTION_KINDS.len()],
+                    Some(i) => MOTION_KINDS[(i + MOTION_KINDS.len() - 1) % MOTION_KINDS.len()],
+                    None => "cubic",
                 };
                 self.set_motion_kind(id, next)
+            }
+            FieldKind::Model => {
+                // Through the built-in models and round again; a model file steps to the first
+                // (or, down, the last) built-in model.
+                let n = BUILTIN_MODELS.len();
+                let at = BUILTIN_MODELS
+                    .iter()
+                    .position(|m| m.eq_ignore_ascii_case(field.value.trim()));
+                let next = match at {
+                    Some(i) if up => (i + 1) % n,
+                    Some(i) => (i + n - 1) % n,
+                    None if up => 0,
+                    None => n - 1,
+                };
+                let name = BUILTIN_MODELS.get(next).copied().unwrap_or("puma560");
+                self.set_model(id, name)
             }
         }
     }
@@ -690,7 +756,11 @@ impl Editor {
     /// Changes a robot's motion kind, converting the motion so it stays the same where it can.
     ///
     /// `cubic` ↔ `polynomial` is exact for a rest-to-rest cubic; a general polynomial becomes the
-    /// rest-to-rest cubic between its start and end poses. `samples FILE` switches to a CSV.
+    /// rest-to-rest cubic between its start and end poses. A cubic (or a rest-to-rest
+    /// polynomial) becomes a `programme` of one cubic move over the same samples, exactly; a
+    /// programme goes back only when that loses nothing: one cubic move (no waits) over the
+    /// scenario's T. `samples FILE` switches to a CSV. The kind may be typed in any case, and
+    /// `program` is `programme`.
     fn set_motion_kind(&mut self, id: FieldId, text: &str) -> Result<(), EditError> {
         let FieldId::MotionKind(r) = id else {
             return Err(EditError::Unsupported("not a motion kind field".into()));
@@ -702,27 +772,107 @@ impl Editor {
             )));
         };
         let motion = robot.motion.clone();
+        let name = robot.name.clone();
+        let samples = self.scenario.samples;
         let mut words = text.split_whitespace();
-        let kind = words.next().unwrap_or("");
+        let kind = words.next().unwrap_or("").to_lowercase();
+        let kind = match kind.as_str() {
+            "program" => "programme".to_string(),
+            _ => kind,
+        };
         let rest: Vec<&str> = words.collect();
-        let table = move |doc: &mut DocumentMut| -> Result<(), EditError> {
-            let motion_table = motion_table(doc, r)?;
-            for key in ["from_deg", "to_deg", "coefficients", "csv"] {
-                motion_table.remove(key);
-            }
-            match kind {
-                "cubic" => {
-                    motion_table.insert("from_deg", Item::Value(pose_array(&motion.start_deg())));
-                    motion_table.insert("to_deg", Item::Value(pose_array(&motion.end_deg())));
+        if kind == motion.kind_name() && kind != "samples" {
+            return Ok(());
+        }
+        let new = match kind.as_str() {
+            "cubic" | "polynomial" => {
+                if let Motion::Programme(p) = &motion {
+                    one_move_programme(p, &name, &kind, samples)?;
                 }
-                "polynomial" => {
-                    let coefficients = match &motion {
+                if kind == "cubic" {
+                    NewMotion::Cubic {
+                        from: motion.start_deg().as_slice().to_vec(),
+                        to: motion.end_deg().as_slice().to_vec(),
+                    }
+                } else {
+                    NewMotion::Polynomial(match &motion {
                         Motion::Polynomial { coefficients, .. } => coefficients.clone(),
                         other => other
                             .rest_to_rest_over(other.duration().max(1))
                             .coefficients()
                             .unwrap_or_default(),
-                    };
+                    })
+                }
+            }
+            "programme" => {
+                match &motion {
+                    Motion::Samples { .. } => {
+                        return Err(EditError::Invalid(format!(
+                            "{name}'s motion is read from a CSV, whose rows a programme cannot \
+                             hold; make it a cubic first (the rest-to-rest move between the \
+                             CSV's ends), then a programme"
+                        )));
+                    }
+                    Motion::Polynomial { .. } if !rest_to_rest(&motion) => {
+                        return Err(EditError::Invalid(format!(
+                            "{name}'s polynomial is not a rest-to-rest cubic, so a programme \
+                             move cannot follow it exactly; make it a cubic first (the same \
+                             start and end poses, at rest at both), then a programme"
+                        )));
+                    }
+                    _ => {}
+                }
+                NewMotion::Programme {
+                    from: motion.start_deg().as_slice().to_vec(),
+                    to: motion.end_deg().as_slice().to_vec(),
+                    samples: motion.duration().max(1),
+                }
+            }
+            "samples" => {
+                let path = rest.join(" ");
+                if path.is_empty() {
+                    return Err(EditError::NotAValue {
+                        text: kind,
+                        expected: "'samples FILE' with the CSV's path".into(),
+                    });
+                }
+                NewMotion::Samples(path)
+            }
+            other => {
+                return Err(EditError::NotAValue {
+                    text: other.into(),
+                    expected: "'cubic', 'polynomial', 'programme' or 'samples FILE'".into(),
+                });
+            }
+        };
+        // A cubic or polynomial takes its duration from the scenario's samples; a file that
+        // leaves samples out (every motion timed by itself) gets it written, as the T it
+        // already has (so T, max_delay's default and the other motions stay as they are).
+        let needs_samples = matches!(new, NewMotion::Cubic { .. } | NewMotion::Polynomial(_));
+        let kind_name = new.kind();
+        let table = move |doc: &mut DocumentMut| -> Result<(), EditError> {
+            if needs_samples && !doc.contains_key("samples") {
+                let n = i64::try_from(samples).unwrap_or(i64::MAX);
+                set_item(top(doc, "samples"), Value::from(n));
+            }
+            let motion_table = motion_table(doc, r)?;
+            for key in [
+                "from_deg",
+                "to_deg",
+                "coefficients",
+                "csv",
+                "moves",
+                "time_column",
+                "rest_speed_deg_s",
+            ] {
+                motion_table.remove(key);
+            }
+            match new {
+                NewMotion::Cubic { from, to } => {
+                    motion_table.insert("from_deg", Item::Value(pose_array(&from)));
+                    motion_table.insert("to_deg", Item::Value(pose_array(&to)));
+                }
+                NewMotion::Polynomial(coefficients) => {
                     let mut rows = Array::new();
                     for c in coefficients {
                         let mut row = Array::new();
@@ -737,27 +887,30 @@ impl Editor {
                     rows.set_trailing_comma(true);
                     motion_table.insert("coefficients", Item::Value(Value::Array(rows)));
                 }
-                "samples" => {
-                    let path = rest.join(" ");
-                    if path.is_empty() {
-                        return Err(EditError::NotAValue {
-                            text: kind.into(),
-                            expected: "'samples FILE' with the CSV's path".into(),
-                        });
-                    }
-                    motion_table.insert("csv", Item::Value(Value::from(path)));
+                NewMotion::Programme { from, to, samples } => {
+                    motion_table.insert("from_deg", Item::Value(pose_array(&from)));
+                    let mut step = toml_edit::InlineTable::new();
+                    step.insert("to_deg", pose_array(&to));
+                    step.insert(
+                        "samples",
+                        Value::from(i64::try_from(samples).unwrap_or(i64::MAX)),
+                    );
+                    let mut value = Value::InlineTable(step);
+                    value.decor_mut().set_prefix("\n  ");
+                    let mut moves = Array::new();
+                    moves.push_formatted(value);
+                    moves.set_trailing("\n");
+                    moves.set_trailing_comma(true);
+                    motion_table.insert("moves", Item::Value(Value::Array(moves)));
                 }
-                other => {
-                    return Err(EditError::NotAValue {
-                        text: other.into(),
-                        expected: "'cubic', 'polynomial' or 'samples FILE'".into(),
-                    });
+                NewMotion::Samples(path) => {
+                    motion_table.insert("csv", Item::Value(Value::from(path)));
                 }
             }
             if let Some(slot) = motion_table.get_mut("kind") {
-                set_item(slot, Value::from(kind));
+                set_item(slot, Value::from(kind_name));
             } else {
-                motion_table.insert("kind", Item::Value(Value::from(kind)));
+                motion_table.insert("kind", Item::Value(Value::from(kind_name)));
             }
             Ok(())
         };
@@ -1149,4 +1302,149 @@ fn motion_key<'a>(
     motion_table(doc, r)?
         .get_mut(key)
         .ok_or_else(|| EditError::Unsupported(format!("robot {}'s motion has no '{key}'", r + 1)))
+}
+
+/// A motion as [`Editor::set_motion_kind`] writes it.
+enum NewMotion {
+    Cubic {
+        from: Vec<f64>,
+        to: Vec<f64>,
+    },
+    Polynomial(Vec<[f64; 4]>),
+    Programme {
+        from: Vec<f64>,
+        to: Vec<f64>,
+        samples: usize,
+    },
+    Samples(String),
+}
+
+impl NewMotion {
+    fn kind(&self) -> &'static str {
+        match self {
+            Self::Cubic { .. } => "cubic",
+            Self::Polynomial(_) => "polynomial",
+            Self::Programme { .. } => "programme",
+            Self::Samples(_) => "samples",
+        }
+    }
+}
+
+/// Whether a programme is one cubic move (no wait) over `samples`, so that it becomes a cubic
+/// or polynomial motion (whose duration is the scenario's T) without losing anything; else why
+/// not, in words.
+fn one_move_programme(
+    p: &crate::motion::Programme,
+    name: &str,
+    kind: &str,
+    samples: usize,
+) -> Result<(), EditError> {
+    use crate::motion::programme::{Move, Profile};
+    let refuse = |why: String| {
+        Err(EditError::Invalid(format!(
+            "{name}'s programme stays a programme: {why}; a {kind} motion is one cubic move over \
+             the scenario's T ({samples} samples)"
+        )))
+    };
+    let moves = p.moves();
+    let waits = moves
+        .iter()
+        .filter(|m| matches!(m, Move::Wait { .. }))
+        .count();
+    if moves.len() > 1 {
+        let what = match waits {
+            0 => String::new(),
+            1 => " (one of them a wait)".to_string(),
+            n => format!(" ({n} of them waits)"),
+        };
+        return refuse(format!(
+            "it has {} moves{what}, which a {kind} would lose (x on a move's row removes one)",
+            moves.len()
+        ));
+    }
+    match moves.first() {
+        Some(Move::To {
+            samples: n,
+            profile: Profile::Cubic,
+            ..
+        }) if *n == samples => Ok(()),
+        Some(Move::To {
+            samples: n,
+            profile: Profile::Cubic,
+            ..
+        }) => refuse(format!(
+            "its move takes {n} samples, not T = {samples} (set the move's samples to {samples} \
+             first)"
+        )),
+        Some(Move::To { profile, .. }) => refuse(format!(
+            "its move has the {} profile, not the cubic one",
+            profile.name()
+        )),
+        Some(Move::Wait { .. }) => refuse("its only move is a wait".to_string()),
+        Some(Move::Trapezoidal { .. }) => {
+            refuse("its move is timed by speed and acceleration limits, not by samples".to_string())
+        }
+        None => refuse("it has no move".to_string()),
+    }
+}
+
+/// Whether a motion is exactly the rest-to-rest cubic between its start and end poses over
+/// its duration (to 1e-9 of each coefficient's size).
+fn rest_to_rest(motion: &Motion) -> bool {
+    let (Some(own), Some(cubic)) = (
+        motion.coefficients(),
+        motion
+            .rest_to_rest_over(motion.duration().max(1))
+            .coefficients(),
+    ) else {
+        return false;
+    };
+    own.len() == cubic.len()
+        && own.iter().zip(&cubic).all(|(a, b)| {
+            a.iter()
+                .zip(b)
+                .all(|(x, y)| (x - y).abs() <= 1e-9 * x.abs().max(y.abs()).max(1.0))
+        })
+}
+
+/// Every pose of a motion table resized to `n` joints: `from_deg`, `to_deg`, each move's
+/// `to_deg` and each polynomial's rows (new joints at 0°, extra joints dropped).
+fn resize_poses(motion: &mut dyn TableLike, n: usize) {
+    let resize = |a: &mut Array, pad: &dyn Fn(&mut Array)| {
+        while a.len() > n {
+            a.remove(a.len() - 1);
+        }
+        while a.len() < n {
+            pad(a);
+        }
+    };
+    let zero = |a: &mut Array| a.push(0.0);
+    for key in ["from_deg", "to_deg"] {
+        if let Some(a) = motion.get_mut(key).and_then(Item::as_array_mut) {
+            resize(a, &zero);
+        }
+    }
+    if let Some(rows) = motion.get_mut("coefficients").and_then(Item::as_array_mut) {
+        let zero_row = |a: &mut Array| {
+            let mut row = Array::new();
+            for _ in 0..4 {
+                row.push(0.0);
+            }
+            let mut row = Value::Array(row);
+            row.decor_mut().set_prefix("\n  ");
+            a.push_formatted(row);
+        };
+        resize(rows, &zero_row);
+    }
+    if let Some(moves) = motion.get_mut("moves").and_then(Item::as_array_mut) {
+        for m in moves.iter_mut() {
+            if let Some(a) = m
+                .as_inline_table_mut()
+                .and_then(|t| t.get_mut("to_deg"))
+                .and_then(Value::as_array_mut)
+            {
+                resize(a, &zero);
+            }
+        }
+    }
 }

@@ -84,6 +84,9 @@ pub enum FieldKind {
     },
     /// One of a few words; stepping cycles through them.
     Choice,
+    /// A robot model: a built-in model's name (in any case) or a model file's path; stepping
+    /// cycles through the built-in models.
+    Model,
 }
 
 /// One row of the edit form.
@@ -223,7 +226,7 @@ pub fn fields(s: &Scenario) -> Vec<Field> {
             FieldId::RobotModel(r),
             format!("{p}model"),
             robot.model_ref.clone(),
-            FieldKind::Text,
+            FieldKind::Model,
         ));
         for (axis, name) in ["x", "y", "z"].iter().enumerate() {
             out.push(row(

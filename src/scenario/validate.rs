@@ -296,6 +296,11 @@ impl Validator<'_> {
         };
         let ignore_pairs =
             self.ignore_pairs(raw.ignore_pairs.as_deref().unwrap_or_default(), &robots)?;
+        if raw.samples.is_some()
+            && let Some(w) = samples_mismatch(&robots, samples, raw.max_delay.is_none())
+        {
+            self.warnings.borrow_mut().push(w);
+        }
         Ok(Scenario {
             ignore_pairs,
             name: raw.name,
@@ -757,4 +762,63 @@ impl Validator<'_> {
             )),
         }
     }
+}
+
+/// The warning for a scenario whose `samples` (T) no longer matches its programmes' lengths.
+///
+/// `samples` is the duration of the cubic and polynomial motions, the delay the heuristic
+/// search starts from (the paper halves from T), the default `max_delay` (3 × T) and the T
+/// shown; a programme takes its own duration from its moves (and a CSV from its rows, which
+/// may differ from T by design, so CSVs are not warned about). So once a programme's moves
+/// change (a wait added, a move retimed), T may say one thing and the programme do another.
+#[must_use]
+pub fn samples_mismatch(
+    robots: &[Robot],
+    samples: usize,
+    default_max_delay: bool,
+) -> Option<String> {
+    let off: Vec<(String, usize)> = robots
+        .iter()
+        .filter_map(|r| match &r.motion {
+            Motion::Programme(p) if p.duration() != samples => {
+                Some((quoted(&r.name), p.duration()))
+            }
+            _ => None,
+        })
+        .collect();
+    let what = match off.as_slice() {
+        [] => return None,
+        [(name, n)] => format!("the programme of {name} lasts {n} samples"),
+        many => {
+            let list: Vec<String> = many.iter().map(|(name, n)| format!("{name} {n}")).collect();
+            format!("the programmes last {} samples", list.join(", "))
+        }
+    };
+    let timed_by_t = robots
+        .iter()
+        .any(|r| matches!(r.motion, Motion::Cubic { .. } | Motion::Polynomial { .. }));
+    let longest = robots
+        .iter()
+        .map(|r| r.motion.duration())
+        .max()
+        .unwrap_or(samples);
+    let uses = if default_max_delay {
+        "the T shown, where the heuristic search starts and the default max_delay (3 × T)"
+    } else {
+        "the T shown and where the heuristic search starts"
+    };
+    let fix = if timed_by_t {
+        format!(
+            "make the programmes last {samples} samples (their moves' samples and waits), or change \
+             samples, which also times the cubic and polynomial motions"
+        )
+    } else {
+        format!(
+            "remove samples (T is then the longest motion, {longest}) or set samples = {longest}"
+        )
+    };
+    Some(format!(
+        "samples = {samples}, but {what}: samples sets {uses}, while a programme takes its \
+         duration from its moves; {fix}"
+    ))
 }

@@ -175,8 +175,10 @@ pub enum Action {
     StartTyping,
     /// A typed character.
     TypeChar(char),
-    /// Delete the last typed character.
+    /// Delete the typed character before the cursor (or the selected old value).
     Backspace,
+    /// A key that moves the cursor or deletes in the line being typed.
+    Line(crate::tui::line_edit::LineKey),
     /// Enter: accept the typed value or the prompt.
     Confirm,
     /// Esc: cancel typing or a prompt, or leave the edit form.

@@ -88,8 +88,10 @@ pub struct Found {
 pub struct Planned {
     /// Everything the scenario's check produced.
     pub analysis: Arc<Analysis>,
-    /// The box the view is fitted to.
+    /// The robots' box over their motion: the view's target, and the floor grid's extent.
     pub bounds: CellBounds,
+    /// Points around the robots over their motion, which the view fits at zoom 1.
+    pub fit_points: Arc<Vec<nalgebra::Point3<f64>>>,
 }
 
 impl Planned {
@@ -103,14 +105,20 @@ impl Planned {
     #[must_use]
     pub fn of(analysis: Analysis) -> Self {
         let bounds = cell_bounds(analysis.scenario(), analysis.tracks());
+        let fit_points = Arc::new(crate::scene::fit_points(
+            analysis.scenario(),
+            analysis.tracks(),
+        ));
         Self {
             analysis: Arc::new(analysis),
             bounds,
+            fit_points,
         }
     }
 }
 
-/// The camera a new app starts with: the default 3/4 view at zoom 1 (the whole cell).
+/// The camera a new app starts with: the default 3/4 view at zoom 1 (the robots over their
+/// whole motion fill the view).
 #[must_use]
 pub fn start_camera() -> Camera {
     Camera {
@@ -164,8 +172,8 @@ pub enum Mode {
     Typing {
         /// What the text is for.
         purpose: Typing,
-        /// The text so far.
-        buffer: String,
+        /// The text so far, with its cursor; it opens with the old value selected.
+        line: crate::tui::line_edit::LineEdit,
     },
     /// Waiting for an answer.
     Question(Question),
@@ -230,8 +238,12 @@ pub struct App {
     /// Whether the shown plan (the found delay, Fig. 4.2, or the holds) is applied, or the
     /// plan as programmed (Fig. 4.1).
     pub delay_applied: bool,
-    /// Which plan is shown and applied: the start delay or the holds.
+    /// Which plan is shown and applied: the start delay or the holds. Until the user picks one
+    /// (`H`, a search key, a map click), each new analysis shows the best: the holds when they
+    /// fix what no start delay does or finish sooner, else the start delay.
     pub shown_plan: PlanKind,
+    /// Whether the user picked the plan shown (then a new analysis keeps it).
+    pub plan_chosen: bool,
     /// The last search's result.
     pub found: Option<Found>,
     /// Playing or paused.
@@ -333,6 +345,7 @@ impl App {
             sample: 0,
             delay_applied: false,
             shown_plan: PlanKind::StartDelay,
+            plan_chosen: false,
             found: None,
             play: PlayState::Paused,
             speed_index: 3,
@@ -406,6 +419,7 @@ impl App {
             return KeyContext::Log;
         }
         match self.mode {
+            Mode::View if self.focus.is_some() && !self.form_open => KeyContext::Pane,
             Mode::View => KeyContext::View,
             Mode::Edit => KeyContext::Edit,
             Mode::Typing { .. } => KeyContext::Typing,
@@ -600,6 +614,67 @@ impl App {
         self.delay_applied && self.shown_plan == PlanKind::Holds && self.holds_retiming().is_some()
     }
 
+    /// Whether the holds at via points are the best answer: the plan as programmed collides,
+    /// the holds work, and no start delay (nor, for three or more robots, start-delay
+    /// schedule) works or the holds finish sooner than the best one.
+    #[must_use]
+    pub fn holds_best(&self) -> bool {
+        let Some(analysis) = self.analysis() else {
+            return false;
+        };
+        if analysis.as_programmed.collision_free
+            || self.holds_list().is_empty()
+            || self.holds_retiming().is_none()
+        {
+            return false;
+        }
+        match (self.holds_makespan(), self.holds_start_makespan()) {
+            (Some(holds), Some(start)) => holds < start,
+            (Some(_), None) => true,
+            (None, _) => false,
+        }
+    }
+
+    /// What `t` would do now, in two words: apply the plan shown, or remove the plan applied.
+    /// None when it would change nothing worth a key: no delay (or holds) was found, or the
+    /// plan shown is the plan as programmed (a delay of 0, holds that hold no robot).
+    #[must_use]
+    pub fn t_offer(&self) -> Option<&'static str> {
+        if self.delay_applied {
+            return Some(if self.holds_applied() {
+                "remove holds"
+            } else if self.schedule_delays().is_some() {
+                "remove schedule"
+            } else {
+                "remove delay"
+            });
+        }
+        match self.shown_plan {
+            PlanKind::Holds => (self.holds_retiming().is_some() && !self.holds_list().is_empty())
+                .then_some("apply holds"),
+            PlanKind::StartDelay => match self.schedule_delays() {
+                Some(d) => (!d.is_zero()).then_some("apply schedule"),
+                None => match self.found {
+                    Some(Found { delay: Some(d), .. }) if d > 0 => Some("apply delay"),
+                    _ => None,
+                },
+            },
+        }
+    }
+
+    /// How the panes mark the plan shown: "applied", "t applies", or nothing when `t` would
+    /// change nothing.
+    #[must_use]
+    pub fn plan_mark(&self) -> &'static str {
+        if self.delay_applied {
+            "applied"
+        } else if self.t_offer().is_some() {
+            "t applies"
+        } else {
+            ""
+        }
+    }
+
     /// How global samples map to each robot's own samples now: the holds when they are
     /// applied, else the delays in use.
     #[must_use]
@@ -776,6 +851,13 @@ impl App {
         self.planned = Some(planned);
         self.certification_cache.replace(None);
         self.holds_timeline.replace(None);
+        if !self.plan_chosen && !self.delay_applied {
+            self.shown_plan = if self.holds_best() {
+                PlanKind::Holds
+            } else {
+                PlanKind::StartDelay
+            };
+        }
         if self.main_view == MainView::Sweep {
             self.compute_sweep();
         }
@@ -851,7 +933,23 @@ impl App {
             return;
         }
         let previous = self.message.take();
+        let warnings = self.scenario.load_warnings.clone();
         self.update_state(action);
+        // A warning the action brought (a programme no longer as long as samples says) is
+        // said at once, after what the action says.
+        let new: Vec<String> = self
+            .scenario
+            .load_warnings
+            .iter()
+            .filter(|w| !warnings.contains(w))
+            .map(|w| format!("warning: {w}"))
+            .collect();
+        if !new.is_empty() {
+            self.message = Some(match self.message.take() {
+                Some(m) => format!("{m} · {}", new.join(" · ")),
+                None => new.join(" · "),
+            });
+        }
         match &self.message {
             None => {
                 self.message = previous;
@@ -1062,15 +1160,18 @@ impl App {
     fn update_editing(&mut self, action: Action) -> bool {
         match (&self.mode, action) {
             (Mode::Typing { .. }, Action::TypeChar(c)) => {
-                if let Mode::Typing { buffer, .. } = &mut self.mode
-                    && buffer.chars().count() < 4096
-                {
-                    buffer.push(c);
+                if let Mode::Typing { line, .. } = &mut self.mode {
+                    line.insert(c);
                 }
             }
             (Mode::Typing { .. }, Action::Backspace) => {
-                if let Mode::Typing { buffer, .. } = &mut self.mode {
-                    buffer.pop();
+                if let Mode::Typing { line, .. } = &mut self.mode {
+                    line.backspace();
+                }
+            }
+            (Mode::Typing { .. }, Action::Line(key)) => {
+                if let Mode::Typing { line, .. } = &mut self.mode {
+                    line.key(key);
                 }
             }
             (Mode::Typing { .. }, Action::Cancel) => {
@@ -1078,13 +1179,22 @@ impl App {
                 self.quit_after_save = false;
                 self.message = Some("cancelled".to_string());
             }
-            (Mode::Typing { purpose, buffer }, Action::Confirm) => {
-                let (purpose, buffer) = (*purpose, buffer.clone());
+            (Mode::Typing { purpose, line }, Action::Confirm) => {
+                let (purpose, buffer) = (*purpose, line.text());
                 match purpose {
                     Typing::Field(id) => {
+                        let before = self.editor.as_ref().map(Editor::text);
+                        let old = self.scenario.clone();
                         if self.edit(|e| e.set_text(id, &buffer)) {
                             self.mode = self.base_mode();
-                            self.message = Some("changed".to_string());
+                            let same = self.editor.as_ref().map(Editor::text) == before;
+                            if self.message.is_none() {
+                                self.message = self.field_note(id, &old);
+                            }
+                            if self.message.is_none() {
+                                self.message =
+                                    Some(if same { "unchanged" } else { "changed" }.to_string());
+                            }
                         }
                         // A refused value keeps the typed text so it can be corrected.
                     }
@@ -1144,7 +1254,10 @@ impl App {
             }
             (Mode::Edit, Action::Step { up, large }) => {
                 if let Some(id) = self.selected_field() {
-                    self.edit(|e| e.step(id, up, large));
+                    let old = self.scenario.clone();
+                    if self.edit(|e| e.step(id, up, large)) && self.message.is_none() {
+                        self.message = self.field_note(id, &old);
+                    }
                 }
             }
             (Mode::Edit, Action::StartTyping) => {
@@ -1155,7 +1268,7 @@ impl App {
                 {
                     self.mode = Mode::Typing {
                         purpose: Typing::Field(field.id),
-                        buffer: field.value,
+                        line: crate::tui::line_edit::LineEdit::selected(&field.value),
                     };
                 }
             }
@@ -1207,6 +1320,60 @@ impl App {
             _ => return false,
         }
         true
+    }
+
+    /// What a change of a robot's motion kind or model did, beyond its field, in words.
+    fn field_note(&self, id: FieldId, old: &Scenario) -> Option<String> {
+        let r = match id {
+            FieldId::MotionKind(r) | FieldId::RobotModel(r) => r,
+            _ => return None,
+        };
+        let (before, after) = (old.robots.get(r)?, self.scenario.robots.get(r)?);
+        let name = &after.name;
+        match id {
+            FieldId::MotionKind(_) if before.motion.kind_name() != after.motion.kind_name() => {
+                let how = match &after.motion {
+                    crate::motion::Motion::Programme(p) => format!(
+                        " of {} move{} (a adds a move, w a wait, on a move's row)",
+                        p.moves().len(),
+                        if p.moves().len() == 1 { "" } else { "s" }
+                    ),
+                    _ => String::new(),
+                };
+                let (a, b) = (&before.motion, &after.motion);
+                let same = a.duration() == b.duration()
+                    && (0..=a.duration()).all(|k| {
+                        let (p, q) = (a.pose_deg(k), b.pose_deg(k));
+                        p.len() == q.len()
+                            && p.iter().zip(q.iter()).all(|(x, y)| (x - y).abs() <= 1e-9)
+                    });
+                let kept = if same {
+                    "the same poses at every sample"
+                } else {
+                    "the rest-to-rest move between the same start and end poses (u undoes)"
+                };
+                Some(format!(
+                    "{name}: motion {} → {}{how}; {kept}",
+                    a.kind_name(),
+                    b.kind_name()
+                ))
+            }
+            FieldId::RobotModel(_) if before.model_ref != after.model_ref => {
+                let (was, now) = (before.motion.joints(), after.motion.joints());
+                let joints = match now.cmp(&was) {
+                    std::cmp::Ordering::Greater => format!(
+                        "; {now} joints: θ{}..θ{now} added at 0° (u undoes)",
+                        was + 1
+                    ),
+                    std::cmp::Ordering::Less => {
+                        format!("; {now} joints: θ{}..θ{was} dropped (u undoes)", now + 1)
+                    }
+                    std::cmp::Ordering::Equal => String::new(),
+                };
+                Some(format!("{name}: model {}{joints}", after.model_ref))
+            }
+            _ => None,
+        }
     }
 
     /// The robot and move of the selected form row, or a message saying to select one.
@@ -1304,7 +1471,7 @@ impl App {
             .unwrap_or_else(|| "scenario.toml".to_string());
         self.mode = Mode::Typing {
             purpose: Typing::SavePath,
-            buffer: suggestion,
+            line: crate::tui::line_edit::LineEdit::selected(&suggestion),
         };
     }
 
@@ -1392,6 +1559,7 @@ impl App {
         };
         let (delay, checks) = analysis.found(core);
         self.shown_plan = PlanKind::StartDelay;
+        self.plan_chosen = true;
         let found = Found {
             kind: match core {
                 crate::search::SearchKind::Heuristic => SearchKind::Heuristic,
@@ -1483,17 +1651,17 @@ impl App {
             PlanKind::StartDelay => PlanKind::Holds,
             PlanKind::Holds => PlanKind::StartDelay,
         };
-        let applied = if self.delay_applied {
-            "applied"
-        } else {
-            "t applies"
+        self.plan_chosen = true;
+        let applied = match self.plan_mark() {
+            "" => String::new(),
+            mark => format!(" ({mark})"),
         };
         self.message = Some(match self.shown_plan {
             PlanKind::Holds if self.holds_retiming().is_some() => {
-                format!("showing {} ({applied})", self.holds_text())
+                format!("showing {}{applied}", self.holds_text())
             }
             PlanKind::Holds => format!("showing holds: {}", self.holds_text()),
-            PlanKind::StartDelay => format!("showing the start delay ({applied})"),
+            PlanKind::StartDelay => format!("showing the start delay{applied}"),
         });
         self.sample = self.sample.min(self.horizon());
     }
@@ -1521,6 +1689,7 @@ impl App {
         if self.edit(|e| e.insert_waits(&waits)) {
             self.delay_applied = false;
             self.shown_plan = PlanKind::StartDelay;
+            self.plan_chosen = false;
             self.message = Some(format!(
                 "inserted as waits: {} (u undoes)",
                 words.join(", ")
@@ -1529,6 +1698,16 @@ impl App {
     }
 
     fn toggle_delay(&mut self) {
+        if !self.delay_applied
+            && self.t_offer().is_none()
+            && let Some(analysis) = self.analysis()
+            && analysis.as_programmed.collision_free
+        {
+            self.message = Some(
+                "nothing to apply: the plan as programmed is collision-free already".to_string(),
+            );
+            return;
+        }
         if self.shown_plan == PlanKind::Holds {
             if self.holds_retiming().is_some() {
                 self.delay_applied = !self.delay_applied;
@@ -1538,14 +1717,20 @@ impl App {
                         .iter()
                         .map(|x| crate::text::hold(&self.scenario, x))
                         .collect();
+                    let makespan = self.holds_makespan().map_or_else(String::new, |m| {
+                        format!(", makespan {}", self.sample_text(m))
+                    });
+                    let start = self.holds_start_makespan().map_or_else(
+                        || " (no start delay works)".to_string(),
+                        |m| format!(" (a start delay: {})", self.sample_text(m)),
+                    );
                     format!(
-                        "holds applied: {}; {}",
+                        "holds applied{makespan}{start}: {}",
                         if holds.is_empty() {
                             "no hold needed".to_string()
                         } else {
                             holds.join(", ")
-                        },
-                        self.holds_text()
+                        }
                     )
                 } else {
                     "holds removed: the plan as programmed".to_string()
@@ -1557,25 +1742,18 @@ impl App {
             }
             return;
         }
-        if let Some(delays) = self.schedule_delays() {
+        if self.schedule_delays().is_some() {
             self.delay_applied = !self.delay_applied;
-            let order = self
+            let words = self
                 .analysis()
                 .and_then(|a| a.schedule.as_ref())
                 .and_then(|s| s.best.as_ref())
-                .map(|b| {
-                    b.order
-                        .iter()
-                        .map(|r| (r + 1).to_string())
-                        .collect::<Vec<_>>()
-                        .join(">")
-                })
+                .map(|b| crate::text::order_and_delays(&self.scenario, &b.order, &b.delays))
                 .unwrap_or_default();
-            let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
             self.message = Some(if self.delay_applied {
                 format!(
-                    "schedule {order} applied: the prioritized schedule's delays {}",
-                    list.join("/")
+                    "schedule applied: priority {}; start delays {}",
+                    words.0, words.1
                 )
             } else {
                 "delays removed: the plan as programmed".to_string()

@@ -12,9 +12,16 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
+use crate::edit::FieldKind;
 use crate::projection::{Camera, ViewPreset};
+use crate::text::robot_name;
+use crate::tui::action::Action;
 use crate::tui::app::{App, MainView, Mode, PlanKind, PlayState, Question, Typing};
 use crate::tui::fit;
+use crate::tui::keymap::{
+    BINDINGS, Binding, EDIT_BINDINGS, HELP_BINDINGS, Hint, KeyContext, LOG_BINDINGS, PANE_BINDINGS,
+    QUESTION_BINDINGS, TYPING_BINDINGS, action_for,
+};
 
 /// One part of the status line.
 #[derive(Debug, Clone)]
@@ -63,29 +70,42 @@ enum Step {
     Drop(u8),
 }
 
-/// The order of giving way: the least important first; a fresh message is cut before the
-/// time and the collision state shorten, and dropped only after the play state.
+/// The order of giving way, the least important first, while a fresh message (a result, a
+/// refusal) is shown: it comes first, so the mode texts (the plan shown, the play state, the
+/// view and toggles) shorten and then give way before the time and the collision state
+/// shorten, and it is cut only after all of them. A stale message gives way first of all.
 const STEPS: &[Step] = &[
     Step::Shorten(4),
     Step::Cut(5, 16),
     Step::Drop(5),
     Step::Shorten(3),
-    Step::Cut(2, 30),
-    Step::Shorten(1),
-    Step::Shorten(0),
-    Step::Cut(2, 24),
-    // A fresh message may push the view and toggles out until the next key.
     Step::Drop(4),
-    Step::Cut(2, 16),
+    Step::Shorten(1),
     Step::Drop(3),
+    Step::Shorten(0),
     Step::Cut(2, 12),
     Step::Drop(2),
     Step::Drop(1),
 ];
 
-/// Fits parts to `width` by [`STEPS`].
+/// The order of giving way without a fresh message: every part shortens before any gives
+/// way, so the view and toggles stay as long as their short forms fit.
+const QUIET_STEPS: &[Step] = &[
+    Step::Shorten(4),
+    Step::Cut(5, 16),
+    Step::Drop(5),
+    Step::Shorten(3),
+    Step::Shorten(1),
+    Step::Shorten(0),
+    Step::Drop(4),
+    Step::Drop(3),
+    Step::Drop(1),
+];
+
+/// Fits parts to `width` by [`STEPS`] (with a fresh message, priority 2) or [`QUIET_STEPS`].
 fn fit_parts(mut parts: Vec<Part>, width: usize) -> Vec<Part> {
-    for step in STEPS {
+    let fresh = parts.iter().any(|p| p.message && p.priority == 2);
+    for step in if fresh { STEPS } else { QUIET_STEPS } {
         // Latest first within a priority, so the line keeps its left end.
         let mut i = parts.len();
         while i > 0 && total(&parts) > width {
@@ -251,7 +271,11 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
         Part::new("delay applied (Fig. 4.2)", Style::default(), 3).short("delayed")
     } else if app.shown_plan == PlanKind::Holds {
         Part::new(
-            "as programmed · holds shown (t applies)",
+            if app.t_offer().is_some() {
+                "as programmed · holds shown (t applies)"
+            } else {
+                "as programmed · holds shown"
+            },
             Style::default(),
             3,
         )
@@ -330,141 +354,252 @@ pub fn holds_worth_a_key(app: &App) -> bool {
                 .any(|r| r.motion.via_points().len() > 2))
 }
 
-/// The keys of what is open now: (keys, what, priority), `? help` not included.
-fn hints(app: &App) -> Vec<(&'static str, &'static str, u8)> {
-    if app.show_help {
-        return if app.help_typing {
-            vec![
-                ("type", "to search", 0),
-                ("Enter", "keep", 0),
-                ("Esc", "clear", 0),
-            ]
-        } else {
-            vec![
-                ("↓↑", "scroll", 0),
-                ("PgDn PgUp", "page", 1),
-                ("/", "search", 0),
-                ("Esc", "close", 0),
-            ]
-        };
+/// One entry of the key hint bar.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Offer {
+    /// The keys, as shown.
+    pub keys: String,
+    /// What they do now.
+    pub what: String,
+    /// 0 is the most important.
+    pub priority: u8,
+    /// The binding's keys in the key map (`Binding::keys`), to find what it does.
+    pub binding: &'static str,
+}
+
+/// The key tables of a context, in the order the hint bar reads them.
+fn tables(context: KeyContext) -> &'static [&'static [Binding]] {
+    match context {
+        KeyContext::View => &[BINDINGS],
+        KeyContext::Pane => &[PANE_BINDINGS, BINDINGS],
+        KeyContext::Edit => &[EDIT_BINDINGS],
+        KeyContext::Typing => &[TYPING_BINDINGS],
+        KeyContext::Question => &[QUESTION_BINDINGS],
+        KeyContext::Help => &[HELP_BINDINGS],
+        KeyContext::HelpSearch => &[],
+        KeyContext::Log => &[LOG_BINDINGS],
     }
-    if app.show_log {
+}
+
+/// The hint bar's entries now, most important first (`? help` not included): every binding of
+/// the key map that has a hint and that would act in the current state, with what it would
+/// do. Built from the key map, so a key is offered exactly where the map has it.
+#[must_use]
+pub fn hints(app: &App) -> Vec<Offer> {
+    let context = app.key_context();
+    let mut out: Vec<Offer> = Vec::new();
+    let mut actions: Vec<Action> = Vec::new();
+    if context == KeyContext::HelpSearch {
         return vec![
-            ("↓↑", "scroll", 0),
-            ("PgDn PgUp", "page", 1),
-            ("Esc :", "close", 0),
+            offer("type", "to search", 0, ""),
+            offer("Enter", "keep", 0, ""),
+            offer("Esc", "clear", 0, ""),
         ];
     }
-    match &app.mode {
-        Mode::Typing {
-            purpose: Typing::Field(_),
-            ..
-        } => {
-            return vec![
-                ("Enter", "accept", 0),
-                ("Esc", "cancel", 0),
-                ("⌫", "delete", 1),
-            ];
-        }
-        Mode::Typing { .. } => {
-            return vec![
-                ("Enter", "save", 0),
-                ("Esc", "cancel", 0),
-                ("⌫", "delete", 1),
-            ];
-        }
-        Mode::Question(Question::QuitUnsaved) => {
-            return vec![
-                ("s", "save and quit", 0),
-                ("d", "discard", 0),
-                ("Esc", "stay", 0),
-            ];
-        }
-        Mode::Question(Question::Overwrite { .. }) => {
-            return vec![("y", "overwrite", 0), ("n Esc", "keep", 0)];
-        }
-        Mode::Question(Question::NewUnsaved) => {
-            return vec![("y", "discard", 0), ("n Esc", "keep", 0)];
-        }
-        Mode::Edit => {
-            return vec![
-                ("↓↑", "field", 0),
-                ("←→", "step", 0),
-                ("H L", "big step", 2),
-                ("Enter", "type", 0),
-                ("u", "undo", 1),
-                ("s", "save", 1),
-                ("A D", "add/remove robot", 3),
-                ("Esc", "leave", 0),
-            ];
-        }
-        Mode::View => {}
-    }
-    let mut out = Vec::new();
-    if let Some(_focus) = app.focus {
-        out.extend([
-            ("↓↑", "scroll", 0),
-            ("Tab", "next pane", 1),
-            ("Esc", "release", 1),
-        ]);
-    }
-    match app.main_view {
-        MainView::Map => {
-            out.push(("click", "show cell", 1));
-            if app.scenario.robots.len() > 2 {
-                out.push(("M", "next pair", 1));
+    for table in tables(context) {
+        for b in *table {
+            let Some(hint) = b.hint else { continue };
+            let Some(action) = action_for(context, b.example) else {
+                continue;
+            };
+            let Some(o) = offered(app, action, hint, b.keys) else {
+                continue;
+            };
+            // What the context's own table already offers (PgDn with a pane focused).
+            if out.iter().any(|x| x.keys == o.keys) || actions.contains(&action) {
+                continue;
             }
-            out.push(("m Esc", "back", 0));
+            actions.push(action);
+            out.push(o);
         }
-        MainView::Sweep => out.push(("c Esc", "back", 0)),
-        MainView::Scene => {}
     }
-    let play = if app.play == PlayState::Playing {
-        "pause"
-    } else {
-        "play"
-    };
-    out.extend([
-        ("space", play, 1),
-        ("←→", "step", 1),
-        (
-            "t",
-            match (app.delay_applied, app.shown_plan) {
-                (true, PlanKind::Holds) => "remove holds",
-                (false, PlanKind::Holds) => "apply holds",
-                (true, PlanKind::StartDelay) => "remove delay",
-                (false, PlanKind::StartDelay) => "apply delay",
-            },
-            1,
-        ),
-        ("} {", "collision", 2),
-        (
-            "H",
-            match app.shown_plan {
-                PlanKind::Holds => "start delay",
-                PlanKind::StartDelay => "holds",
-            },
-            2,
-        ),
-        ("PgDn", "+10%", 4),
-        ("W", "worst", 3),
-        ("m", "map", 3),
-        ("c", "chart", 4),
-        ("E", "edit", 3),
-        ("Tab", "panes", 4),
-        (":", "log", 4),
-        ("q", "quit", 2),
-    ]);
-    if app.main_view != MainView::Scene {
-        out.retain(|(k, _, _)| !matches!(*k, "m" | "c"));
+    if context == KeyContext::View && app.main_view == MainView::Map {
+        out.push(offer("click", "show cell", 1, ""));
     }
-    if !holds_worth_a_key(app) {
-        out.retain(|(k, _, _)| *k != "H");
-    }
-    if app.focus.is_some() {
-        out.retain(|(k, w, _)| !(*k == "Tab" && *w == "panes"));
-    }
+    // Most important first; within a priority, in the key map's order; quit last of all.
+    out.sort_by_key(|o| (o.binding == "q ^C", o.priority));
     out
+}
+
+fn offer(keys: &str, what: &str, priority: u8, binding: &'static str) -> Offer {
+    Offer {
+        keys: keys.to_string(),
+        what: what.to_string(),
+        priority,
+        binding,
+    }
+}
+
+/// Whether a hinted binding would act now, and what it would do: the state's availability of
+/// each action. None hides the key (it would do nothing, or only say that it cannot).
+#[must_use]
+pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> Option<Offer> {
+    let same = |what: &str| Some(offer(hint.keys, what, hint.priority, binding));
+    match &app.mode {
+        Mode::Typing { purpose, line } => {
+            return match action {
+                Action::Confirm => same(match purpose {
+                    Typing::Field(_) => "accept",
+                    Typing::SavePath => "save",
+                }),
+                Action::Line(_) | Action::Backspace if line.text().is_empty() => None,
+                _ => same(hint.what),
+            };
+        }
+        Mode::Question(q) => {
+            let what = match (q, action) {
+                (Question::QuitUnsaved, Action::Answer('s')) => "save and quit",
+                (Question::QuitUnsaved, Action::Answer('d')) => "discard and quit",
+                (Question::QuitUnsaved, Action::Cancel) => "stay",
+                (Question::Overwrite { .. }, Action::Answer('y')) => "overwrite",
+                (Question::Overwrite { .. }, Action::Answer('n')) => "keep",
+                (Question::NewUnsaved, Action::Answer('y')) => "discard",
+                (Question::NewUnsaved, Action::Answer('n')) => "keep",
+                (Question::Overwrite { .. } | Question::NewUnsaved, Action::Cancel) => "keep",
+                _ => return None,
+            };
+            return same(what);
+        }
+        Mode::Edit if !app.show_help && !app.show_log => {
+            return offered_in_form(app, action, hint, binding);
+        }
+        _ => {}
+    }
+    if app.show_help || app.show_log {
+        let can_scroll = if app.show_help {
+            crate::tui::help::geometry(app, app.area()).max_scroll() > 0
+        } else {
+            crate::tui::overlay::log_geometry(app, app.area()).max_scroll() > 0
+        };
+        return match action {
+            Action::Scroll(_) | Action::ScrollPage { .. } if !can_scroll => None,
+            _ => same(hint.what),
+        };
+    }
+    match action {
+        Action::TogglePlay => same(if app.play == PlayState::Playing {
+            "pause"
+        } else {
+            "play"
+        }),
+        Action::NextCollision => app
+            .timeline()
+            .is_some_and(|t| t.iter().any(|c| *c < 0.0))
+            .then(|| same(hint.what))
+            .flatten(),
+        Action::ToggleDelay => app.t_offer().and_then(|what| same(what)),
+        Action::SwitchPlan => {
+            let worth = holds_worth_a_key(app)
+                && (app.shown_plan == PlanKind::Holds
+                    || (app.holds_retiming().is_some() && !app.holds_list().is_empty()));
+            worth
+                .then(|| {
+                    same(match app.shown_plan {
+                        PlanKind::Holds => "start delay",
+                        PlanKind::StartDelay => "holds",
+                    })
+                })
+                .flatten()
+        }
+        Action::HoldsToWaits => (app.editor.is_some()
+            && app.shown_plan == PlanKind::Holds
+            && !app.holds_list().is_empty()
+            && app.holds_retiming().is_some())
+        .then(|| same(hint.what))
+        .flatten(),
+        Action::NextDelayedRobot => {
+            // Offered where it helps: no delay of this robot works, another's does.
+            let analysis = app.analysis()?;
+            if analysis.exact.delay.is_some() || app.schedule_delays().is_some() {
+                return None;
+            }
+            let n = app.scenario.robots.len().max(1);
+            let next = (app.delayed_robot() + 1) % n;
+            analysis
+                .other_robots
+                .iter()
+                .any(|alt| alt.delay.is_some())
+                .then(|| same(&format!("delay {}", robot_name(&app.scenario, next))))
+                .flatten()
+        }
+        Action::ToggleMapView => match app.main_view {
+            MainView::Map => Some(offer(hint.keys, "back", 0, binding)),
+            MainView::Scene => same(hint.what),
+            MainView::Sweep => None,
+        },
+        Action::ToggleSweepView => match app.main_view {
+            MainView::Sweep => Some(offer(hint.keys, "back", 0, binding)),
+            MainView::Scene if app.scenario.robots.len() == 2 => same(hint.what),
+            _ => None,
+        },
+        Action::NextMapPair => (app.main_view == MainView::Map && app.scenario.robots.len() > 2)
+            .then(|| same(hint.what))
+            .flatten(),
+        Action::FocusNext => same(if app.focus.is_some() {
+            "next pane"
+        } else {
+            hint.what
+        }),
+        Action::Scroll(_) | Action::ScrollPage { .. } => app
+            .focus
+            .is_some_and(|id| crate::tui::ui::pane_max_scroll(app, id) > 0)
+            .then(|| same(hint.what))
+            .flatten(),
+        Action::Cancel => app.focus.is_some().then(|| same("release")).flatten(),
+        Action::EnterEdit => app.editor.is_some().then(|| same(hint.what)).flatten(),
+        Action::Undo => app
+            .editor
+            .as_ref()
+            .is_some_and(|e| e.history().0 > 0)
+            .then(|| same(hint.what))
+            .flatten(),
+        Action::Save => app.dirty().then(|| same(hint.what)).flatten(),
+        _ => same(hint.what),
+    }
+}
+
+/// [`offered`] in the edit form: the keys that act on the selected field.
+fn offered_in_form(app: &App, action: Action, hint: Hint, binding: &'static str) -> Option<Offer> {
+    let same = |what: &str| Some(offer(hint.keys, what, hint.priority, binding));
+    let editor = app.editor.as_ref()?;
+    let field = editor.fields().get(app.selected).cloned();
+    let kind = field.as_ref().map(|f| f.kind);
+    let on_move = field.as_ref().and_then(|f| f.id.move_of());
+    match action {
+        Action::Step { large: false, .. } => match kind? {
+            FieldKind::Text => None,
+            FieldKind::Choice => same("kind"),
+            FieldKind::Model => same("model"),
+            FieldKind::Integer { .. } | FieldKind::Number { .. } => same(hint.what),
+        },
+        Action::Step { large: true, .. } => match kind? {
+            FieldKind::Integer { step, large, .. } if large != step => same(hint.what),
+            FieldKind::Number { .. } => same(hint.what),
+            _ => None,
+        },
+        Action::AddRobot => same(if app.scenario.robots.len() > 2 {
+            "add/remove robot"
+        } else {
+            "add robot"
+        })
+        .map(|o| Offer {
+            keys: if app.scenario.robots.len() > 2 {
+                o.keys
+            } else {
+                "A".to_string()
+            },
+            ..o
+        }),
+        Action::AddMove => on_move.and_then(|_| same(hint.what)),
+        Action::ReorderMove { .. } => on_move
+            .filter(|(r, _)| editor.move_count(*r) > 1)
+            .and_then(|_| same(hint.what)),
+        Action::Undo => (editor.history().0 > 0).then(|| same(hint.what)).flatten(),
+        Action::Save => (editor.dirty() || editor.path().is_none())
+            .then(|| same(hint.what))
+            .flatten(),
+        _ => same(hint.what),
+    }
 }
 
 /// Draws the key hint bar.
@@ -475,7 +610,7 @@ pub fn render_hints(app: &App, area: Rect, buf: &mut Buffer) {
     let what = Style::default().fg(Color::Gray);
     let width = usize::from(area.width);
     let mut items = hints(app);
-    let item_width = |(k, w, _): &(&str, &str, u8)| fit::str_width(k) + 1 + fit::str_width(w);
+    let item_width = |o: &Offer| fit::str_width(&o.keys) + 1 + fit::str_width(&o.what);
     let help_width = " ? help".len();
     loop {
         let used: usize = items.iter().map(|i| item_width(i) + 2).sum::<usize>() + 1;
@@ -485,16 +620,16 @@ pub fn render_hints(app: &App, area: Rect, buf: &mut Buffer) {
         if let Some(i) = items
             .iter()
             .enumerate()
-            .max_by_key(|(i, (_, _, p))| (*p, *i))
+            .max_by_key(|(i, o)| (o.priority, *i))
             .map(|(i, _)| i)
         {
             items.remove(i);
         }
     }
     let mut spans = vec![Span::raw(" ")];
-    for (k, w, _) in &items {
-        spans.push(Span::styled(*k, key));
-        spans.push(Span::styled(format!(" {w}  "), what));
+    for o in &items {
+        spans.push(Span::styled(o.keys.clone(), key));
+        spans.push(Span::styled(format!(" {}  ", o.what), what));
     }
     spans.push(Span::styled("?", key));
     spans.push(Span::styled(" help", what));

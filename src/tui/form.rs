@@ -62,14 +62,21 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
     let mut input: Vec<Line<'static>> = Vec::new();
     if let Mode::Typing {
         purpose: Typing::Field(_),
-        buffer,
+        line,
     } = &app.mode
     {
-        input.push(Line::from(vec![
-            Span::styled(" new value: ", Style::default().fg(Color::Cyan)),
-            Span::raw(buffer.clone()),
-            Span::styled("█", Style::default().fg(Color::Cyan)),
-        ]));
+        let mut spans = vec![Span::styled(
+            " new value: ",
+            Style::default().fg(Color::Cyan),
+        )];
+        spans.extend(line.spans());
+        input.push(Line::from(spans));
+        if line.is_selected() {
+            input.push(Line::from(Span::styled(
+                " typing replaces it · ←→ Home End keep it to edit",
+                Style::default().fg(Color::DarkGray),
+            )));
+        }
     }
     // Refusals and results are said here, next to the field, as well as in the status line.
     if let Some(m) = &app.message {

@@ -9,7 +9,9 @@ use ratatui::widgets::{Clear, Widget};
 
 use crate::text::robot_name;
 use crate::tui::fit::{self, Row};
-use crate::tui::keymap::{BINDINGS, Binding, EDIT_BINDINGS, HELP_BINDINGS, MOUSE_HELP};
+use crate::tui::keymap::{
+    BINDINGS, Binding, EDIT_BINDINGS, HELP_BINDINGS, MOUSE_HELP, PANE_BINDINGS, TYPING_BINDINGS,
+};
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
 use crate::tui::pane::{self, PaneReport};
 
@@ -84,7 +86,12 @@ pub fn content(app: &crate::tui::app::App) -> Vec<Line<'static>> {
             .map(|b| binding_line(b.keys, b.description))
             .collect()
     };
+    sections.push(("with a pane focused (Tab)".to_string(), list(PANE_BINDINGS)));
     sections.push(("in the edit form (E)".to_string(), list(EDIT_BINDINGS)));
+    sections.push((
+        "typing a value or a path (the first key replaces the old one)".to_string(),
+        list(TYPING_BINDINGS),
+    ));
     sections.push(("in this help".to_string(), list(HELP_BINDINGS)));
     sections.push((
         "the mouse".to_string(),

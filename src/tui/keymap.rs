@@ -4,8 +4,9 @@ use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use crate::projection::ViewPreset;
 use crate::tui::action::{Action, SearchKind};
+use crate::tui::line_edit::LineKey;
 
-/// One key binding as the help overlay lists it.
+/// One key binding as the help overlay lists it, and as the hint bar offers it.
 #[derive(Debug, Clone, Copy)]
 pub struct Binding {
     /// The keys, as shown.
@@ -14,6 +15,44 @@ pub struct Binding {
     pub example: KeyEvent,
     /// What it does.
     pub description: &'static str,
+    /// How the key hint bar offers it, when it does (and only while it would act: see
+    /// [`crate::tui::bars::offered`]).
+    pub hint: Option<Hint>,
+}
+
+/// A binding's entry in the key hint bar.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Hint {
+    /// The keys, as short as the bar shows them.
+    pub keys: &'static str,
+    /// What they do, in a word or two (the state may say it more exactly).
+    pub what: &'static str,
+    /// 0 is the most important; the least important give way first in a narrow bar.
+    pub priority: u8,
+}
+
+/// A binding without a hint.
+const fn bind(keys: &'static str, example: KeyEvent, description: &'static str) -> Binding {
+    Binding {
+        keys,
+        example,
+        description,
+        hint: None,
+    }
+}
+
+impl Binding {
+    /// The binding, offered in the hint bar as `keys what`.
+    const fn hint(self, keys: &'static str, what: &'static str, priority: u8) -> Self {
+        Self {
+            hint: Some(Hint {
+                keys,
+                what,
+                priority,
+            }),
+            ..self
+        }
+    }
 }
 
 const fn key(code: KeyCode) -> KeyEvent {
@@ -29,6 +68,8 @@ const fn ctrl(c: char) -> KeyEvent {
 pub enum KeyContext {
     /// Watching the simulation.
     View,
+    /// Watching, with a side pane focused: PgDn PgUp scroll it.
+    Pane,
     /// The edit form.
     Edit,
     /// Typing a value or a path.
@@ -45,255 +86,209 @@ pub enum KeyContext {
 
 /// Every binding, in help order.
 pub const BINDINGS: &[Binding] = &[
-    Binding {
-        keys: "space",
-        example: key(KeyCode::Char(' ')),
-        description: "play / pause",
-    },
-    Binding {
-        keys: ". →",
-        example: key(KeyCode::Char('.')),
-        description: "one sample forward",
-    },
-    Binding {
-        keys: ", ←",
-        example: key(KeyCode::Char(',')),
-        description: "one sample back",
-    },
-    Binding {
-        keys: "PgDn PgUp",
-        example: key(KeyCode::PageDown),
-        description: "a tenth of the run forward / back",
-    },
-    Binding {
-        keys: "g Home",
-        example: key(KeyCode::Char('g')),
-        description: "jump to start",
-    },
-    Binding {
-        keys: "G End",
-        example: key(KeyCode::Char('G')),
-        description: "jump to end",
-    },
-    Binding {
-        keys: "} {",
-        example: key(KeyCode::Char('}')),
-        description: "next / previous collision",
-    },
-    Binding {
-        keys: "W",
-        example: key(KeyCode::Char('W')),
-        description: "jump to the worst sample (least clearance)",
-    },
-    Binding {
-        keys: "]",
-        example: key(KeyCode::Char(']')),
-        description: "play faster",
-    },
-    Binding {
-        keys: "[",
-        example: key(KeyCode::Char('[')),
-        description: "play slower",
-    },
-    Binding {
-        keys: "L",
-        example: key(KeyCode::Char('L')),
-        description: "loop on / off",
-    },
-    Binding {
-        keys: "h l",
-        example: key(KeyCode::Char('h')),
-        description: "orbit left / right",
-    },
-    Binding {
-        keys: "k j",
-        example: key(KeyCode::Char('k')),
-        description: "raise / lower the view (φ)",
-    },
-    Binding {
-        keys: "z Z",
-        example: key(KeyCode::Char('z')),
-        description: "zoom in / out",
-    },
-    Binding {
-        keys: "w a s d",
-        example: key(KeyCode::Char('w')),
-        description: "pan",
-    },
-    Binding {
-        keys: "0",
-        example: key(KeyCode::Char('0')),
-        description: "reset the camera",
-    },
-    Binding {
-        keys: "o",
-        example: key(KeyCode::Char('o')),
-        description: "orthographic / perspective",
-    },
-    Binding {
-        keys: "1 2 3",
-        example: key(KeyCode::Char('1')),
-        description: "front, side, top view",
-    },
-    Binding {
-        keys: "4 5",
-        example: key(KeyCode::Char('4')),
-        description: "the paper's φ = 30° and φ = 60° views",
-    },
-    Binding {
-        keys: "x",
-        example: key(KeyCode::Char('x')),
-        description: "hidden-line removal on / off",
-    },
-    Binding {
-        keys: "v",
-        example: key(KeyCode::Char('v')),
-        description: "show all collision volumes",
-    },
-    Binding {
-        keys: "p",
-        example: key(KeyCode::Char('p')),
-        description: "ghost: as-programmed poses behind delayed ones",
-    },
-    Binding {
-        keys: "r",
-        example: key(KeyCode::Char('r')),
-        description: "rerun the heuristic search",
-    },
-    Binding {
-        keys: "b",
-        example: key(KeyCode::Char('b')),
-        description: "rerun the blind search",
-    },
-    Binding {
-        keys: "e",
-        example: key(KeyCode::Char('e')),
-        description: "rerun the exact search",
-    },
-    Binding {
-        keys: "t",
-        example: key(KeyCode::Char('t')),
-        description: "apply / remove the shown plan (delay or holds)",
-    },
-    Binding {
-        keys: "H",
-        example: key(KeyCode::Char('H')),
-        description: "show the holds at via points / the start delay",
-    },
-    Binding {
-        keys: "I",
-        example: key(KeyCode::Char('I')),
-        description: "insert the holds into the scenario as waits",
-    },
-    Binding {
-        keys: "n",
-        example: key(KeyCode::Char('n')),
-        description: "delay the next robot instead",
-    },
-    Binding {
-        keys: "+ -",
-        example: key(KeyCode::Char('+')),
-        description: "margin up / down 10 mm",
-    },
-    Binding {
-        keys: "m",
-        example: key(KeyCode::Char('m')),
-        description: "collision map: every delay at once",
-    },
-    Binding {
-        keys: "M",
-        example: key(KeyCode::Char('M')),
-        description: "the map's next robot pair",
-    },
-    Binding {
-        keys: "c",
-        example: key(KeyCode::Char('c')),
-        description: "chart: delay against base distance (Fig. 4.3)",
-    },
-    Binding {
-        keys: "Tab ⇧Tab",
-        example: key(KeyCode::Tab),
-        description: "focus the next / previous side pane",
-    },
-    Binding {
-        keys: "↓ ↑",
-        example: key(KeyCode::Down),
-        description: "scroll the focused pane",
-    },
-    Binding {
-        keys: "R",
-        example: key(KeyCode::Char('R')),
-        description: "select the next robot (its joint angles)",
-    },
-    Binding {
-        keys: ":",
-        example: key(KeyCode::Char(':')),
-        description: "message log: every message in full",
-    },
-    Binding {
-        keys: "E",
-        example: key(KeyCode::Char('E')),
-        description: "edit the scenario (Esc leaves)",
-    },
-    Binding {
-        keys: "u ^R",
-        example: key(KeyCode::Char('u')),
-        description: "undo / redo a change",
-    },
-    Binding {
-        keys: "^S S",
-        example: ctrl('s'),
-        description: "save / save as",
-    },
-    Binding {
-        keys: "N",
-        example: key(KeyCode::Char('N')),
-        description: "new scenario from the template",
-    },
-    Binding {
-        keys: "?",
-        example: key(KeyCode::Char('?')),
-        description: "this help",
-    },
-    Binding {
-        keys: "Esc",
-        example: key(KeyCode::Esc),
-        description: "close help, log, map, chart or pane focus",
-    },
-    Binding {
-        keys: "^Z",
-        example: ctrl('z'),
-        description: "suspend (fg in the shell resumes)",
-    },
-    Binding {
-        keys: "q ^C",
-        example: key(KeyCode::Char('q')),
-        description: "quit (asks if there are unsaved changes)",
-    },
+    bind("space", key(KeyCode::Char(' ')), "play / pause").hint("space", "play", 1),
+    bind(". →", key(KeyCode::Char('.')), "one sample forward").hint("←→", "step", 1),
+    bind(", ←", key(KeyCode::Char(',')), "one sample back"),
+    bind(
+        "PgDn PgUp",
+        key(KeyCode::PageDown),
+        "a tenth of the run forward / back",
+    )
+    .hint("PgDn", "+10%", 4),
+    bind("g Home", key(KeyCode::Char('g')), "jump to start"),
+    bind("G End", key(KeyCode::Char('G')), "jump to end"),
+    bind("} {", key(KeyCode::Char('}')), "next / previous collision").hint("} {", "collision", 2),
+    bind(
+        "W",
+        key(KeyCode::Char('W')),
+        "jump to the worst sample (least clearance)",
+    )
+    .hint("W", "worst", 3),
+    bind("]", key(KeyCode::Char(']')), "play faster"),
+    bind("[", key(KeyCode::Char('[')), "play slower"),
+    bind("L", key(KeyCode::Char('L')), "loop on / off"),
+    bind("h l", key(KeyCode::Char('h')), "orbit left / right"),
+    bind("k j", key(KeyCode::Char('k')), "raise / lower the view (φ)"),
+    bind("z Z", key(KeyCode::Char('z')), "zoom in / out"),
+    bind("w a s d", key(KeyCode::Char('w')), "pan"),
+    bind("0", key(KeyCode::Char('0')), "reset the camera"),
+    bind("o", key(KeyCode::Char('o')), "orthographic / perspective"),
+    bind("1 2 3", key(KeyCode::Char('1')), "front, side, top view"),
+    bind(
+        "4 5",
+        key(KeyCode::Char('4')),
+        "the paper's φ = 30° and φ = 60° views",
+    ),
+    bind("x", key(KeyCode::Char('x')), "hidden-line removal on / off"),
+    bind("v", key(KeyCode::Char('v')), "show all collision volumes"),
+    bind(
+        "p",
+        key(KeyCode::Char('p')),
+        "ghost: as-programmed poses behind delayed ones",
+    ),
+    bind("r", key(KeyCode::Char('r')), "rerun the heuristic search"),
+    bind("b", key(KeyCode::Char('b')), "rerun the blind search"),
+    bind("e", key(KeyCode::Char('e')), "rerun the exact search"),
+    bind(
+        "t",
+        key(KeyCode::Char('t')),
+        "apply / remove the shown plan (delay or holds)",
+    )
+    .hint("t", "apply", 1),
+    bind(
+        "H",
+        key(KeyCode::Char('H')),
+        "show the holds at via points / the start delay",
+    )
+    .hint("H", "holds", 2),
+    bind(
+        "I",
+        key(KeyCode::Char('I')),
+        "insert the holds into the scenario as waits",
+    )
+    .hint("I", "holds as waits", 3),
+    bind("n", key(KeyCode::Char('n')), "delay the next robot instead").hint("n", "next robot", 1),
+    bind("+ -", key(KeyCode::Char('+')), "margin up / down 10 mm"),
+    bind(
+        "m",
+        key(KeyCode::Char('m')),
+        "collision map: every delay at once",
+    )
+    .hint("m", "map", 3),
+    bind("M", key(KeyCode::Char('M')), "the map's next robot pair").hint("M", "next pair", 1),
+    bind(
+        "c",
+        key(KeyCode::Char('c')),
+        "chart: delay against base distance (Fig. 4.3)",
+    )
+    .hint("c", "chart", 4),
+    bind(
+        "Tab ⇧Tab",
+        key(KeyCode::Tab),
+        "focus the next / previous side pane",
+    )
+    .hint("Tab", "panes", 4),
+    bind("↓ ↑", key(KeyCode::Down), "scroll the focused pane").hint("↓↑", "scroll", 0),
+    bind(
+        "R",
+        key(KeyCode::Char('R')),
+        "select the next robot (its joint angles)",
+    ),
+    bind(
+        ":",
+        key(KeyCode::Char(':')),
+        "message log: every message in full",
+    )
+    .hint(":", "log", 4),
+    bind(
+        "E",
+        key(KeyCode::Char('E')),
+        "edit the scenario (Esc leaves)",
+    )
+    .hint("E", "edit", 3),
+    bind("u ^R", key(KeyCode::Char('u')), "undo / redo a change").hint("u", "undo", 3),
+    bind("^S S", ctrl('s'), "save / save as").hint("^S", "save", 3),
+    bind(
+        "N",
+        key(KeyCode::Char('N')),
+        "new scenario from the template",
+    ),
+    bind("?", key(KeyCode::Char('?')), "this help"),
+    bind(
+        "Esc",
+        key(KeyCode::Esc),
+        "close help, log, map, chart or pane focus",
+    )
+    .hint("Esc", "close", 1),
+    bind("^Z", ctrl('z'), "suspend (fg in the shell resumes)"),
+    bind(
+        "q ^C",
+        key(KeyCode::Char('q')),
+        "quit (asks if there are unsaved changes)",
+    )
+    .hint("q", "quit", 2),
 ];
 
 /// The help overlay's own keys.
 pub const HELP_BINDINGS: &[Binding] = &[
-    Binding {
-        keys: "↓ ↑ j k",
-        example: key(KeyCode::Down),
-        description: "scroll",
-    },
-    Binding {
-        keys: "PgDn PgUp",
-        example: key(KeyCode::PageDown),
-        description: "scroll a page",
-    },
-    Binding {
-        keys: "/",
-        example: key(KeyCode::Char('/')),
-        description: "search (Enter keeps it, Esc clears it)",
-    },
-    Binding {
-        keys: "Esc",
-        example: key(KeyCode::Esc),
-        description: "close (any other key closes too)",
-    },
+    bind("↓ ↑ j k", key(KeyCode::Down), "scroll").hint("↓↑", "scroll", 0),
+    bind("PgDn PgUp", key(KeyCode::PageDown), "scroll a page").hint("PgDn PgUp", "page", 1),
+    bind(
+        "/",
+        key(KeyCode::Char('/')),
+        "search (Enter keeps it, Esc clears it)",
+    )
+    .hint("/", "search", 0),
+    bind("Esc", key(KeyCode::Esc), "close (any other key closes too)").hint("Esc", "close", 0),
+];
+
+/// The keys that change with a side pane focused (Tab): the rest are the view's.
+pub const PANE_BINDINGS: &[Binding] = &[
+    bind(
+        "PgDn PgUp",
+        key(KeyCode::PageDown),
+        "scroll the focused pane a page",
+    )
+    .hint("PgDn PgUp", "page", 1),
+    bind(
+        "Esc",
+        key(KeyCode::Esc),
+        "release the pane (then PgDn PgUp step in time again)",
+    )
+    .hint("Esc", "release", 1),
+];
+
+/// The keys while typing a value or a path. It opens with the old value selected: the first
+/// character typed replaces it, a cursor key keeps it to edit.
+pub const TYPING_BINDINGS: &[Binding] = &[
+    bind(
+        "Enter",
+        key(KeyCode::Enter),
+        "accept the value (save to the path)",
+    )
+    .hint("Enter", "accept", 0),
+    bind("Esc", key(KeyCode::Esc), "cancel, keep the old value").hint("Esc", "cancel", 0),
+    bind(
+        "⌫ Del",
+        key(KeyCode::Backspace),
+        "delete before / under the cursor",
+    )
+    .hint("⌫", "delete", 2),
+    bind(
+        "← → Home End",
+        key(KeyCode::Left),
+        "move the cursor (^A ^E: home, end)",
+    )
+    .hint("←→ Home End", "cursor", 3),
+    bind(
+        "^U",
+        ctrl('u'),
+        "delete before the cursor (all of it at the end)",
+    )
+    .hint("^U", "clear", 1),
+    bind(
+        "^W",
+        ctrl('w'),
+        "delete the word (or folder) before the cursor",
+    )
+    .hint("^W", "word", 2),
+    bind("^K", ctrl('k'), "delete from the cursor to the end"),
+];
+
+/// The answers to a question (which apply depends on the question).
+pub const QUESTION_BINDINGS: &[Binding] = &[
+    bind("y", key(KeyCode::Char('y')), "yes").hint("y", "yes", 0),
+    bind("s", key(KeyCode::Char('s')), "save first").hint("s", "save", 0),
+    bind("d", key(KeyCode::Char('d')), "discard").hint("d", "discard", 0),
+    bind("n", key(KeyCode::Char('n')), "no").hint("n", "no", 0),
+    bind("Esc", key(KeyCode::Esc), "cancel").hint("Esc", "cancel", 0),
+];
+
+/// The message log's keys.
+pub const LOG_BINDINGS: &[Binding] = &[
+    bind("↓ ↑ j k", key(KeyCode::Down), "scroll").hint("↓↑", "scroll", 0),
+    bind("PgDn PgUp", key(KeyCode::PageDown), "scroll a page").hint("PgDn PgUp", "page", 1),
+    bind("Esc :", key(KeyCode::Esc), "close").hint("Esc :", "close", 0),
 ];
 
 /// What the mouse does, for the help.
@@ -307,61 +302,51 @@ pub const MOUSE_HELP: &[(&str, &str)] = &[
 
 /// The edit form's bindings, in help order.
 pub const EDIT_BINDINGS: &[Binding] = &[
-    Binding {
-        keys: "↑ ↓ k j",
-        example: key(KeyCode::Down),
-        description: "select a field",
-    },
-    Binding {
-        keys: "← → - +",
-        example: key(KeyCode::Right),
-        description: "small step (1°, 10 mm, 1 sample)",
-    },
-    Binding {
-        keys: "H L PgDn PgUp",
-        example: key(KeyCode::Char('L')),
-        description: "large step (10°, 100 mm, 10 samples)",
-    },
-    Binding {
-        keys: "Enter",
-        example: key(KeyCode::Enter),
-        description: "type a value (Enter accepts, Esc cancels)",
-    },
-    Binding {
-        keys: "A D",
-        example: key(KeyCode::Char('A')),
-        description: "add a copy of this robot / remove it",
-    },
-    Binding {
-        keys: "a w x",
-        example: key(KeyCode::Char('a')),
-        description: "on a move: copy it after / wait before / remove",
-    },
-    Binding {
-        keys: "K J",
-        example: key(KeyCode::Char('K')),
-        description: "on a move: move it earlier / later",
-    },
-    Binding {
-        keys: "u ^R",
-        example: key(KeyCode::Char('u')),
-        description: "undo / redo",
-    },
-    Binding {
-        keys: "s S",
-        example: key(KeyCode::Char('s')),
-        description: "save / save as",
-    },
-    Binding {
-        keys: "N",
-        example: key(KeyCode::Char('N')),
-        description: "new scenario from the template",
-    },
-    Binding {
-        keys: "Esc",
-        example: key(KeyCode::Esc),
-        description: "leave the edit form",
-    },
+    bind("↑ ↓ k j", key(KeyCode::Down), "select a field").hint("↓↑", "field", 0),
+    bind(
+        "← → - +",
+        key(KeyCode::Right),
+        "small step (1°, 10 mm, 1 sample)",
+    )
+    .hint("←→", "step", 0),
+    bind(
+        "H L PgDn PgUp",
+        key(KeyCode::Char('L')),
+        "large step (10°, 100 mm, 10 samples)",
+    )
+    .hint("H L", "big step", 2),
+    bind(
+        "Enter",
+        key(KeyCode::Enter),
+        "type a value (Enter accepts, Esc cancels)",
+    )
+    .hint("Enter", "type", 0),
+    bind(
+        "A D",
+        key(KeyCode::Char('A')),
+        "add a copy of this robot / remove it",
+    )
+    .hint("A D", "add/remove robot", 3),
+    bind(
+        "a w x",
+        key(KeyCode::Char('a')),
+        "on a move: copy it after / wait before / remove",
+    )
+    .hint("a w x", "copy/wait/remove move", 2),
+    bind(
+        "K J",
+        key(KeyCode::Char('K')),
+        "on a move: move it earlier / later",
+    )
+    .hint("K J", "move earlier/later", 3),
+    bind("u ^R", key(KeyCode::Char('u')), "undo / redo").hint("u", "undo", 1),
+    bind("s S", key(KeyCode::Char('s')), "save / save as").hint("s", "save", 1),
+    bind(
+        "N",
+        key(KeyCode::Char('N')),
+        "new scenario from the template",
+    ),
+    bind("Esc", key(KeyCode::Esc), "leave the edit form").hint("Esc", "leave", 0),
 ];
 
 /// Degrees per orbit key press.
@@ -379,16 +364,44 @@ pub fn action_for(context: KeyContext, key: KeyEvent) -> Option<Action> {
     if key.modifiers.contains(KeyModifiers::CONTROL) {
         return match (context, key.code) {
             (_, KeyCode::Char('c')) => Some(Action::Quit),
-            (KeyContext::View | KeyContext::Edit, KeyCode::Char('z')) => Some(Action::Suspend),
-            (KeyContext::View | KeyContext::Edit, KeyCode::Char('r')) => Some(Action::Redo),
-            (KeyContext::View | KeyContext::Edit, KeyCode::Char('s')) => Some(Action::Save),
+            (KeyContext::View | KeyContext::Pane | KeyContext::Edit, KeyCode::Char('z')) => {
+                Some(Action::Suspend)
+            }
+            (KeyContext::View | KeyContext::Pane | KeyContext::Edit, KeyCode::Char('r')) => {
+                Some(Action::Redo)
+            }
+            (KeyContext::View | KeyContext::Pane | KeyContext::Edit, KeyCode::Char('s')) => {
+                Some(Action::Save)
+            }
+            (KeyContext::Typing, KeyCode::Char('u')) => Some(Action::Line(LineKey::ClearBefore)),
+            (KeyContext::Typing, KeyCode::Char('k')) => Some(Action::Line(LineKey::ClearAfter)),
+            (KeyContext::Typing, KeyCode::Char('w')) => Some(Action::Line(LineKey::DeleteWord)),
+            (KeyContext::Typing, KeyCode::Char('a')) => Some(Action::Line(LineKey::Home)),
+            (KeyContext::Typing, KeyCode::Char('e')) => Some(Action::Line(LineKey::End)),
             _ => None,
         };
     }
     match context {
         KeyContext::View => view_action(key),
+        KeyContext::Pane => match key.code {
+            KeyCode::PageDown => Some(Action::ScrollPage { down: true }),
+            KeyCode::PageUp => Some(Action::ScrollPage { down: false }),
+            _ => view_action(key),
+        },
         KeyContext::Edit => edit_action(key),
-        KeyContext::Typing | KeyContext::HelpSearch => match key.code {
+        KeyContext::Typing => match key.code {
+            KeyCode::Char(c) => Some(Action::TypeChar(c)),
+            KeyCode::Backspace => Some(Action::Backspace),
+            KeyCode::Enter => Some(Action::Confirm),
+            KeyCode::Esc => Some(Action::Cancel),
+            KeyCode::Left => Some(Action::Line(LineKey::Left)),
+            KeyCode::Right => Some(Action::Line(LineKey::Right)),
+            KeyCode::Home => Some(Action::Line(LineKey::Home)),
+            KeyCode::End => Some(Action::Line(LineKey::End)),
+            KeyCode::Delete => Some(Action::Line(LineKey::Delete)),
+            _ => None,
+        },
+        KeyContext::HelpSearch => match key.code {
             KeyCode::Char(c) => Some(Action::TypeChar(c)),
             KeyCode::Backspace => Some(Action::Backspace),
             KeyCode::Enter => Some(Action::Confirm),

@@ -97,17 +97,24 @@ pub fn render_prompt(app: &App, area: Rect, buf: &mut Buffer) -> Option<PaneRepo
     let (title, lines): (&str, Vec<Line>) = match &app.mode {
         Mode::Typing {
             purpose: Typing::SavePath,
-            buffer,
-        } => (
-            " save as ",
-            vec![
-                Line::from(" path to save to (Enter saves, Esc cancels):"),
-                Line::from(vec![
-                    Span::raw(format!(" {buffer}")),
-                    Span::styled("█", Style::default().fg(Color::Cyan)),
-                ]),
-            ],
-        ),
+            line,
+        } => {
+            let mut path = vec![Span::raw(" ")];
+            path.extend(line.spans());
+            let help = if line.is_selected() {
+                " typing replaces it · ←→ Home End keep it · ^W deletes a folder or name"
+            } else {
+                " ^U clears before the cursor · ^W deletes a folder or name"
+            };
+            (
+                " save as ",
+                vec![
+                    Line::from(" path to save to (Enter saves, Esc cancels):"),
+                    Line::from(path),
+                    Line::from(Span::styled(help, Style::default().fg(Color::DarkGray))),
+                ],
+            )
+        }
         Mode::Question(Question::Overwrite { reason, .. }) => (
             " overwrite? ",
             vec![

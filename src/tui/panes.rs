@@ -72,12 +72,19 @@ fn pairs_now(app: &App) -> Vec<PairDistance> {
     pairs
 }
 
+/// "left/L3-4 ↔ right/L5-6": both volumes with their robots' names.
 fn pair_label(app: &App, p: &PairDistance) -> String {
     format!(
-        "{}↔{}",
+        "{} ↔ {}",
         volume_short(&app.scenario, p.a),
         volume_short(&app.scenario, p.b)
     )
+}
+
+/// A schedule by name: "robot 2 > robot 1 > robot 3, delays robot 2 0, robot 1 5, robot 3 11".
+fn schedule_words(app: &App, order: &[usize], delays: &[Option<usize>]) -> String {
+    let (order, delays) = text::order_and_delays(&app.scenario, order, delays);
+    format!("{order}, delays {delays}")
 }
 
 /// Tenths of a millimetre, rounded half away from zero.
@@ -159,66 +166,182 @@ pub fn what_might_work(app: &App) -> Option<String> {
     })
 }
 
-/// The answer in one line: the schedule, the found delay, or what might work.
-fn answer(app: &App) -> Line<'static> {
-    let Some(analysis) = app.analysis() else {
-        return Line::from(Span::styled(
-            app.working_text(),
-            Style::default().fg(Color::Yellow),
-        ));
+/// How a plan in the summary is marked: the plan shown gets `· applied` or `· t applies` (or
+/// nothing when `t` would change nothing), the other `· H shows`.
+fn plan_mark(app: &App, shown: bool) -> String {
+    if !shown {
+        return " · H shows".to_string();
+    }
+    match app.plan_mark() {
+        "" => String::new(),
+        mark => format!(" · {mark}"),
+    }
+}
+
+/// The holds at via points as an answer: the makespan beside the start delay's, then which
+/// robot is held at which via point for how long, one hold a line.
+fn holds_answer(app: &App, shown: bool, compact: bool) -> Vec<Line<'static>> {
+    let style = Style::default()
+        .fg(Color::Magenta)
+        .add_modifier(Modifier::BOLD);
+    let s = &app.scenario;
+    let makespan = app
+        .holds_makespan()
+        .map_or_else(|| "?".to_string(), |m| app.sample_text(m));
+    let schedule = app.holds_schedule().is_some();
+    let start = match (app.holds_start_makespan(), schedule) {
+        (Some(m), false) => format!("a start delay: {}", app.sample_text(m)),
+        (Some(m), true) => format!("the start-delay schedule: {}", app.sample_text(m)),
+        (None, false) => "no start delay works".to_string(),
+        (None, true) => "no start-delay schedule works".to_string(),
     };
-    let applied = if app.delay_applied {
-        "applied"
+    let order = app
+        .holds_schedule()
+        .and_then(|h| h.best.as_ref())
+        .map_or_else(String::new, |b| {
+            let names: Vec<String> = b.order.iter().map(|&r| robot_name(s, r)).collect();
+            format!(" (priority {})", names.join(" > "))
+        });
+    let head = if compact {
+        // The compact layout's summary is all most screens show: one row where it can be.
+        let vs = app.holds_start_makespan().map_or_else(
+            || " (no delay works)".to_string(),
+            |m| format!(" vs {}", app.sample_text(m)),
+        );
+        format!(
+            " answer: holds, makespan {makespan}{vs}{}",
+            plan_mark(app, shown)
+        )
     } else {
-        "t applies"
+        format!(
+            " answer: holds at via points{order}, makespan {makespan} ({start}){}",
+            plan_mark(app, shown)
+        )
+    };
+    let mut lines = vec![Line::from(Span::styled(head, style))];
+    let holds = app.holds_list();
+    if holds.is_empty() {
+        lines.push(Line::from("   no robot is held"));
+    }
+    for h in holds {
+        let text = if compact {
+            let place = if h.via_point == 0 {
+                "at its start".to_string()
+            } else {
+                format!(
+                    "at via point {} (its sample {})",
+                    h.via_point,
+                    app.sample_text(h.after_sample)
+                )
+            };
+            format!(
+                "   {} {} {place}",
+                robot_name(s, h.robot),
+                app.sample_text(h.samples)
+            )
+        } else {
+            format!("   {}", text::hold(s, h))
+        };
+        lines.push(Line::from(Span::styled(
+            text,
+            Style::default().fg(Color::Magenta),
+        )));
+    }
+    lines
+}
+
+/// The start delay (or the schedule) as an answer, after `prefix`; None when none works.
+fn start_answer(
+    app: &App,
+    prefix: &str,
+    shown: bool,
+    second: bool,
+    compact: bool,
+) -> Option<Line<'static>> {
+    let analysis = app.analysis()?;
+    let style = Style::default()
+        .fg(Color::Cyan)
+        .add_modifier(Modifier::BOLD);
+    let style = if second {
+        Style::default().fg(Color::Cyan)
+    } else {
+        style
+    };
+    let makespan = || {
+        let delays = app.start_delays();
+        let m = app
+            .scenario
+            .robots
+            .iter()
+            .enumerate()
+            .map(|(r, x)| x.motion.duration() + delays.of(r))
+            .max()
+            .unwrap_or(0);
+        if second {
+            format!(" (makespan {})", app.sample_text(m))
+        } else {
+            String::new()
+        }
     };
     if let Some(best) = analysis.schedule.as_ref().and_then(|s| s.best.as_ref()) {
-        let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
-        let delays: Vec<String> = best.delays.iter().map(|d| delay_text(*d)).collect();
-        return Line::from(Span::styled(
+        return Some(Line::from(Span::styled(
             format!(
-                " answer: schedule {}, delays {} ({applied})",
-                order.join(">"),
-                delays.join("/")
+                "{prefix} schedule {}{}{}",
+                schedule_words(app, &best.order, &best.delays),
+                makespan(),
+                plan_mark(app, shown)
             ),
-            Style::default()
-                .fg(Color::Cyan)
-                .add_modifier(Modifier::BOLD),
-        ));
+            style,
+        )));
     }
-    if app.shown_plan == PlanKind::Holds {
-        return Line::from(Span::styled(
-            format!(" answer: {} · {applied}", app.holds_text()),
-            Style::default()
-                .fg(Color::Magenta)
-                .add_modifier(Modifier::BOLD),
-        ));
-    }
-    if analysis.as_programmed.collision_free {
-        return Line::from(Span::styled(
-            " answer: no delay needed, collision-free as programmed",
-            GOOD,
-        ));
-    }
+    let by = if compact && second { "" } else { " by" };
     match app.found {
-        Some(found) if found.delay.is_some() => Line::from(Span::styled(
+        Some(found) if found.delay.is_some() => Some(Line::from(Span::styled(
             format!(
-                " answer: delay {} by {} · {applied}",
+                "{prefix} delay {}{by} {}{}{}",
                 robot_name(&app.scenario, app.delayed_robot()),
                 seconds_text(app, found.delay),
+                makespan(),
+                plan_mark(app, shown)
             ),
-            Style::default()
-                .fg(Color::Cyan)
-                .add_modifier(Modifier::BOLD),
-        )),
-        _ => Line::from(Span::styled(
-            format!(
-                " {}",
-                what_might_work(app).unwrap_or_else(|| "no delay found".to_string())
-            ),
-            Style::default().fg(Color::Yellow),
-        )),
+            style,
+        ))),
+        _ => None,
     }
+}
+
+/// The answer: the best plan first (the holds, when they fix what no start delay does or
+/// finish sooner; else the schedule or the found delay), the other after it, or what might
+/// work.
+fn answer(app: &App, compact: bool) -> Vec<Line<'static>> {
+    let Some(analysis) = app.analysis() else {
+        return vec![Line::from(Span::styled(
+            app.working_text(),
+            Style::default().fg(Color::Yellow),
+        ))];
+    };
+    if analysis.as_programmed.collision_free {
+        return vec![Line::from(Span::styled(
+            " answer: no delay needed, collision-free as programmed",
+            GOOD,
+        ))];
+    }
+    let holds_shown = app.shown_plan == PlanKind::Holds;
+    if app.holds_best() || holds_shown {
+        let mut lines = holds_answer(app, holds_shown, compact);
+        lines.extend(start_answer(app, " or:", !holds_shown, true, compact));
+        return lines;
+    }
+    if let Some(line) = start_answer(app, " answer:", true, false, compact) {
+        return vec![line];
+    }
+    vec![Line::from(Span::styled(
+        format!(
+            " {}",
+            what_might_work(app).unwrap_or_else(|| "no delay found".to_string())
+        ),
+        Style::default().fg(Color::Yellow),
+    ))]
 }
 
 fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
@@ -249,7 +372,7 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
             ]),
             None => Line::from(" now: no volume pairs"),
         });
-        lines.push(answer(app));
+        lines.extend(answer(app, compact));
         if let Some((k, c, pair)) = worst_over_run(app) {
             let label = pair.map_or_else(String::new, |p| format!(", {}", pair_label(app, &p)));
             let style = if c < 0.0 { WARN } else { Style::default() };
@@ -324,19 +447,16 @@ fn search(app: &App) -> Vec<Line<'static>> {
     if let Some(schedule) = schedule {
         match &schedule.best {
             Some(best) => {
-                let order: Vec<String> = best.order.iter().map(|r| (r + 1).to_string()).collect();
-                let delays: Vec<String> = best.delays.iter().map(|d| delay_text(*d)).collect();
                 lines.push(Line::from(Span::styled(
                     format!(
-                        " schedule {}: delays {} · makespan {}{}",
-                        order.join(">"),
-                        delays.join("/"),
+                        " schedule {} · makespan {}{}",
+                        schedule_words(app, &best.order, &best.delays),
                         best.makespan
                             .map_or_else(|| "?".to_string(), |m| app.sample_text(m)),
-                        if app.delay_applied {
-                            " (applied)"
-                        } else {
-                            " (t applies)"
+                        match (app.shown_plan, app.plan_mark()) {
+                            (PlanKind::Holds, _) => " (H shows)".to_string(),
+                            (_, "") => String::new(),
+                            (_, mark) => format!(" ({mark})"),
                         }
                     ),
                     Style::default()
@@ -470,17 +590,26 @@ fn search(app: &App) -> Vec<Line<'static>> {
     if let Some(found) = app.found {
         let text = if secondary {
             format!(
-                "   found by {}: {} (the schedule is what t applies)",
+                "   found by {}: {} (the schedule is {})",
                 found.kind.name(),
-                delay_text(found.delay)
+                delay_text(found.delay),
+                if app.t_offer().is_some() {
+                    "what t applies"
+                } else {
+                    "the answer"
+                }
             )
         } else {
             let applied = if app.holds_applied() {
                 "not applied (the holds are)"
             } else if app.delay_applied {
                 "applied"
-            } else {
+            } else if app.shown_plan == PlanKind::Holds {
+                "not applied (H shows it)"
+            } else if app.t_offer().is_some() {
                 "not applied (t)"
+            } else {
+                "not applied"
             };
             format!(
                 " found by {}: {} — {applied}",
@@ -692,14 +821,52 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
         lines.push(margin);
         return lines;
     }
-    let pairs = pairs_now(app);
-    let labels: Vec<String> = pairs.iter().map(|p| pair_label(app, p)).collect();
+    // Grouped by robot pair, a header row naming both robots, then each pair of volumes by
+    // its short names: no number is ever both a robot's and a volume's. The groups go worst
+    // first, as the pairs within each.
+    let mut pairs = pairs_now(app);
+    let mut groups: Vec<(usize, usize)> = Vec::new();
+    for p in &pairs {
+        if !groups.contains(&(p.a.robot, p.b.robot)) {
+            groups.push((p.a.robot, p.b.robot));
+        }
+    }
+    pairs.sort_by_key(|p| {
+        groups
+            .iter()
+            .position(|g| *g == (p.a.robot, p.b.robot))
+            .unwrap_or(usize::MAX)
+    });
+    let labels: Vec<String> = pairs
+        .iter()
+        .map(|p| {
+            format!(
+                "{} ↔ {}",
+                text::volume_abbrev(&app.scenario, p.a),
+                text::volume_abbrev(&app.scenario, p.b)
+            )
+        })
+        .collect();
+    let group_title = |(a, b): (usize, usize)| {
+        format!(
+            "{} ↔ {}",
+            robot_name(&app.scenario, a),
+            robot_name(&app.scenario, b)
+        )
+    };
+    // One robot pair (two robots): its names head the label column; several: each group
+    // gets its own row.
+    let single = match groups.as_slice() {
+        [g] => Some(*g),
+        _ => None,
+    };
     let label_w = labels
         .iter()
         .map(|l| fit::str_width(l))
+        .chain(single.map(|g| fit::str_width(&group_title(g))))
         .max()
-        .unwrap_or(4)
-        .max(4);
+        .unwrap_or(7)
+        .max(7);
     // Numbers in tenths of a millimetre: clear is dist − thr of the printed values.
     let cells: Vec<(String, String, String, bool)> = pairs
         .iter()
@@ -732,14 +899,40 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
     } else {
         (" HIT", " ok")
     };
-    lines.push(Line::from(Span::styled(
-        format!(
-            " {:<label_w$} {:>dw$} − {:>tw$} = {:>cw$}",
-            "pair", "dist", "thr", "clear"
-        ),
-        DIM,
-    )));
-    for (label, (d, t, c, collided)) in labels.iter().zip(&cells) {
+    let group_line = |(a, b): (usize, usize), rest: String| {
+        let pad = label_w.saturating_sub(fit::str_width(&group_title((a, b))));
+        Line::from(vec![
+            Span::raw(" "),
+            Span::styled(
+                robot_name(&app.scenario, a),
+                Style::default()
+                    .fg(robot_color(a))
+                    .add_modifier(Modifier::BOLD),
+            ),
+            Span::raw(" ↔ "),
+            Span::styled(
+                robot_name(&app.scenario, b),
+                Style::default()
+                    .fg(robot_color(b))
+                    .add_modifier(Modifier::BOLD),
+            ),
+            Span::styled(format!("{:pad$}{rest}", ""), DIM),
+        ])
+    };
+    let numbers_head = format!(" {:>dw$} − {:>tw$} = {:>cw$}", "dist", "thr", "clear");
+    let mut group = single;
+    match single {
+        Some(g) => lines.push(group_line(g, numbers_head)),
+        None => lines.push(Line::from(Span::styled(
+            format!(" {:<label_w$}{numbers_head}", "volumes"),
+            DIM,
+        ))),
+    }
+    for ((p, label), (d, t, c, collided)) in pairs.iter().zip(&labels).zip(&cells) {
+        if group != Some((p.a.robot, p.b.robot)) {
+            group = Some((p.a.robot, p.b.robot));
+            lines.push(group_line((p.a.robot, p.b.robot), String::new()));
+        }
         let state = if *collided {
             Span::styled(hit, WARN)
         } else {
@@ -750,16 +943,25 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
             state,
         ]));
     }
-    if let Some(p) = pairs.first() {
-        lines.push(Line::from(Span::styled(
-            format!(
-                " {} = {}; mm; clear = dist − thr",
-                volume_short(&app.scenario, p.a),
-                text::volume_label(&app.scenario, p.a)
-            ),
-            DIM,
-        )));
+    // What the short volume names stand for, where they are short for something.
+    let mut legend: Vec<String> = Vec::new();
+    for p in &pairs {
+        for id in [p.a, p.b] {
+            let (short, long) = (
+                text::volume_abbrev(&app.scenario, id),
+                text::volume_name(&app.scenario, id),
+            );
+            let item = format!("{short} = {long}");
+            if short != long && !legend.contains(&item) {
+                legend.push(item);
+            }
+        }
     }
+    legend.push("mm; clear = dist − thr".to_string());
+    lines.push(Line::from(Span::styled(
+        format!(" {}", legend.join("; ")),
+        DIM,
+    )));
     lines.push(margin);
     lines
 }

@@ -25,6 +25,21 @@ pub const MIN_SIZE: (u16, u16) = (80, 24);
 /// Below this many rows or columns the side column is compact.
 pub const COMPACT_BELOW: (u16, u16) = (100, 34);
 
+/// The side column's width: two fifths of the terminal, at least [`SIDE_MIN`] columns (the
+/// compact layout's, below 100 columns) and at most [`SIDE_MAX`], so that it grows with the
+/// terminal beside a 3-D view that keeps three fifths.
+#[must_use]
+pub fn side_width(columns: u16) -> u16 {
+    let share = u16::try_from(u32::from(columns) * 2 / 5).unwrap_or(u16::MAX);
+    share.clamp(SIDE_MIN, SIDE_MAX)
+}
+
+/// The narrowest side column.
+pub const SIDE_MIN: u16 = 46;
+
+/// The widest side column: past this the panes' rows have all the room they use.
+pub const SIDE_MAX: u16 = 110;
+
 /// Where the parts of the screen go.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct ScreenLayout {
@@ -57,13 +72,7 @@ pub fn screen_layout(area: Rect) -> Option<ScreenLayout> {
         Constraint::Length(1),
     ])
     .areas(area);
-    let side_width = if area.width >= 160 {
-        62
-    } else if area.width >= 140 {
-        58
-    } else {
-        46
-    };
+    let side_width = side_width(area.width);
     let [view, side] =
         Layout::horizontal([Constraint::Min(30), Constraint::Length(side_width)]).areas(main);
     Some(ScreenLayout {
@@ -177,14 +186,21 @@ pub fn side_panes(app: &App, side: Rect, compact: bool) -> Vec<SidePane> {
             return out;
         }
     }
-    // Compact: the summary in full, then the pane Tab chose.
+    // Compact: the summary in full, then the pane Tab chose; a focused pane (Tab) gets the
+    // rows it wants first, the summary keeping at least one row of text.
     let summary = pane_content(app, PaneId::Summary, side.width, true);
     let want = u16::try_from(summary.1.len() + 2).unwrap_or(u16::MAX);
-    let summary_h = want.min(side.height.saturating_sub(4)).max(3);
     let tab = app
         .focus
         .filter(|f| *f != PaneId::Summary)
         .unwrap_or(app.tab_pane);
+    let tab_content = pane_content(app, tab, side.width, true);
+    let summary_h = if app.focus.is_some_and(|f| f != PaneId::Summary) {
+        let tab_want = u16::try_from(tab_content.1.len() + 2).unwrap_or(u16::MAX);
+        want.min(side.height.saturating_sub(tab_want)).max(3)
+    } else {
+        want.min(side.height.saturating_sub(4)).max(3)
+    };
     let index = TABS.iter().position(|t| *t == tab).unwrap_or(0);
     let title = format!(
         "{}· {}/{} Tab ",
@@ -210,7 +226,7 @@ pub fn side_panes(app: &App, side: Rect, compact: bool) -> Vec<SidePane> {
                 ..side
             },
             title,
-            pane_content(app, tab, side.width, true),
+            tab_content,
         ),
     ]
 }

@@ -513,6 +513,7 @@ impl App {
             self.schedule_delays().is_none() && b == self.delayed_robot() && !self.holds_applied();
         if single && i >= j {
             self.shown_plan = crate::tui::app::PlanKind::StartDelay;
+            self.plan_chosen = true;
             let d = i - j;
             self.found = Some(Found {
                 kind: SearchKind::Map,
