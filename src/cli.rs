@@ -463,8 +463,10 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
     for (i, row) in d.iter_mut().enumerate() {
         row[0] = i;
     }
-    for j in 0..=b.len() {
-        d[0][j] = j;
+    if let Some(first) = d.first_mut() {
+        for (j, cell) in first.iter_mut().enumerate() {
+            *cell = j;
+        }
     }
     for i in 1..=a.len() {
         for j in 1..=b.len() {
@@ -479,6 +481,20 @@ pub fn edit_distance(a: &str, b: &str) -> usize {
         }
     }
     d[a.len()][b.len()]
+}
+
+/// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.
+fn open_terminal(
+    file: Option<&Path>,
+    marker: crate::tui::MarkerKind,
+    color: crate::tui::ColorChoice,
+) -> Result<(), CliError> {
+    let editor = match file {
+        Some(path) => crate::edit::Editor::open(path)?,
+        None => crate::edit::Editor::builtin()?,
+    };
+    let colors = crate::tui::palette::detect_from_env(color);
+    crate::tui::run(editor, marker, colors).map_err(|e| CliError::Terminal(e.to_string()))
 }
 
 #[cfg(test)]
@@ -513,18 +529,4 @@ mod tests {
         );
         assert_eq!(first_word(&args(&["--help"])), None);
     }
-}
-
-/// Opens the terminal simulator. The file is loaded first, so a bad file never touches the terminal.
-fn open_terminal(
-    file: Option<&Path>,
-    marker: crate::tui::MarkerKind,
-    color: crate::tui::ColorChoice,
-) -> Result<(), CliError> {
-    let editor = match file {
-        Some(path) => crate::edit::Editor::open(path)?,
-        None => crate::edit::Editor::builtin()?,
-    };
-    let colors = crate::tui::palette::detect_from_env(color);
-    crate::tui::run(editor, marker, colors).map_err(|e| CliError::Terminal(e.to_string()))
 }

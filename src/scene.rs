@@ -546,7 +546,7 @@ pub fn cell_bounds(scenario: &Scenario, tracks: &Tracks) -> CellBounds {
     let zero = vec![0; scenario.robots.len()];
     let count = longest.min(BOUNDS_SAMPLES);
     for i in 0..=count {
-        let k = if count == 0 { 0 } else { i * longest / count };
+        let k = (i * longest).checked_div(count).unwrap_or(0);
         let frames = world_frames(scenario, &zero, k);
         for (robot, frames) in scenario.robots.iter().zip(&frames) {
             for link in &robot.model.links {
@@ -643,7 +643,7 @@ pub fn fit_points(scenario: &Scenario, tracks: &Tracks) -> Vec<Point3<f64>> {
     };
     let spaced = |n: usize, most: usize| {
         let count = n.min(most);
-        (0..=count).map(move |i| if count == 0 { 0 } else { i * n / count })
+        (0..=count).map(move |i| (i * n).checked_div(count).unwrap_or(0))
     };
     for r in 0..tracks.robots() {
         for s in spaced(tracks.duration(r), VOLUME_SAMPLES) {

@@ -556,7 +556,9 @@ mod snapshots {
             ),
             "{lines}"
         );
-        assert!(screen.contains("(delays 5/0/11)"));
+        // The status line keeps the delays (its time part's short form too).
+        let status = screen.lines().nth(43).unwrap();
+        assert!(status.contains("5/0/11)"), "{status}");
         insta::assert_snapshot!(screen);
     }
 
@@ -1767,7 +1769,8 @@ mod hints {
 
     #[test]
     fn every_key_the_bar_offers_acts_in_every_state() {
-        let states: Vec<(&str, Box<dyn Fn() -> App>)> = vec![
+        type Make = Box<dyn Fn() -> App>;
+        let states: Vec<(&str, Make)> = vec![
             ("default", Box::new(default_app)),
             (
                 "delay applied",
@@ -2199,6 +2202,8 @@ mod space {
             "",
             "configs/holds-beat-delay.toml",
             "configs/three-arms.toml",
+            "configs/four-arm-cell.toml",
+            "configs/panda-pair.toml",
         ] {
             for (w, h) in [(120, 40), (200, 60)] {
                 let mut app = if config.is_empty() {

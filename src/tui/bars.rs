@@ -201,14 +201,24 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
     }
     let delays = app.delays();
     let horizon = app.horizon();
-    let timing = if app.holds_applied() {
+    // The delays of a schedule stay in the short form too: they are what the run shows.
+    let (timing, short_timing) = if app.holds_applied() {
         let holds = app.holds_list().len();
-        format!("(holds: {holds} hold{})", if holds == 1 { "" } else { "s" })
+        (
+            format!("(holds: {holds} hold{})", if holds == 1 { "" } else { "s" }),
+            String::new(),
+        )
     } else if delays.as_slice().iter().filter(|d| **d > 0).count() > 1 {
         let list: Vec<String> = delays.as_slice().iter().map(ToString::to_string).collect();
-        format!("(delays {})", list.join("/"))
+        (
+            format!("(delays {})", list.join("/")),
+            format!(" ({})", list.join("/")),
+        )
     } else {
-        format!("(T {} + d {})", app.scenario.samples, app.delay_in_use())
+        (
+            format!("(T {} + d {})", app.scenario.samples, app.delay_in_use()),
+            String::new(),
+        )
     };
     parts.push(
         Part::new(
@@ -220,7 +230,10 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
             Style::default().add_modifier(Modifier::BOLD),
             0,
         )
-        .short(format!("t = {} of {horizon}", app.sample_text(app.sample))),
+        .short(format!(
+            "t = {} of {horizon}{short_timing}",
+            app.sample_text(app.sample)
+        )),
     );
     match collides_now(app) {
         Some(true) => parts.push(
@@ -487,7 +500,7 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
             .is_some_and(|t| t.iter().any(|c| *c < 0.0))
             .then(|| same(hint.what))
             .flatten(),
-        Action::ToggleDelay => app.t_offer().and_then(|what| same(what)),
+        Action::ToggleDelay => app.t_offer().and_then(&same),
         Action::SwitchPlan => {
             let worth = holds_worth_a_key(app)
                 && (app.shown_plan == PlanKind::Holds

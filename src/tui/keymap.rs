@@ -306,7 +306,7 @@ pub const EDIT_BINDINGS: &[Binding] = &[
     bind(
         "← → - +",
         key(KeyCode::Right),
-        "small step (1°, 10 mm, 1 sample)",
+        "small step (1°, 10 mm, 1 sample; next kind, model)",
     )
     .hint("←→", "step", 0),
     bind(

@@ -102,9 +102,9 @@ pub fn render_prompt(app: &App, area: Rect, buf: &mut Buffer) -> Option<PaneRepo
             let mut path = vec![Span::raw(" ")];
             path.extend(line.spans());
             let help = if line.is_selected() {
-                " typing replaces it · ←→ Home End keep it · ^W deletes a folder or name"
+                " typing replaces it · ←→ Home End edit it · ^W deletes a folder"
             } else {
-                " ^U clears before the cursor · ^W deletes a folder or name"
+                " ^U clears before the cursor · ^W deletes a folder"
             };
             (
                 " save as ",
