@@ -830,3 +830,172 @@ fn with_a_sampling_period_plan_and_check_give_seconds_next_to_samples() {
     assert!(text.contains("T = 25 samples (0.5 s)"), "{text}");
     assert!(text.contains("makespan 27 samples (0.54 s)"), "{text}");
 }
+
+// ---------------------------------------------------------------------------------------------
+// help texts, a mistyped command, export's modes, the samples warning
+// ---------------------------------------------------------------------------------------------
+
+fn help_of(args: &[&str]) -> String {
+    let out = run(args);
+    assert!(out.status.success(), "{args:?}");
+    String::from_utf8(out.stdout).unwrap()
+}
+
+#[test]
+fn plan_and_check_help_list_every_exit_status_the_readme_does() {
+    let readme =
+        std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("README.md")).unwrap();
+    // The README's table: 0, 3, 4, 5 for plan and check, 2 bad input, 1 output.
+    for status in ["| 0 |", "| 3 |", "| 4 |", "| 5 |", "| 2 |", "| 1 |"] {
+        assert!(readme.contains(status), "README lacks {status}");
+    }
+    let plan = help_of(&["plan", "--help"])
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for want in [
+        "0 collision-free as programmed",
+        "3 it collides and a delay (or schedule) fixes it",
+        "4 it collides and nothing up to max_delay works",
+        "5 it collides, no start delay works, but holds at via points past the start do",
+        "2 bad input",
+        "1 the output failed",
+    ] {
+        assert!(plan.contains(want), "plan --help lacks {want:?}: {plan}");
+    }
+    let check = help_of(&["check", "--help"])
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    for want in [
+        "0 collision-free",
+        "3 a delay (or schedule) fixes it",
+        "4 nothing works",
+        "5 only holds at via points past the start fix it",
+        "2 bad input",
+    ] {
+        assert!(check.contains(want), "check --help lacks {want:?}: {check}");
+    }
+}
+
+#[test]
+fn export_help_and_errors_name_every_mode() {
+    let help = help_of(&["export", "--help"])
+        .split_whitespace()
+        .collect::<Vec<_>>()
+        .join(" ");
+    assert!(
+        help.contains("three or more: the prioritized schedule with holds"),
+        "{help}"
+    );
+    assert!(
+        !help.contains("holds at via points (two robots)."),
+        "{help}"
+    );
+    let dir = std::env::temp_dir().join(format!("workcell-export-mode-{}", std::process::id()));
+    let out = run(&["export", &path("sim1.toml"), "--csv", dir.to_str().unwrap()]);
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert_eq!(out.status.code(), Some(2), "{stderr}");
+    assert!(
+        stderr.contains("--delay") && stderr.contains("--holds"),
+        "both modes named: {stderr}"
+    );
+    assert!(!dir.exists(), "nothing written");
+    // Both at once is refused too.
+    let out = run(&[
+        "export",
+        &path("sim1.toml"),
+        "--delay",
+        "2",
+        "--holds",
+        "--csv",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+#[test]
+fn a_mistyped_command_gets_a_did_you_mean() {
+    let file = path("sim1.toml");
+    for (args, meant) in [
+        (vec!["exprot", file.as_str()], "export"),
+        (vec!["exprot"], "export"),
+        (vec!["plna", file.as_str(), "--json"], "plan"),
+        (vec!["--color", "never", "chekc", file.as_str()], "check"),
+    ] {
+        let stderr = fails_with_2(&args);
+        assert!(
+            stderr.contains(&format!("no such command or file; did you mean '{meant}'?")),
+            "{args:?}: {stderr}"
+        );
+        assert!(!stderr.contains("cannot be used with"), "{stderr}");
+    }
+    // Far from every command: no guess, the list of commands.
+    let stderr = fails_with_2(&["frobnicate", &file]);
+    assert!(!stderr.contains("did you mean"), "{stderr}");
+    assert!(stderr.contains("the commands are run, new,"), "{stderr}");
+    // A real command with a bad flag keeps clap's own message.
+    let out = run(&["plan", "--bogus"]);
+    assert_eq!(out.status.code(), Some(2));
+    let stderr = String::from_utf8(out.stderr).unwrap();
+    assert!(stderr.contains("--bogus"), "{stderr}");
+    assert!(!stderr.contains("no such command"), "{stderr}");
+}
+
+#[test]
+fn check_and_plan_warn_when_samples_no_longer_matches_the_programmes() {
+    let dir = std::env::temp_dir().join(format!("workcell-samples-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("stale-samples.toml");
+    // The config's programmes last 40 ("left") and 20 ("right") samples; samples says 30.
+    let text = std::fs::read_to_string(
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/holds-beat-delay.toml"),
+    )
+    .unwrap()
+    .replace("margin_mm = 50.0", "margin_mm = 50.0\nsamples = 30");
+    std::fs::write(&file, text).unwrap();
+    let file = file.to_str().unwrap();
+    let want = "samples = 30, but the programmes last 'left' 40, 'right' 20 samples";
+    let out = run(&["check", file]);
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(
+        stdout
+            .lines()
+            .any(|l| l.starts_with("warning: ") && l.contains(want)),
+        "{stdout}"
+    );
+    assert!(
+        stdout.contains("remove samples (T is then the longest motion, 40) or set samples = 40"),
+        "{stdout}"
+    );
+    let v: Value = serde_json::from_slice(&run(&["check", file, "--json"]).stdout).unwrap();
+    let warnings = v["warnings"].as_array().unwrap();
+    assert!(
+        warnings.iter().any(|w| w.as_str().unwrap().contains(want)),
+        "{v}"
+    );
+    let v: Value = serde_json::from_slice(&run(&["plan", file, "--json"]).stdout).unwrap();
+    assert!(
+        v["load_warnings"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .any(|w| w.as_str().unwrap().contains(want)),
+        "{v}"
+    );
+    // Without samples (T the longest motion) there is nothing to warn about.
+    let v: Value = serde_json::from_slice(
+        &run(&[
+            "check",
+            Path::new(env!("CARGO_MANIFEST_DIR"))
+                .join("configs/holds-beat-delay.toml")
+                .to_str()
+                .unwrap(),
+            "--json",
+        ])
+        .stdout,
+    )
+    .unwrap();
+    assert_eq!(v["warnings"], json!([]), "{v}");
+    let _ = std::fs::remove_dir_all(&dir);
+}

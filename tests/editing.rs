@@ -1062,3 +1062,24 @@ mod moves {
         assert!(!app.dirty());
     }
 }
+
+#[test]
+fn the_template_names_every_motion_kind_and_how_a_programme_is_written() {
+    use workcell::edit::template::TEMPLATE_TOML;
+    for kind in [
+        "\"cubic\"",
+        "\"polynomial\"",
+        "\"samples\"",
+        "\"programme\"",
+    ] {
+        assert!(TEMPLATE_TOML.contains(kind), "{kind}");
+    }
+    assert!(TEMPLATE_TOML.contains("moves = [{ to_deg = [...], samples = N }"));
+    // And a new scenario's robot becomes one, from the form.
+    let mut app = App::with_editor(Editor::from_template().unwrap());
+    app.update(Action::EnterEdit);
+    select(&mut app, FieldId::MotionKind(1));
+    type_value(&mut app, "programme");
+    assert_eq!(app.scenario.robots[1].motion.kind_name(), "programme");
+    assert_eq!(app.scenario.robots[1].motion.duration(), 50);
+}
