@@ -690,17 +690,27 @@ pub fn fit_points(scenario: &Scenario, tracks: &Tracks) -> Vec<Point3<f64>> {
     out
 }
 
-/// The camera as drawn, fitted to `points` (the robots over their motion, [`fit_points`]):
-/// their projection fills the viewport at zoom 1 (to 95 %) and is centred in it; the target
-/// is the box's centre, and `camera.zoom` and `camera.pan` act on top. Without points, as
-/// [`fitted_camera`].
+/// How the view fits the robots at zoom 1, for one viewing direction and viewport: the zoom
+/// factor that makes their projection fill the viewport (to 95 %), and their projection's
+/// middle, offset from the viewport's centre at zoom 1 (dots, y up). Independent of the
+/// camera's zoom, pan and projection kind, so it can be kept while only those change.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewFit {
+    /// The zoom factor at camera zoom 1.
+    pub fit: f64,
+    /// The projected middle's offset from the viewport's centre at zoom 1, dots.
+    pub mid: nalgebra::Vector2<f64>,
+}
+
+/// The [`ViewFit`] of `points` (the robots over their motion, [`fit_points`]) seen in
+/// `camera`'s direction, its target the box's centre; None without points that project.
 #[must_use]
-pub fn fitted_camera_to(
+pub fn view_fit(
     camera: &Camera,
     vp: &Viewport,
     bounds: &CellBounds,
     points: &[Point3<f64>],
-) -> Camera {
+) -> Option<ViewFit> {
     let mut probe = *camera;
     probe.target = bounds.centre();
     probe.zoom = 1.0;
@@ -718,8 +728,8 @@ pub fn fitted_camera_to(
         }
     }
     let (w, h) = (x1 - x0, y1 - y0);
-    if !(w.is_finite() && h.is_finite()) || w <= 0.0 && h <= 0.0 {
-        return fitted_camera(camera, vp, bounds);
+    if !(w.is_finite() && h.is_finite()) || (w <= 0.0 && h <= 0.0) {
+        return None;
     }
     let fit_x = if w > 0.0 {
         0.95 * vp.width_dots / w
@@ -733,17 +743,46 @@ pub fn fitted_camera_to(
     };
     let fit = fit_x.min(fit_y);
     if !(fit.is_finite() && fit > 0.0) {
-        return fitted_camera(camera, vp, bounds);
+        return None;
     }
     let centre = vp.center();
-    let mid = nalgebra::Vector2::new((x0 + x1) / 2.0 - centre.x, (y0 + y1) / 2.0 - centre.y);
+    Some(ViewFit {
+        fit,
+        mid: nalgebra::Vector2::new((x0 + x1) / 2.0 - centre.x, (y0 + y1) / 2.0 - centre.y),
+    })
+}
+
+/// The camera as drawn with a [`ViewFit`]: the robots fill the viewport at zoom 1 and are
+/// centred in it; the target is the box's centre, and `camera.zoom` and `camera.pan` act on
+/// top. Without a fit, as [`fitted_camera`] (the box's corners).
+#[must_use]
+pub fn apply_fit(
+    camera: &Camera,
+    vp: &Viewport,
+    bounds: &CellBounds,
+    fit: Option<ViewFit>,
+) -> Camera {
+    let Some(fit) = fit else {
+        return fitted_camera(camera, vp, bounds);
+    };
     let mut out = *camera;
     out.target = bounds.centre();
-    out.zoom = camera.zoom * fit;
+    out.zoom = camera.zoom * fit.fit;
     // Offsets from the centre grow with the zoom (parallel rays): move the robots' middle to
     // the viewport's, at the zoom drawn.
-    out.pan = camera.pan - mid * out.zoom;
+    out.pan = camera.pan - fit.mid * out.zoom;
     out
+}
+
+/// [`apply_fit`] of [`view_fit`]: the camera as drawn, fitted to `points`.
+#[must_use]
+pub fn fitted_camera_to(
+    camera: &Camera,
+    vp: &Viewport,
+    bounds: &CellBounds,
+    points: &[Point3<f64>],
+) -> Camera {
+    apply_fit(camera, vp, bounds, view_fit(camera, vp, bounds, points))
 }
 
 /// The worst (smallest-clearance) pair at global sample `k`, if any.

@@ -1756,9 +1756,11 @@ mod hints {
                 "select a move",
                 "Tab picks a pane",
                 "still planning",
+                "refused",
+                "cannot edit",
             ] {
                 assert!(
-                    !said.starts_with(refusal),
+                    !said.starts_with(refusal) && !said.contains("is no programme"),
                     "{name}: '{} {}' is offered but refuses: {said}",
                     offer.keys,
                     offer.what
@@ -1801,6 +1803,14 @@ mod hints {
                 }),
             ),
             ("three arms", Box::new(|| config("configs/three-arms.toml"))),
+            (
+                "three arms, holds shown",
+                Box::new(|| {
+                    let mut a = config("configs/three-arms.toml");
+                    a.update(Action::SwitchPlan);
+                    a
+                }),
+            ),
             (
                 "map",
                 Box::new(|| {
@@ -1969,8 +1979,27 @@ mod hints {
         app.update(Action::ToggleDelay);
         assert!(keys_of(&app).contains(&("t".into(), "remove delay".into())));
         // Three robots: no chart (it sweeps the distance of two bases).
-        let three = config("configs/three-arms.toml");
+        let mut three = config("configs/three-arms.toml");
         assert!(!has(&three, "c"), "{:?}", keys_of(&three));
+        // Their holds (at the starts of cubic motions) shown: t applies them, but I cannot
+        // write waits into cubics, so it is not offered.
+        three.update(Action::SwitchPlan);
+        assert_eq!(three.shown_plan, PlanKind::Holds);
+        assert!(
+            has(&three, "t") && !has(&three, "I"),
+            "{:?}",
+            keys_of(&three)
+        );
+        three.update(Action::HoldsToWaits);
+        assert!(
+            three
+                .message
+                .as_deref()
+                .unwrap_or("")
+                .contains("no programme"),
+            "{:?}",
+            three.message
+        );
         assert!(has(&default_app(), "c"));
         // In the map, M and m back; Esc only with a pane focused.
         let mut map = config("configs/three-arms.toml");
@@ -2011,7 +2040,6 @@ mod hints {
         assert!(!has(&form, "a w x"), "no move selected");
         assert_eq!(form.scenario.robots.len(), 2);
         assert!(keys_of(&form).contains(&("A".into(), "add robot".into())));
-        let _ = PlanKind::Holds;
     }
 }
 

@@ -92,6 +92,9 @@ pub struct Planned {
     pub bounds: CellBounds,
     /// Points around the robots over their motion, which the view fits at zoom 1.
     pub fit_points: Arc<Vec<nalgebra::Point3<f64>>>,
+    /// The view's fit for the last direction and viewport drawn (orbiting computes it again;
+    /// zooming and panning do not).
+    pub view_fit: RefCell<Option<(ViewFitKey, Option<crate::scene::ViewFit>)>>,
 }
 
 impl Planned {
@@ -113,6 +116,7 @@ impl Planned {
             analysis: Arc::new(analysis),
             bounds,
             fit_points,
+            view_fit: RefCell::new(None),
         }
     }
 }
@@ -125,6 +129,17 @@ pub fn start_camera() -> Camera {
         zoom: 1.0,
         ..Camera::default()
     }
+}
+
+/// What a [`crate::scene::ViewFit`] depends on beside the analysis: the viewing direction and
+/// the viewport.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ViewFitKey {
+    azimuth_deg: f64,
+    elevation_deg: f64,
+    width_dots: f64,
+    height_dots: f64,
+    dot_aspect: f64,
 }
 
 /// Which plan the keys show and apply: the start delay (the paper's) or holds at via points.
@@ -1776,6 +1791,33 @@ impl App {
             }
             _ => self.message = Some("no delay to apply: none was found".to_string()),
         }
+    }
+
+    /// The camera as the 3-D view draws it in `vp`: fitted to the robots over their motion
+    /// ([`crate::scene::view_fit`], kept while only the zoom, the pan or the projection
+    /// change), the user's zoom and pan on top.
+    #[must_use]
+    pub fn drawn_camera(&self, planned: &Planned, vp: &crate::projection::Viewport) -> Camera {
+        let key = ViewFitKey {
+            azimuth_deg: self.camera.azimuth_deg,
+            elevation_deg: self.camera.elevation_deg,
+            width_dots: vp.width_dots,
+            height_dots: vp.height_dots,
+            dot_aspect: vp.dot_aspect,
+        };
+        let cached = planned
+            .view_fit
+            .borrow()
+            .as_ref()
+            .filter(|(k, _)| *k == key)
+            .map(|(_, fit)| *fit);
+        let fit = cached.unwrap_or_else(|| {
+            let fit =
+                crate::scene::view_fit(&self.camera, vp, &planned.bounds, &planned.fit_points);
+            planned.view_fit.replace(Some((key, fit)));
+            fit
+        });
+        crate::scene::apply_fit(&self.camera, vp, &planned.bounds, fit)
     }
 
     /// Whether the camera is in perspective.

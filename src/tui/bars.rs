@@ -514,10 +514,17 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
                 })
                 .flatten()
         }
+        // Waits are written into programmes only.
         Action::HoldsToWaits => (app.editor.is_some()
             && app.shown_plan == PlanKind::Holds
             && !app.holds_list().is_empty()
-            && app.holds_retiming().is_some())
+            && app.holds_retiming().is_some()
+            && app.holds_list().iter().all(|h| {
+                app.scenario
+                    .robots
+                    .get(h.robot)
+                    .is_some_and(|r| matches!(r.motion, crate::motion::Motion::Programme(_)))
+            }))
         .then(|| same(hint.what))
         .flatten(),
         Action::NextDelayedRobot => {

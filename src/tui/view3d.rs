@@ -9,7 +9,7 @@ use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Context, Line as CanvasLine};
 
 use crate::projection::Viewport;
-use crate::scene::{SceneOptions, StrokeKind, fitted_camera_to, frame_strokes};
+use crate::scene::{SceneOptions, StrokeKind, frame_strokes};
 use crate::tui::app::{App, MarkerKind};
 use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
@@ -125,7 +125,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         show_volumes: app.show_volumes,
         bounds: planned.bounds,
     };
-    let camera = fitted_camera_to(&app.camera, &vp, &planned.bounds, &planned.fit_points);
+    let camera = app.drawn_camera(planned, &vp);
     let (delays, at) = app.frame_at(app.sample);
     let ghost = if app.ghost && app.retimed() {
         let mut renderer = app.renderer.borrow_mut();
