@@ -640,6 +640,10 @@ mod models {
             model_step(&mut app, true);
             seen.push(app.scenario.robots[0].model_ref.clone());
             if app.scenario.robots[0].model_ref == "panda" {
+                assert_eq!(
+                    app.message.as_deref(),
+                    Some("robot 1: model panda; 7 joints: θ7 added at 0° (u undoes)")
+                );
                 // The Panda has 7 joints: θ7 added at 0°, θ1..θ6 kept.
                 let motion = &app.scenario.robots[0].motion;
                 assert_eq!(motion.joints(), 7, "{:?}", app.message);
@@ -652,6 +656,10 @@ mod models {
             }
         }
         assert_eq!(seen, ["puma560-full", "ur5", "panda", "puma560"]);
+        assert_eq!(
+            app.message.as_deref(),
+            Some("robot 1: model puma560; 6 joints: θ7 dropped (u undoes)")
+        );
         // Round again: the 6-joint motion it had, exactly.
         assert_eq!(app.scenario.robots[0].motion, before);
         // Down from the first goes to the last.

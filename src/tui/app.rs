@@ -1375,13 +1375,20 @@ impl App {
             }
             FieldId::RobotModel(_) if before.model_ref != after.model_ref => {
                 let (was, now) = (before.motion.joints(), after.motion.joints());
+                let range = |a: usize, b: usize| {
+                    if a == b {
+                        format!("θ{a}")
+                    } else {
+                        format!("θ{a}..θ{b}")
+                    }
+                };
                 let joints = match now.cmp(&was) {
                     std::cmp::Ordering::Greater => format!(
-                        "; {now} joints: θ{}..θ{now} added at 0° (u undoes)",
-                        was + 1
+                        "; {now} joints: {} added at 0° (u undoes)",
+                        range(was + 1, now)
                     ),
                     std::cmp::Ordering::Less => {
-                        format!("; {now} joints: θ{}..θ{was} dropped (u undoes)", now + 1)
+                        format!("; {now} joints: {} dropped (u undoes)", range(now + 1, was))
                     }
                     std::cmp::Ordering::Equal => String::new(),
                 };

@@ -73,7 +73,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
         input.push(Line::from(spans));
         if line.is_selected() {
             input.push(Line::from(Span::styled(
-                " typing replaces it · ←→ Home End keep it to edit",
+                " typing replaces it · ←→ Home End edit it",
                 Style::default().fg(Color::DarkGray),
             )));
         }
