@@ -2206,6 +2206,44 @@ mod space {
         assert!(robots > floor * 1.2, "robots {robots} vs grid {floor}");
     }
 
+    #[test]
+    fn long_volume_names_put_a_pairs_numbers_under_it_rather_than_wrap() {
+        // The Pandas' volumes have long names: at 120 columns a pair and its numbers do not fit
+        // one row of the distance table, so the numbers go on the next, whole.
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/panda-pair.toml");
+        let mut app = App::new(Scenario::load(&path).unwrap());
+        app.update(Action::Resize(120, 40));
+        app.sample = 25;
+        let l = screen_layout(app.area()).unwrap();
+        let panes = side_panes(&app, l.side, l.compact);
+        let distances = panes.iter().find(|p| p.id == PaneId::Distances).unwrap();
+        let texts: Vec<String> = distances
+            .lines
+            .iter()
+            .map(workcell::tui::fit::line_text)
+            .collect();
+        let mut sums = 0;
+        for (i, text) in texts.iter().enumerate() {
+            if text.contains(" ↔ ") || text.contains(" − ") {
+                let rows = distances.rows.iter().filter(|r| r.source == i).count();
+                assert_eq!(rows, 1, "{text:?} wraps");
+            }
+            if text.contains(" − ") && !text.contains("dist") {
+                sums += 1;
+                // The row above names the pair: two volumes, no robot numbers.
+                let above = &texts[i - 1];
+                assert!(above.contains(" ↔ "), "{above:?}");
+                assert_ne!(above.trim(), "left Panda ↔ right Panda");
+                assert!(!above.contains(':'), "{above:?}");
+            }
+        }
+        assert!(sums > 10, "{texts:?}");
+        assert!(
+            texts.iter().any(|t| t.trim() == "left Panda ↔ right Panda"),
+            "{texts:?}"
+        );
+    }
+
     /// The first and last columns and rows of the 3-D view's inside that hold a robot's colour.
     fn robot_extent(app: &App, w: u16, h: u16) -> (u16, u16, u16, u16) {
         use workcell::tui::palette::robot_color;

@@ -893,8 +893,13 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
             .max(4)
     };
     let (dw, tw, cw) = (num_w(0), num_w(1), num_w(2).max(5));
-    let row_w = 1 + label_w + 1 + dw + 3 + tw + 3 + cw;
-    let (hit, safe) = if row_w + 10 <= width {
+    let numbers_w = dw + 3 + tw + 3 + cw;
+    let row_w = 1 + label_w + 1 + numbers_w;
+    // A pair and its numbers on one row where they fit (with "HIT" or "ok" after them); else
+    // the pair on one row and its numbers indented under it, so that no row wraps mid-sum.
+    let two_rows = row_w + 4 > width;
+    let room = if two_rows { 3 + numbers_w } else { row_w };
+    let (hit, safe) = if room + 10 <= width {
         (" COLLISION", " safe")
     } else {
         (" HIT", " ok")
@@ -916,17 +921,31 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
                     .fg(robot_color(b))
                     .add_modifier(Modifier::BOLD),
             ),
-            Span::styled(format!("{:pad$}{rest}", ""), DIM),
+            Span::styled(
+                if rest.is_empty() {
+                    String::new()
+                } else {
+                    format!("{:pad$}{rest}", "")
+                },
+                DIM,
+            ),
         ])
     };
-    let numbers_head = format!(" {:>dw$} − {:>tw$} = {:>cw$}", "dist", "thr", "clear");
+    let numbers_head = format!("{:>dw$} − {:>tw$} = {:>cw$}", "dist", "thr", "clear");
     let mut group = single;
-    match single {
-        Some(g) => lines.push(group_line(g, numbers_head)),
-        None => lines.push(Line::from(Span::styled(
-            format!(" {:<label_w$}{numbers_head}", "volumes"),
+    match (single, two_rows) {
+        (Some(g), false) => lines.push(group_line(g, format!(" {numbers_head}"))),
+        (None, false) => lines.push(Line::from(Span::styled(
+            format!(" {:<label_w$} {numbers_head}", "volumes"),
             DIM,
         ))),
+        (_, true) => {
+            lines.push(Line::from(Span::styled(" volumes", DIM)));
+            lines.push(Line::from(Span::styled(format!("   {numbers_head}"), DIM)));
+            if let Some(g) = single {
+                lines.push(group_line(g, String::new()));
+            }
+        }
     }
     for ((p, label), (d, t, c, collided)) in pairs.iter().zip(&labels).zip(&cells) {
         if group != Some((p.a.robot, p.b.robot)) {
@@ -938,10 +957,18 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
         } else {
             Span::styled(safe, GOOD)
         };
-        lines.push(Line::from(vec![
-            Span::raw(format!(" {label:<label_w$} {d:>dw$} − {t:>tw$} = {c:>cw$}")),
-            state,
-        ]));
+        if two_rows {
+            lines.push(Line::from(format!(" {label}")));
+            lines.push(Line::from(vec![
+                Span::raw(format!("   {d:>dw$} − {t:>tw$} = {c:>cw$}")),
+                state,
+            ]));
+        } else {
+            lines.push(Line::from(vec![
+                Span::raw(format!(" {label:<label_w$} {d:>dw$} − {t:>tw$} = {c:>cw$}")),
+                state,
+            ]));
+        }
     }
     // What the short volume names stand for, where they are short for something.
     let mut legend: Vec<String> = Vec::new();
