@@ -2008,6 +2008,15 @@ mod hints {
         let k = keys_of(&map);
         assert!(k.contains(&("M".into(), "next pair".into())), "{k:?}");
         assert!(k.contains(&("m".into(), "back".into())), "{k:?}");
+        assert!(!has(&map, "Esc"), "m says it: {k:?}");
+        // With a pane focused over the map, Esc closes the map first (then the focus).
+        map.update(Action::Resize(120, 40));
+        map.update(Action::FocusNext);
+        assert!(keys_of(&map).contains(&("Esc".into(), "back".into())));
+        map.update(Action::Cancel);
+        assert_eq!(map.main_view, MainView::Scene);
+        assert!(map.focus.is_some());
+        assert!(keys_of(&map).contains(&("Esc".into(), "release".into())));
         // A focused pane: scrolling keys; PgDn pages the pane instead of stepping in time.
         let mut focused = config("configs/four-arm-cell.toml");
         focused.update(Action::Resize(80, 24));

@@ -565,7 +565,18 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
             .is_some_and(|id| crate::tui::ui::pane_max_scroll(app, id) > 0)
             .then(|| same(hint.what))
             .flatten(),
-        Action::Cancel => app.focus.is_some().then(|| same("release")).flatten(),
+        // Esc closes the map or the chart first, then releases the pane.
+        Action::Cancel => app
+            .focus
+            .is_some()
+            .then(|| {
+                same(if app.main_view == MainView::Scene {
+                    "release"
+                } else {
+                    "back"
+                })
+            })
+            .flatten(),
         Action::EnterEdit => app.editor.is_some().then(|| same(hint.what)).flatten(),
         Action::Undo => app
             .editor
