@@ -16,6 +16,9 @@ session="workcell-newcomer-$$"
 socket="workcell-newcomer-$$"
 dir=$(mktemp -d)
 t() { tmux -L "$socket" "$@"; }
+# A server left exiting by the last kill-session can refuse the next client ("server
+# exited unexpectedly"): try again a few times before giving up.
+start_session() { local i; for i in 1 2 3 4 5; do t new-session "$@" && return 0; sleep 0.3; done; return 1; }
 cleanup() { t kill-server >/dev/null 2>&1 || true; rm -rf "$dir"; }
 trap cleanup EXIT
 screen() { t capture-pane -p -t "$session"; }
@@ -47,7 +50,7 @@ wait_gone() {
 keys() { t send-keys -t "$session" "$@"; sleep 0.15; }
 start() {
   t kill-session -t "$session" >/dev/null 2>&1 || true
-  t new-session -d -s "$session" -x "$1" -y "$2" "$3; echo \"exit status \$?\"; sleep 30" \
+  start_session -d -s "$session" -x "$1" -y "$2" "$3; echo \"exit status \$?\"; sleep 30" \
     || fail "cannot start tmux"
 }
 hints() { screen | tail -1; }

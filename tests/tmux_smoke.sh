@@ -11,6 +11,9 @@ fi
 session="workcell-smoke-$$"
 socket="workcell-smoke-$$"
 t() { tmux -L "$socket" "$@"; }
+# A server left exiting by the last kill-session can refuse the next client ("server
+# exited unexpectedly"): try again a few times before giving up.
+start_session() { local i; for i in 1 2 3 4 5; do t new-session "$@" && return 0; sleep 0.3; done; return 1; }
 cleanup() { t kill-server >/dev/null 2>&1 || true; }
 trap cleanup EXIT
 fail() { echo "tmux_smoke: FAIL: $1"; echo "--- screen ---"; t capture-pane -p -t "$session" 2>/dev/null | head -60; exit 1; }
@@ -24,7 +27,7 @@ wait_for() {
   fail "screen never showed '$1'"
 }
 
-t new-session -d -s "$session" -x 160 -y 50 "$bin; echo \"exit status \$?\"; sleep 5" || fail "cannot start tmux"
+start_session -d -s "$session" -x 160 -y 50 "$bin; echo \"exit status \$?\"; sleep 5" || fail "cannot start tmux"
 wait_for "paper simulation 1 (literal reading)"
 wait_for "t = 0 of 50"
 wait_for "COLLIDES"
@@ -87,7 +90,7 @@ dir=$(mktemp -d)
 trap 'cleanup; rm -rf "$dir"' EXIT
 here=$(cd "$(dirname "$0")/.." && pwd)
 cp "$here/configs/paper/table1.toml" "$dir/cell.toml"
-t new-session -d -s "$session" -x 160 -y 50 "$bin $dir/cell.toml; echo \"exit status \$?\"; sleep 5" || fail "cannot start tmux"
+start_session -d -s "$session" -x 160 -y 50 "$bin $dir/cell.toml; echo \"exit status \$?\"; sleep 5" || fail "cannot start tmux"
 wait_for "paper table 1"
 t send-keys -t "$session" 'E'
 wait_for "edit: $dir/cell.toml"
@@ -122,7 +125,7 @@ sleep 30
 SH
 for signal in TERM HUP INT QUIT; do
   rm -f "$dir/app.pid"
-  t new-session -d -s "$session" -x 160 -y 50 "sh $dir/after.sh $dir/app.pid $bin $dir/cell.toml" || fail "cannot start tmux"
+  start_session -d -s "$session" -x 160 -y 50 "sh $dir/after.sh $dir/app.pid $bin $dir/cell.toml" || fail "cannot start tmux"
   wait_for "paper table 1"
   [ -s "$dir/app.pid" ] || fail "no pid recorded"
   # Raw mode while it runs, so the check after the kill means something.

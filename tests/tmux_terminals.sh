@@ -13,6 +13,9 @@ here=$(cd "$(dirname "$0")/.." && pwd)
 session="workcell-terminals-$$"
 socket="workcell-terminals-$$"
 t() { tmux -L "$socket" "$@"; }
+# A server left exiting by the last kill-session can refuse the next client ("server
+# exited unexpectedly"): try again a few times before giving up.
+start_session() { local i; for i in 1 2 3 4 5; do t new-session "$@" && return 0; sleep 0.3; done; return 1; }
 cleanup() { t kill-server >/dev/null 2>&1 || true; }
 trap cleanup EXIT
 screen() { t capture-pane -p -t "$session"; }
@@ -36,7 +39,7 @@ wait_gone() {
 keys() { t send-keys -t "$session" "$@"; sleep 0.15; }
 start() {
   t kill-session -t "$session" >/dev/null 2>&1 || true
-  t new-session -d -s "$session" -x "$1" -y "$2" "$3; echo \"exit status \$?\"; sleep 30" \
+  start_session -d -s "$session" -x "$1" -y "$2" "$3; echo \"exit status \$?\"; sleep 30" \
     || fail "cannot start tmux"
 }
 # No line of the screen is wider than the terminal, and the hint bar ends in "? help".
@@ -141,7 +144,7 @@ wait_for "exit status 0"
 # --- Ctrl-Z in a shell with job control: the shell comes back, fg brings the app back. ---
 case="Ctrl-Z"
 t kill-session -t "$session" >/dev/null 2>&1 || true
-t new-session -d -s "$session" -x 100 -y 30 "env PS1='shell$ ' bash --norc --noprofile -i" \
+start_session -d -s "$session" -x 100 -y 30 "env PS1='shell$ ' bash --norc --noprofile -i" \
   || fail "cannot start tmux"
 wait_for "shell\$"
 keys "$bin" Enter
