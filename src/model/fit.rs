@@ -19,7 +19,7 @@ use nalgebra::{Matrix3, Point3, Vector3};
 use crate::geometry::{Capsule, Segment, Sphere, Volume};
 
 /// Slack added to fitted radii, mm: rounding never leaves a vertex outside.
-const SLACK_MM: f64 = 1e-6;
+pub(crate) const SLACK_MM: f64 = 1e-6;
 
 /// A fitted volume and how much it adds.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -191,40 +191,54 @@ pub fn fit_points_in_steps(points: &[Point3<f64>], steps: u32) -> Option<Volume>
     best
 }
 
+/// Each point's position `t` along the line through `on_line` along the unit vector `axis`, and
+/// its distance from that line.
+pub(crate) fn placed_along(
+    points: &[Point3<f64>],
+    on_line: &Vector3<f64>,
+    axis: &Vector3<f64>,
+) -> Vec<(f64, f64)> {
+    points
+        .iter()
+        .map(|p| {
+            let d = p.coords - on_line;
+            let t = d.dot(axis);
+            (t, (d - axis * t).norm())
+        })
+        .collect()
+}
+
+/// The shortest segment `[lo, hi]` along the line whose capsule of radius `r` holds every
+/// placed point (each at `t` and distance `d` needs the segment to reach `t ∓ √(r² − d²)`);
+/// where none is long enough, the midpoint.
+pub(crate) fn ends_for_radius(placed: &[(f64, f64)], r: f64) -> (f64, f64) {
+    let mut lo = f64::INFINITY;
+    let mut hi = f64::NEG_INFINITY;
+    for &(t, d) in placed {
+        let w = (r * r - d * d).max(0.0).sqrt();
+        lo = lo.min(t + w);
+        hi = hi.max(t - w);
+    }
+    if hi < lo {
+        let m = (lo + hi) / 2.0;
+        (m, m)
+    } else {
+        (lo, hi)
+    }
+}
+
 /// The smallest capsule on the line `centroid + t·axis` containing every point (`axis` a unit
 /// vector; `centroid` any point of the line), `steps` radii tried past the tightest.
-pub(crate) fn fit_along(
+fn fit_along(
     points: &[Point3<f64>],
     centroid: &Vector3<f64>,
     axis: &Vector3<f64>,
     steps: u32,
 ) -> Volume {
-    let placed: Vec<(f64, f64)> = points
-        .iter()
-        .map(|p| {
-            let d = p.coords - centroid;
-            let t = d.dot(axis);
-            (t, (d - axis * t).norm())
-        })
-        .collect();
+    let placed = placed_along(points, centroid, axis);
     let tightest = placed.iter().map(|&(_, d)| d).fold(0.0_f64, f64::max);
     let span = placed.iter().map(|&(t, _)| t.abs()).fold(0.0_f64, f64::max);
-    // The segment [lo, hi] along the axis for radius r.
-    let ends = |r: f64| {
-        let mut lo = f64::INFINITY;
-        let mut hi = f64::NEG_INFINITY;
-        for &(t, d) in &placed {
-            let w = (r * r - d * d).max(0.0).sqrt();
-            lo = lo.min(t + w);
-            hi = hi.max(t - w);
-        }
-        if hi < lo {
-            let m = (lo + hi) / 2.0;
-            (m, m)
-        } else {
-            (lo, hi)
-        }
-    };
+    let ends = |r: f64| ends_for_radius(&placed, r);
     let mut best = (tightest, ends(tightest));
     let cost = |r: f64, (lo, hi): (f64, f64)| capsule_volume(r, hi - lo);
     for step in 1..=steps {

@@ -34,7 +34,7 @@
 use nalgebra::{Matrix3, Point3, Vector3};
 
 use crate::geometry::{Sphere, Volume};
-use crate::model::fit::volume_of;
+use crate::model::fit::{SLACK_MM, ends_for_radius, placed_along, volume_of};
 
 /// The most pieces one collision shape is split into.
 pub const PIECES_PER_SHAPE: usize = 5;
@@ -49,9 +49,6 @@ const SAMPLE_SPACING_MM: f64 = 16.0;
 const TRIAL_STEPS: u32 = 8;
 /// Radii tried per axis for the pieces kept.
 const FINAL_STEPS: u32 = 16;
-
-/// Slack added to fitted radii, mm: rounding never leaves a point outside.
-const SLACK_MM: f64 = 1e-6;
 
 /// A point of the shape's surface with its outward normal and the area it stands for.
 #[derive(Debug, Clone, Copy)]
@@ -160,30 +157,14 @@ fn capsules_along(
     axis: &Vector3<f64>,
     steps: u32,
 ) -> Vec<Volume> {
-    let placed: Vec<(f64, f64)> = points
-        .iter()
-        .map(|p| {
-            let d = p.coords - on_line;
-            let t = d.dot(axis);
-            (t, (d - axis * t).norm())
-        })
-        .collect();
+    let placed = placed_along(points, on_line, axis);
     let tightest = placed.iter().map(|&(_, d)| d).fold(0.0_f64, f64::max);
     let span = placed.iter().map(|&(t, _)| t.abs()).fold(0.0_f64, f64::max);
     (0..=steps)
         .map(|k| {
             let f = f64::from(k) / f64::from(steps.max(1));
             let r = tightest + (span + tightest) * f * f;
-            let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
-            for &(t, d) in &placed {
-                let w = (r * r - d * d).max(0.0).sqrt();
-                lo = lo.min(t + w);
-                hi = hi.max(t - w);
-            }
-            if hi < lo {
-                let m = (lo + hi) / 2.0;
-                (lo, hi) = (m, m);
-            }
+            let (lo, hi) = ends_for_radius(&placed, r);
             Volume::Capsule(crate::geometry::Capsule {
                 axis: crate::geometry::Segment {
                     start: Point3::from(on_line + axis * lo),
