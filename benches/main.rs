@@ -13,7 +13,7 @@
 //!   (r = 134.87 mm, the PUMA560 forearm's) at identity poses, which goes through parry's
 //!   dispatcher to GJK. `tests/segment_pairs_accuracy.rs` measures the accuracy of both.
 //! - `throughput`: the square-root and divide throughput of each instruction set this CPU has
-//!   (`workcell::simd::probe`: baseline `wide` on SSE2, AVX2 + FMA, AVX-512, chosen at run
+//!   (`workcell::kernel::simd::probe`: baseline `wide` on SSE2, AVX2 + FMA, AVX-512, chosen at run
 //!   time), over 4,096 values with four independent accumulators: one square root per value,
 //!   one division per value, and a cell's share, 4 square roots and 1 division per value. The
 //!   last is the bound the map kernel is held to.
@@ -211,22 +211,22 @@ use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
 use ratatui::Terminal;
 use ratatui::backend::TestBackend;
-use workcell::analysis::Analysis;
-use workcell::certify::Certifier;
+use workcell::collision::delays::Delays;
 use workcell::collision::map::CollisionMap;
 use workcell::collision::{PosePairs, Tracks};
-use workcell::delays::Delays;
-use workcell::geometry::{
+use workcell::input::model::FitMode;
+use workcell::input::model::builtin::builtin_model;
+use workcell::input::scenario::Scenario;
+use workcell::input::scenario::builtin::default_scenario;
+use workcell::kernel::geometry::{
     Capsule, Segment, Sphere, Volume, axis_distance, distance_point_segment,
     distance_segment_segment, distance_squared_segment_segment, distances_segment_segment_into,
 };
-use workcell::model::FitMode;
-use workcell::model::builtin::builtin_model;
-use workcell::scenario::Scenario;
-use workcell::scenario::builtin::default_scenario;
-use workcell::search::{DelayProblem, blind_search, exact_search, reference};
-use workcell::simd::{Isa, Probe, probe};
-use workcell::sweep::{distances, sweep};
+use workcell::kernel::simd::{Isa, Probe, probe};
+use workcell::plan::analysis::Analysis;
+use workcell::plan::certify::Certifier;
+use workcell::plan::search::{DelayProblem, blind_search, exact_search, reference};
+use workcell::plan::sweep::{distances, sweep};
 use workcell::tui::App;
 use workcell::tui::app::Planned;
 use workcell::tui::text_render::render_buffer;
@@ -643,7 +643,7 @@ fn frame(c: &mut Criterion) {
 /// Sim1's two robots each running a programme of 10 cubic moves, back and forth between their
 /// start and end poses, of `per_move` samples each.
 fn sim1_programmes(per_move: usize) -> Scenario {
-    use workcell::motion::programme::{Move, Profile, Programme};
+    use workcell::input::motion::programme::{Move, Profile, Programme};
     let mut s = sim1();
     for robot in &mut s.robots {
         let (a, b) = (robot.motion.start_deg(), robot.motion.end_deg());
@@ -655,7 +655,7 @@ fn sim1_programmes(per_move: usize) -> Scenario {
             })
             .collect();
         let p = Programme::new(a, moves, None).expect("a programme of cubic moves");
-        robot.motion = workcell::motion::Motion::Programme(p);
+        robot.motion = workcell::input::motion::Motion::Programme(p);
     }
     s.samples = 10 * per_move;
     s.max_delay = 3 * s.samples;
@@ -674,7 +674,7 @@ fn holds(c: &mut Criterion) {
     group.sample_size(10);
     group.bench_function(BenchmarkId::new("plan_holds", 5_000), |b| {
         b.iter(|| {
-            workcell::search::holds::plan_holds(
+            workcell::plan::search::holds::plan_holds(
                 black_box(&tracks),
                 black_box(&map),
                 motions,
@@ -696,7 +696,7 @@ fn shipped_over(file: &str, t: usize) -> Scenario {
     let text = std::fs::read_to_string(&path)
         .expect("a shipped scenario")
         .replace("samples = 50", &format!("samples = {t}"));
-    workcell::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
+    workcell::input::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
 }
 
 /// A shipped scenario over `t` samples with every robot's volumes of `fit`.
@@ -708,7 +708,7 @@ fn shipped_fit_over(file: &str, t: usize, fit: &str) -> Scenario {
         .expect("a shipped scenario")
         .replace("samples = 50", &format!("samples = {t}"))
         .replace("\nmodel = ", &format!("\nfit = \"{fit}\"\nmodel = "));
-    workcell::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
+    workcell::input::scenario::parse_scenario(&path, &text).expect("the shipped scenario loads")
 }
 
 /// Configuration pairs in the pose-pair benches.
@@ -717,7 +717,7 @@ const POSE_PAIRS: usize = 4_096;
 /// `n` random configurations for each of two arms of `model`, within its joint ranges
 /// (a fixed linear congruential sequence, so every run sees the same ones).
 fn random_configurations(
-    model: &workcell::model::RobotModel,
+    model: &workcell::input::model::RobotModel,
     n: usize,
 ) -> (Vec<Vec<f64>>, Vec<Vec<f64>>) {
     let mut state = 0x2545_f491_4f6c_dd1d_u64;
@@ -749,7 +749,7 @@ fn robots(c: &mut Criterion) {
     for name in ["ur5", "panda"] {
         group.bench_function(BenchmarkId::new("load", name), |b| {
             b.iter(|| {
-                workcell::model::builtin::parse_builtin_model(black_box(name))
+                workcell::input::model::builtin::parse_builtin_model(black_box(name))
                     .expect("built in")
                     .expect("loads")
             });

@@ -24,10 +24,10 @@ use std::process::ExitCode;
 
 use clap::Parser as _;
 
-use crate::analysis::Analysis;
-use crate::error::InputError;
-use crate::scenario::Scenario;
-use crate::scenario::builtin::default_scenario;
+use crate::input::error::InputError;
+use crate::input::scenario::Scenario;
+use crate::input::scenario::builtin::default_scenario;
+use crate::plan::analysis::Analysis;
 
 pub use args::{Cli, Command, Overrides};
 
@@ -101,7 +101,10 @@ pub fn delayed_robot(scenario: &Scenario) -> Result<usize, CliError> {
 pub fn analyse(scenario: &Scenario) -> Result<Analysis, CliError> {
     let analysis = Analysis::new(scenario);
     match analysis.refusal {
-        Some(r) => Err(refused(scenario, &crate::text::refusal(scenario, &r))),
+        Some(r) => Err(refused(
+            scenario,
+            &crate::report::text::refusal(scenario, &r),
+        )),
         None => Ok(analysis),
     }
 }
@@ -130,7 +133,7 @@ pub fn main() -> ExitCode {
             ) && let Some(word) = first_word(&args)
                 && let Err(mistyped) = not_a_command(Path::new(&word))
             {
-                let message = crate::error::escape_text(&mistyped.to_string());
+                let message = crate::input::error::escape_text(&mistyped.to_string());
                 let _ = writeln!(std::io::stderr(), "error: {message}");
                 return ExitCode::from(mistyped.exit_code());
             }
@@ -142,7 +145,7 @@ pub fn main() -> ExitCode {
         Err(CliError::Output(e)) if e.kind() == std::io::ErrorKind::BrokenPipe => ExitCode::SUCCESS,
         Err(e) => {
             // One line, whatever the message quotes (a flag value, a path).
-            let message = crate::error::escape_text(&e.to_string());
+            let message = crate::input::error::escape_text(&e.to_string());
             let _ = writeln!(std::io::stderr(), "error: {message}");
             ExitCode::from(e.exit_code())
         }
@@ -158,7 +161,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
     if let Some(command) = &cli.command {
         args::check_flag_limits(command)?;
     }
-    crate::model::urdf::set_cli_package_paths(cli.package_paths.clone());
+    crate::input::model::urdf::set_cli_package_paths(cli.package_paths.clone());
     // Standard output is locked only to write a command's output: the app's signal handler
     // (`crate::tui::run`) writes to it to restore the terminal.
     let mut code = 0;
@@ -358,7 +361,7 @@ fn verdict_code(analysis: &Analysis, flags: args::VerdictFlags) -> u8 {
 
 /// `workcell new FILE`: the template, written atomically, never over an existing file.
 fn new_scenario(file: &Path) -> Result<String, CliError> {
-    let shown = crate::error::show_path(file);
+    let shown = crate::input::error::show_path(file);
     let exists = || {
         CliError::Flag(format!(
             "{shown}: already exists; choose another name or edit it with `workcell {shown}`"
@@ -402,7 +405,7 @@ fn not_a_command(file: &Path) -> Result<(), CliError> {
         .unwrap_or_default();
     Err(CliError::Flag(format!(
         "'{}': no such command or file; {suggestion}the commands are {} (see `workcell --help`), or give a scenario file",
-        crate::error::escape_text(&text),
+        crate::input::error::escape_text(&text),
         names.join(", ")
     )))
 }

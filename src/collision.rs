@@ -15,6 +15,8 @@
 //! - [`timeline`]: the smallest clearance at every global sample of a plan, through the kernel.
 //! - [`map`]: the collision map of two robots, which answers every delay in O(1); and
 //!   [`MapCache`], the maps of one set of tracks, built on first use.
+//! - [`delays`]: per-robot start delays, local samples and the horizon.
+//! - [`substeps`]: the tracks at a finer time step, for checks between samples.
 //! - [`PairDistance`]: one volume pair's distance, threshold, clearance and closest points.
 //!
 //! A pair collides when the distance between the core shapes (capsule axes, sphere centres)
@@ -22,6 +24,7 @@
 
 pub(crate) mod bounds;
 mod cache;
+pub mod delays;
 pub(crate) mod dense;
 pub mod map;
 pub(crate) mod path;
@@ -29,11 +32,12 @@ pub mod pose_pairs;
 pub mod reference;
 pub(crate) mod rules;
 pub(crate) mod soa;
+pub mod substeps;
 pub mod timeline;
 pub mod tracks;
 pub(crate) mod volumes;
 
-use crate::geometry::{ClosestPoints, Volume, axis_distance};
+use crate::kernel::geometry::{ClosestPoints, Volume, axis_distance};
 
 pub use cache::MapCache;
 pub use map::{CollisionMap, MapError};

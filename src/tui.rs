@@ -201,7 +201,9 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io
                 owed += elapsed.as_secs_f64() * speed;
                 last_tick = Instant::now();
                 // Never more than one pass over the run per frame.
-                let steps = owed.floor().min(crate::motion::to_f64(app.horizon() + 1));
+                let steps = owed
+                    .floor()
+                    .min(crate::input::motion::to_f64(app.horizon() + 1));
                 owed -= owed.floor();
                 let mut k = 0.0;
                 while k < steps && app.play == PlayState::Playing {

@@ -10,15 +10,15 @@ use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
-use workcell::certify::{
+use workcell::collision::{PairDistance, Tracks};
+use workcell::input::motion::Motion;
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::kernel::geometry::Volume;
+use workcell::plan::certify::{
     IntervalBound, certify, check_substeps, interval_bounds, interval_min_bound, lever_arms,
     pairs_at_time, step_bounds,
 };
-use workcell::collision::{PairDistance, Tracks};
-use workcell::geometry::Volume;
-use workcell::motion::Motion;
-use workcell::scenario::{Scenario, parse_scenario};
-use workcell::search::{DelayProblem, exact_search};
+use workcell::plan::search::{DelayProblem, exact_search};
 
 /// Instants checked strictly inside each sampling interval.
 const DENSE: usize = 50;
@@ -199,7 +199,7 @@ fn far_apart_robots_are_certified_clear() {
     assert!(certified);
     assert!(!dense.collided);
     let cert = certify(&s, &tracks, &[0, 0]);
-    assert!(workcell::text::certification(&s, &cert).starts_with("certified clear"));
+    assert!(workcell::report::text::certification(&s, &cert).starts_with("certified clear"));
     assert!(cert.max_step_mm.iter().all(|&m| m > 0.0));
 }
 
@@ -222,7 +222,7 @@ fn huge_joint_speeds_are_clear_at_samples_but_not_certified() {
     assert!(cert.clear_at_samples);
     assert!(!certified);
     assert!(dense.collided, "the sweep really does hit the bystander");
-    assert!(workcell::text::certification(&s, &cert).starts_with("clear at samples only"));
+    assert!(workcell::report::text::certification(&s, &cert).starts_with("clear at samples only"));
     // 2π rad per sample at ≥ 900 mm from joint 1's axis.
     assert!(cert.max_step_mm[0] > 2.0 * std::f64::consts::PI * 900.0);
     assert_eq!(cert.max_step_mm[1], 0.0);
@@ -272,7 +272,10 @@ fn pose_at_time_equals_pose_deg_at_whole_times() {
 fn samples_motion(rows: Vec<[f64; 6]>) -> Motion {
     Motion::Samples {
         csv: PathBuf::from("test.csv"),
-        rows: rows.into_iter().map(workcell::pose::Pose::from).collect(),
+        rows: rows
+            .into_iter()
+            .map(workcell::kernel::pose::Pose::from)
+            .collect(),
         rest_samples: Vec::new(),
     }
 }
@@ -564,8 +567,8 @@ fn the_pruned_certifier_equals_the_plain_reference() {
             assert_eq!(cert.clear_at_samples, clear, "{name}");
             assert_eq!(cert.certified_clear, clear && worst > 0.0, "{name}");
             // The early-stopping verdict the certified-delay search uses says the same.
-            let quick = workcell::certify::Certifier::new(&s, &tracks)
-                .certified_clear(&workcell::delays::Delays::from(delays.clone()));
+            let quick = workcell::plan::certify::Certifier::new(&s, &tracks)
+                .certified_clear(&workcell::collision::delays::Delays::from(delays.clone()));
             assert_eq!(quick, cert.certified_clear, "{name}");
         }
     }

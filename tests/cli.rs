@@ -561,8 +561,8 @@ fn sweep_over_base_distance_and_margin_agrees_with_the_one_dimensional_sweep() {
 
 #[test]
 fn plan_reports_the_smallest_delay_certified_between_samples() {
-    use workcell::certify::certify;
     use workcell::collision::Tracks;
+    use workcell::plan::certify::certify;
     for name in [
         "sim1.toml",
         "sim1-theta2-plus45.toml",
@@ -574,7 +574,7 @@ fn plan_reports_the_smallest_delay_certified_between_samples() {
         assert!(certified >= exact, "{name}");
         assert_eq!(v["certified_clear"], json!(certified == exact), "{name}");
         // Independently: the certified delay certifies, and no free delay below it does.
-        let s = workcell::scenario::Scenario::load(&config(name)).unwrap();
+        let s = workcell::input::scenario::Scenario::load(&config(name)).unwrap();
         let tracks = Tracks::new(&s);
         let at = |d: usize| {
             let mut delays = vec![0; s.robots.len()];

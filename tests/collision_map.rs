@@ -19,14 +19,14 @@ use std::process::Command;
 
 use proptest::prelude::*;
 
-use workcell::analysis::Analysis;
 use workcell::collision::map::{CollisionMap, MapError};
 use workcell::collision::{PairDistance, Tracks};
-use workcell::scenario::DelayedRobot;
-use workcell::scenario::{Scenario, parse_scenario};
-use workcell::search::{self, DelayProblem, reference};
-use workcell::simd::Isa;
-use workcell::sweep::with_base_distance;
+use workcell::input::scenario::DelayedRobot;
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::kernel::simd::Isa;
+use workcell::plan::analysis::Analysis;
+use workcell::plan::search::{self, DelayProblem, reference};
+use workcell::plan::sweep::with_base_distance;
 
 fn paper_files() -> Vec<PathBuf> {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper");
@@ -329,7 +329,7 @@ fn paper_maps_have_the_papers_delays() {
 
 #[test]
 fn bad_robot_indices_are_refused() {
-    let s = workcell::scenario::builtin::default_scenario().unwrap();
+    let s = workcell::input::scenario::builtin::default_scenario().unwrap();
     let tracks = Tracks::new(&s);
     assert_eq!(
         CollisionMap::new(&tracks, 0, 2).unwrap_err(),
@@ -549,7 +549,7 @@ fn urdf_pair(
     yaw_deg: [f64; 2],
     fractions: &[[Vec<f64>; 2]; 2],
 ) -> Scenario {
-    let joints = workcell::model::builtin::builtin_model(model)
+    let joints = workcell::input::model::builtin::builtin_model(model)
         .unwrap()
         .unwrap()
         .joints;
@@ -781,7 +781,7 @@ fn synthetic_tracks(
     b: &[Vec<synthetic::Shape>],
     margin_mm: f64,
 ) -> Tracks {
-    use workcell::geometry::{Capsule, Segment, Sphere, Volume};
+    use workcell::kernel::geometry::{Capsule, Segment, Sphere, Volume};
     let p = nalgebra::Point3::from;
     let volumes = |r: &[Vec<synthetic::Shape>]| -> Vec<Vec<Volume>> {
         r.iter()

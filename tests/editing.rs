@@ -4,7 +4,7 @@
 use std::path::{Path, PathBuf};
 
 use workcell::edit::{Editor, FieldId};
-use workcell::scenario::Scenario;
+use workcell::input::scenario::Scenario;
 use workcell::tui::app::{Mode, Question, Typing};
 use workcell::tui::text_render::{buffer_to_text, render_buffer};
 use workcell::tui::{Action, App};
@@ -468,8 +468,8 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
 
 mod motion_kinds {
     use super::*;
-    use workcell::motion::Motion;
-    use workcell::motion::programme::{Move, Profile};
+    use workcell::input::motion::Motion;
+    use workcell::input::motion::programme::{Move, Profile};
 
     /// The paper's rest-to-rest cubic, θ0 + (θf − θ0)(3u² − 2u³), u = s/T.
     fn paper_cubic(from: f64, to: f64, s: usize, t: usize) -> f64 {
@@ -905,8 +905,8 @@ mod snapshots {
 
 mod moves {
     use super::*;
-    use workcell::motion::Motion;
-    use workcell::motion::programme::Move;
+    use workcell::input::motion::Motion;
+    use workcell::input::motion::programme::Move;
 
     /// Robot `r`'s moves as (samples, first target angle or None for a wait).
     fn moves(app: &App, r: usize) -> Vec<(usize, Option<f64>)> {

@@ -5,7 +5,7 @@
 use approx::assert_abs_diff_eq;
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
-use workcell::geometry::*;
+use workcell::kernel::geometry::*;
 
 // ---------------------------------------------------------------------------------------------
 // Helpers

@@ -9,10 +9,10 @@ use std::process::Command;
 
 use proptest::prelude::*;
 
-use workcell::analysis::Analysis;
 use workcell::cli::holds_report::holds_of;
 use workcell::collision::CollisionMap;
-use workcell::scenario::{Scenario, parse_scenario};
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::plan::analysis::Analysis;
 
 const BOUND: usize = 15;
 
@@ -395,7 +395,7 @@ proptest! {
         rest_a in prop::collection::vec(prop::bool::weighted(0.15), 70),
         rest_b in prop::collection::vec(prop::bool::weighted(0.15), 70),
     ) {
-        use workcell::search::holds::{ideal_makespan, ideal_makespan_dense, solve, solve_dense};
+        use workcell::plan::search::holds::{ideal_makespan, ideal_makespan_dense, solve, solve_dense};
         let mut g = random_grid(rows, cols, &blocks, &scatter);
         g[0] = false;
         let collides = |i: usize, j: usize| g[i * cols + j];
@@ -427,7 +427,7 @@ proptest! {
         b in (-150_i32..=150, -150_i32..=150, 4_usize..=40),
         margin in 0_u32..=300,
     ) {
-        use workcell::search::holds::{from_start_delays, rest_mask, solve_dense};
+        use workcell::plan::search::holds::{from_start_delays, rest_mask, solve_dense};
         let text = format!(
             "name = \"one move each\"\nmargin_mm = {margin}.0\n{}{}",
             waist_programme("a", -600.0, f64::from(a.0), &[(f64::from(a.1), a.2)]),

@@ -11,9 +11,9 @@ use std::collections::BTreeSet;
 
 use proptest::prelude::*;
 
-use workcell::analysis::Analysis;
 use workcell::collision::Tracks;
-use workcell::scenario::{Scenario, parse_scenario};
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::plan::analysis::Analysis;
 
 fn waist_programme(
     name: &str,

@@ -12,10 +12,10 @@ use std::process::Command;
 
 use proptest::prelude::*;
 
-use workcell::model::builtin::PUMA560_TOML;
-use workcell::model::robot_file::parse_robot_model;
-use workcell::scenario::csv::parse_motion_csv;
-use workcell::scenario::{Scenario, parse_scenario};
+use workcell::input::model::builtin::PUMA560_TOML;
+use workcell::input::model::robot_file::parse_robot_model;
+use workcell::input::scenario::csv::parse_motion_csv;
+use workcell::input::scenario::{Scenario, parse_scenario};
 
 fn tests_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests")
@@ -1062,8 +1062,10 @@ fn robot_names_differing_only_in_unicode_normalisation_are_duplicates() {
             ],
         },
     );
-    assert!(workcell::scenario::validate::same_name("Straße", "STRASSE"));
-    assert!(!workcell::scenario::validate::same_name(
+    assert!(workcell::input::scenario::validate::same_name(
+        "Straße", "STRASSE"
+    ));
+    assert!(!workcell::input::scenario::validate::same_name(
         "robot 1", "robot 2"
     ));
 }
@@ -1072,7 +1074,10 @@ fn robot_names_differing_only_in_unicode_normalisation_are_duplicates() {
 fn delayed_robot_by_name_ignores_case_and_normalisation() {
     let path = tests_dir().join("valid/delayed-robot-by-folded-name.toml");
     let s = Scenario::load(&path).unwrap();
-    assert_eq!(s.delayed_robot, workcell::scenario::DelayedRobot::Fixed(0));
+    assert_eq!(
+        s.delayed_robot,
+        workcell::input::scenario::DelayedRobot::Fixed(0)
+    );
     // The flag resolves names the same way.
     let out = Command::new(env!("CARGO_BIN_EXE_workcell"))
         .args([
@@ -1162,7 +1167,7 @@ fn a_csv_with_a_bom_crlf_quotes_and_comments_reads_like_the_plain_one() {
     let plain = Scenario::load(&tests_dir().join("valid/csv-motion.toml")).unwrap();
     let exported = Scenario::load(&tests_dir().join("valid/csv-quoted-bom-crlf.toml")).unwrap();
     let rows = |s: &Scenario| match &s.robots[1].motion {
-        workcell::motion::Motion::Samples { rows, .. } => rows.clone(),
+        workcell::input::motion::Motion::Samples { rows, .. } => rows.clone(),
         other => panic!("{other:?}"),
     };
     assert_eq!(rows(&exported), rows(&plain));
@@ -1476,14 +1481,14 @@ proptest! {
 // Whatever loads is within the limits
 // ---------------------------------------------------------------------------------------------
 
-/// Every value of a loaded scenario lies within `workcell::limits`, at every sample and between
+/// Every value of a loaded scenario lies within `workcell::input::limits`, at every sample and between
 /// samples: what `check` accepts, every command can run on.
 fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
-    use workcell::geometry::Volume;
-    use workcell::limits::{
+    use workcell::input::limits::{
         ANGLE_DEG, COORDINATE_MM, MARGIN_MM, MAX_CSV_ROWS, MAX_DELAY, MOTION_ANGLE_DEG, RADIUS_MM,
         ROBOTS, SAMPLES, SUBSTEPS, name_problem,
     };
+    use workcell::kernel::geometry::Volume;
     let whole = |n: usize| i128::try_from(n).unwrap();
     prop_assert!(SAMPLES.contains(whole(s.samples)));
     prop_assert!(MARGIN_MM.contains(s.margin_mm));
@@ -1495,7 +1500,7 @@ fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
     for (i, r) in s.robots.iter().enumerate() {
         prop_assert!(name_problem(&r.name).is_none(), "{:?}", r.name);
         for other in &s.robots[..i] {
-            prop_assert!(!workcell::scenario::validate::same_name(
+            prop_assert!(!workcell::input::scenario::validate::same_name(
                 &r.name,
                 &other.name
             ));
@@ -1504,11 +1509,11 @@ fn within_limits(s: &Scenario) -> Result<(), TestCaseError> {
         prop_assert!(ANGLE_DEG.contains(r.base_yaw_deg));
         let duration = r.motion.duration();
         prop_assert!(duration <= SAMPLES.max_usize());
-        if let workcell::motion::Motion::Samples { rows, .. } = &r.motion {
+        if let workcell::input::motion::Motion::Samples { rows, .. } = &r.motion {
             prop_assert!(rows.len() <= MAX_CSV_ROWS);
         }
         for k in 0..=duration {
-            let t = workcell::motion::to_f64(k);
+            let t = workcell::input::motion::to_f64(k);
             for pose in [r.motion.pose_deg(k), r.motion.pose_at_time(t + 0.5)] {
                 prop_assert!(
                     pose.iter().all(|&a| MOTION_ANGLE_DEG.contains(a)),

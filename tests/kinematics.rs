@@ -12,13 +12,13 @@ use approx::assert_abs_diff_eq;
 use nalgebra::{Isometry3, Matrix4, Point3, Translation3, UnitQuaternion, Vector3};
 use proptest::prelude::*;
 
-use workcell::geometry::{Volume, distance_point_point, distance_point_segment};
-use workcell::model::RobotModel;
-use workcell::model::builtin::{PUMA560_TOML, builtin_model};
-use workcell::model::robot_file::parse_robot_model;
+use workcell::input::model::RobotModel;
+use workcell::input::model::builtin::{PUMA560_TOML, builtin_model};
+use workcell::input::model::robot_file::parse_robot_model;
+use workcell::kernel::geometry::{Volume, distance_point_point, distance_point_segment};
 
 const JOINTS: usize = 6;
-use workcell::scenario::parse_scenario;
+use workcell::input::scenario::parse_scenario;
 
 fn puma() -> RobotModel {
     builtin_model("puma560")
@@ -26,7 +26,7 @@ fn puma() -> RobotModel {
         .expect("the embedded model is valid")
 }
 
-fn volume<'a>(model: &'a RobotModel, name: &str) -> &'a workcell::model::LinkVolume {
+fn volume<'a>(model: &'a RobotModel, name: &str) -> &'a workcell::input::model::LinkVolume {
     model
         .volumes
         .iter()

@@ -9,12 +9,12 @@ use std::collections::HashMap;
 use std::path::{Path, PathBuf};
 use std::sync::{Arc, Mutex, OnceLock};
 
-use workcell::analysis::Analysis as Plan;
-use workcell::programme::programme_text;
-use workcell::scenario::DelayedRobot;
-use workcell::scenario::Scenario;
-use workcell::scenario::builtin::default_scenario;
-use workcell::sweep;
+use workcell::input::scenario::DelayedRobot;
+use workcell::input::scenario::Scenario;
+use workcell::input::scenario::builtin::default_scenario;
+use workcell::plan::analysis::Analysis as Plan;
+use workcell::plan::schedule::programme_text;
+use workcell::plan::sweep;
 
 fn config(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -216,7 +216,8 @@ fn sim1_literal_reading_has_no_delay_at_all_with_robot_1_delayed() {
         .no_delay_reason
         .as_ref()
         .expect("a reason why no delay works");
-    let reason = &workcell::text::no_delay_reason(plan.scenario(), why, 0, plan.max_delay());
+    let reason =
+        &workcell::report::text::no_delay_reason(plan.scenario(), why, 0, plan.max_delay());
     assert!(
         reason.contains("end pose lies on"),
         "reason should say the end pose lies on the path: {reason}"
@@ -450,7 +451,7 @@ fn every_scenario_in_configs_loads() {
 fn the_robot_model_file_in_configs_loads_as_a_model() {
     let path = config("robots/puma560.toml");
     let text = std::fs::read_to_string(&path).unwrap();
-    let model = workcell::model::robot_file::parse_robot_model(&path, &text).unwrap();
+    let model = workcell::input::model::robot_file::parse_robot_model(&path, &text).unwrap();
     assert_eq!(model.name, "puma560");
 }
 

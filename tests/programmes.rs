@@ -10,10 +10,10 @@ use std::path::{Path, PathBuf};
 
 use proptest::prelude::*;
 
-use workcell::motion::programme::{Move, Profile, Programme};
-use workcell::motion::{Motion, to_f64};
-use workcell::pose::Pose;
-use workcell::scenario::{Scenario, parse_scenario};
+use workcell::input::motion::programme::{Move, Profile, Programme};
+use workcell::input::motion::{Motion, to_f64};
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::kernel::pose::Pose;
 
 fn parse(text: &str) -> Result<Scenario, String> {
     parse_scenario(Path::new("prog.toml"), text).map_err(|e| e.to_string())

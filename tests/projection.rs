@@ -6,7 +6,7 @@ use std::collections::BTreeSet;
 use approx::assert_abs_diff_eq;
 use nalgebra::{Point2, Point3, Vector2, Vector3};
 use proptest::prelude::*;
-use workcell::projection::*;
+use workcell::draw::projection::*;
 
 /// The paper's Fig. 2.1 faces, 1-based as printed.
 const PAPER_CUBE_FACES: [[usize; 4]; 6] = [

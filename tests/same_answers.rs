@@ -11,7 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::Command;
 
 use serde_json::Value;
-use workcell::scenario::Scenario;
+use workcell::input::scenario::Scenario;
 use workcell::tui::{Action, App, SearchKind};
 
 /// Every scenario under `configs/`, sorted.

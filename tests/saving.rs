@@ -7,7 +7,7 @@ use std::os::unix::fs::{MetadataExt as _, PermissionsExt as _};
 use std::path::{Path, PathBuf};
 
 use workcell::edit::{Editor, FieldId, SaveError};
-use workcell::scenario::Scenario;
+use workcell::input::scenario::Scenario;
 use workcell::tui::app::{Mode, Question};
 use workcell::tui::{Action, App};
 

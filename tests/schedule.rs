@@ -14,10 +14,10 @@ use std::path::Path;
 use proptest::prelude::*;
 
 use workcell::collision::Tracks;
-use workcell::scenario::{Scenario, parse_scenario};
-use workcell::search::priority::{OrderResult, Schedule, best_order, schedule_in_order};
-use workcell::search::{DelayProblem, exact_search};
-use workcell::text;
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::plan::search::priority::{OrderResult, Schedule, best_order, schedule_in_order};
+use workcell::plan::search::{DelayProblem, exact_search};
+use workcell::report::text;
 
 fn load(path: &str) -> Scenario {
     let full = Path::new(env!("CARGO_MANIFEST_DIR")).join(path);

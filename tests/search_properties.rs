@@ -35,11 +35,11 @@ use std::path::Path;
 
 use proptest::prelude::*;
 
-use workcell::analysis::Analysis as Plan;
 use workcell::collision::Tracks;
-use workcell::scenario::{Scenario, parse_scenario};
-use workcell::search::{DelayProblem, ExactResult};
-use workcell::sweep::with_base_distance;
+use workcell::input::scenario::{Scenario, parse_scenario};
+use workcell::plan::analysis::Analysis as Plan;
+use workcell::plan::search::{DelayProblem, ExactResult};
+use workcell::plan::sweep::with_base_distance;
 
 // ---------------------------------------------------------------------------------------------
 // The paper's halving search, written from PAPER.md, independent of src/search/heuristic.rs
@@ -546,7 +546,7 @@ fn heuristic_warning_does_not_deny_a_free_delay_it_found_beyond_max_delay() {
     assert_eq!(plan.heuristic.delay, Some(17));
     assert!(problem.is_free(17));
     if let Some(w) = &plan.heuristic_warning {
-        let w = workcell::text::heuristic_warning(w);
+        let w = workcell::report::text::heuristic_warning(w);
         assert!(
             !w.contains("no delay is free at all"),
             "the warning contradicts the free delay 17 the heuristic found: {w}"

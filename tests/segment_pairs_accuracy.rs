@@ -31,10 +31,10 @@ mod segment_pairs;
 use nalgebra::Point3;
 use parry3d_f64::math::{Pose, Vector};
 use parry3d_f64::shape::{Capsule as ParryCapsule, Segment as ParrySegment};
-use workcell::geometry::{
+use workcell::kernel::geometry::{
     Segment, distance_segment_segment, distances_segment_segment, distances_segment_segment_into,
 };
-use workcell::simd::Isa;
+use workcell::kernel::simd::Isa;
 
 use segment_pairs::{PAIRS, Pair, segment_pairs};
 

@@ -21,9 +21,9 @@ use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vecto
 use parry3d_f64::math::{Pose, Rotation, Vector};
 use parry3d_f64::shape::TriMesh;
 
-use workcell::geometry::{Volume, axis_distance};
-use workcell::model::builtin::builtin_model;
-use workcell::model::{FitMode, RobotModel};
+use workcell::input::model::builtin::builtin_model;
+use workcell::input::model::{FitMode, RobotModel};
+use workcell::kernel::geometry::{Volume, axis_distance};
 
 fn vendor() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("configs/robots/vendor")
@@ -494,7 +494,7 @@ fn every_shipped_arm_contains_its_urdf_geometry_in_both_fits() {
                     }
                 }
                 for p in &points {
-                    let out = workcell::model::containment::outside_of_all(&volumes, p);
+                    let out = workcell::input::model::containment::outside_of_all(&volumes, p);
                     assert!(
                         out <= 1e-4,
                         "{name} {}: {} point {p:?} lies {out} mm outside its volumes",
@@ -526,7 +526,7 @@ fn the_panda_right_finger_volume_holds_the_right_finger_boxes() {
     for b in boxes {
         for p in b.check_points() {
             assert!(
-                workcell::model::containment::outside_of_all(&right, &p) <= 1e-4,
+                workcell::input::model::containment::outside_of_all(&right, &p) <= 1e-4,
                 "{p:?}"
             );
         }
@@ -544,14 +544,14 @@ fn a_scenario_chooses_the_fit_per_robot() {
         "model = \"panda\"\nfit = \"single\"",
         1,
     );
-    let s = workcell::scenario::parse_scenario(&path, &single).unwrap();
+    let s = workcell::input::scenario::parse_scenario(&path, &single).unwrap();
     assert_eq!(s.robots[0].model.fit, FitMode::Single);
     assert_eq!(s.robots[1].model.fit, FitMode::Tight);
     // Single: the URDF's nine meshes one capsule each, plus the file's two finger capsules.
     assert_eq!(s.robots[0].model.volumes.len(), 11);
     assert!(s.robots[1].model.volumes.len() > 11);
     let bad = text.replacen("model = \"panda\"", "model = \"panda\"\nfit = \"snug\"", 1);
-    let e = workcell::scenario::parse_scenario(&path, &bad)
+    let e = workcell::input::scenario::parse_scenario(&path, &bad)
         .unwrap_err()
         .to_string();
     assert!(
@@ -580,7 +580,7 @@ fn a_volume_that_misses_its_links_geometry_is_refused() {
         vendor.display()
     );
     std::fs::write(&file, &text).unwrap();
-    let e = workcell::model::robot_file::parse_robot_model(&file, &text)
+    let e = workcell::input::model::robot_file::parse_robot_model(&file, &text)
         .unwrap_err()
         .to_string();
     assert!(e.contains("panda-copy.toml"), "{e}");
@@ -593,7 +593,7 @@ fn a_volume_that_misses_its_links_geometry_is_refused() {
     let fixed = text
         .replace("[0.0, 15.0, 5.0]", "[0.0, -15.0, 5.0]")
         .replace("[0.0, 9.0, 43.0]", "[0.0, -9.0, 43.0]");
-    let model = workcell::model::robot_file::parse_robot_model(&file, &fixed).unwrap();
+    let model = workcell::input::model::robot_file::parse_robot_model(&file, &fixed).unwrap();
     assert_eq!(model.fit, FitMode::Single);
     let _ = std::fs::remove_dir_all(&dir);
 }

@@ -2,10 +2,10 @@
 #![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
+use workcell::draw::projection::{Camera, ViewPreset};
 use workcell::edit::Editor;
-use workcell::projection::{Camera, ViewPreset};
-use workcell::scenario::Scenario;
-use workcell::scenario::builtin::default_scenario;
+use workcell::input::scenario::Scenario;
+use workcell::input::scenario::builtin::default_scenario;
 use workcell::tui::keymap::{BINDINGS, EDIT_BINDINGS, KeyContext, action_for};
 use workcell::tui::text_render::{buffer_to_text, render_buffer};
 use workcell::tui::{Action, App, PlayState, SearchKind};
@@ -299,7 +299,7 @@ fn choosing_the_other_robot_replans_and_says_no_delay_works() {
     assert_eq!(plan.exact.delay, None);
     let why = plan.no_delay_reason.as_ref().unwrap();
     assert!(
-        workcell::text::no_delay_reason(&app.scenario, why, 0, plan.max_delay())
+        workcell::report::text::no_delay_reason(&app.scenario, why, 0, plan.max_delay())
             .contains("end pose lies on")
     );
     app.update(Action::ToggleDelay);
@@ -497,7 +497,7 @@ mod snapshots {
     #[test]
     fn no_delay_works_when_robot_1_waits_in_simulation_1() {
         let mut scenario = default_scenario().unwrap();
-        scenario.delayed_robot = workcell::scenario::DelayedRobot::Fixed(0);
+        scenario.delayed_robot = workcell::input::scenario::DelayedRobot::Fixed(0);
         let app = App::new(scenario);
         let screen = text(&app, 140, 45);
         assert!(screen.contains("NO DELAY WORKS"));
@@ -615,7 +615,7 @@ fn spinner(substeps: usize) -> Scenario {
          [robot.motion]\nkind = \"cubic\"\nfrom_deg = [180.0, 0.0, 90.0, 0.0, 0.0, 0.0]\n\
          to_deg = [180.0, 0.0, 90.0, 0.0, 0.0, 0.0]\n"
     );
-    workcell::scenario::parse_scenario(std::path::Path::new("spinner.toml"), &text).unwrap()
+    workcell::input::scenario::parse_scenario(std::path::Path::new("spinner.toml"), &text).unwrap()
 }
 
 /// Regression: the rerun keys used to search again without the substeps, so `e` replaced the
@@ -1032,7 +1032,7 @@ mod navigation {
     #[test]
     fn the_form_takes_auto_a_name_and_substeps_and_keeps_the_result_in_view() {
         use workcell::edit::FieldId;
-        use workcell::scenario::DelayedRobot;
+        use workcell::input::scenario::DelayedRobot;
         let mut app = default_app();
         app.update(Action::EnterEdit);
         let select = |app: &mut App, id: FieldId| {
@@ -2147,9 +2147,9 @@ mod space {
 
     #[test]
     fn the_default_zoom_fits_the_robots_over_their_motion_not_the_floor_grid() {
-        use workcell::geometry::Volume;
-        use workcell::projection::Viewport;
-        use workcell::scene::{CellBounds, WorldSolids, fitted_camera, fitted_camera_to};
+        use workcell::draw::projection::Viewport;
+        use workcell::draw::scene::{CellBounds, WorldSolids, fitted_camera, fitted_camera_to};
+        use workcell::kernel::geometry::Volume;
         let app = default_app();
         let planned = app.planned.as_ref().unwrap();
         let bounds = planned.bounds;

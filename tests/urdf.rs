@@ -10,12 +10,12 @@ use std::process::Command;
 
 use nalgebra::{Isometry3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
-use workcell::analysis::Analysis;
-use workcell::geometry::Volume;
-use workcell::model::RobotModel;
-use workcell::model::builtin::builtin_model;
-use workcell::model::robot_file::parse_robot_model;
-use workcell::scenario::parse_scenario;
+use workcell::input::model::RobotModel;
+use workcell::input::model::builtin::builtin_model;
+use workcell::input::model::robot_file::parse_robot_model;
+use workcell::input::scenario::parse_scenario;
+use workcell::kernel::geometry::Volume;
+use workcell::plan::analysis::Analysis;
 
 fn root() -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -268,8 +268,9 @@ fn modified_dh_gives_the_frames_of_a_urdf_of_the_same_arm() {
     let dh = parse_robot_model(&toml_path, &std::fs::read_to_string(&toml_path).unwrap()).unwrap();
     let urdf_path = dir.join("craig-puma.urdf");
     let text = std::fs::read_to_string(&urdf_path).unwrap();
-    let resolver = workcell::model::urdf::Resolver::disk(Vec::new());
-    let urdf = workcell::model::urdf::parse_urdf(&urdf_path, &text, &resolver, None).unwrap();
+    let resolver = workcell::input::model::urdf::Resolver::disk(Vec::new());
+    let urdf =
+        workcell::input::model::urdf::parse_urdf(&urdf_path, &text, &resolver, None).unwrap();
     assert_eq!(dh.joints.len(), 6);
     assert_eq!(urdf.joints.len(), 6);
     // Hand-derived (Craig's table at q = 0): frame 3's origin is Rx(−90°)·(a2, 0, d3).
@@ -380,7 +381,7 @@ fn shipped_pair_scenarios_collide_and_a_delay_fixes_them() {
             !analysis.clear_with(&analysis.delaying(0)),
             "{file} collides as programmed"
         );
-        let (delay, _) = analysis.found(workcell::search::SearchKind::Exact);
+        let (delay, _) = analysis.found(workcell::plan::search::SearchKind::Exact);
         let delay = delay.unwrap_or_else(|| panic!("{file}: a delay fixes it"));
         assert!(analysis.clear_with(&analysis.delaying(delay)));
         assert!(!analysis.clear_with(&analysis.delaying(delay - 1)));
@@ -411,7 +412,7 @@ fn panda_pair_scene(wireframe: bool) -> String {
         },
     );
     // Closer than the default view of the whole cell: the arms fill the scene pane.
-    app.camera = workcell::projection::Camera {
+    app.camera = workcell::draw::projection::Camera {
         target: Point3::new(550.0, 0.0, 450.0),
         zoom: app.camera.zoom * 2.5,
         ..app.camera
@@ -644,7 +645,7 @@ fn ignored_pairs_are_never_checked_by_the_kernel_the_reference_or_the_certificat
                 if pair == ("forearm_link", "forearm_link") || pair == ("base_link", "base_link") {
                     continue;
                 }
-                let d = workcell::geometry::axis_distance(a, b).distance;
+                let d = workcell::kernel::geometry::axis_distance(a, b).distance;
                 want = want.min(d - a.radius() - b.radius() - margin);
             }
         }

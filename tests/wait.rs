@@ -3,10 +3,10 @@
 
 use std::path::Path;
 
-use workcell::analysis::{Analysis, ChosenBy};
-use workcell::scenario::{DelayedRobot, parse_scenario};
+use workcell::input::scenario::{DelayedRobot, parse_scenario};
+use workcell::plan::analysis::{Analysis, ChosenBy};
 
-fn table2_without_delayed_robot(extra: &str) -> workcell::scenario::Scenario {
+fn table2_without_delayed_robot(extra: &str) -> workcell::input::scenario::Scenario {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/table2.toml");
     let text = std::fs::read_to_string(&path)
         .unwrap()
@@ -64,8 +64,8 @@ fn substeps_are_read_and_bounded() {
 
 #[test]
 fn substeps_also_check_instants_inside_each_sampling_period() {
-    use workcell::certify::check_substeps;
     use workcell::collision::Tracks;
+    use workcell::plan::certify::check_substeps;
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/paper/sim1-theta2-plus45.toml");
     let text = std::fs::read_to_string(&path).unwrap();
     let plain = parse_scenario(&path, &text).unwrap();
@@ -124,15 +124,18 @@ fn a_collision_only_between_samples_is_found_and_explained_with_substeps() {
     assert_eq!((fine.blind.delay, fine.heuristic.delay), (None, None));
     let why = fine.no_delay_reason.as_ref().unwrap();
     assert!(
-        matches!(why, workcell::search::NoDelayReason::BetweenSamples { .. }),
+        matches!(
+            why,
+            workcell::plan::search::NoDelayReason::BetweenSamples { .. }
+        ),
         "{why:?}"
     );
-    let words = workcell::text::no_delay_reason(&between, why, 1, 12);
+    let words = workcell::report::text::no_delay_reason(&between, why, 1, 12);
     assert!(words.contains("between samples"), "{words}");
     // The reference agrees: an instant between samples collides at every delay.
     for d in 0..=12 {
         assert!(
-            workcell::certify::check_substeps(&between, &[0, d], 3).is_some(),
+            workcell::plan::certify::check_substeps(&between, &[0, d], 3).is_some(),
             "{d}"
         );
     }

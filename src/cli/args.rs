@@ -5,11 +5,11 @@ use std::path::PathBuf;
 use clap::{Args, Parser, Subcommand};
 
 use crate::cli::CliError;
-use crate::error::fmt_number;
-use crate::limits::{COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
-use crate::projection::ViewPreset;
-use crate::scenario::Scenario;
-use crate::scenario::validate::same_name;
+use crate::draw::projection::ViewPreset;
+use crate::input::error::fmt_number;
+use crate::input::limits::{COORDINATE_MM, MARGIN_MM, MAX_DELAY, SAMPLES};
+use crate::input::scenario::Scenario;
+use crate::input::scenario::validate::same_name;
 use crate::tui::{ColorChoice, MarkerKind};
 
 /// Parses `120x40`.
@@ -318,7 +318,7 @@ impl Overrides {
                     scenario.robots.len()
                 ))
             })?;
-            scenario.delayed_robot = crate::scenario::DelayedRobot::Fixed(robot);
+            scenario.delayed_robot = crate::input::scenario::DelayedRobot::Fixed(robot);
         }
         if let Some(m) = self.margin_mm {
             if !MARGIN_MM.contains(m) {
@@ -344,7 +344,7 @@ impl Overrides {
 }
 
 /// A robot by 1-based number or by name (compared as the scenario compares names: NFC
-/// normalised and case-folded, see [`crate::scenario::validate::name_key`]).
+/// normalised and case-folded, see [`crate::input::scenario::validate::name_key`]).
 #[must_use]
 pub fn resolve_robot(scenario: &Scenario, text: &str) -> Option<usize> {
     if let Ok(n) = text.trim().parse::<usize>() {
@@ -362,7 +362,7 @@ pub fn resolve_robot(scenario: &Scenario, text: &str) -> Option<usize> {
         })
 }
 
-/// Checks a command's number flags against [`crate::limits`], so that no flag takes a command
+/// Checks a command's number flags against [`crate::input::limits`], so that no flag takes a command
 /// where no file can: a delay beyond `max_delay`'s limit, a sample past the longest horizon, a
 /// base distance wider than the cell, a margin beyond the margin's limit.
 ///

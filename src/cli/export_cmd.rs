@@ -5,13 +5,13 @@
 
 use std::path::Path;
 
-use crate::analysis::Analysis;
 use crate::cli::CliError;
 use crate::cli::holds_report::holds_of;
 use crate::edit::SaveError;
 use crate::edit::save::write_new;
-use crate::error::show_path;
-use crate::export::{Retimed, by_delays, csv_name, csv_text, retimed_toml};
+use crate::input::error::show_path;
+use crate::plan::analysis::Analysis;
+use crate::plan::export::{Retimed, by_delays, csv_name, csv_text, retimed_toml};
 
 /// How to retime.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -54,7 +54,7 @@ pub fn export(
                     .and_then(|o| o.blocked.as_ref())
                     .map_or_else(
                         || "no holds make it collision-free".to_string(),
-                        |b| crate::text::holds_schedule_blocked(s, b),
+                        |b| crate::report::text::holds_schedule_blocked(s, b),
                     );
                 let why = if h.is_some_and(|h| h.too_large) {
                     "the holds were not computed (the search is too large)".to_string()
@@ -80,7 +80,7 @@ pub fn export(
             else {
                 let why = h.blocked.as_ref().map_or_else(
                     || "no holds make it collision-free".to_string(),
-                    |b| crate::text::holds_blocked(s, b),
+                    |b| crate::report::text::holds_blocked(s, b),
                 );
                 return Err(CliError::Flag(format!(
                     "--holds: {}: nothing works: {why}",
@@ -109,7 +109,7 @@ pub fn export(
     }
     let toml_text = match toml {
         Some(path) => {
-            let source = crate::error::read_text(file)?;
+            let source = crate::input::error::read_text(file)?;
             Some((
                 path,
                 retimed_toml(s, &source, &retimed)
@@ -148,7 +148,7 @@ pub fn export(
     }
     out.push_str(&format!(
         "makespan {}\n",
-        crate::text::samples_with_seconds(s, makespan)
+        crate::report::text::samples_with_seconds(s, makespan)
     ));
     Ok(out)
 }

@@ -5,10 +5,10 @@ use std::fmt::Write as _;
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use crate::analysis::Analysis;
-use crate::search::holds::HoldsPlan;
-use crate::search::priority_holds::HoldsSchedule;
-use crate::text;
+use crate::plan::analysis::Analysis;
+use crate::plan::search::holds::HoldsPlan;
+use crate::plan::search::priority_holds::HoldsSchedule;
+use crate::report::text;
 
 /// Holds at via points: the best plan (for three or more robots, the prioritized schedule
 /// with holds), beside the best start delay (schedule) and, for two robots, the idealized
@@ -61,7 +61,7 @@ pub struct HoldReport {
 }
 
 impl HoldReport {
-    fn of(h: &crate::search::holds::Hold) -> Self {
+    fn of(h: &crate::plan::search::holds::Hold) -> Self {
         Self {
             via_point: h.via_point,
             after_sample: h.after_sample,

@@ -21,8 +21,8 @@ use crate::cli::CliError;
 use crate::cli::args::resolve_robot;
 use crate::collision::Tracks;
 use crate::collision::map::CollisionMap;
-use crate::scenario::Scenario;
-use crate::simd::Isa;
+use crate::input::scenario::Scenario;
+use crate::kernel::simd::Isa;
 
 /// What to write.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -115,7 +115,7 @@ pub fn map(
             scenario.name,
             a + 1,
             b + 1,
-            crate::limits::MAX_KERNEL_CELLS
+            crate::input::limits::MAX_KERNEL_CELLS
         )));
     }
     let (rows, cols) = map.dims();

@@ -7,13 +7,13 @@ use nalgebra::Isometry3;
 use serde_json::{Value, json};
 
 use crate::cli::CliError;
-use crate::error::{InputError, read_text};
-use crate::geometry::Volume;
-use crate::model::RobotModel;
-use crate::model::builtin::builtin_model;
-use crate::model::containment::link_fits;
-use crate::model::robot_file::parse_robot_model;
-use crate::model::urdf::{Resolver, parse_urdf};
+use crate::input::error::{InputError, read_text};
+use crate::input::model::RobotModel;
+use crate::input::model::builtin::builtin_model;
+use crate::input::model::containment::link_fits;
+use crate::input::model::robot_file::parse_robot_model;
+use crate::input::model::urdf::{Resolver, parse_urdf};
+use crate::kernel::geometry::Volume;
 
 /// Reads a model: a URDF (by extension), a model TOML, or a built-in model's name.
 ///
@@ -51,11 +51,11 @@ pub fn parse_joints(text: Option<&str>, n: usize) -> Result<Vec<f64>, CliError> 
             v.trim()
                 .parse::<f64>()
                 .ok()
-                .filter(|x| crate::limits::MOTION_ANGLE_DEG.contains(*x))
+                .filter(|x| crate::input::limits::MOTION_ANGLE_DEG.contains(*x))
                 .ok_or_else(|| {
                     CliError::Flag(format!(
                         "--joints-deg: '{}' is not a finite joint value",
-                        crate::error::escape_text(v.trim())
+                        crate::input::error::escape_text(v.trim())
                     ))
                 })
         })
@@ -128,9 +128,9 @@ pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
 /// every digit).
 fn two_decimals(x: f64) -> String {
     if x.is_finite() && x.abs() < 1e12 {
-        crate::format::format_number((x * 100.0).round() / 100.0)
+        crate::kernel::format::format_number((x * 100.0).round() / 100.0)
     } else {
-        crate::format::fmt_number(x)
+        crate::kernel::format::fmt_number(x)
     }
 }
 
@@ -141,7 +141,7 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
     let n = model.joints.len();
     let _ = writeln!(out, "model {}: {n} joints", model.name);
     for (j, q) in model.joints.iter().zip(q_deg) {
-        let unit = if j.kind == crate::model::JointKind::Prismatic {
+        let unit = if j.kind == crate::input::model::JointKind::Prismatic {
             "mm"
         } else {
             "deg"
@@ -239,10 +239,10 @@ pub fn model(
 ) -> Result<String, CliError> {
     let mut model = load_model(file)?;
     if let Some(name) = fit {
-        let mode = crate::model::FitMode::from_name(name).ok_or_else(|| {
+        let mode = crate::input::model::FitMode::from_name(name).ok_or_else(|| {
             CliError::Flag(format!(
                 "--fit {}: use 'tight' or 'single'",
-                crate::error::quoted(name)
+                crate::input::error::quoted(name)
             ))
         })?;
         model = model.with_fit(mode);

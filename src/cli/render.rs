@@ -1,8 +1,8 @@
 //! `workcell render`: one frame of the simulator as text.
 
 use crate::cli::CliError;
-use crate::projection::{Camera, ViewPreset};
-use crate::scenario::Scenario;
+use crate::draw::projection::{Camera, ViewPreset};
+use crate::input::scenario::Scenario;
 use crate::tui::app::{Found, MainView, MarkerKind};
 use crate::tui::text_render::{buffer_to_ansi, buffer_to_text, render_buffer};
 use crate::tui::{App, SearchKind};
@@ -89,7 +89,7 @@ pub fn render(scenario: Scenario, o: &RenderOptions) -> Result<String, CliError>
     {
         return Err(CliError::Refused(format!(
             "{name}: {}",
-            crate::text::refusal(a.scenario(), r)
+            crate::report::text::refusal(a.scenario(), r)
         )));
     }
     let last = app.horizon();

@@ -2,27 +2,27 @@
 //!
 //! Every command reads an [`Analysis`] (or, for `distances` and `check`, the tracks and the
 //! scenario); JSON comes from the `Serialize` report types here, text from the same values
-//! through [`crate::text`].
+//! through [`crate::report::text`].
 
 use std::fmt::Write as _;
 
 use schemars::JsonSchema;
 use serde::Serialize;
 
-use crate::analysis::{Analysis, ChosenBy};
-use crate::certify::Certification;
 use crate::cli::CliError;
+use crate::collision::delays::Delays;
 use crate::collision::{PairDistance, Tracks, VolumeId};
-use crate::delays::Delays;
-use crate::programme::{programme_text, schedule};
-use crate::scenario::Scenario;
-use crate::search::NoDelayReason;
-use crate::search::heuristic::{FreeShape, HeuristicWarning};
-use crate::search::holds::HoldsPlan;
-use crate::search::priority::{OrderResult, Schedule};
-use crate::search::priority_holds::HoldsSchedule;
-use crate::sweep;
-use crate::text::{self, format_intervals, format_number, robot_name, volume_label};
+use crate::input::scenario::Scenario;
+use crate::plan::analysis::{Analysis, ChosenBy};
+use crate::plan::certify::Certification;
+use crate::plan::schedule::{programme_text, schedule};
+use crate::plan::search::NoDelayReason;
+use crate::plan::search::heuristic::{FreeShape, HeuristicWarning};
+use crate::plan::search::holds::HoldsPlan;
+use crate::plan::search::priority::{OrderResult, Schedule};
+use crate::plan::search::priority_holds::HoldsSchedule;
+use crate::plan::sweep;
+use crate::report::text::{self, format_intervals, format_number, robot_name, volume_label};
 
 /// Output format of commands that offer several.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -277,7 +277,7 @@ impl Verdict {
         };
         // Holds fix it when their plan waits at a via point past the start (holds only at the
         // start are start delays, which the verdict above already weighed).
-        let past_start = |h: &crate::search::holds::Hold| h.via_point > 0;
+        let past_start = |h: &crate::plan::search::holds::Hold| h.via_point > 0;
         let holds_fix = a
             .holds
             .as_ref()
@@ -1247,8 +1247,8 @@ fn verdict_text(a: &Analysis, v: Verdict) -> String {
                 "collides as programmed; no delay up to {}{} works, but holds at via points do \
                  (makespan {})",
                 a.max_delay(),
-                crate::text::seconds(a.scenario(), a.max_delay()),
-                crate::text::samples_with_seconds(a.scenario(), m)
+                crate::report::text::seconds(a.scenario(), a.max_delay()),
+                crate::report::text::samples_with_seconds(a.scenario(), m)
             )
         }
     }

@@ -1,7 +1,7 @@
 //! The collision maps of one set of tracks, built on first use and kept.
 //!
 //! A map depends on the geometry, the robot pair and the margin, so the cache is keyed by the
-//! pair and the margin and belongs to one geometry: the [`crate::analysis::Analysis`] that owns
+//! pair and the margin and belongs to one geometry: the [`crate::plan::analysis::Analysis`] that owns
 //! the tracks owns their cache, and an analysis at another margin over the same geometry can
 //! share it (its maps are simply other entries).
 
@@ -18,7 +18,7 @@ pub struct MapCache {
     /// The geometry the entries belong to, fixed by the first use.
     owner: Mutex<Option<Tracks>>,
     maps: Mutex<HashMap<(usize, usize, u64), Arc<MapCore>>>,
-    /// The cells its maps may still decide one by one ([`crate::limits::MAX_KERNEL_CELLS`]).
+    /// The cells its maps may still decide one by one ([`crate::input::limits::MAX_KERNEL_CELLS`]).
     budget: Budget,
 }
 

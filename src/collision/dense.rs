@@ -1,10 +1,10 @@
 //! Dense clearances: every cell of a block of rows of the map, eight cells to a vector, for any
-//! instruction set ([`crate::simd::Lanes`]).
+//! instruction set ([`crate::kernel::simd::Lanes`]).
 //!
 //! Where the map's builder only decides cells (squared distances against squared thresholds,
 //! no square root), a clearance needs the real distance of every volume pair: 4 square roots
 //! per cell for two robots of one capsule and one sphere each, and the segment–segment
-//! distance's one division ([`crate::geometry::lanes`]). This kernel is built so that those
+//! distance's one division ([`crate::kernel::geometry::lanes`]). This kernel is built so that those
 //! square roots and divisions are nearly all the cost:
 //!
 //! - *Eight consecutive samples per vector*, each an aligned block of the tracks' columns
@@ -16,7 +16,7 @@
 //!
 //! # Error
 //!
-//! The segment–segment and its one near-parallel rule are [`crate::geometry::lanes`]'s, as
+//! The segment–segment and its one near-parallel rule are [`crate::kernel::geometry::lanes`]'s, as
 //! for every other kernel. Axes more than `1e-6` rad from parallel take the stationary point,
 //! whose error is rounding-level at ordinary angles (the paper scenarios agree with the f64
 //! reference to ~5e-13 mm) and about 1.5e-6 mm at worst just above the threshold at PUMA
@@ -27,10 +27,10 @@
 
 use crate::collision::rules::{Block, Rule, Rules, Splat, point, seg};
 use crate::collision::soa::{CapsuleTrack, SphereTrack, VolumeTrack};
-use crate::geometry::lanes::{
+use crate::kernel::geometry::lanes::{
     Line, SegL, point_point2, point_seg2, seg_seg_from_line, seg_seg_line, seg_seg2,
 };
-use crate::simd::{LANES, Lanes, Op};
+use crate::kernel::simd::{LANES, Lanes, Op};
 
 /// Clearances of a block of cells, row-major: for every `fixed` sample, the cells against the
 /// swept samples `first..first + width`. Returns `false` (with `out` unspecified) when a
@@ -400,9 +400,9 @@ fn each<L: Lanes, F: Fn(usize) -> L::V>(
 mod tests {
     use super::*;
     use crate::collision::Tracks;
-    use crate::scenario::Scenario;
-    use crate::scenario::builtin::default_scenario;
-    use crate::simd::{Isa, dispatch_on};
+    use crate::input::scenario::Scenario;
+    use crate::input::scenario::builtin::default_scenario;
+    use crate::kernel::simd::{Isa, dispatch_on};
 
     /// The default scenario with every motion a rest-to-rest cubic over `t` samples.
     fn retimed(t: usize) -> Result<Scenario, String> {

@@ -10,7 +10,7 @@
 //! pairs A's sample `min(k, T_A)` with B's sample `clamp(k − d, 0, T_B)`, so a delay is a path
 //! through the map (down column 0 while B waits, along the diagonal `i − j = d`, then along the
 //! last row or column), and one map answers every delay at once. It is computed once per pair
-//! and cached in the [`Tracks`]; the delay searches of [`crate::search`] read it.
+//! and cached in the [`Tracks`]; the delay searches of [`crate::plan::search`] read it.
 //!
 //! # What each cell holds
 //!
@@ -24,7 +24,7 @@
 //! ```
 //! use workcell::collision::Tracks;
 //! use workcell::collision::map::CollisionMap;
-//! use workcell::scenario::builtin::default_scenario;
+//! use workcell::input::scenario::builtin::default_scenario;
 //!
 //! let scenario = default_scenario().unwrap();
 //! let tracks = Tracks::new(&scenario);
@@ -55,7 +55,7 @@ use crate::collision::path::PairPath;
 use crate::collision::rules::{Fetch, Rules};
 use crate::collision::soa::{LEAF, VolumeTrack};
 use crate::collision::{PairDistance, Tracks};
-use crate::simd::{self, Isa, LANES, Lanes, Op};
+use crate::kernel::simd::{self, Isa, LANES, Lanes, Op};
 
 pub use build::MapStats;
 
@@ -197,7 +197,7 @@ impl CollisionMap {
     }
 
     /// Whether the build decided every cell: false when it ran out of its budget of cells
-    /// decided one by one ([`crate::limits::MAX_KERNEL_CELLS`]); such a map calls no delay free.
+    /// decided one by one ([`crate::input::limits::MAX_KERNEL_CELLS`]); such a map calls no delay free.
     #[must_use]
     pub fn complete(&self) -> bool {
         self.core.complete()

@@ -4,7 +4,7 @@
 //! per global sample `k`. These scans run the kernels of [`crate::collision::rules`] over eight
 //! consecutive `k` at a time (runs of consecutive samples where a robot moves, broadcasts where
 //! it waits or rests, gathers where it starts or stops within the eight), without a collision
-//! map: what one delay check costs. Each scan is dispatched ([`crate::simd::dispatch_on`]) to
+//! map: what one delay check costs. Each scan is dispatched ([`crate::kernel::simd::dispatch_on`]) to
 //! the best instruction set this CPU has, or to the one an `_on` variant names.
 
 use crate::collision::PairDistance;
@@ -12,7 +12,7 @@ use crate::collision::Tracks;
 use crate::collision::bounds::spread;
 use crate::collision::rules::{Fetch, Gather, Rules, Side};
 use crate::collision::soa::RobotSoa;
-use crate::simd::{self, Isa, LANES, Lanes, Op};
+use crate::kernel::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Global samples per chunk when bounding a path's clearance.
 pub(crate) const CHUNK: usize = 16;

@@ -9,7 +9,7 @@
 use crate::collision::Tracks;
 use crate::collision::rules::{Block, Fetch, Rules, Side};
 use crate::collision::soa::RobotSoa;
-use crate::simd::{Isa, LANES, Lanes, Op, dispatch_on};
+use crate::kernel::simd::{Isa, LANES, Lanes, Op, dispatch_on};
 
 /// Robots `a` and `b` of tracks built by [`Tracks::from_poses`], and their rules.
 #[derive(Debug)]

@@ -6,9 +6,9 @@
 //! [`Tracks::pairs_at`], [`Tracks::clearance_timeline`]) walk every global sample of the plan;
 //! a robot without an entry in the vector starts at once.
 
+use crate::collision::delays;
 use crate::collision::{PairDistance, Tracks, VolumeId, collides};
-use crate::delays;
-use crate::geometry::axis_distance;
+use crate::kernel::geometry::axis_distance;
 
 impl Tracks {
     /// Every volume pair of `ra` at `sa` against `rb` at `sb`, measured by the reference.

@@ -1,6 +1,6 @@
 //! The rules of two robots (each volume pair's collision threshold, and the band around it)
 //! and the kernels that decide, bound and measure cells with them, eight cells to a vector on
-//! any instruction set ([`crate::simd::Lanes`]).
+//! any instruction set ([`crate::kernel::simd::Lanes`]).
 //!
 //! A *cell* is one sample of robot A against one sample of robot B. Its volume pairs collide
 //! when the core distance is strictly below `r_a + r_b + margin` (paper §3.2). Three kernels:
@@ -17,16 +17,16 @@
 //! - [`Rules::clearance`]: the clearance of eight cells, one square root per volume pair.
 //!
 //! Each is `#[inline(always)]`, written once over [`Lanes`], and runs inside an
-//! [`Op`](crate::simd::Op) that its caller dispatches ([`crate::simd::dispatch_on`]). The
+//! [`Op`](crate::kernel::simd::Op) that its caller dispatches ([`crate::kernel::simd::dispatch_on`]). The
 //! lanes read the volumes' [`Column`]s in one of four ways ([`Load`]): one sample broadcast,
 //! an aligned block, a run from any sample, or a gather.
 //!
 //! # Distances, and why the band is safe
 //!
-//! Every volume pair's distance comes from [`crate::geometry::lanes`]: the one segment–segment
+//! Every volume pair's distance comes from [`crate::kernel::geometry::lanes`]: the one segment–segment
 //! of the vector kernels (Ericson's stationary point, then two clamped projections, one
 //! division), point–segment and point–point. Its error analysis is there; in short, where
-//! the stationary point was used ([`Line::well`](crate::geometry::lanes::Line::well)) the
+//! the stationary point was used ([`Line::well`](crate::kernel::geometry::lanes::Line::well)) the
 //! distance is within about `2.2e-10·|r| + 1.1e-9·|d|` of the truth, and on the other lanes
 //! (axes within `sin²θ ≤ 1e-12` of parallel, or of zero length) it may be over by up to
 //! `min(|da|, |db|)·θ` and is never under beyond rounding.
@@ -41,8 +41,8 @@
 //! the kernel only where the reference's comparison cannot come out the other way.
 
 use crate::collision::soa::{CapsuleTrack, Column, RobotSoa, SphereTrack, VolumeTrack};
-use crate::geometry::lanes::{PARALLEL_SLACK, SegL, point_point2, point_seg2, seg_seg2};
-use crate::simd::{LANES, Lanes};
+use crate::kernel::geometry::lanes::{PARALLEL_SLACK, SegL, point_point2, point_seg2, seg_seg2};
+use crate::kernel::simd::{LANES, Lanes};
 
 /// Every lane's bit.
 pub(crate) const ALL: u32 = (1 << LANES) - 1;

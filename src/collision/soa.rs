@@ -18,8 +18,8 @@
 //! are computed here once per sample instead of once per cell.
 
 use crate::collision::volumes::RobotVolumes;
-use crate::geometry::Volume;
-use crate::simd::LANES;
+use crate::kernel::geometry::Volume;
+use crate::kernel::simd::LANES;
 
 /// Samples per leaf block of the map (a leaf is `LEAF × LEAF` cells): one vector, so that one
 /// kernel call decides one row of a leaf and a leaf's columns are one aligned block.

@@ -6,8 +6,8 @@
 //! sign (collides or not) is the reference's and every value is within the band of it.
 
 use crate::collision::Tracks;
+use crate::collision::delays;
 use crate::collision::path::PairPath;
-use crate::delays;
 
 /// The minimum clearance over robot pairs at each global sample `0..=horizon` under `delays`
 /// (by robot; missing ones are 0), mm; +∞ with fewer than two robots.

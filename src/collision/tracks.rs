@@ -3,7 +3,7 @@
 //!
 //! [`Tracks`] hold the volumes twice, for two readers: as `Volume` values per sample (what the
 //! scalar reference, the reports and the drawing read: exactly the model's forward kinematics)
-//! and as structure-of-arrays in blocks of [`crate::simd::LANES`] samples with their block
+//! and as structure-of-arrays in blocks of [`crate::kernel::simd::LANES`] samples with their block
 //! bounds (what the SIMD kernels read). The margin is not part of the geometry: it enters
 //! through the thresholds ([`Tracks::rules`]), so [`Tracks::with_margin`] gives the same
 //! geometry at another margin without running forward kinematics again. The collision maps the
@@ -17,20 +17,24 @@ use std::sync::Arc;
 use nalgebra::Isometry3;
 
 use crate::collision::bounds::Hierarchy;
+use crate::collision::delays;
 use crate::collision::rules::Rules;
 use crate::collision::soa::RobotSoa;
 use crate::collision::volumes::RobotVolumes;
-use crate::delays;
-use crate::geometry::Volume;
-use crate::pose::MAX_JOINTS;
-use crate::scenario::Scenario;
+use crate::input::scenario::Scenario;
+use crate::kernel::geometry::Volume;
+use crate::kernel::pose::MAX_JOINTS;
 
 /// Above this many samples in all, forward kinematics runs on every core.
 const PARALLEL_FK_SAMPLES: usize = 2_000;
 
 /// A robot at given configurations ([`Tracks::from_poses`]): its model, `world_from_base`, and
 /// one list of joint values per sample.
-pub type PosedRobot<'a> = (&'a crate::model::RobotModel, Isometry3<f64>, &'a [Vec<f64>]);
+pub type PosedRobot<'a> = (
+    &'a crate::input::model::RobotModel,
+    Isometry3<f64>,
+    &'a [Vec<f64>],
+);
 
 /// World-frame collision volumes per robot per local sample, at one margin.
 #[derive(Debug, Clone)]
@@ -80,7 +84,7 @@ impl TrackData {
 
 impl Tracks {
     /// Runs forward kinematics for every robot at every sample of its motion (through each
-    /// model's one prepared chain, [`crate::model::Chain`]), at the scenario's margin.
+    /// model's one prepared chain, [`crate::input::model::Chain`]), at the scenario's margin.
     #[must_use]
     pub fn new(scenario: &Scenario) -> Self {
         let total: usize = scenario
@@ -113,7 +117,7 @@ impl Tracks {
     /// Whether volume `va` of robot `ra` against `vb` of `rb` is never checked.
     #[must_use]
     pub fn ignored(&self, ra: usize, va: usize, rb: usize, vb: usize) -> bool {
-        crate::scenario::is_ignored(&self.geometry.ignored, ra, va, rb, vb)
+        crate::input::scenario::is_ignored(&self.geometry.ignored, ra, va, rb, vb)
     }
 
     /// Tracks of robots at given configurations rather than along motions: robot `r` is
@@ -129,7 +133,11 @@ impl Tracks {
                     model,
                     world_from_base,
                     poses.len(),
-                    &|s| crate::pose::Pose::from_slice(poses.get(s).map_or(&[], Vec::as_slice)),
+                    &|s| {
+                        crate::kernel::pose::Pose::from_slice(
+                            poses.get(s).map_or(&[], Vec::as_slice),
+                        )
+                    },
                     false,
                 )
             })
@@ -285,10 +293,10 @@ impl Tracks {
 /// One robot's volumes (and its groups' holding volumes) at `samples` samples, sample `s` at
 /// the joint values `pose_at(s)`, the base at `world_from_base`; on every core if `parallel`.
 pub(crate) fn robot_volumes(
-    model: &crate::model::RobotModel,
+    model: &crate::input::model::RobotModel,
     world_from_base: &Isometry3<f64>,
     samples: usize,
-    pose_at: &(dyn Fn(usize) -> crate::pose::Pose + Sync),
+    pose_at: &(dyn Fn(usize) -> crate::kernel::pose::Pose + Sync),
     parallel: bool,
 ) -> RobotVolumes {
     let frames_needed = model.last_volume_frame() + 1;

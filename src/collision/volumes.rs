@@ -1,6 +1,6 @@
 //! One robot's collision volumes at every sample, as the model's forward kinematics gives them.
 
-use crate::geometry::Volume;
+use crate::kernel::geometry::Volume;
 
 /// One robot's volumes at every sample, in one allocation: sample `s` is
 /// `flat[s * per_sample..(s + 1) * per_sample]`.

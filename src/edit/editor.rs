@@ -19,12 +19,12 @@ use toml_edit::{Array, DocumentMut, Item, TableLike, Value};
 use crate::edit::field::{Field, FieldId, FieldKind, fields};
 use crate::edit::save::{OnDisk, SaveError, SaveLock, on_disk, real_path, write_atomically};
 use crate::edit::template::TEMPLATE_TOML;
-use crate::error::{InputError, read_text};
-use crate::model::builtin::{BUILTIN_MODELS, builtin_model};
-use crate::motion::Motion;
-use crate::scenario::Scenario;
-use crate::scenario::builtin::DEFAULT_SCENARIO_TOML;
-use crate::scenario::validate::{parse_scenario_in, same_name};
+use crate::input::error::{InputError, read_text};
+use crate::input::model::builtin::{BUILTIN_MODELS, builtin_model};
+use crate::input::motion::Motion;
+use crate::input::scenario::Scenario;
+use crate::input::scenario::builtin::DEFAULT_SCENARIO_TOML;
+use crate::input::scenario::validate::{parse_scenario_in, same_name};
 
 /// Undo keeps at most this many steps.
 pub const HISTORY_LIMIT: usize = 500;
@@ -1213,7 +1213,7 @@ fn shift_positions(table: &mut toml_edit::Table, by: isize) {
 }
 
 fn fmt(x: f64) -> String {
-    crate::text::format_number(x)
+    crate::report::text::format_number(x)
 }
 
 fn pose_array(pose: &[f64]) -> Value {
@@ -1334,12 +1334,12 @@ impl NewMotion {
 /// or polynomial motion (whose duration is the scenario's T) without losing anything; else why
 /// not, in words.
 fn one_move_programme(
-    p: &crate::motion::Programme,
+    p: &crate::input::motion::Programme,
     name: &str,
     kind: &str,
     samples: usize,
 ) -> Result<(), EditError> {
-    use crate::motion::programme::{Move, Profile};
+    use crate::input::motion::programme::{Move, Profile};
     let refuse = |why: String| {
         Err(EditError::Invalid(format!(
             "{name}'s programme stays a programme: {why}; a {kind} motion is one cubic move over \

@@ -1,9 +1,11 @@
 //! Every editable field of a scenario, with its unit, steps and place in the file.
 
-use crate::limits::{COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MOTION_ANGLE_DEG, SAMPLES};
-use crate::motion::Motion;
-use crate::motion::programme::Move;
-use crate::scenario::Scenario;
+use crate::input::limits::{
+    COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MOTION_ANGLE_DEG, SAMPLES,
+};
+use crate::input::motion::Motion;
+use crate::input::motion::programme::Move;
+use crate::input::scenario::Scenario;
 
 /// Which field.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -104,7 +106,7 @@ pub struct Field {
     pub robot: Option<usize>,
 }
 
-// Every bound is the file's own (`crate::limits`): what the form accepts, the file accepts,
+// Every bound is the file's own (`crate::input::limits`): what the form accepts, the file accepts,
 // and the other way round.
 const ANGLE: FieldKind = FieldKind::Number {
     step: 1.0,
@@ -123,7 +125,7 @@ const COEFFICIENT_STEPS: [(f64, f64); 4] =
 
 /// Formats a value for the form.
 fn num(x: f64) -> String {
-    crate::text::format_number(x)
+    crate::report::text::format_number(x)
 }
 
 /// `R1 `: the label prefix of robot `r`'s fields.

@@ -13,7 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::{Duration, Instant};
 
-use crate::error::show_path;
+use crate::input::error::show_path;
 
 /// Why a save did not happen. In every case the file on disk is as it was and the edits are
 /// kept.
@@ -183,7 +183,7 @@ pub fn on_disk(real: &Path) -> OnDisk {
     match std::fs::metadata(real) {
         Err(_) => OnDisk::Missing,
         Ok(meta) => OnDisk::File {
-            text: crate::error::read_text(real).ok(),
+            text: crate::input::error::read_text(real).ok(),
             read_only: meta.permissions().readonly(),
         },
     }

@@ -1,6 +1,6 @@
 //! Every message the app understands: the only way its state changes.
 
-use crate::projection::ViewPreset;
+use crate::draw::projection::ViewPreset;
 
 /// Which search a key reruns.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

@@ -5,16 +5,16 @@ use std::path::PathBuf;
 use std::sync::Arc;
 use std::time::Duration;
 
-use crate::analysis::Analysis;
-use crate::certify::Certification;
-use crate::delays::Delays;
+use crate::collision::delays::Delays;
+use crate::draw::projection::{Camera, HiddenLineRenderer, ProjectionKind};
+use crate::draw::scene::{CellBounds, cell_bounds};
 use crate::edit::{EditError, Editor, FieldId, SaveError};
-use crate::projection::{Camera, HiddenLineRenderer, ProjectionKind};
-use crate::retimed::Retiming;
-use crate::scenario::{DelayedRobot, Scenario};
-use crate::scene::{CellBounds, cell_bounds};
-use crate::search::holds::{Hold, HoldsPlan};
-use crate::search::priority_holds::HoldsSchedule;
+use crate::input::scenario::{DelayedRobot, Scenario};
+use crate::plan::analysis::Analysis;
+use crate::plan::certify::Certification;
+use crate::plan::retimed::Retiming;
+use crate::plan::search::holds::{Hold, HoldsPlan};
+use crate::plan::search::priority_holds::HoldsSchedule;
 use crate::tui::action::{Action, SearchKind};
 use crate::tui::jobs::{Job, Poll};
 use crate::tui::palette::ColorMode;
@@ -94,7 +94,7 @@ pub struct Planned {
     pub fit_points: Arc<Vec<nalgebra::Point3<f64>>>,
     /// The view's fit for the last direction and viewport drawn (orbiting computes it again;
     /// zooming and panning do not).
-    pub view_fit: RefCell<Option<(ViewFitKey, Option<crate::scene::ViewFit>)>>,
+    pub view_fit: RefCell<Option<(ViewFitKey, Option<crate::draw::scene::ViewFit>)>>,
 }
 
 impl Planned {
@@ -108,7 +108,7 @@ impl Planned {
     #[must_use]
     pub fn of(analysis: Analysis) -> Self {
         let bounds = cell_bounds(analysis.scenario(), analysis.tracks());
-        let fit_points = Arc::new(crate::scene::fit_points(
+        let fit_points = Arc::new(crate::draw::scene::fit_points(
             analysis.scenario(),
             analysis.tracks(),
         ));
@@ -131,7 +131,7 @@ pub fn start_camera() -> Camera {
     }
 }
 
-/// What a [`crate::scene::ViewFit`] depends on beside the analysis: the viewing direction and
+/// What a [`crate::draw::scene::ViewFit`] depends on beside the analysis: the viewing direction and
 /// the viewport.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ViewFitKey {
@@ -147,7 +147,7 @@ pub struct ViewFitKey {
 pub enum PlanKind {
     /// The found start delay (or the N-robot schedule's delays).
     StartDelay,
-    /// The holds at via points of two robots ([`crate::search::holds::HoldsPlan`]).
+    /// The holds at via points of two robots ([`crate::plan::search::holds::HoldsPlan`]).
     Holds,
 }
 
@@ -235,7 +235,7 @@ pub struct App {
     /// What the main area shows.
     pub main_view: MainView,
     /// The sweep for the chart, computed when the chart is shown (None until then).
-    pub sweep: Option<Result<Vec<crate::sweep::SweepRow>, String>>,
+    pub sweep: Option<Result<Vec<crate::plan::sweep::SweepRow>, String>>,
     /// Quit once the pending save succeeds.
     pub quit_after_save: bool,
     /// The current analysis; None while one is computed in the background.
@@ -247,7 +247,7 @@ pub struct App {
     /// The last analysis installed, kept while a new one runs so that its tracks can be reused.
     last_analysis: Option<Arc<Analysis>>,
     /// A sweep chart being computed off the UI thread.
-    pending_sweep: Option<Job<Result<Vec<crate::sweep::SweepRow>, String>>>,
+    pending_sweep: Option<Job<Result<Vec<crate::plan::sweep::SweepRow>, String>>>,
     /// The global sample shown.
     pub sample: usize,
     /// Whether the shown plan (the found delay, Fig. 4.2, or the holds) is applied, or the
@@ -758,7 +758,9 @@ impl App {
         match self.scenario.period_s {
             Some(p) => format!(
                 "{k} ({} s)",
-                crate::text::format_number((crate::motion::to_f64(k) * p * 1e6).round() / 1e6)
+                crate::report::text::format_number(
+                    (crate::input::motion::to_f64(k) * p * 1e6).round() / 1e6
+                )
             ),
             None => k.to_string(),
         }
@@ -792,7 +794,7 @@ impl App {
 
     /// What the last analysis can lend the next: its tracks and maps, when the scenario's
     /// change leaves the robots as they were (a margin change re-runs no kinematics).
-    fn reusable(&self) -> Option<crate::analysis::Reuse> {
+    fn reusable(&self) -> Option<crate::plan::analysis::Reuse> {
         self.last_analysis
             .as_deref()
             .and_then(|a| Analysis::reusable(a, &self.scenario))
@@ -804,26 +806,27 @@ impl App {
         let robot = self.delayed_robot();
         let work = move |progress: &crate::tui::jobs::Progress| {
             let (from, to, step) = SWEEP_RANGE_MM;
-            let distances = match crate::sweep::distances(from, to, step) {
+            let distances = match crate::plan::sweep::distances(from, to, step) {
                 Ok(d) => d,
                 Err(e) => return Some(Err(e.to_string())),
             };
             let mut rows = Vec::with_capacity(distances.len());
             for (i, &d) in distances.iter().enumerate() {
-                use crate::analysis::Observer as _;
+                use crate::plan::analysis::Observer as _;
                 if progress.cancelled() {
                     return None;
                 }
-                progress
-                    .progress(crate::motion::to_f64(i) / crate::motion::to_f64(distances.len()));
-                match crate::sweep::with_base_distance(&scenario, d) {
-                    Ok(moved) => match crate::sweep::delay_at(&moved, robot) {
-                        Some(delay) => rows.push(crate::sweep::SweepRow {
+                progress.progress(
+                    crate::input::motion::to_f64(i) / crate::input::motion::to_f64(distances.len()),
+                );
+                match crate::plan::sweep::with_base_distance(&scenario, d) {
+                    Ok(moved) => match crate::plan::sweep::delay_at(&moved, robot) {
+                        Some(delay) => rows.push(crate::plan::sweep::SweepRow {
                             base_distance_mm: d,
                             delay,
                         }),
                         None => {
-                            return Some(Err(crate::sweep::SweepError::TooIrregular {
+                            return Some(Err(crate::plan::sweep::SweepError::TooIrregular {
                                 distance_mm: d,
                             }
                             .to_string()));
@@ -850,7 +853,9 @@ impl App {
     fn install(&mut self, planned: Planned) {
         self.sweep = None;
         self.pending_sweep = None;
-        let (delay, checks) = planned.analysis.found(crate::search::SearchKind::Exact);
+        let (delay, checks) = planned
+            .analysis
+            .found(crate::plan::search::SearchKind::Exact);
         self.found = Some(Found {
             kind: SearchKind::Exact,
             delay,
@@ -859,7 +864,7 @@ impl App {
         if let Some(r) = &planned.analysis.refusal {
             self.message = Some(format!(
                 "refused: {}",
-                crate::text::refusal(planned.analysis.scenario(), r)
+                crate::report::text::refusal(planned.analysis.scenario(), r)
             ));
         }
         self.last_analysis = Some(Arc::clone(&planned.analysis));
@@ -1079,7 +1084,7 @@ impl App {
                 if (margin - self.scenario.margin_mm).abs() > f64::EPSILON {
                     if self.editor.is_some() {
                         self.edit(|e| {
-                            e.set_text(FieldId::Margin, &crate::text::format_number(margin))
+                            e.set_text(FieldId::Margin, &crate::report::text::format_number(margin))
                         });
                     } else {
                         self.scenario.margin_mm = margin;
@@ -1087,7 +1092,7 @@ impl App {
                     }
                     self.message = Some(format!(
                         "margin {} mm",
-                        crate::text::format_number(self.scenario.margin_mm)
+                        crate::report::text::format_number(self.scenario.margin_mm)
                     ));
                 }
             }
@@ -1348,7 +1353,7 @@ impl App {
         match id {
             FieldId::MotionKind(_) if before.motion.kind_name() != after.motion.kind_name() => {
                 let how = match &after.motion {
-                    crate::motion::Motion::Programme(p) => format!(
+                    crate::input::motion::Motion::Programme(p) => format!(
                         " of {} move{} (a adds a move, w a wait, on a move's row)",
                         p.moves().len(),
                         if p.moves().len() == 1 { "" } else { "s" }
@@ -1573,10 +1578,10 @@ impl App {
             return;
         };
         let core = match kind {
-            SearchKind::Heuristic => crate::search::SearchKind::Heuristic,
-            SearchKind::Blind => crate::search::SearchKind::Blind,
+            SearchKind::Heuristic => crate::plan::search::SearchKind::Heuristic,
+            SearchKind::Blind => crate::plan::search::SearchKind::Blind,
             SearchKind::Exact | SearchKind::Given | SearchKind::Map => {
-                crate::search::SearchKind::Exact
+                crate::plan::search::SearchKind::Exact
             }
         };
         let (delay, checks) = analysis.found(core);
@@ -1584,9 +1589,9 @@ impl App {
         self.plan_chosen = true;
         let found = Found {
             kind: match core {
-                crate::search::SearchKind::Heuristic => SearchKind::Heuristic,
-                crate::search::SearchKind::Blind => SearchKind::Blind,
-                crate::search::SearchKind::Exact => SearchKind::Exact,
+                crate::plan::search::SearchKind::Heuristic => SearchKind::Heuristic,
+                crate::plan::search::SearchKind::Blind => SearchKind::Blind,
+                crate::plan::search::SearchKind::Exact => SearchKind::Exact,
             },
             delay,
             checks,
@@ -1613,7 +1618,7 @@ impl App {
     pub fn holds_text(&self) -> String {
         let s = &self.scenario;
         if let Some(h) = self.holds_schedule() {
-            return crate::text::holds_schedule_summary(s, h, self.holds_start_makespan());
+            return crate::report::text::holds_schedule_summary(s, h, self.holds_start_makespan());
         }
         let Some(h) = self.holds_plan() else {
             return if self.analysis().is_none() {
@@ -1632,7 +1637,7 @@ impl App {
             |(r, d, m)| {
                 format!(
                     "start delay {} {d}: makespan {}",
-                    crate::text::robot_name(s, r),
+                    crate::report::text::robot_name(s, r),
                     self.sample_text(m)
                 )
             },
@@ -1644,7 +1649,7 @@ impl App {
         if h.too_large {
             return format!(
                 "no holds plan: the collision map is too large to search (over {} cells); {start}",
-                crate::search::holds::MAX_HOLD_CELLS
+                crate::plan::search::holds::MAX_HOLD_CELLS
             );
         }
         match (h.makespan(), &h.blocked) {
@@ -1656,7 +1661,7 @@ impl App {
             ),
             (None, Some(b)) => format!(
                 "no holds plan works: {} · {start}",
-                crate::text::holds_blocked(s, b)
+                crate::report::text::holds_blocked(s, b)
             ),
             (None, None) => format!("no holds plan works · {start}"),
         }
@@ -1706,7 +1711,7 @@ impl App {
             .collect();
         let words: Vec<String> = holds
             .iter()
-            .map(|h| crate::text::hold(&self.scenario, h))
+            .map(|h| crate::report::text::hold(&self.scenario, h))
             .collect();
         if self.edit(|e| e.insert_waits(&waits)) {
             self.delay_applied = false;
@@ -1737,7 +1742,7 @@ impl App {
                     let holds: Vec<String> = self
                         .holds_list()
                         .iter()
-                        .map(|x| crate::text::hold(&self.scenario, x))
+                        .map(|x| crate::report::text::hold(&self.scenario, x))
                         .collect();
                     let makespan = self.holds_makespan().map_or_else(String::new, |m| {
                         format!(", makespan {}", self.sample_text(m))
@@ -1770,7 +1775,7 @@ impl App {
                 .analysis()
                 .and_then(|a| a.schedule.as_ref())
                 .and_then(|s| s.best.as_ref())
-                .map(|b| crate::text::order_and_delays(&self.scenario, &b.order, &b.delays))
+                .map(|b| crate::report::text::order_and_delays(&self.scenario, &b.order, &b.delays))
                 .unwrap_or_default();
             self.message = Some(if self.delay_applied {
                 format!(
@@ -1801,10 +1806,14 @@ impl App {
     }
 
     /// The camera as the 3-D view draws it in `vp`: fitted to the robots over their motion
-    /// ([`crate::scene::view_fit`], kept while only the zoom, the pan or the projection
+    /// ([`crate::draw::scene::view_fit`], kept while only the zoom, the pan or the projection
     /// change), the user's zoom and pan on top.
     #[must_use]
-    pub fn drawn_camera(&self, planned: &Planned, vp: &crate::projection::Viewport) -> Camera {
+    pub fn drawn_camera(
+        &self,
+        planned: &Planned,
+        vp: &crate::draw::projection::Viewport,
+    ) -> Camera {
         let key = ViewFitKey {
             azimuth_deg: self.camera.azimuth_deg,
             elevation_deg: self.camera.elevation_deg,
@@ -1819,12 +1828,16 @@ impl App {
             .filter(|(k, _)| *k == key)
             .map(|(_, fit)| *fit);
         let fit = cached.unwrap_or_else(|| {
-            let fit =
-                crate::scene::view_fit(&self.camera, vp, &planned.bounds, &planned.fit_points);
+            let fit = crate::draw::scene::view_fit(
+                &self.camera,
+                vp,
+                &planned.bounds,
+                &planned.fit_points,
+            );
             planned.view_fit.replace(Some((key, fit)));
             fit
         });
-        crate::scene::apply_fit(&self.camera, vp, &planned.bounds, fit)
+        crate::draw::scene::apply_fit(&self.camera, vp, &planned.bounds, fit)
     }
 
     /// Whether the camera is in perspective.

@@ -12,9 +12,9 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
+use crate::draw::projection::{Camera, ViewPreset};
 use crate::edit::FieldKind;
-use crate::projection::{Camera, ViewPreset};
-use crate::text::robot_name;
+use crate::report::text::robot_name;
 use crate::tui::action::Action;
 use crate::tui::app::{App, MainView, Mode, PlanKind, PlayState, Question, Typing};
 use crate::tui::fit;
@@ -523,7 +523,7 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
                 app.scenario
                     .robots
                     .get(h.robot)
-                    .is_some_and(|r| matches!(r.motion, crate::motion::Motion::Programme(_)))
+                    .is_some_and(|r| matches!(r.motion, crate::input::motion::Motion::Programme(_)))
             }))
         .then(|| same(hint.what))
         .flatten(),

@@ -7,7 +7,7 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Widget};
 
-use crate::text::robot_name;
+use crate::report::text::robot_name;
 use crate::tui::fit::{self, Row};
 use crate::tui::keymap::{
     BINDINGS, Binding, EDIT_BINDINGS, HELP_BINDINGS, MOUSE_HELP, PANE_BINDINGS, TYPING_BINDINGS,

@@ -10,7 +10,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, AtomicU32, Ordering};
 use std::sync::mpsc::{Receiver, TryRecvError, channel};
 
-use crate::analysis::Observer;
+use crate::plan::analysis::Observer;
 
 /// Progress and cancellation shared between a job and its thread.
 #[derive(Debug, Default)]

@@ -2,7 +2,7 @@
 
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
-use crate::projection::ViewPreset;
+use crate::draw::projection::ViewPreset;
 use crate::tui::action::{Action, SearchKind};
 use crate::tui::line_edit::LineKey;
 

@@ -17,9 +17,9 @@ use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use crate::analysis::{Analysis, Observer};
-use crate::retimed::Retiming;
-use crate::text::{format_intervals, format_number, robot_name};
+use crate::plan::analysis::{Analysis, Observer};
+use crate::plan::retimed::Retiming;
+use crate::report::text::{format_intervals, format_number, robot_name};
 use crate::tui::app::{App, MainView, PlanKind, Runner};
 use crate::tui::fit;
 use crate::tui::jobs::{Job, Poll, Progress};
@@ -611,7 +611,7 @@ fn legend(
         }
     } else {
         for k in 0..8 {
-            let c = top * crate::motion::to_f64(k) / 7.0;
+            let c = top * crate::input::motion::to_f64(k) / 7.0;
             spans.push(Span::styled("█", Style::default().fg(heat(c, top))));
         }
     }

@@ -131,7 +131,7 @@ pub fn heat_level(c: f64, top: f64) -> usize {
     let u = (c / top.max(1.0)).clamp(0.0, 1.0);
     // u in [0, 1] times a small count fits a usize.
     #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
-    let level = (u * crate::motion::to_f64(HEAT_LEVELS)).floor() as usize;
+    let level = (u * crate::input::motion::to_f64(HEAT_LEVELS)).floor() as usize;
     level.min(HEAT_LEVELS - 1)
 }
 

@@ -6,8 +6,8 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 
 use crate::collision::PairDistance;
-use crate::geometry::Volume;
-use crate::text::{self, format_intervals, format_number, robot_name, volume_short};
+use crate::kernel::geometry::Volume;
+use crate::report::text::{self, format_intervals, format_number, robot_name, volume_short};
 use crate::tui::app::{App, PaneId, PlanKind};
 use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
@@ -117,7 +117,7 @@ pub fn worst_over_run(app: &App) -> Option<(usize, f64, Option<PairDistance>)> {
         .min_by(|a, b| a.1.total_cmp(b.1))
         .map(|(k, c)| (k, *c))?;
     let (delays, at) = app.frame_at(k);
-    let pair = crate::scene::worst_pair(analysis.tracks(), delays.as_slice(), at);
+    let pair = crate::draw::scene::worst_pair(analysis.tracks(), delays.as_slice(), at);
     Some((k, c, pair))
 }
 
@@ -384,7 +384,7 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
             if c < 0.0
                 && let Some(timeline) = app.timeline()
             {
-                let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
+                let hits = crate::plan::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
                 spans.push(Span::raw(format!(
                     "; collides at t = {}",
                     format_intervals(&hits)
@@ -429,8 +429,10 @@ fn search(app: &App) -> Vec<Line<'static>> {
     lines.push(if plan.as_programmed.collision_free {
         Line::from(Span::styled(" as programmed: collision-free", GOOD))
     } else {
-        let timeline = plan.timeline(&crate::delays::Delays::none(app.scenario.robots.len()));
-        let hits = crate::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
+        let timeline = plan.timeline(&crate::collision::delays::Delays::none(
+            app.scenario.robots.len(),
+        ));
+        let hits = crate::plan::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
         Line::from(Span::styled(
             format!(
                 " as programmed: COLLIDES (min clearance {:.0} mm) at t = {}",

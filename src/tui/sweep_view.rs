@@ -8,9 +8,9 @@ use ratatui::symbols::Marker;
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget, Wrap};
 
-use crate::motion::to_f64;
-use crate::sweep::collision_free_from_mm;
-use crate::text::format_number;
+use crate::input::motion::to_f64;
+use crate::plan::sweep::collision_free_from_mm;
+use crate::report::text::format_number;
 use crate::tui::app::App;
 use crate::tui::{fit, pane};
 

@@ -7,8 +7,8 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::widgets::{Block, Widget};
 
-use crate::search::exact::intervals;
-use crate::text::format_intervals;
+use crate::plan::search::exact::intervals;
+use crate::report::text::format_intervals;
 use crate::tui::app::{App, PlanKind};
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
 use crate::tui::pane;
@@ -164,7 +164,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             Color::Green
         };
         // Eighths of a cell, from the bottom row up.
-        let eighths = (((value - bottom) / span) * crate::motion::to_f64(bar_rows * 8)).round();
+        let eighths =
+            (((value - bottom) / span) * crate::input::motion::to_f64(bar_rows * 8)).round();
         #[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
         let mut eighths = eighths.max(1.0) as usize;
         let x = inner.x + u16::try_from(col).unwrap_or(0);

@@ -8,8 +8,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::Widget;
 use ratatui::widgets::canvas::{Canvas, Context, Line as CanvasLine};
 
-use crate::projection::Viewport;
-use crate::scene::{SceneOptions, StrokeKind, frame_strokes};
+use crate::draw::projection::Viewport;
+use crate::draw::scene::{SceneOptions, StrokeKind, frame_strokes};
 use crate::tui::app::{App, MarkerKind};
 use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};

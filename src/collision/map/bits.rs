@@ -1,6 +1,6 @@
 //! The whole map as a bit grid, filled rectangle by rectangle from the build's decided list
 //! (a block decided free costs nothing, one decided colliding a run of bits per row), for
-//! searches that read every cell (the holds of [`crate::search::holds`]).
+//! searches that read every cell (the holds of [`crate::plan::search::holds`]).
 
 use crate::collision::map::CollisionMap;
 use crate::collision::map::decided::Kind;

@@ -42,7 +42,7 @@ use crate::collision::map::summary::Summary;
 use crate::collision::map::tiles::TileIndex;
 use crate::collision::rules::{Block, Gather, Rules, Side, Splat};
 use crate::collision::soa::{LEAF, RobotSoa};
-use crate::simd::{self, Isa, LANES, Lanes, Op};
+use crate::kernel::simd::{self, Isa, LANES, Lanes, Op};
 
 /// Maps with fewer cells than this are built on one core: spreading costs more than it saves.
 const PARALLEL_CELLS: usize = 1 << 18;
@@ -257,7 +257,7 @@ impl Budget {
 
 impl Default for Budget {
     fn default() -> Self {
-        Self::new(crate::limits::MAX_KERNEL_CELLS)
+        Self::new(crate::input::limits::MAX_KERNEL_CELLS)
     }
 }
 

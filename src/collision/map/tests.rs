@@ -26,10 +26,10 @@ use crate::collision::path::PairPath;
 use crate::collision::rules::{Rules, Side, Splat, seg};
 use crate::collision::soa::VolumeTrack;
 use crate::collision::{PairDistance, Tracks};
-use crate::geometry::lanes::seg_seg_line;
-use crate::geometry::{Capsule, Segment, Sphere, Volume, axis_distance};
-use crate::scenario::{Scenario, parse_scenario};
-use crate::simd::{Isa, Lanes, Op, dispatch_on};
+use crate::input::scenario::{Scenario, parse_scenario};
+use crate::kernel::geometry::lanes::seg_seg_line;
+use crate::kernel::geometry::{Capsule, Segment, Sphere, Volume, axis_distance};
+use crate::kernel::simd::{Isa, Lanes, Op, dispatch_on};
 
 use synthetic::Shape;
 

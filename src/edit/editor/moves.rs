@@ -58,7 +58,7 @@ impl Editor {
     #[must_use]
     pub fn move_count(&self, r: usize) -> usize {
         match self.scenario.robots.get(r).map(|x| &x.motion) {
-            Some(crate::motion::Motion::Programme(p)) => p.moves().len(),
+            Some(crate::input::motion::Motion::Programme(p)) => p.moves().len(),
             _ => 0,
         }
     }
@@ -68,7 +68,7 @@ impl Editor {
     /// # Errors
     /// No such move, or a wait.
     pub fn move_target(&self, r: usize, k: usize) -> Result<Vec<f64>, EditError> {
-        use crate::motion::{Motion, programme::Move};
+        use crate::input::motion::{Motion, programme::Move};
         let Some(Motion::Programme(p)) = self.scenario.robots.get(r).map(|x| &x.motion) else {
             return Err(EditError::Unsupported(format!(
                 "robot {}'s motion is no programme",
@@ -221,13 +221,13 @@ impl Editor {
     /// Inserts waits into the programmes, all as one undo step: each `(robot, after_sample,
     /// samples)` holds that robot `samples` more samples at its own rest sample
     /// `after_sample` (a wait at the start comes first; elsewhere it follows the move or wait
-    /// that ends at or holds that sample, as [`crate::motion::Programme::with_wait`]).
+    /// that ends at or holds that sample, as [`crate::input::motion::Programme::with_wait`]).
     ///
     /// # Errors
     /// A robot whose motion is no programme, a sample at which it is not at rest, or a
     /// programme the scenario refuses; nothing is changed then.
     pub fn insert_waits(&mut self, waits: &[(usize, usize, usize)]) -> Result<(), EditError> {
-        use crate::motion::Motion;
+        use crate::input::motion::Motion;
         // (robot, move index, samples), from the programmes as they are now.
         let mut at: Vec<(usize, usize, usize)> = Vec::new();
         for &(r, after, samples) in waits {

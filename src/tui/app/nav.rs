@@ -3,7 +3,7 @@
 
 use ratatui::layout::{Position, Rect};
 
-use crate::search::exact::intervals;
+use crate::plan::search::exact::intervals;
 use crate::tui::action::{Action, MouseInput, MouseKind, SearchKind};
 use crate::tui::app::{App, Found, MainView, Mode, PlayState};
 use crate::tui::keymap::{ORBIT_STEP_DEG, ZOOM_STEP};
@@ -270,7 +270,7 @@ impl App {
                 self.selected_robot = Some(next);
                 self.message = Some(format!(
                     "{} selected: its joint angles are shown",
-                    crate::text::robot_name(&self.scenario, next)
+                    crate::report::text::robot_name(&self.scenario, next)
                 ));
             }
             Action::Mouse(m) => self.mouse(m),
@@ -386,7 +386,7 @@ impl App {
             self.message = Some(format!(
                 "worst sample: t = {}, clearance {} mm",
                 self.sample_text(k),
-                crate::text::format_number(c.round())
+                crate::report::text::format_number(c.round())
             ));
         }
     }
@@ -396,8 +396,8 @@ impl App {
         if n < 3 {
             self.message = Some(format!(
                 "the only pair: {} × {}",
-                crate::text::robot_name(&self.scenario, 0),
-                crate::text::robot_name(&self.scenario, 1)
+                crate::report::text::robot_name(&self.scenario, 0),
+                crate::report::text::robot_name(&self.scenario, 1)
             ));
             return;
         }
@@ -418,8 +418,8 @@ impl App {
         self.map_pair = Some(pair);
         self.message = Some(format!(
             "map: {} × {} (M: next pair)",
-            crate::text::robot_name(&self.scenario, pair.0),
-            crate::text::robot_name(&self.scenario, pair.1)
+            crate::report::text::robot_name(&self.scenario, pair.0),
+            crate::report::text::robot_name(&self.scenario, pair.1)
         ));
     }
 
@@ -508,7 +508,7 @@ impl App {
     /// delays are the single delayed robot's, else the nearest sample of the current path.
     fn jump_to_cell(&mut self, i: usize, j: usize) {
         let (a, b) = map_view::map_robots(self);
-        let name = |r: usize| crate::text::robot_name(&self.scenario, r);
+        let name = |r: usize| crate::report::text::robot_name(&self.scenario, r);
         let single =
             self.schedule_delays().is_none() && b == self.delayed_robot() && !self.holds_applied();
         if single && i >= j {
@@ -535,7 +535,7 @@ impl App {
         };
         let tracks = analysis.tracks();
         let plan = self.retiming();
-        let durations = crate::retimed::Retiming::durations(tracks);
+        let durations = crate::plan::retimed::Retiming::durations(tracks);
         let (ta, tb) = (tracks.duration(a), tracks.duration(b));
         let best = (0..=plan.horizon(&durations)).min_by_key(|&k| {
             let la = plan.own_sample(a, k, ta);

@@ -1,0 +1,119 @@
+//! Triangle meshes read from STL, OBJ and COLLADA (DAE) files through the `mesh-loader` crate.
+
+use std::path::Path;
+
+use nalgebra::Point3;
+
+use crate::input::error::InputError;
+
+/// A triangle mesh, coordinates in mm.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Mesh {
+    /// Vertices.
+    pub vertices: Vec<Point3<f64>>,
+    /// Triangles, indices into `vertices`.
+    pub triangles: Vec<[usize; 3]>,
+}
+
+impl Mesh {
+    /// The signed volume enclosed (divergence theorem); meaningful for a closed mesh.
+    #[must_use]
+    pub fn signed_volume(&self) -> f64 {
+        self.triangles
+            .iter()
+            .filter_map(|t| {
+                let a = self.vertices.get(t[0])?.coords;
+                let b = self.vertices.get(t[1])?.coords;
+                let c = self.vertices.get(t[2])?.coords;
+                Some(a.dot(&b.cross(&c)) / 6.0)
+            })
+            .sum()
+    }
+
+    /// The mesh with equal vertices merged (STL files repeat every vertex per triangle), so that
+    /// triangles share edges.
+    #[must_use]
+    pub fn welded(&self) -> Self {
+        let mut index = std::collections::HashMap::new();
+        let mut vertices = Vec::new();
+        let mut remap = Vec::with_capacity(self.vertices.len());
+        for p in &self.vertices {
+            let key = (p.x.to_bits(), p.y.to_bits(), p.z.to_bits());
+            let i = *index.entry(key).or_insert_with(|| {
+                vertices.push(*p);
+                vertices.len() - 1
+            });
+            remap.push(i);
+        }
+        let triangles = self
+            .triangles
+            .iter()
+            .filter_map(|t| {
+                let m = [*remap.get(t[0])?, *remap.get(t[1])?, *remap.get(t[2])?];
+                (m[0] != m[1] && m[1] != m[2] && m[0] != m[2]).then_some(m)
+            })
+            .collect();
+        Self {
+            vertices,
+            triangles,
+        }
+    }
+}
+
+/// Parses a mesh file's bytes (the format from `file`'s extension), scaling coordinates by
+/// `scale` (metres to mm and the URDF's own `scale`).
+///
+/// # Errors
+/// An unknown extension, a file the parser refuses, no triangles, or a non-finite coordinate.
+pub fn parse_mesh(file: &Path, bytes: &[u8], scale: [f64; 3]) -> Result<Mesh, InputError> {
+    let fail = |reason: String| InputError::Unreadable {
+        file: file.to_path_buf(),
+        reason,
+    };
+    let ext = file
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .unwrap_or_default();
+    if !matches!(ext.as_str(), "stl" | "obj" | "dae") {
+        return Err(fail(
+            "unknown mesh format; workcell reads .stl, .obj and .dae meshes".into(),
+        ));
+    }
+    let loader = mesh_loader::Loader::default().merge_meshes(true);
+    let scene = loader
+        .load_from_slice(bytes, file)
+        .map_err(|e| fail(format!("not a readable {ext} mesh: {e}")))?;
+    let mut mesh = Mesh::default();
+    for m in &scene.meshes {
+        let offset = mesh.vertices.len();
+        for v in &m.vertices {
+            let p = Point3::new(
+                f64::from(v[0]) * scale[0],
+                f64::from(v[1]) * scale[1],
+                f64::from(v[2]) * scale[2],
+            );
+            if !(p.x.is_finite() && p.y.is_finite() && p.z.is_finite()) {
+                return Err(fail(format!(
+                    "vertex {} is not finite ({}, {}, {})",
+                    mesh.vertices.len() + 1,
+                    v[0],
+                    v[1],
+                    v[2]
+                )));
+            }
+            mesh.vertices.push(p);
+        }
+        for f in &m.faces {
+            let t = f.map(|i| offset + i as usize);
+            if t.iter().any(|&i| i >= mesh.vertices.len()) {
+                return Err(fail("a face names a vertex the mesh does not have".into()));
+            }
+            mesh.triangles.push(t);
+        }
+    }
+    if mesh.triangles.is_empty() {
+        return Err(fail("the mesh has no triangles".into()));
+    }
+    Ok(mesh)
+}

@@ -1,0 +1,320 @@
+//! Timed logs: motion CSVs with a time column and joints named in the header.
+//!
+//! `time_column = "t"` names the column of times (seconds); the other columns are matched to
+//! the model's joint names ([`RobotModel::joint_names`]) in any order, and columns that are
+//! neither are ignored, with a warning. Times must increase strictly (a repeated or earlier
+//! time is an error naming its line). The log is resampled to the scenario's `period_s` by
+//! linear interpolation between rows, with a warning, unless its rows already fall on that
+//! period. `rest_speed_deg_s` marks the samples where every joint moves slower than that (over
+//! the periods on both sides) as rest points, where the robot may be held.
+
+use std::path::Path;
+
+use crate::input::error::{InputError, Location, quoted, read_text};
+use crate::input::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG};
+use crate::input::model::RobotModel;
+use crate::input::motion::{PoseDeg, to_f64};
+use crate::input::scenario::csv::field_location;
+
+impl RobotModel {
+    /// The joints' names as logs and exports write them (the model's own: `joint1..jointN`
+    /// for DH models unless the file names them, the URDF's names otherwise).
+    #[must_use]
+    pub fn joint_names(&self) -> Vec<String> {
+        self.joints.iter().map(|j| j.name.clone()).collect()
+    }
+}
+
+/// A log read and resampled.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TimedLog {
+    /// One pose per sample of `period_s`.
+    pub rows: Vec<PoseDeg>,
+    /// What was done to it (ignored columns, resampling), in words.
+    pub warnings: Vec<String>,
+}
+
+/// Reads a timed log: `names` are the joint names, `time_column` the time column's name.
+///
+/// # Errors
+/// A missing joint column, a bad number, a time that does not increase (with its line).
+pub fn read_timed_log(
+    file: &Path,
+    names: &[String],
+    time_column: &str,
+    period_s: f64,
+) -> Result<TimedLog, InputError> {
+    let text = read_text(file)?;
+    parse_timed_log(file, &text, names, time_column, period_s)
+}
+
+/// As [`read_timed_log`], from text.
+///
+/// # Errors
+/// As [`read_timed_log`].
+pub fn parse_timed_log(
+    file: &Path,
+    text: &str,
+    names: &[String],
+    time_column: &str,
+    period_s: f64,
+) -> Result<TimedLog, InputError> {
+    let syntax = |location: Option<Location>, message: String| InputError::Syntax {
+        file: file.to_path_buf(),
+        location,
+        message,
+    };
+    let mut reader = crate::input::scenario::csv::motion_csv_reader(text);
+    let mut header: Option<(Vec<usize>, usize)> = None;
+    let mut warnings = Vec::new();
+    let mut times: Vec<(f64, usize)> = Vec::new();
+    let mut poses: Vec<PoseDeg> = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(|e| syntax(None, e.to_string()))?;
+        let start = record
+            .position()
+            .map_or(0, |p| usize::try_from(p.byte()).unwrap_or(usize::MAX));
+        if record.len() == 1
+            && record
+                .get(0)
+                .is_some_and(|f| f.is_empty() || f.starts_with('#'))
+        {
+            continue;
+        }
+        let at = |field: usize| field_location(text, start, field);
+        let Some((columns, time)) = &header else {
+            let cells: Vec<String> = record.iter().map(str::to_lowercase).collect();
+            let find = |name: &str| cells.iter().position(|c| *c == name.to_lowercase());
+            let Some(time) = find(time_column) else {
+                return Err(syntax(
+                    Some(at(0)),
+                    format!(
+                        "the header has no time column {}; columns are [{}]",
+                        quoted(time_column),
+                        quote_all(record.iter())
+                    ),
+                ));
+            };
+            let mut columns = Vec::with_capacity(names.len());
+            for name in names {
+                let Some(c) = find(name) else {
+                    return Err(syntax(
+                        Some(at(0)),
+                        format!(
+                            "the header has no column for joint {}; columns are [{}] and the \
+                             model's joints are [{}]",
+                            quoted(name),
+                            quote_all(record.iter()),
+                            quote_all(names.iter().map(String::as_str))
+                        ),
+                    ));
+                };
+                columns.push(c);
+            }
+            let extra: Vec<&str> = record
+                .iter()
+                .enumerate()
+                .filter(|(c, _)| *c != time && !columns.contains(c))
+                .map(|(_, name)| name)
+                .collect();
+            if !extra.is_empty() {
+                warnings.push(format!(
+                    "{}: columns [{}] are not joints of the model; ignored",
+                    file.display(),
+                    quote_all(extra.into_iter())
+                ));
+            }
+            header = Some((columns, time));
+            continue;
+        };
+        let line = at(0).line;
+        let number = |c: usize, what: &str| -> Result<f64, InputError> {
+            let cell = record.get(c).unwrap_or("");
+            match cell.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                _ => Err(syntax(
+                    Some(at(c)),
+                    format!("{what} = {} is not a finite number", quoted(cell)),
+                )),
+            }
+        };
+        let t = number(*time, time_column)?;
+        if let Some(&(before, before_line)) = times.last()
+            && t <= before
+        {
+            let how = if t == before { "repeats" } else { "is before" };
+            return Err(syntax(
+                Some(at(*time)),
+                format!(
+                    "time {} {how} the time {} of line {before_line}; times must increase \
+                     from row to row",
+                    crate::kernel::format::format_number(t),
+                    crate::kernel::format::format_number(before)
+                ),
+            ));
+        }
+        let mut pose = PoseDeg::zeros(names.len());
+        for (j, (&c, name)) in columns.iter().zip(names).enumerate() {
+            let v = number(c, name)?;
+            if !MOTION_ANGLE_DEG.contains(v) {
+                return Err(syntax(
+                    Some(at(c)),
+                    format!(
+                        "{name} = {} must be {}",
+                        crate::kernel::format::format_number(v),
+                        MOTION_ANGLE_DEG.describe()
+                    ),
+                ));
+            }
+            pose[j] = v;
+        }
+        if poses.len() == MAX_CSV_ROWS {
+            return Err(syntax(
+                Some(at(0)),
+                format!("more than {MAX_CSV_ROWS} rows"),
+            ));
+        }
+        times.push((t, line));
+        poses.push(pose);
+    }
+    let (Some(&(t0, _)), Some(&(t_end, _))) = (times.first(), times.last()) else {
+        return Err(syntax(
+            None,
+            "no sample rows; a timed log needs a header and at least one row".into(),
+        ));
+    };
+    let on_period = times
+        .iter()
+        .enumerate()
+        .all(|(k, (t, _))| (t - (t0 + to_f64(k) * period_s)).abs() <= 1e-9 * period_s.max(t.abs()));
+    if on_period {
+        return Ok(TimedLog {
+            rows: poses,
+            warnings,
+        });
+    }
+    let span = (t_end - t0) / period_s;
+    let last = (span + 1e-9).floor();
+    if !(0.0..=to_f64(MAX_CSV_ROWS - 1)).contains(&last) {
+        return Err(syntax(
+            None,
+            format!(
+                "the log spans {} s, more than {} samples of period_s",
+                crate::kernel::format::format_number(t_end - t0),
+                MAX_CSV_ROWS - 1
+            ),
+        ));
+    }
+    let count = float_to_count(last) + 1;
+    let mut rows = Vec::with_capacity(count);
+    let mut row = 0;
+    for k in 0..count {
+        let t = t0 + to_f64(k) * period_s;
+        while row + 2 < times.len() && times.get(row + 1).is_some_and(|(u, _)| *u <= t) {
+            row += 1;
+        }
+        let (Some(&(ta, _)), Some(a)) = (times.get(row), poses.get(row)) else {
+            break;
+        };
+        let pose = match (times.get(row + 1), poses.get(row + 1)) {
+            (Some(&(tb, _)), Some(b)) if t > ta => {
+                let f = ((t - ta) / (tb - ta)).clamp(0.0, 1.0);
+                PoseDeg::from_fn(a.len(), |j| a[j] + (b[j] - a[j]) * f)
+            }
+            _ => *a,
+        };
+        rows.push(pose);
+    }
+    warnings.push(format!(
+        "{}: resampled from {} rows over {} s to {} samples of period_s = {} s (linear between rows)",
+        file.display(),
+        poses.len(),
+        crate::kernel::format::format_number(t_end - t0),
+        rows.len(),
+        crate::kernel::format::format_number(period_s)
+    ));
+    Ok(TimedLog { rows, warnings })
+}
+
+/// The samples (other than the start and end) where every joint moves slower than
+/// `rest_speed_deg_s` over the sampling periods on both sides.
+#[must_use]
+pub fn rest_samples(rows: &[PoseDeg], period_s: f64, rest_speed_deg_s: f64) -> Vec<usize> {
+    let slow = |a: &PoseDeg, b: &PoseDeg| {
+        a.iter()
+            .zip(b.iter())
+            .all(|(x, y)| (y - x).abs() / period_s < rest_speed_deg_s)
+    };
+    (1..rows.len().saturating_sub(1))
+        .filter(|&s| match (rows.get(s - 1), rows.get(s), rows.get(s + 1)) {
+            (Some(a), Some(b), Some(c)) => slow(a, b) && slow(b, c),
+            _ => false,
+        })
+        .collect()
+}
+
+fn quote_all<'a>(cells: impl Iterator<Item = &'a str>) -> String {
+    cells.map(quoted).collect::<Vec<_>>().join(", ")
+}
+
+#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss)]
+fn float_to_count(x: f64) -> usize {
+    x as usize
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn names() -> Vec<String> {
+        vec!["joint1".into(), "joint2".into()]
+    }
+
+    #[test]
+    fn columns_in_any_order_and_an_extra_one_warned() {
+        let text = "t,joint2,extra,joint1\n0,1,9,10\n0.1,2,9,20\n0.2,3,9,30\n";
+        let log = parse_timed_log(Path::new("log.csv"), text, &names(), "t", 0.1).unwrap();
+        assert_eq!(log.rows.len(), 3);
+        assert_eq!(log.rows[2].as_slice(), &[30.0, 3.0]);
+        assert_eq!(log.warnings.len(), 1);
+        assert!(log.warnings[0].contains("'extra'"));
+    }
+
+    #[test]
+    fn a_log_at_another_rate_is_resampled_linearly() {
+        // 0.1 s rows read at 0.05 s: the midpoints are the means of their neighbours.
+        let text = "t,joint1,joint2\n0,0,0\n0.1,10,-10\n0.2,30,0\n";
+        let log = parse_timed_log(Path::new("log.csv"), text, &names(), "t", 0.05).unwrap();
+        assert_eq!(log.rows.len(), 5);
+        assert!((log.rows[1][0] - 5.0).abs() < 1e-9);
+        assert!((log.rows[3][0] - 20.0).abs() < 1e-9);
+        assert!((log.rows[3][1] + 5.0).abs() < 1e-9);
+        assert!(log.warnings.iter().any(|w| w.contains("resampled")));
+    }
+
+    #[test]
+    fn a_repeated_time_names_its_line() {
+        let text = "t,joint1,joint2\n0,0,0\n0.1,1,1\n0.1,2,2\n";
+        let e = parse_timed_log(Path::new("log.csv"), text, &names(), "t", 0.1).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.contains(":4:") && m.contains("repeats") && m.contains("line 3"),
+            "{m}"
+        );
+        let text = "t,joint1,joint2\n0,0,0\n0.2,1,1\n0.1,2,2\n";
+        let m = parse_timed_log(Path::new("log.csv"), text, &names(), "t", 0.1)
+            .unwrap_err()
+            .to_string();
+        assert!(m.contains(":4:") && m.contains("is before"), "{m}");
+    }
+
+    #[test]
+    fn rest_points_are_where_every_joint_is_slow() {
+        let rows: Vec<PoseDeg> = [0.0, 10.0, 10.0, 10.05, 20.0]
+            .iter()
+            .map(|&v| PoseDeg::from([v, 0.0]))
+            .collect();
+        // Speeds 100, 0, 0.5, 99.5 deg/s at 0.1 s: sample 2 is slow on both sides.
+        assert_eq!(rest_samples(&rows, 0.1, 1.0), vec![2]);
+    }
+}

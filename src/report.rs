@@ -1,0 +1,5 @@
+//! Every word the user reads, in the app and on the command line alike.
+//!
+//! - [`text`]: every typed result turned into words.
+
+pub mod text;
