@@ -227,9 +227,8 @@ use workcell::plan::analysis::Analysis;
 use workcell::plan::certify::Certifier;
 use workcell::plan::search::{DelayProblem, blind_search, exact_search, reference};
 use workcell::plan::sweep::{distances, sweep};
-use workcell::tui::App;
-use workcell::tui::app::Planned;
-use workcell::tui::text_render::render_buffer;
+use workcell::tui::view::text_render::render_buffer;
+use workcell::tui::{Action, App};
 
 use segment_pairs::{PAIRS, Pair, segment_pairs};
 
@@ -605,10 +604,9 @@ fn sweep_group(c: &mut Criterion) {
 /// An app on `scenario` with its plan installed (planned in the foreground).
 fn app_with_plan(scenario: Scenario) -> App {
     let mut app = App::new(scenario);
-    app.hidden_lines = true;
-    if app.planned.is_none() {
-        app.planned = Some(Planned::new(&app.scenario));
-    }
+    // Drawn at 160 x 50, as every frame bench below: the view's fit made for that size.
+    app.update(Action::Resize(160, 50));
+    assert!(app.hidden_lines() && app.planned().is_some());
     app
 }
 
@@ -629,12 +627,12 @@ fn frame(c: &mut Criterion) {
         });
     });
     // An edit at T = 5,000: re-plan (tracks, maps, every search, view bounds) and redraw.
-    let mut big = app_with_plan(sim1_over(5_000));
+    let big = sim1_over(5_000);
     group.sample_size(20);
     group.bench_function(BenchmarkId::new("replan_redraw", 5_000), |b| {
         b.iter(|| {
-            big.planned = Some(Planned::new(black_box(&big.scenario)));
-            render_buffer(black_box(&big), 160, 50)
+            let app = app_with_plan(black_box(big.clone()));
+            render_buffer(&app, 160, 50)
         });
     });
     group.finish();

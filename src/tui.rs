@@ -1,38 +1,35 @@
 //! The terminal simulator: a thin TEA-shaped shell over the simulation core.
 //!
-//! - [`app`]: the [`App`] model and its one `update`.
-//! - [`action`]: the [`Action`] messages.
-//! - [`keymap`]: the pure key map and the help table.
-//! - [`jobs`]: work that can take longer than a frame, off the UI thread.
-//! - [`ui`]: `impl Widget for &App` and the layout.
-//! - [`view3d`], [`panes`], [`timeline`], [`form`], [`sweep_view`], [`map_view`], [`help`],
-//!   [`overlay`], [`bars`]: the parts of the screen.
-//! - [`line_edit`]: the line being typed (a value or a path), with its cursor.
-//! - [`pane`], [`fit`]: scrolling panes that say what they hide; text that wraps or ends in `…`.
-//! - [`palette`]: the colours and the colour depth.
-//! - [`text_render`]: a frame as plain or ANSI text, for `workcell render` and tests.
+//! Its rooms, from the ground up (each imports only from those above it in this list):
+//!
+//! - [`action`], [`keymap`], [`line_edit`], [`jobs`], [`palette`], [`pane_id`], [`text_fit`]:
+//!   the messages, the pure key map, the line being typed, work off the UI thread, colours, and
+//!   text that wraps or ends in `…`. None of them knows the app.
+//! - [`state`]: the [`App`] itself: its data (private to the app) and the queries on it.
+//!   Every result of long work (analysis, certification, clearance timeline, map grid, view
+//!   fit) is stored here by `update`; nothing is computed while a frame is drawn.
+//! - [`content`]: what the side panes and the help say, as styled lines, from the state.
+//! - [`layout`]: where everything sits on screen, shared by the views and the mouse.
+//! - [`view`]: `impl Widget for &App` and one file per part of the screen.
+//! - [`still`]: one frame set up from options (`workcell render`, snapshot tests).
+//! - [`update`]: the one `update` (`Action` → state), the jobs it starts and picks up, and
+//!   the work a frame needs done before it is drawn ([`App::prepare`]).
 //!
 //! Only this module names ratatui or crossterm.
 
 pub mod action;
-pub mod app;
-pub mod bars;
-pub mod fit;
-pub mod form;
-pub mod help;
+pub mod content;
 pub mod jobs;
 pub mod keymap;
+pub mod layout;
 pub mod line_edit;
-pub mod map_view;
-pub mod overlay;
 pub mod palette;
-pub mod pane;
-pub mod panes;
-pub mod sweep_view;
-pub mod text_render;
-pub mod timeline;
-pub mod ui;
-pub mod view3d;
+pub mod pane_id;
+pub mod state;
+pub mod still;
+pub mod text_fit;
+pub mod update;
+pub mod view;
 
 use std::io::Write as _;
 use std::time::{Duration, Instant};
@@ -42,8 +39,8 @@ use crossterm::event::{
 };
 
 pub use action::{Action, MouseInput, MouseKind, SearchKind};
-pub use app::{App, MarkerKind, PlayState};
 pub use palette::{ColorChoice, ColorMode};
+pub use state::{App, MarkerKind, PlayState};
 
 use crate::edit::Editor;
 
@@ -57,7 +54,7 @@ pub const MAX_FPS: f64 = 60.0;
 /// # Errors
 /// Terminal I/O failures.
 pub fn run(editor: Editor, marker: MarkerKind, colors: ColorMode) -> std::io::Result<()> {
-    let mut app = App::with_editor_on(editor, app::Runner::Background);
+    let mut app = App::with_editor_on(editor, state::Runner::Background);
     app.marker = marker;
     app.colors = colors;
     restore_on_signals()?;

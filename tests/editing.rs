@@ -5,8 +5,8 @@ use std::path::{Path, PathBuf};
 
 use workcell::edit::{Editor, FieldId};
 use workcell::input::scenario::Scenario;
-use workcell::tui::app::{Mode, Question, Typing};
-use workcell::tui::text_render::{buffer_to_text, render_buffer};
+use workcell::tui::state::{Mode, Question, Typing};
+use workcell::tui::view::text_render::{buffer_to_text, render_frame};
 use workcell::tui::{Action, App};
 
 /// A fresh folder under the target directory, removed on drop.
@@ -50,11 +50,13 @@ fn app_on(path: &Path) -> App {
 }
 
 fn select(app: &mut App, id: FieldId) {
-    let fields = app.editor.as_ref().unwrap().fields();
-    app.selected = fields
-        .iter()
-        .position(|f| f.id == id)
-        .unwrap_or_else(|| panic!("no field {id:?}"));
+    let fields = app.editor().as_ref().unwrap().fields();
+    app.update(workcell::tui::Action::SelectField(
+        fields
+            .iter()
+            .position(|f| f.id == id)
+            .unwrap_or_else(|| panic!("no field {id:?}")),
+    ));
 }
 
 /// Types `text` into the selected field and presses Enter.
@@ -70,7 +72,7 @@ fn type_value(app: &mut App, text: &str) {
 }
 
 fn text_of(app: &App) -> String {
-    app.editor.as_ref().unwrap().text()
+    app.editor().as_ref().unwrap().text()
 }
 
 #[test]
@@ -94,12 +96,12 @@ fn round_trip_edit_save_reload_equals_the_edited_scenario() {
     select(&mut app, FieldId::RobotName(1));
     type_value(&mut app, "right arm");
     assert!(app.dirty());
-    assert_eq!(app.scenario.margin_mm, 110.0);
-    assert_eq!(app.scenario.robots[1].base_mm.y, 850.0);
+    assert_eq!(app.scenario().margin_mm, 110.0);
+    assert_eq!(app.scenario().robots[1].base_mm.y, 850.0);
     app.update(Action::Save);
-    assert!(!app.dirty(), "{:?}", app.message);
+    assert!(!app.dirty(), "{:?}", app.message());
     let reloaded = Scenario::load(&path).unwrap();
-    assert_eq!(reloaded, app.scenario);
+    assert_eq!(&reloaded, app.scenario());
     assert_eq!(reloaded.robots[1].name, "right arm");
     assert_eq!(reloaded.robots[0].motion.end_deg()[2], 100.0);
 }
@@ -181,13 +183,13 @@ fn refused_input_leaves_the_state_unchanged() {
     for (id, text, expected) in cases {
         select(&mut app, *id);
         type_value(&mut app, text);
-        let message = app.message.clone().unwrap_or_default();
+        let message = app.message().unwrap_or_default();
         assert!(
             message.contains(expected),
             "{id:?} = '{text}': message was '{message}'"
         );
         assert!(
-            matches!(app.mode, Mode::Typing { .. }),
+            matches!(app.mode(), Mode::Typing { .. }),
             "the typed text stays so it can be corrected"
         );
         app.update(Action::Cancel);
@@ -198,7 +200,7 @@ fn refused_input_leaves_the_state_unchanged() {
         );
         assert!(!app.dirty());
     }
-    assert_eq!(app.editor.as_ref().unwrap().history(), (0, 0));
+    assert_eq!(app.editor().as_ref().unwrap().history(), (0, 0));
 }
 
 #[test]
@@ -206,26 +208,26 @@ fn undo_and_redo_restore_the_exact_earlier_states_over_150_steps() {
     let mut app = App::with_editor(Editor::builtin().unwrap());
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::Base(1, 0));
-    let mut states = vec![(text_of(&app), app.scenario.clone())];
+    let mut states = vec![(text_of(&app), app.scenario().clone())];
     for i in 0..150 {
         app.update(Action::Step {
             up: i % 3 != 0,
             large: false,
         });
-        states.push((text_of(&app), app.scenario.clone()));
+        states.push((text_of(&app), app.scenario().clone()));
     }
-    assert_eq!(app.editor.as_ref().unwrap().history().0, 150);
+    assert_eq!(app.editor().as_ref().unwrap().history().0, 150);
     for (text, scenario) in states.iter().rev().skip(1) {
         app.update(Action::Undo);
         assert_eq!(&text_of(&app), text);
-        assert_eq!(&app.scenario, scenario);
+        assert_eq!(app.scenario(), scenario);
     }
     app.update(Action::Undo);
-    assert_eq!(app.message.as_deref(), Some("nothing to undo"));
+    assert_eq!(app.message(), Some("nothing to undo"));
     for (text, scenario) in states.iter().skip(1) {
         app.update(Action::Redo);
         assert_eq!(&text_of(&app), text);
-        assert_eq!(&app.scenario, scenario);
+        assert_eq!(app.scenario(), scenario);
     }
 }
 
@@ -263,7 +265,7 @@ fn a_failed_write_keeps_the_original_and_the_edits() {
         }
     }
     app.update(Action::Save);
-    let message = app.message.clone().unwrap_or_default();
+    let message = app.message().unwrap_or_default();
     assert!(
         message.contains("could not save") && message.contains("edits are kept"),
         "{message}"
@@ -319,9 +321,9 @@ fn a_file_changed_on_disk_is_not_overwritten_without_asking() {
     std::fs::write(&path, &theirs).unwrap();
     app.update(Action::Save);
     assert!(
-        matches!(&app.mode, Mode::Question(Question::Overwrite { .. })),
+        matches!(&app.mode(), Mode::Question(Question::Overwrite { .. })),
         "{:?}",
-        app.mode
+        app.mode()
     );
     app.update(Action::Answer('n'));
     assert_eq!(
@@ -343,20 +345,20 @@ fn quitting_with_unsaved_changes_asks_first() {
     let mut app = app_on(&path);
     app.update(Action::AdjustMargin(10.0));
     app.update(Action::Quit);
-    assert_eq!(app.mode, Mode::Question(Question::QuitUnsaved));
-    assert!(!app.should_quit);
+    assert_eq!(*app.mode(), Mode::Question(Question::QuitUnsaved));
+    assert!(!app.should_quit());
     app.update(Action::Cancel);
-    assert!(!app.should_quit && app.dirty());
+    assert!(!app.should_quit() && app.dirty());
     app.update(Action::Quit);
     app.update(Action::Answer('s'));
-    assert!(app.should_quit, "saved, then quit");
+    assert!(app.should_quit(), "saved, then quit");
     assert_eq!(Scenario::load(&path).unwrap().margin_mm, 110.0);
 
     let mut app = app_on(&path);
     app.update(Action::AdjustMargin(10.0));
     app.update(Action::Quit);
     app.update(Action::Answer('d'));
-    assert!(app.should_quit);
+    assert!(app.should_quit());
     assert_eq!(Scenario::load(&path).unwrap().margin_mm, 110.0, "discarded");
 }
 
@@ -367,7 +369,7 @@ fn the_builtin_scenario_asks_for_a_path_and_refuses_to_overwrite_silently() {
     app.update(Action::AdjustMargin(-10.0));
     app.update(Action::Save);
     assert!(matches!(
-        app.mode,
+        app.mode(),
         Mode::Typing {
             purpose: Typing::SavePath,
             ..
@@ -381,8 +383,8 @@ fn the_builtin_scenario_asks_for_a_path_and_refuses_to_overwrite_silently() {
         app.update(Action::TypeChar(c));
     }
     app.update(Action::Confirm);
-    assert!(!app.dirty(), "{:?}", app.message);
-    assert_eq!(Scenario::load(&target).unwrap(), app.scenario);
+    assert!(!app.dirty(), "{:?}", app.message());
+    assert_eq!(&Scenario::load(&target).unwrap(), app.scenario());
     // Save as onto an existing other file asks first.
     let other = dir.0.join("other.toml");
     std::fs::write(&other, "keep me").unwrap();
@@ -395,7 +397,7 @@ fn the_builtin_scenario_asks_for_a_path_and_refuses_to_overwrite_silently() {
     }
     app.update(Action::Confirm);
     assert!(matches!(
-        app.mode,
+        app.mode(),
         Mode::Question(Question::Overwrite { .. })
     ));
     app.update(Action::Answer('n'));
@@ -408,23 +410,18 @@ fn robots_are_added_as_copies_and_never_removed_below_two() {
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::Yaw(1));
     app.update(Action::AddRobot);
-    assert_eq!(app.scenario.robots.len(), 3, "{:?}", app.message);
-    let (a, b) = (&app.scenario.robots[1], &app.scenario.robots[2]);
+    assert_eq!(app.scenario().robots.len(), 3, "{:?}", app.message());
+    let (a, b) = (&app.scenario().robots[1], &app.scenario().robots[2]);
     assert_eq!(b.name, "robot 3");
     assert_eq!(b.motion, a.motion);
     assert_eq!(b.base_mm.y - a.base_mm.y, 1500.0);
-    assert!(app.planned.as_ref().is_some(), "replanned");
+    assert!(app.planned().as_ref().is_some(), "replanned");
     select(&mut app, FieldId::RobotName(2));
     app.update(Action::RemoveRobot);
-    assert_eq!(app.scenario.robots.len(), 2);
+    assert_eq!(app.scenario().robots.len(), 2);
     app.update(Action::RemoveRobot);
-    assert_eq!(app.scenario.robots.len(), 2);
-    assert!(
-        app.message
-            .as_deref()
-            .unwrap_or("")
-            .contains("at least two robots")
-    );
+    assert_eq!(app.scenario().robots.len(), 2);
+    assert!(app.message().unwrap_or("").contains("at least two robots"));
 }
 
 #[test]
@@ -432,14 +429,14 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
     let dir = TempDir::new("kind");
     let path = dir.copy_in("configs/paper/table1.toml");
     let mut app = app_on(&path);
-    let before = app.scenario.robots[0].motion.clone();
+    let before = app.scenario().robots[0].motion.clone();
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::MotionKind(0));
     app.update(Action::Step {
         up: true,
         large: false,
     });
-    let after = &app.scenario.robots[0].motion;
+    let after = &app.scenario().robots[0].motion;
     assert_eq!(after.kind_name(), "polynomial");
     for s in 0..=50 {
         for j in 0..6 {
@@ -451,7 +448,7 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
         up: true,
         large: false,
     });
-    let programme = app.scenario.robots[0].motion.clone();
+    let programme = app.scenario().robots[0].motion.clone();
     assert_eq!(programme.kind_name(), "programme");
     for s in 0..=50 {
         for j in 0..6 {
@@ -463,7 +460,7 @@ fn changing_the_motion_kind_keeps_a_cubic_motion_exactly() {
         up: true,
         large: false,
     });
-    assert_eq!(app.scenario.robots[0].motion, before);
+    assert_eq!(app.scenario().robots[0].motion, before);
 }
 
 mod motion_kinds {
@@ -482,7 +479,7 @@ mod motion_kinds {
         let dir = TempDir::new("to-programme");
         let path = dir.copy_in("configs/paper/table1.toml");
         let mut app = app_on(&path);
-        let before = app.scenario.robots[0].motion.clone();
+        let before = app.scenario().robots[0].motion.clone();
         let Motion::Cubic {
             from_deg, to_deg, ..
         } = before.clone()
@@ -492,8 +489,8 @@ mod motion_kinds {
         app.update(Action::EnterEdit);
         select(&mut app, FieldId::MotionKind(0));
         type_value(&mut app, "Programme");
-        let Motion::Programme(p) = &app.scenario.robots[0].motion else {
-            panic!("not a programme: {:?}", app.message);
+        let Motion::Programme(p) = &app.scenario().robots[0].motion else {
+            panic!("not a programme: {:?}", app.message());
         };
         assert_eq!(p.from_deg(), from_deg);
         assert_eq!(
@@ -504,7 +501,7 @@ mod motion_kinds {
                 profile: Profile::Cubic
             }]
         );
-        let motion = &app.scenario.robots[0].motion;
+        let motion = &app.scenario().robots[0].motion;
         for s in 0..=50 {
             for j in 0..6 {
                 let want = paper_cubic(from_deg[j], to_deg[j], s, 50);
@@ -517,7 +514,7 @@ mod motion_kinds {
         // Its move rows are fields of the form now, and `w` adds a wait before the move.
         select(&mut app, FieldId::MoveSamples(0, 0));
         app.update(Action::AddWait);
-        assert_eq!(app.scenario.robots[0].motion.duration(), 55);
+        assert_eq!(app.scenario().robots[0].motion.duration(), 55);
         // Back to a cubic would lose the wait: refused, with why, and nothing changes.
         let with_wait = text_of(&app);
         select(&mut app, FieldId::MotionKind(0));
@@ -525,7 +522,7 @@ mod motion_kinds {
             up: false,
             large: false,
         });
-        let message = app.message.clone().unwrap_or_default();
+        let message = app.message().unwrap_or_default();
         assert!(
             message.contains("stays a programme")
                 && message.contains("2 moves (one of them a wait)"),
@@ -539,12 +536,17 @@ mod motion_kinds {
             up: true,
             large: false,
         });
-        assert_eq!(app.scenario.robots[0].motion, before, "{:?}", app.message);
+        assert_eq!(
+            app.scenario().robots[0].motion,
+            before,
+            "{:?}",
+            app.message()
+        );
         // `program` is accepted too, and saving writes a file that loads as the scenario.
         type_value(&mut app, "program");
-        assert_eq!(app.scenario.robots[0].motion.kind_name(), "programme");
+        assert_eq!(app.scenario().robots[0].motion.kind_name(), "programme");
         app.update(Action::Save);
-        assert_eq!(Scenario::load(&path).unwrap(), app.scenario);
+        assert_eq!(&Scenario::load(&path).unwrap(), app.scenario());
     }
 
     #[test]
@@ -558,7 +560,7 @@ mod motion_kinds {
         for kind in ["cubic", "polynomial"] {
             select(&mut app, FieldId::MotionKind(0));
             type_value(&mut app, kind);
-            let message = app.message.clone().unwrap_or_default();
+            let message = app.message().unwrap_or_default();
             assert!(message.contains("has 3 moves"), "{kind}: {message}");
             app.update(Action::Cancel);
             assert_eq!(text_of(&app), before);
@@ -567,10 +569,10 @@ mod motion_kinds {
         // take 40, so it is refused too.
         select(&mut app, FieldId::MoveSamples(1, 1));
         app.update(Action::RemoveMove);
-        assert_eq!(app.scenario.robots[1].motion.duration(), 10);
+        assert_eq!(app.scenario().robots[1].motion.duration(), 10);
         select(&mut app, FieldId::MotionKind(1));
         type_value(&mut app, "cubic");
-        let message = app.message.clone().unwrap_or_default();
+        let message = app.message().unwrap_or_default();
         assert!(
             message.contains("its move takes 10 samples, not T = 40"),
             "{message}"
@@ -582,15 +584,15 @@ mod motion_kinds {
         select(&mut app, FieldId::MotionKind(1));
         type_value(&mut app, "cubic");
         assert_eq!(
-            app.scenario.robots[1].motion.kind_name(),
+            app.scenario().robots[1].motion.kind_name(),
             "cubic",
             "{:?}",
-            app.message
+            app.message()
         );
-        assert_eq!(app.scenario.samples, 40);
+        assert_eq!(app.scenario().samples, 40);
         assert!(text_of(&app).contains("samples = 40"));
-        assert_eq!(app.scenario.robots[0].motion.duration(), 40);
-        assert_eq!(app.scenario.robots[0].motion.kind_name(), "programme");
+        assert_eq!(app.scenario().robots[0].motion.duration(), 40);
+        assert_eq!(app.scenario().robots[0].motion.kind_name(), "programme");
     }
 
     fn type_value_at(app: &mut App, id: FieldId, text: &str) {
@@ -606,13 +608,13 @@ mod motion_kinds {
         app.update(Action::EnterEdit);
         select(&mut app, FieldId::MotionKind(0));
         type_value(&mut app, "polynomial");
-        assert_eq!(app.scenario.robots[0].motion.kind_name(), "polynomial");
+        assert_eq!(app.scenario().robots[0].motion.kind_name(), "polynomial");
         // Not rest to rest any more: c1 of θ1 = 1 (moving at the start).
         type_value_at(&mut app, FieldId::Coefficient(0, 0, 1), "1");
         let before = text_of(&app);
         select(&mut app, FieldId::MotionKind(0));
         type_value(&mut app, "programme");
-        let message = app.message.clone().unwrap_or_default();
+        let message = app.message().unwrap_or_default();
         assert!(message.contains("not a rest-to-rest cubic"), "{message}");
         app.update(Action::Cancel);
         assert_eq!(text_of(&app), before);
@@ -632,21 +634,21 @@ mod models {
         let dir = TempDir::new("models");
         let path = dir.copy_in("configs/paper/table1.toml");
         let mut app = app_on(&path);
-        let before = app.scenario.robots[0].motion.clone();
+        let before = app.scenario().robots[0].motion.clone();
         let original = text_of(&app);
         app.update(Action::EnterEdit);
         let mut seen = Vec::new();
         for _ in 0..4 {
             model_step(&mut app, true);
-            seen.push(app.scenario.robots[0].model_ref.clone());
-            if app.scenario.robots[0].model_ref == "panda" {
+            seen.push(app.scenario().robots[0].model_ref.clone());
+            if app.scenario().robots[0].model_ref == "panda" {
                 assert_eq!(
-                    app.message.as_deref(),
+                    app.message(),
                     Some("robot 1: model panda; 7 joints: θ7 added at 0° (u undoes)")
                 );
                 // The Panda has 7 joints: θ7 added at 0°, θ1..θ6 kept.
-                let motion = &app.scenario.robots[0].motion;
-                assert_eq!(motion.joints(), 7, "{:?}", app.message);
+                let motion = &app.scenario().robots[0].motion;
+                assert_eq!(motion.joints(), 7, "{:?}", app.message());
                 assert_eq!(
                     motion.start_deg().as_slice()[..6],
                     before.start_deg().as_slice()[..]
@@ -657,28 +659,35 @@ mod models {
         }
         assert_eq!(seen, ["puma560-full", "ur5", "panda", "puma560"]);
         assert_eq!(
-            app.message.as_deref(),
+            app.message(),
             Some("robot 1: model puma560; 6 joints: θ7 dropped (u undoes)")
         );
         // Round again: the 6-joint motion it had, exactly.
-        assert_eq!(app.scenario.robots[0].motion, before);
+        assert_eq!(app.scenario().robots[0].motion, before);
         // Down from the first goes to the last.
         model_step(&mut app, false);
-        assert_eq!(app.scenario.robots[0].model_ref, "panda");
+        assert_eq!(app.scenario().robots[0].model_ref, "panda");
         // Names in any case are the built-in models, written as they are spelled.
         for (typed, written) in [("PUMA560", "puma560"), ("Panda", "panda"), ("UR5", "ur5")] {
             select(&mut app, FieldId::RobotModel(0));
             type_value(&mut app, typed);
             assert_eq!(
-                app.scenario.robots[0].model_ref, written,
+                app.scenario().robots[0].model_ref,
+                written,
                 "{:?}",
-                app.message
+                app.message()
             );
             assert!(text_of(&app).contains(&format!("model = \"{written}\"")));
         }
         // Undo walks it all back.
-        while app.editor.as_mut().unwrap().undo() {}
-        assert_eq!(app.editor.as_ref().unwrap().text(), original);
+        for _ in 0..1000 {
+            let before = app.editor().unwrap().text().to_string();
+            app.update(Action::Undo);
+            if app.editor().unwrap().text() == before {
+                break;
+            }
+        }
+        assert_eq!(app.editor().as_ref().unwrap().text(), original);
     }
 }
 
@@ -708,32 +717,32 @@ mod typing {
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
         chars(&mut app, "150");
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
-        assert_eq!(app.scenario.margin_mm, 150.0);
+        assert_eq!(app.scenario().margin_mm, 150.0);
         // Enter on 150, then 80: 80 mm, not 15080.
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
         chars(&mut app, "80");
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
-        assert_eq!(app.scenario.margin_mm, 80.0, "{:?}", app.message);
+        assert_eq!(app.scenario().margin_mm, 80.0, "{:?}", app.message());
         // End keeps the value: 80 then 5 is 805.
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
         press(&mut app, KeyCode::End, KeyModifiers::NONE);
         chars(&mut app, "5");
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
-        assert_eq!(app.scenario.margin_mm, 805.0);
+        assert_eq!(app.scenario().margin_mm, 805.0);
         // Home, then a digit before it; Left and Right move over the characters.
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
         press(&mut app, KeyCode::Home, KeyModifiers::NONE);
         press(&mut app, KeyCode::Right, KeyModifiers::NONE);
         press(&mut app, KeyCode::Delete, KeyModifiers::NONE);
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
-        assert_eq!(app.scenario.margin_mm, 85.0);
+        assert_eq!(app.scenario().margin_mm, 85.0);
         // Ctrl-U clears what is before the cursor (the whole value, the cursor at its end).
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
         press(&mut app, KeyCode::End, KeyModifiers::NONE);
         press(&mut app, KeyCode::Char('u'), KeyModifiers::CONTROL);
         chars(&mut app, "90");
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
-        assert_eq!(app.scenario.margin_mm, 90.0);
+        assert_eq!(app.scenario().margin_mm, 90.0);
         // A robot's name: Ctrl-W takes the last word.
         select(&mut app, FieldId::RobotName(1));
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
@@ -741,7 +750,7 @@ mod typing {
         press(&mut app, KeyCode::Char('w'), KeyModifiers::CONTROL);
         chars(&mut app, "B");
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
-        assert_eq!(app.scenario.robots[1].name, "robot B");
+        assert_eq!(app.scenario().robots[1].name, "robot B");
     }
 
     #[test]
@@ -759,7 +768,7 @@ mod typing {
         press(&mut app, KeyCode::Enter, KeyModifiers::NONE);
         let target = path.with_file_name("renamed.toml");
         assert_eq!(
-            app.message.as_deref(),
+            app.message(),
             Some(format!("saved {}", target.display()).as_str())
         );
         assert_eq!(Scenario::load(&target).unwrap().margin_mm, 110.0);
@@ -786,19 +795,19 @@ mod samples_warning {
         type_value(&mut app, "programme");
         // One move of 50 samples, T = 50: they agree.
         assert!(
-            app.scenario.load_warnings.is_empty(),
+            app.scenario().load_warnings.is_empty(),
             "{:?}",
-            app.scenario.load_warnings
+            app.scenario().load_warnings
         );
         select(&mut app, FieldId::MoveSamples(0, 0));
         app.update(Action::AddWait);
-        let w = app.scenario.load_warnings.join("\n");
+        let w = app.scenario().load_warnings.join("\n");
         assert!(
             w.contains("samples = 50, but the programme of 'robot 1' lasts 55 samples"),
             "{w}"
         );
         // The message says it at once, next to the field and in the status line.
-        let message = app.message.clone().unwrap_or_default();
+        let message = app.message().unwrap_or_default();
         assert!(
             message.contains("added as move 1")
                 && message.contains("warning: samples = 50, but the programme of"),
@@ -806,14 +815,14 @@ mod samples_warning {
         );
         // And the warnings pane, once the form is closed.
         app.update(Action::Cancel);
-        let screen = buffer_to_text(&render_buffer(&app, 200, 60));
+        let screen = buffer_to_text(&render_frame(&mut app, 200, 60));
         assert!(
             screen.contains("samples = 50, but the programme of"),
             "{screen}"
         );
         app.update(Action::EnterEdit);
         app.update(Action::Undo);
-        assert!(app.scenario.load_warnings.is_empty());
+        assert!(app.scenario().load_warnings.is_empty());
     }
 }
 
@@ -822,13 +831,13 @@ fn a_new_scenario_from_the_template_asks_before_discarding() {
     let mut app = App::with_editor(Editor::builtin().unwrap());
     app.update(Action::AdjustMargin(10.0));
     app.update(Action::NewScenario);
-    assert_eq!(app.mode, Mode::Question(Question::NewUnsaved));
+    assert_eq!(*app.mode(), Mode::Question(Question::NewUnsaved));
     app.update(Action::Answer('n'));
-    assert_eq!(app.scenario.margin_mm, 110.0);
+    assert_eq!(app.scenario().margin_mm, 110.0);
     app.update(Action::NewScenario);
     app.update(Action::Answer('y'));
-    assert_eq!(app.scenario.name, "new work cell");
-    assert!(app.editor.as_ref().unwrap().path().is_none());
+    assert_eq!(app.scenario().name, "new work cell");
+    assert!(app.editor().as_ref().unwrap().path().is_none());
 }
 
 #[test]
@@ -857,8 +866,8 @@ fn workcell_new_writes_the_template_and_refuses_to_overwrite() {
 mod snapshots {
     use super::*;
 
-    fn screen(app: &App) -> String {
-        buffer_to_text(&render_buffer(app, 120, 40))
+    fn screen(app: &mut App) -> String {
+        buffer_to_text(&render_frame(app, 120, 40))
     }
 
     #[test]
@@ -870,7 +879,7 @@ mod snapshots {
             up: true,
             large: true,
         });
-        let s = screen(&app);
+        let s = screen(&mut app);
         assert!(s.contains("● unsaved"));
         insta::assert_snapshot!(s);
     }
@@ -881,7 +890,7 @@ mod snapshots {
         app.update(Action::EnterEdit);
         select(&mut app, FieldId::Margin);
         type_value(&mut app, "-5");
-        let s = screen(&app);
+        let s = screen(&mut app);
         assert!(s.contains("out of range"));
         insta::assert_snapshot!(s);
     }
@@ -891,7 +900,7 @@ mod snapshots {
         let mut app = App::with_editor(Editor::builtin().unwrap());
         app.update(Action::AdjustMargin(10.0));
         app.update(Action::Save);
-        insta::assert_snapshot!(screen(&app));
+        insta::assert_snapshot!(screen(&mut app));
     }
 
     #[test]
@@ -899,7 +908,7 @@ mod snapshots {
         let mut app = App::with_editor(Editor::builtin().unwrap());
         app.update(Action::AdjustMargin(10.0));
         app.update(Action::Quit);
-        insta::assert_snapshot!(screen(&app));
+        insta::assert_snapshot!(screen(&mut app));
     }
 }
 
@@ -910,7 +919,7 @@ mod moves {
 
     /// Robot `r`'s moves as (samples, first target angle or None for a wait).
     fn moves(app: &App, r: usize) -> Vec<(usize, Option<f64>)> {
-        let Motion::Programme(p) = &app.scenario.robots[r].motion else {
+        let Motion::Programme(p) = &app.scenario().robots[r].motion else {
             panic!("robot {r} runs no programme");
         };
         p.moves()
@@ -999,11 +1008,11 @@ mod moves {
             vec![(8, None), (10, Some(-90.0)), (10, Some(-45.0))]
         );
         states.push(text_of(&app));
-        assert_eq!(app.scenario.robots[0].motion.duration(), 28);
+        assert_eq!(app.scenario().robots[0].motion.duration(), 28);
         // The programme's start pose is a field too.
         select(&mut app, FieldId::From(0, 0));
         type_value(&mut app, "80");
-        let Motion::Programme(p) = &app.scenario.robots[0].motion else {
+        let Motion::Programme(p) = &app.scenario().robots[0].motion else {
             panic!("still a programme");
         };
         assert_eq!(p.from_deg().as_slice()[0], 80.0);
@@ -1022,9 +1031,9 @@ mod moves {
         }
         // Saved and read back: the same scenario, and every comment of the file kept.
         key(&mut app, 's');
-        assert!(!app.dirty(), "{:?}", app.message);
+        assert!(!app.dirty(), "{:?}", app.message());
         let saved = std::fs::read_to_string(&path).unwrap();
-        assert_eq!(Scenario::load(&path).unwrap(), app.scenario);
+        assert_eq!(&Scenario::load(&path).unwrap(), app.scenario());
         for line in original.lines().filter(|l| l.starts_with('#')) {
             assert!(saved.contains(line), "comment lost: {line}");
         }
@@ -1042,9 +1051,9 @@ mod moves {
         for c in ['a', 'w', 'x', 'K', 'J'] {
             key(&mut app, c);
             assert!(
-                app.message.as_deref().unwrap_or("").contains("move"),
+                app.message().unwrap_or("").contains("move"),
                 "{c}: {:?}",
-                app.message
+                app.message()
             );
         }
         select(&mut app, FieldId::MoveSamples(1, 0));
@@ -1055,14 +1064,11 @@ mod moves {
         select(&mut app, FieldId::MoveSamples(1, 0));
         key(&mut app, 'x'); // the last move left: refused
         // Its first move (15 samples) is all that is left.
-        assert_eq!(app.scenario.robots[1].motion.duration(), 15);
+        assert_eq!(app.scenario().robots[1].motion.duration(), 15);
         assert!(
-            app.message
-                .as_deref()
-                .unwrap_or("")
-                .contains("at least one move"),
+            app.message().unwrap_or("").contains("at least one move"),
             "{:?}",
-            app.message
+            app.message()
         );
         assert_ne!(text_of(&app), before);
         key(&mut app, 'u');
@@ -1088,6 +1094,6 @@ fn the_template_names_every_motion_kind_and_how_a_programme_is_written() {
     app.update(Action::EnterEdit);
     select(&mut app, FieldId::MotionKind(1));
     type_value(&mut app, "programme");
-    assert_eq!(app.scenario.robots[1].motion.kind_name(), "programme");
-    assert_eq!(app.scenario.robots[1].motion.duration(), 50);
+    assert_eq!(app.scenario().robots[1].motion.kind_name(), "programme");
+    assert_eq!(app.scenario().robots[1].motion.duration(), 50);
 }

@@ -75,7 +75,7 @@ fn compare(path: &Path) {
         Some(app.delayed_robot() + 1),
         "{name}"
     );
-    let rows = app.scenario.robots.len();
+    let rows = app.scenario().robots.len();
     let schedule = analysis.schedule_delays();
     // Every search key shows the command's result for that search.
     for (kind, key) in [
@@ -84,7 +84,7 @@ fn compare(path: &Path) {
         (SearchKind::Exact, "exact"),
     ] {
         app.update(Action::RunSearch(kind));
-        let found = app.found.unwrap();
+        let found = app.found().unwrap();
         assert_eq!(found.delay, opt(&cli[key]["delay"]), "{name}: {key}");
         if kind != SearchKind::Exact {
             assert_eq!(
@@ -95,7 +95,7 @@ fn compare(path: &Path) {
         }
         // Applying it gives the command's delays, and the certification the command reports.
         app.update(Action::ToggleDelay);
-        if app.delay_applied {
+        if app.delay_applied() {
             let delays = app.delays();
             match &schedule {
                 Some(s) => {

@@ -8,7 +8,7 @@ use std::path::{Path, PathBuf};
 
 use workcell::edit::{Editor, FieldId, SaveError};
 use workcell::input::scenario::Scenario;
-use workcell::tui::app::{Mode, Question};
+use workcell::tui::state::{Mode, Question};
 use workcell::tui::{Action, App};
 
 /// A fresh folder under the target directory, removed on drop.
@@ -142,8 +142,8 @@ fn save_asks_before_writing_a_read_only_file() {
     // In the app: a question; no keeps the file, yes writes it and it stays read-only.
     let mut app = App::with_editor(editor);
     app.update(Action::Save);
-    let Mode::Question(Question::Overwrite { reason, .. }) = &app.mode else {
-        panic!("{:?}", app.mode)
+    let Mode::Question(Question::Overwrite { reason, .. }) = &app.mode() else {
+        panic!("{:?}", app.mode())
     };
     assert!(
         reason.contains("is read-only; overwrite it anyway?"),
@@ -154,7 +154,7 @@ fn save_asks_before_writing_a_read_only_file() {
     assert!(app.dirty());
     app.update(Action::Save);
     app.update(Action::Answer('y'));
-    assert!(!app.dirty(), "{:?}", app.message);
+    assert!(!app.dirty(), "{:?}", app.message());
     assert_eq!(margin_of(&path), 110.0);
     assert_eq!(mode(&path), 0o444, "still read-only");
 }
@@ -282,7 +282,7 @@ fn save_as_into_another_folder_rebases_relative_paths() {
     }
     app.update(Action::Confirm);
     assert_eq!(
-        app.message.as_deref(),
+        app.message(),
         Some(format!("saved {}", target.display()).as_str())
     );
     let loaded = Scenario::load(&target).unwrap();
@@ -356,8 +356,8 @@ fn a_deleted_file_is_reported_as_deleted_and_can_be_recreated() {
     let mut app = App::with_editor(edited(&path));
     std::fs::remove_file(&path).unwrap();
     app.update(Action::Save);
-    let Mode::Question(Question::Overwrite { reason, .. }) = &app.mode else {
-        panic!("{:?}", app.mode)
+    let Mode::Question(Question::Overwrite { reason, .. }) = &app.mode() else {
+        panic!("{:?}", app.mode())
     };
     assert!(
         reason.contains("was deleted since it was loaded"),

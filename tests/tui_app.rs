@@ -7,7 +7,7 @@ use workcell::edit::Editor;
 use workcell::input::scenario::Scenario;
 use workcell::input::scenario::builtin::default_scenario;
 use workcell::tui::keymap::{BINDINGS, EDIT_BINDINGS, KeyContext, action_for};
-use workcell::tui::text_render::{buffer_to_text, render_buffer};
+use workcell::tui::view::text_render::{buffer_to_text, render_frame};
 use workcell::tui::{Action, App, PlayState, SearchKind};
 
 fn default_app() -> App {
@@ -33,10 +33,13 @@ fn press(code: KeyCode) -> KeyEvent {
 
 /// Every pane's logical lines (before wrapping), one a line: what a pane says, whatever its
 /// width wraps.
-fn pane_lines(app: &App, w: u16, h: u16) -> String {
+fn pane_lines(app: &mut App, w: u16, h: u16) -> String {
     let mut buf = ratatui::buffer::Buffer::empty(ratatui::layout::Rect::new(0, 0, w, h));
-    let report =
-        workcell::tui::ui::render_report(app, ratatui::layout::Rect::new(0, 0, w, h), &mut buf);
+    let report = workcell::tui::view::screen::render_report(
+        app,
+        ratatui::layout::Rect::new(0, 0, w, h),
+        &mut buf,
+    );
     report
         .panes
         .iter()
@@ -50,41 +53,45 @@ fn fingerprint(app: &App) -> String {
     format!(
         "{:?} {:?} {:?} {:?}",
         (
-            app.sample,
-            app.delay_applied,
-            app.found,
-            app.play,
-            app.speed_index,
-            app.looping
+            app.sample(),
+            app.delay_applied(),
+            app.found(),
+            app.play(),
+            app.speed_index(),
+            app.looping()
         ),
         (
-            app.camera,
-            app.hidden_lines,
-            app.show_volumes,
-            app.show_help,
-            &app.message,
-            app.should_quit
+            app.camera(),
+            app.hidden_lines(),
+            app.show_volumes(),
+            app.help().is_some(),
+            &app.message(),
+            app.should_quit()
         ),
         (
-            app.scenario.margin_mm,
-            app.scenario.delayed_robot,
-            &app.mode,
-            app.selected,
+            app.scenario().margin_mm,
+            app.scenario().delayed_robot,
+            &app.mode(),
+            app.selected(),
             app.dirty(),
-            app.scenario.robots.len()
+            app.scenario().robots.len()
         ),
-        (app.editor.as_ref().map(Editor::text), app.main_view),
+        (app.editor().map(Editor::text), app.main_view()),
     ) + &format!(
         " {:?}",
         (
-            app.focus,
-            app.pane_scroll,
-            app.ghost,
-            app.show_log,
-            app.map_pair,
-            app.selected_robot,
-            app.suspend_requested,
-            (app.help_scroll, &app.help_query, app.help_typing)
+            app.focus(),
+            app.pane_scroll(),
+            app.ghost(),
+            app.log_open(),
+            app.map_pair(),
+            app.shown_robot(),
+            app.suspend_requested(),
+            (
+                app.help().map_or(0, |h| h.scroll),
+                &app.help().map_or(String::new(), |h| h.query.clone()),
+                app.help().is_some_and(|h| h.typing)
+            )
         )
     )
 }
@@ -185,12 +192,12 @@ fn key_map_table() {
 fn every_key_in_the_help_overlay_changes_the_state() {
     let prepared = |edit: bool| {
         let mut app = default_app();
-        app.sample = 20;
-        app.camera.orbit(33.0, 7.0);
-        app.camera.zoom_by(1.7);
+        app.update(workcell::tui::Action::Seek(20));
+        app.update(Action::Orbit(33.0, 7.0));
+        app.update(Action::Zoom(1.7));
         if edit {
             app.update(Action::EnterEdit);
-            app.selected = 10;
+            app.update(workcell::tui::Action::SelectField(10));
         }
         // One change, so undo has something to undo.
         app.update(Action::AdjustMargin(10.0));
@@ -222,20 +229,20 @@ fn playback_steps_loops_and_stops() {
     let mut app = default_app();
     assert_eq!(app.horizon(), 50);
     app.update(Action::StepBack);
-    assert_eq!(app.sample, 0, "cannot step before 0");
+    assert_eq!(app.sample(), 0, "cannot step before 0");
     app.update(Action::JumpEnd);
-    assert_eq!(app.sample, 50);
+    assert_eq!(app.sample(), 50);
     app.update(Action::StepForward);
-    assert_eq!(app.sample, 50, "cannot step past the end");
+    assert_eq!(app.sample(), 50, "cannot step past the end");
     app.update(Action::TogglePlay);
-    assert_eq!(app.play, PlayState::Playing);
+    assert_eq!(app.play(), PlayState::Playing);
     app.update(Action::Tick);
-    assert_eq!(app.sample, 0, "looping wraps around");
+    assert_eq!(app.sample(), 0, "looping wraps around");
     app.update(Action::ToggleLoop);
     app.update(Action::JumpEnd);
     app.update(Action::Tick);
     assert_eq!(
-        (app.sample, app.play),
+        (app.sample(), app.play()),
         (50, PlayState::Paused),
         "without loop it stops at the end"
     );
@@ -257,7 +264,7 @@ fn applying_the_delay_switches_between_fig_4_1_and_fig_4_2() {
     let mut app = default_app();
     assert_eq!(app.delays().as_slice(), &[0, 0]);
     app.update(Action::ToggleDelay);
-    assert!(app.delay_applied);
+    assert!(app.delay_applied());
     assert_eq!(
         app.delays().as_slice(),
         &[0, 2],
@@ -268,7 +275,8 @@ fn applying_the_delay_switches_between_fig_4_1_and_fig_4_2() {
     app.update(Action::ToggleDelay);
     assert_eq!(app.delays().as_slice(), &[0, 0]);
     assert_eq!(
-        app.sample, 50,
+        app.sample(),
+        50,
         "the cursor is clamped to the shorter horizon"
     );
 }
@@ -277,13 +285,13 @@ fn applying_the_delay_switches_between_fig_4_1_and_fig_4_2() {
 fn rerunning_the_heuristic_finds_its_own_answer_and_counts_checks() {
     let mut app = default_app();
     app.update(Action::RunSearch(SearchKind::Heuristic));
-    let found = app.found.unwrap();
+    let found = app.found().unwrap();
     assert_eq!(
         (found.kind, found.delay, found.checks),
         (SearchKind::Heuristic, Some(3), 5)
     );
     app.update(Action::RunSearch(SearchKind::Blind));
-    let found = app.found.unwrap();
+    let found = app.found().unwrap();
     assert_eq!(
         (found.kind, found.delay, found.checks),
         (SearchKind::Blind, Some(2), 2)
@@ -299,23 +307,23 @@ fn choosing_the_other_robot_replans_and_says_no_delay_works() {
     assert_eq!(plan.exact.delay, None);
     let why = plan.no_delay_reason.as_ref().unwrap();
     assert!(
-        workcell::report::text::no_delay_reason(&app.scenario, why, 0, plan.max_delay())
+        workcell::report::text::no_delay_reason(app.scenario(), why, 0, plan.max_delay())
             .contains("end pose lies on")
     );
     app.update(Action::ToggleDelay);
-    assert!(!app.delay_applied, "nothing to apply");
+    assert!(!app.delay_applied(), "nothing to apply");
 }
 
 #[test]
 fn margin_keys_replan_and_never_go_negative() {
     let mut app = default_app();
     app.update(Action::AdjustMargin(-10.0));
-    assert_eq!(app.scenario.margin_mm, 90.0);
+    assert_eq!(app.scenario().margin_mm, 90.0);
     let smaller = app.analysis().unwrap().exact.delay;
     for _ in 0..20 {
         app.update(Action::AdjustMargin(-10.0));
     }
-    assert_eq!(app.scenario.margin_mm, 0.0);
+    assert_eq!(app.scenario().margin_mm, 0.0);
     assert!(smaller <= Some(2));
 }
 
@@ -323,15 +331,15 @@ fn margin_keys_replan_and_never_go_negative() {
 fn help_closes_on_any_key_without_acting() {
     let mut app = default_app();
     app.update(Action::ToggleHelp);
-    assert!(app.show_help);
+    assert!(app.help().is_some());
     app.update(Action::Quit);
-    assert!(!app.show_help);
+    assert!(app.help().is_none());
     assert!(
-        !app.should_quit,
+        !app.should_quit(),
         "the key that closes help does not also quit"
     );
     app.update(Action::Quit);
-    assert!(app.should_quit);
+    assert!(app.should_quit());
 }
 
 #[test]
@@ -364,7 +372,7 @@ fn random_key_sequences_never_panic() {
         if step % 25 == 0 {
             let w = 1 + (state % 200) as u16;
             let h = 1 + ((state >> 8) % 70) as u16;
-            let _ = render_buffer(&app, w, h);
+            let _ = render_frame(&mut app, w, h);
         }
     }
 }
@@ -384,24 +392,24 @@ mod snapshots {
             wireframe: false,
             volumes: false,
             help_overlay: false,
-            show: workcell::tui::app::MainView::Scene,
+            show: workcell::tui::state::MainView::Scene,
             ansi: false,
             color: workcell::tui::ColorMode::TrueColor,
         }
     }
 
-    fn text(app: &App, w: u16, h: u16) -> String {
-        buffer_to_text(&render_buffer(app, w, h))
+    fn text(app: &mut App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_frame(app, w, h))
     }
 
     #[test]
     fn default_scenario_at_sample_0() {
-        insta::assert_snapshot!(text(&default_app(), 120, 40));
+        insta::assert_snapshot!(text(&mut default_app(), 120, 40));
     }
 
     #[test]
     fn arms_collide_at_sample_36_forearms_highlighted_in_red() {
-        let app = app_for(
+        let mut app = app_for(
             default_scenario().unwrap(),
             &RenderOptions {
                 sample: 36,
@@ -409,12 +417,12 @@ mod snapshots {
             },
         );
         // Buffer's Debug output carries the colours, so the warning colour is checked too.
-        insta::assert_debug_snapshot!(render_buffer(&app, 100, 32));
+        insta::assert_debug_snapshot!(render_frame(&mut app, 100, 32));
     }
 
     #[test]
     fn delay_2_applied_at_sample_36_is_clear() {
-        let app = app_for(
+        let mut app = app_for(
             default_scenario().unwrap(),
             &RenderOptions {
                 sample: 36,
@@ -422,13 +430,13 @@ mod snapshots {
                 ..options()
             },
         );
-        insta::assert_snapshot!(text(&app, 120, 40));
+        insta::assert_snapshot!(text(&mut app, 120, 40));
     }
 
     #[test]
     fn camera_presets() {
         for view in ViewPreset::ALL {
-            let app = app_for(
+            let mut app = app_for(
                 default_scenario().unwrap(),
                 &RenderOptions {
                     sample: 25,
@@ -438,21 +446,21 @@ mod snapshots {
             );
             insta::assert_snapshot!(
                 format!("camera_preset_{}_at_sample_25", view.name()),
-                text(&app, 120, 40)
+                text(&mut app, 120, 40)
             );
         }
     }
 
     #[test]
     fn hidden_line_mode_against_plain_wireframe() {
-        let hidden = app_for(
+        let mut hidden = app_for(
             default_scenario().unwrap(),
             &RenderOptions {
                 sample: 25,
                 ..options()
             },
         );
-        let plain = app_for(
+        let mut plain = app_for(
             default_scenario().unwrap(),
             &RenderOptions {
                 sample: 25,
@@ -460,7 +468,7 @@ mod snapshots {
                 ..options()
             },
         );
-        let (hidden, plain) = (text(&hidden, 120, 40), text(&plain, 120, 40));
+        let (hidden, plain) = (text(&mut hidden, 120, 40), text(&mut plain, 120, 40));
         assert_ne!(hidden, plain);
         insta::assert_snapshot!("hidden_line_mode_at_sample_25", hidden);
         insta::assert_snapshot!("plain_wireframe_at_sample_25", plain);
@@ -468,7 +476,7 @@ mod snapshots {
 
     #[test]
     fn help_overlay_lists_every_key() {
-        let app = app_for(
+        let mut app = app_for(
             default_scenario().unwrap(),
             &RenderOptions {
                 help_overlay: true,
@@ -476,7 +484,7 @@ mod snapshots {
             },
         );
         // Tall enough for every binding at once (smaller screens scroll the help).
-        let screen = text(&app, 140, 50);
+        let screen = text(&mut app, 140, 50);
         for b in BINDINGS.iter().chain(EDIT_BINDINGS) {
             assert!(
                 screen.contains(b.description),
@@ -489,7 +497,7 @@ mod snapshots {
 
     #[test]
     fn tiny_terminal_says_it_is_too_small() {
-        let screen = text(&default_app(), 40, 10);
+        let screen = text(&mut default_app(), 40, 10);
         assert!(screen.contains("terminal too small"));
         insta::assert_snapshot!(screen);
     }
@@ -498,8 +506,8 @@ mod snapshots {
     fn no_delay_works_when_robot_1_waits_in_simulation_1() {
         let mut scenario = default_scenario().unwrap();
         scenario.delayed_robot = workcell::input::scenario::DelayedRobot::Fixed(0);
-        let app = App::new(scenario);
-        let screen = text(&app, 140, 45);
+        let mut app = App::new(scenario);
+        let screen = text(&mut app, 140, 45);
         assert!(screen.contains("NO DELAY WORKS"));
         insta::assert_snapshot!(screen);
     }
@@ -512,22 +520,22 @@ mod snapshots {
         app.update(Action::Zoom(1.5));
         app.update(Action::ToggleProjection);
         assert_eq!(
-            app.camera.azimuth_deg,
+            app.camera().azimuth_deg,
             Camera::preset(ViewPreset::Phi30).azimuth_deg + 20.0
         );
-        insta::assert_snapshot!(text(&app, 120, 40));
+        insta::assert_snapshot!(text(&mut app, 120, 40));
     }
 
     #[test]
     fn sweep_chart_of_simulation_1_with_the_plus_45_reading() {
-        let app = app_for(
+        let mut app = app_for(
             paper("sim1-theta2-plus45.toml"),
             &RenderOptions {
-                show: workcell::tui::app::MainView::Sweep,
+                show: workcell::tui::state::MainView::Sweep,
                 ..options()
             },
         );
-        let screen = text(&app, 120, 40);
+        let screen = text(&mut app, 120, 40);
         assert!(
             screen.contains("collision-free without delay from 1800 mm"),
             "{screen}"
@@ -539,16 +547,16 @@ mod snapshots {
     fn three_arms_with_the_prioritized_schedule_applied_at_sample_40() {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/three-arms.toml");
         let mut app = App::new(Scenario::load(&path).unwrap());
+        app.update(workcell::tui::Action::Seek(40));
         app.update(Action::ToggleDelay);
         assert_eq!(
             app.delays().as_slice(),
             &[5, 0, 11],
             "the best order 2 > 1 > 3"
         );
-        app.sample = 40;
-        let screen = text(&app, 140, 45);
+        let screen = text(&mut app, 140, 45);
         // The order by priority and each robot's delay, by name (2 > 1 > 3: robot 2 first).
-        let lines = pane_lines(&app, 140, 45);
+        let lines = pane_lines(&mut app, 140, 45);
         assert!(
             lines.contains(
                 "schedule robot 2 > robot 1 > robot 3, delays robot 2 0, robot 1 5, robot 3 11 \
@@ -564,16 +572,16 @@ mod snapshots {
 
     #[test]
     fn collision_map_of_the_plus_45_reading_with_delay_11_and_its_colours() {
-        let app = app_for(
+        let mut app = app_for(
             paper("sim1-theta2-plus45.toml"),
             &RenderOptions {
-                show: workcell::tui::app::MainView::Map,
+                show: workcell::tui::state::MainView::Map,
                 delay: Some(11),
                 sample: 30,
                 ..options()
             },
         );
-        let buf = render_buffer(&app, 100, 32);
+        let buf = render_frame(&mut app, 100, 32);
         let screen = buffer_to_text(&buf);
         assert!(
             screen.contains("collision map: robot 1 samples"),
@@ -585,7 +593,7 @@ mod snapshots {
 
     #[test]
     fn heuristic_warning_on_the_literal_simulation_1() {
-        let screen = text(&default_app(), 140, 45);
+        let screen = text(&mut default_app(), 140, 45);
         assert!(
             screen.contains("heuristic answered 3 but the minimum is 2"),
             "{screen}"
@@ -596,8 +604,8 @@ mod snapshots {
 
     #[test]
     fn table_1_with_bases_1700_apart_shows_the_heuristic_trace() {
-        let app = App::new(paper("table1-bases-1700.toml"));
-        let screen = text(&app, 140, 45);
+        let mut app = App::new(paper("table1-bases-1700.toml"));
+        let screen = text(&mut app, 140, 45);
         assert!(screen.contains("25✓ 13✗ 19✓ 16✗ 17✓"));
         insta::assert_snapshot!(screen);
     }
@@ -623,23 +631,26 @@ fn spinner(substeps: usize) -> Scenario {
 #[test]
 fn rerun_keys_keep_the_substep_aware_answer_and_t_never_applies_a_rejected_delay() {
     let plain = App::new(spinner(0));
-    assert_eq!(plain.found.unwrap().delay, Some(0), "clear at every sample");
+    assert_eq!(
+        plain.found().unwrap().delay,
+        Some(0),
+        "clear at every sample"
+    );
     let mut app = App::new(spinner(3));
-    assert_eq!(app.found.unwrap().delay, None, "collides between samples");
+    assert_eq!(app.found().unwrap().delay, None, "collides between samples");
     for kind in [SearchKind::Exact, SearchKind::Blind, SearchKind::Heuristic] {
         app.update(Action::RunSearch(kind));
-        assert_eq!(app.found.unwrap().delay, None, "{kind:?}");
+        assert_eq!(app.found().unwrap().delay, None, "{kind:?}");
         app.update(Action::ToggleDelay);
-        assert!(!app.delay_applied, "{kind:?}: nothing free to apply");
+        assert!(!app.delay_applied(), "{kind:?}: nothing free to apply");
         assert_eq!(app.delays().as_slice(), &[0, 0]);
     }
 }
 
 mod navigation {
     use super::*;
-    use workcell::tui::app::{MainView, PaneId};
-    use workcell::tui::map_view;
-    use workcell::tui::ui;
+    use workcell::tui::layout::screen as ui;
+    use workcell::tui::state::{MainView, PaneId};
     use workcell::tui::{MouseInput, MouseKind};
 
     fn config(name: &str) -> App {
@@ -647,8 +658,8 @@ mod navigation {
         App::with_editor(Editor::open(&path).unwrap())
     }
 
-    fn screen(app: &App, w: u16, h: u16) -> String {
-        buffer_to_text(&render_buffer(app, w, h))
+    fn screen(app: &mut App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_frame(app, w, h))
     }
 
     fn keys(app: &mut App, codes: &[KeyEvent]) {
@@ -668,19 +679,22 @@ mod navigation {
         let mut app = default_app();
         app.update(Action::ToggleDelay);
         app.update(Action::Orbit(30.0, 0.0));
-        let camera = app.camera;
+        let camera = *app.camera();
         keys(&mut app, &[press(KeyCode::Char('E')), press(KeyCode::Esc)]);
-        assert!(!app.form_open, "Esc leaves the form");
+        assert!(!app.form_open(), "Esc leaves the form");
         keys(&mut app, &[press(KeyCode::Esc), press(KeyCode::Esc)]);
-        assert!(!app.should_quit, "Esc at the top level does not quit");
-        assert_eq!(app.message.as_deref(), Some("nothing to close; q quits"));
-        assert!(app.delay_applied && app.camera == camera, "nothing lost");
+        assert!(!app.should_quit(), "Esc at the top level does not quit");
+        assert_eq!(app.message(), Some("nothing to close; q quits"));
+        assert!(
+            app.delay_applied() && *app.camera() == camera,
+            "nothing lost"
+        );
         keys(&mut app, &[press(KeyCode::Char('m')), press(KeyCode::Esc)]);
-        assert_eq!(app.main_view, MainView::Scene, "Esc closes the map");
+        assert_eq!(app.main_view(), MainView::Scene, "Esc closes the map");
         keys(&mut app, &[press(KeyCode::Tab), press(KeyCode::Esc)]);
-        assert_eq!(app.focus, None, "Esc releases the pane focus");
+        assert_eq!(app.focus(), None, "Esc releases the pane focus");
         keys(&mut app, &[press(KeyCode::Char('q'))]);
-        assert!(app.should_quit, "q quits");
+        assert!(app.should_quit(), "q quits");
     }
 
     #[test]
@@ -690,7 +704,7 @@ mod navigation {
             &mut app,
             &[KeyEvent::new(KeyCode::Char('z'), KeyModifiers::CONTROL)],
         );
-        assert!(app.suspend_requested && !app.should_quit);
+        assert!(app.suspend_requested() && !app.should_quit());
     }
 
     #[test]
@@ -707,8 +721,8 @@ mod navigation {
         assert_eq!(order, ui::TABS.to_vec());
         for id in &order {
             keys(&mut app, &[press(KeyCode::Tab)]);
-            assert_eq!(app.focus, Some(*id));
-            assert!(screen(&app, 80, 24).contains(id.name()));
+            assert_eq!(app.focus(), Some(*id));
+            assert!(screen(&mut app, 80, 24).contains(id.name()));
             let max = ui::pane_max_scroll(&app, *id);
             if *id == PaneId::Distances {
                 assert!(
@@ -719,19 +733,27 @@ mod navigation {
             for _ in 0..max + 3 {
                 keys(&mut app, &[press(KeyCode::Down)]);
             }
-            assert_eq!(app.pane_scroll[id.index()], max, "{id:?} stops at its end");
+            assert_eq!(
+                app.pane_scroll()[id.index()],
+                max,
+                "{id:?} stops at its end"
+            );
             if max > 0 {
                 keys(&mut app, &[press(KeyCode::Up)]);
-                assert_eq!(app.pane_scroll[id.index()], max - 1);
+                assert_eq!(app.pane_scroll()[id.index()], max - 1);
             }
         }
         keys(&mut app, &[press(KeyCode::Tab)]);
-        assert_eq!(app.focus, None, "Tab after the last pane leaves the panes");
+        assert_eq!(
+            app.focus(),
+            None,
+            "Tab after the last pane leaves the panes"
+        );
         keys(
             &mut app,
             &[KeyEvent::new(KeyCode::BackTab, KeyModifiers::SHIFT)],
         );
-        assert_eq!(app.focus, order.last().copied());
+        assert_eq!(app.focus(), order.last().copied());
     }
 
     #[test]
@@ -741,28 +763,28 @@ mod navigation {
             &mut app,
             &[press(KeyCode::PageDown), press(KeyCode::PageDown)],
         );
-        assert_eq!(app.sample, 10, "a tenth of the 50-sample horizon, twice");
+        assert_eq!(app.sample(), 10, "a tenth of the 50-sample horizon, twice");
         keys(&mut app, &[press(KeyCode::PageUp)]);
-        assert_eq!(app.sample, 5);
+        assert_eq!(app.sample(), 5);
         keys(&mut app, &[press(KeyCode::Char('}'))]);
-        assert_eq!(app.sample, 34, "the collision 34..=38 starts at 34");
+        assert_eq!(app.sample(), 34, "the collision 34..=38 starts at 34");
         keys(&mut app, &[press(KeyCode::Char('}'))]);
-        assert_eq!(app.sample, 34);
-        assert_eq!(app.message.as_deref(), Some("no collision after t = 34"));
-        app.sample = 45;
+        assert_eq!(app.sample(), 34);
+        assert_eq!(app.message(), Some("no collision after t = 34"));
+        app.update(workcell::tui::Action::Seek(45));
         keys(&mut app, &[press(KeyCode::Char('{'))]);
-        assert_eq!(app.sample, 34);
+        assert_eq!(app.sample(), 34);
         keys(&mut app, &[press(KeyCode::Char('W'))]);
-        assert_eq!(app.sample, 36, "the worst sample");
-        assert!(app.message.as_deref().unwrap().contains("-49 mm"));
+        assert_eq!(app.sample(), 36, "the worst sample");
+        assert!(app.message().unwrap().contains("-49 mm"));
     }
 
     /// The 3-D view's cells only.
-    fn view_text(app: &App) -> String {
+    fn view_text(app: &mut App) -> String {
         let view = ui::screen_layout(ratatui::layout::Rect::new(0, 0, 120, 40))
             .unwrap()
             .view;
-        let buf = render_buffer(app, 120, 40);
+        let buf = render_frame(app, 120, 40);
         let mut out = String::new();
         for y in view.y + 1..view.y + view.height - 1 {
             for x in view.x..view.x + view.width {
@@ -776,15 +798,19 @@ mod navigation {
     #[test]
     fn the_ghost_shows_the_programmed_poses_behind_the_delayed_ones() {
         let mut app = default_app();
-        app.sample = 36;
-        let plain = view_text(&app);
+        app.update(workcell::tui::Action::Seek(36));
+        let plain = view_text(&mut app);
         app.update(Action::ToggleGhost);
-        assert_eq!(view_text(&app), plain, "no delay applied: nothing behind");
+        assert_eq!(
+            view_text(&mut app),
+            plain,
+            "no delay applied: nothing behind"
+        );
         app.update(Action::ToggleDelay);
-        let delayed = view_text(&app);
-        let legend = screen(&app, 120, 40);
+        let delayed = view_text(&mut app);
+        let legend = screen(&mut app, 120, 40);
         app.update(Action::ToggleGhost);
-        let without = view_text(&app);
+        let without = view_text(&mut app);
         assert_ne!(delayed, without, "the ghost adds the as-programmed poses");
         assert!(
             legend.contains("┄ as programmed"),
@@ -799,24 +825,24 @@ mod navigation {
         let layout = ui::screen_layout(app.area()).unwrap();
         let x = layout.strip.x + 1 + layout.strip.width / 2;
         click(&mut app, MouseKind::Press, x, layout.strip.y + 2);
-        assert_eq!(app.sample, 25, "the middle of the timeline");
+        assert_eq!(app.sample(), 25, "the middle of the timeline");
         click(
             &mut app,
             MouseKind::Drag,
             layout.strip.x + 1,
             layout.strip.y + 2,
         );
-        assert_eq!(app.sample, 0, "dragging along it seeks");
+        assert_eq!(app.sample(), 0, "dragging along it seeks");
         click(&mut app, MouseKind::Release, 0, 0);
-        let zoom = app.camera.zoom;
+        let zoom = app.camera().zoom;
         let (cx, cy) = (layout.view.x + 10, layout.view.y + 10);
         click(&mut app, MouseKind::WheelUp, cx, cy);
-        assert!(app.camera.zoom > zoom, "the wheel zooms the 3-D view");
-        let azimuth = app.camera.azimuth_deg;
+        assert!(app.camera().zoom > zoom, "the wheel zooms the 3-D view");
+        let azimuth = app.camera().azimuth_deg;
         click(&mut app, MouseKind::Press, cx, cy);
         click(&mut app, MouseKind::Drag, cx + 5, cy);
         click(&mut app, MouseKind::Release, cx + 5, cy);
-        assert_ne!(app.camera.azimuth_deg, azimuth, "dragging orbits");
+        assert_ne!(app.camera().azimuth_deg, azimuth, "dragging orbits");
         let side = layout.side;
         click(
             &mut app,
@@ -824,36 +850,36 @@ mod navigation {
             side.x + 3,
             side.y + side.height - 3,
         );
-        let focused = app.focus.expect("a click focuses the pane under it");
+        let focused = app.focus().expect("a click focuses the pane under it");
         click(
             &mut app,
             MouseKind::WheelDown,
             side.x + 3,
             side.y + side.height - 3,
         );
-        assert!(app.pane_scroll[focused.index()] > 0 || ui::pane_max_scroll(&app, focused) == 0);
+        assert!(app.pane_scroll()[focused.index()] > 0 || ui::pane_max_scroll(&app, focused) == 0);
         // The map: a click shows that pair of samples, as a trial delay.
         app.update(Action::ToggleMapView);
         let at = ratatui::layout::Position::new(layout.view.x + 40, layout.view.y + 20);
-        let (i, j) = map_view::cell_at(&app, layout.view, at).unwrap();
+        let (i, j) = workcell::tui::layout::map::cell_at(&app, layout.view, at).unwrap();
         assert!(i >= j, "{i} {j}");
         click(&mut app, MouseKind::Press, at.x, at.y);
-        let found = app.found.unwrap();
+        let found = app.found().unwrap();
         assert_eq!((found.kind, found.delay), (SearchKind::Map, Some(i - j)));
-        assert_eq!(app.sample, i);
+        assert_eq!(app.sample(), i);
         let delays = app.delays();
         let tracks = app.analysis().unwrap().tracks();
         assert_eq!(
             (
-                tracks.local_sample(0, delays.of(0), app.sample),
-                tracks.local_sample(1, delays.of(1), app.sample)
+                tracks.local_sample(0, delays.of(0), app.sample()),
+                tracks.local_sample(1, delays.of(1), app.sample())
             ),
             (i, j),
             "the 3-D view shows exactly that cell"
         );
         app.update(Action::RunSearch(SearchKind::Exact));
         assert_eq!(
-            app.found.unwrap().delay,
+            app.found().unwrap().delay,
             Some(2),
             "e is back to the exact answer"
         );
@@ -862,20 +888,21 @@ mod navigation {
     #[test]
     fn the_map_shows_any_pair_of_three_arms() {
         let mut app = config("configs/three-arms.toml");
-        let start = map_view::map_robots(&app);
+        let start = workcell::tui::layout::map::map_robots(&app);
         assert_eq!(start, (0, 2), "robot 1 × the delayed robot 3 at first");
         let mut seen = vec![start];
         for _ in 0..3 {
             app.update(Action::NextMapPair);
-            seen.push(map_view::map_robots(&app));
+            seen.push(workcell::tui::layout::map::map_robots(&app));
         }
         let unordered: std::collections::BTreeSet<(usize, usize)> =
             seen.iter().map(|&(a, b)| (a.min(b), a.max(b))).collect();
         assert_eq!(unordered.len(), 3, "every pair: {seen:?}");
         app.update(Action::ToggleMapView);
-        app.map_pair = Some((0, 1));
+        app.update(workcell::tui::Action::ShowMapPair(0, 1));
         assert!(
-            screen(&app, 120, 40).contains("collision map: robot 1 samples → × robot 2 samples")
+            screen(&mut app, 120, 40)
+                .contains("collision map: robot 1 samples → × robot 2 samples")
         );
     }
 
@@ -886,10 +913,10 @@ mod navigation {
         assert_eq!(app.delays().as_slice(), &[5, 7, 0, 10]);
         app.update(Action::Resize(200, 60));
         // Focused, the search pane gets all the rows it wants.
-        app.focus = Some(PaneId::Search);
-        let s = screen(&app, 200, 60);
+        app.update(workcell::tui::Action::Focus(Some(PaneId::Search)));
+        let s = screen(&mut app, 200, 60);
         // Delays by robot index 5/7/0/10, listed in the priority order 3 > 1 > 2 > 4.
-        let lines = pane_lines(&app, 200, 60);
+        let lines = pane_lines(&mut app, 200, 60);
         assert!(
             lines.contains(
                 "answer: schedule robot 3 > robot 1 > robot 2 > robot 4, delays robot 3 0, \
@@ -912,12 +939,12 @@ mod navigation {
         );
         assert!(s.contains("delaying robot 4 alone"), "{s}");
         assert!(
-            app.message.as_deref().unwrap().starts_with(
+            app.message().unwrap().starts_with(
                 "schedule applied: priority robot 3 > robot 1 > robot 2 > robot 4; start \
                      delays robot 3 0, robot 1 5, robot 2 7, robot 4 10"
             ),
             "{:?}",
-            app.message
+            app.message()
         );
     }
 
@@ -927,20 +954,20 @@ mod navigation {
         app.update(Action::NextDelayedRobot);
         assert_eq!(app.delayed_robot(), 0);
         assert_eq!(
-            workcell::tui::panes::what_might_work(&app).as_deref(),
+            workcell::tui::content::panes::what_might_work(&app).as_deref(),
             Some("no delay of robot 1 works — press n to delay robot 2 (needs 2)")
         );
-        let s = screen(&app, 140, 45);
+        let s = screen(&mut app, 140, 45);
         assert!(s.contains("press n to delay robot 2"), "{s}");
         app.update(Action::NextDelayedRobot);
-        assert_eq!(app.found.unwrap().delay, Some(2), "and n does it");
+        assert_eq!(app.found().unwrap().delay, Some(2), "and n does it");
     }
 
     #[test]
     fn the_distance_table_adds_up_as_printed() {
         let mut app = default_app();
-        app.sample = 36;
-        let s = screen(&app, 120, 40);
+        app.update(workcell::tui::Action::Seek(36));
+        let s = screen(&mut app, 120, 40);
         let mut rows = 0;
         for line in s.lines() {
             let Some(at) = line.find(" − ") else {
@@ -967,7 +994,7 @@ mod navigation {
         }
         assert_eq!(rows, 4, "{s}");
         assert!(s.contains("320.3 − 369.7 = -49.4"), "{s}");
-        let s = screen(&app, 200, 60);
+        let s = screen(&mut app, 200, 60);
         assert!(
             s.contains("L3-4 = links 3-4; L5-6 = links 5-6"),
             "the labels' legend: {s}"
@@ -982,8 +1009,8 @@ mod navigation {
         let mut app = default_app();
         app.update(Action::Resize(80, 24));
         app.update(Action::ToggleDelay);
-        let message = app.message.clone().unwrap();
-        let s = screen(&app, 80, 24);
+        let message = app.message().unwrap().to_string();
+        let s = screen(&mut app, 80, 24);
         let status = s.lines().nth(22).unwrap();
         let shown = status
             .split(" │ ")
@@ -995,28 +1022,28 @@ mod navigation {
             "{status}"
         );
         keys(&mut app, &[press(KeyCode::Char(':'))]);
-        assert!(app.show_log);
-        let s = screen(&app, 80, 24);
+        assert!(app.log_open());
+        let s = screen(&mut app, 80, 24);
         assert!(
             s.contains("delay 2 applied: the avoiding motion (Fig. 4.2)"),
             "{s}"
         );
         keys(&mut app, &[press(KeyCode::Esc)]);
-        assert!(!app.show_log && !app.should_quit);
-        assert_eq!(app.log.last(), Some(&message));
+        assert!(!app.log_open() && !app.should_quit());
+        assert_eq!(app.log().last(), Some(&message));
     }
 
     #[test]
     fn the_status_line_says_collision_view_and_toggles() {
         let mut app = default_app();
-        app.sample = 36;
+        app.update(workcell::tui::Action::Seek(36));
         app.update(Action::View(ViewPreset::Phi30));
         app.update(Action::ToggleVolumes);
         app.update(Action::ToggleGhost);
         app.update(Action::JumpWorst);
         app.update(Action::StepForward);
         for (w, h) in [(80, 24), (120, 40), (200, 60)] {
-            let s = screen(&app, w, h);
+            let s = screen(&mut app, w, h);
             let status = s.lines().nth(usize::from(h) - 2).unwrap();
             assert!(status.contains("COLLI"), "{w}: {status}");
             assert!(status.contains("φ30"), "{w}: {status}");
@@ -1036,14 +1063,14 @@ mod navigation {
         let mut app = default_app();
         app.update(Action::EnterEdit);
         let select = |app: &mut App, id: FieldId| {
-            app.selected = app
-                .editor
-                .as_ref()
-                .unwrap()
-                .fields()
-                .iter()
-                .position(|f| f.id == id)
-                .unwrap();
+            app.update(workcell::tui::Action::SelectField(
+                app.editor()
+                    .unwrap()
+                    .fields()
+                    .iter()
+                    .position(|f| f.id == id)
+                    .unwrap(),
+            ));
         };
         let type_value = |app: &mut App, text: &str| {
             app.update(Action::StartTyping);
@@ -1058,17 +1085,16 @@ mod navigation {
         select(&mut app, FieldId::DelayedRobot);
         type_value(&mut app, "auto");
         assert_eq!(
-            app.scenario.delayed_robot,
+            app.scenario().delayed_robot,
             DelayedRobot::Auto,
             "{:?}",
-            app.message
+            app.message()
         );
         type_value(&mut app, "robot 1");
-        assert_eq!(app.scenario.delayed_robot, DelayedRobot::Fixed(0));
+        assert_eq!(app.scenario().delayed_robot, DelayedRobot::Fixed(0));
         type_value(&mut app, "nobody");
         assert!(
-            app.message
-                .as_deref()
+            app.message()
                 .unwrap()
                 .contains("a robot number, a robot name or 'auto'")
         );
@@ -1077,21 +1103,27 @@ mod navigation {
             up: true,
             large: false,
         });
-        assert_eq!(app.scenario.delayed_robot, DelayedRobot::Fixed(1));
+        assert_eq!(app.scenario().delayed_robot, DelayedRobot::Fixed(1));
         app.update(Action::Step {
             up: true,
             large: false,
         });
         assert_eq!(
-            app.scenario.delayed_robot,
+            app.scenario().delayed_robot,
             DelayedRobot::Auto,
             "round to auto"
         );
         select(&mut app, FieldId::Substeps);
         type_value(&mut app, "3");
-        assert_eq!(app.scenario.substeps, 3);
-        assert!(app.editor.as_ref().unwrap().text().contains("substeps = 3"));
-        let s = screen(&app, 80, 24);
+        assert_eq!(app.scenario().substeps, 3);
+        assert!(
+            app.editor()
+                .as_ref()
+                .unwrap()
+                .text()
+                .contains("substeps = 3")
+        );
+        let s = screen(&mut app, 80, 24);
         assert!(s.contains("while editing: the result"), "{s}");
         assert!(s.contains("answer:") && s.contains("worst:"), "{s}");
     }
@@ -1244,8 +1276,8 @@ mod palettes {
         let mut app = App::new(paper("sim1-theta2-plus45.toml"));
         app.update(Action::ToggleMapView);
         for mode in [ColorMode::Ansi256, ColorMode::Ansi16] {
-            app.colors = mode;
-            let buf = render_buffer(&app, 120, 40);
+            app.set_colors(mode);
+            let buf = render_frame(&mut app, 120, 40);
             for cell in &buf.content {
                 for c in [cell.fg, cell.bg] {
                     assert!(!matches!(c, Color::Rgb(..)), "{mode:?}: {c:?}");
@@ -1254,23 +1286,24 @@ mod palettes {
                     }
                 }
             }
-            let ansi = workcell::tui::text_render::buffer_to_ansi(&buf);
+            let ansi = workcell::tui::view::text_render::buffer_to_ansi(&buf);
             assert!(
                 !ansi.contains("38;2;") && !ansi.contains("48;2;"),
                 "{mode:?}"
             );
         }
-        app.colors = ColorMode::TrueColor;
-        let ansi = workcell::tui::text_render::buffer_to_ansi(&render_buffer(&app, 120, 40));
+        app.set_colors(ColorMode::TrueColor);
+        let ansi =
+            workcell::tui::view::text_render::buffer_to_ansi(&render_frame(&mut app, 120, 40));
         assert!(ansi.contains("48;2;"), "the heat map in 24-bit");
     }
 }
 
 mod holds {
     use super::*;
-    use workcell::tui::app::PlanKind;
-    use workcell::tui::bars::collides_now;
-    use workcell::tui::timeline::{Mark, marks};
+    use workcell::tui::state::PlanKind;
+    use workcell::tui::view::bars::collides_now;
+    use workcell::tui::view::timeline::{Mark, marks};
 
     fn app_on(config: &str) -> App {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -1287,7 +1320,7 @@ mod holds {
         let map = analysis.map(0, 1).unwrap();
         let horizon = app.horizon();
         for k in 0..=horizon {
-            assert_eq!(app.sample, k);
+            assert_eq!(app.sample(), k);
             let (i, j) = (app.own_sample(0), app.own_sample(1));
             assert!(
                 !map.collides(i, j),
@@ -1296,7 +1329,7 @@ mod holds {
             assert_eq!(collides_now(app), Some(false), "t = {k}");
             app.update(Action::StepForward);
         }
-        assert_eq!(app.sample, horizon, "stepping stops at the end");
+        assert_eq!(app.sample(), horizon, "stepping stops at the end");
     }
 
     #[test]
@@ -1310,20 +1343,20 @@ mod holds {
         let makespan = plan.makespan().unwrap();
         // The only fix is the answer shown, before any key.
         assert!(app.holds_best());
-        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.shown_plan(), PlanKind::Holds);
         assert!(!app.holds_applied());
         // H shows the start delay (none works: t has nothing to apply) and back.
         assert_eq!(view(press(KeyCode::Char('H'))), Some(Action::SwitchPlan));
         app.update(Action::SwitchPlan);
-        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        assert_eq!(app.shown_plan(), PlanKind::StartDelay);
         assert_eq!(app.t_offer(), None);
         app.update(Action::SwitchPlan);
-        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.shown_plan(), PlanKind::Holds);
         assert_eq!(app.t_offer(), Some("apply holds"));
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
         assert_eq!(app.horizon(), makespan);
-        let msg = app.message.clone().unwrap();
+        let msg = app.message().unwrap().to_string();
         assert!(msg.contains("holds applied"), "{msg}");
         // The config's comment: "left" holds 7 samples at its via point 1 (its sample 10).
         assert_eq!(plan.holds.len(), 1);
@@ -1354,17 +1387,17 @@ mod holds {
             "no start-delay schedule works"
         );
         // The holds are the only fix: shown first.
-        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.shown_plan(), PlanKind::Holds);
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
         assert_eq!(app.horizon(), makespan);
-        let msg = app.message.clone().unwrap();
+        let msg = app.message().unwrap().to_string();
         assert!(msg.contains("left holds 7 samples"), "{msg}");
         // Every global sample, every pair, checked on the tracks directly.
         app.update(Action::JumpStart);
         let tracks = app.analysis().unwrap().tracks().clone();
         for k in 0..=makespan {
-            assert_eq!(app.sample, k);
+            assert_eq!(app.sample(), k);
             let own: Vec<usize> = (0..3).map(|r| app.own_sample(r)).collect();
             for r in 0..3 {
                 for q in r + 1..3 {
@@ -1379,7 +1412,7 @@ mod holds {
         }
         // I writes both holds as waits: the scenario is then collision-free as programmed.
         app.update(Action::HoldsToWaits);
-        let msg = app.message.clone().unwrap();
+        let msg = app.message().unwrap().to_string();
         assert!(msg.contains("inserted as waits"), "{msg}");
         assert!(app.analysis().unwrap().as_programmed.collision_free);
     }
@@ -1394,15 +1427,15 @@ mod holds {
         // The config's numbers: holds finish at 40, the best start delay (right waits 29)
         // at 49; so the holds are shown first, and t applies them.
         assert_eq!((makespan, delay_makespan), (40, 49));
-        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.shown_plan(), PlanKind::Holds);
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
         assert_eq!(app.horizon(), makespan);
         every_sample_is_free_on_the_map(&mut app);
         // H while applied: the start delay is applied in its place.
         app.update(Action::SwitchPlan);
-        assert!(app.delay_applied && !app.holds_applied());
-        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        assert!(app.delay_applied() && !app.holds_applied());
+        assert_eq!(app.shown_plan(), PlanKind::StartDelay);
         assert_eq!(app.delays().as_slice(), &[0, 29]);
         assert_eq!(app.horizon(), delay_makespan);
         every_sample_is_free_on_the_map(&mut app);
@@ -1413,7 +1446,7 @@ mod holds {
 
     #[test]
     fn the_summary_leads_with_the_holds_when_they_beat_the_start_delay() {
-        let app = app_on("holds-beat-delay.toml");
+        let mut app = app_on("holds-beat-delay.toml");
         // The plan's holds, from the plan (which tests/holds.rs checks by brute force).
         let holds: Vec<(usize, usize, usize, usize)> = app
             .holds_list()
@@ -1421,7 +1454,7 @@ mod holds {
             .map(|h| (h.robot, h.via_point, h.after_sample, h.samples))
             .collect();
         assert_eq!(holds, vec![(1, 0, 0, 8), (1, 1, 10, 9)]);
-        let lines = pane_lines(&app, 160, 50);
+        let lines = pane_lines(&mut app, 160, 50);
         let summary: Vec<&str> = lines
             .lines()
             .skip_while(|l| !l.starts_with(" now:"))
@@ -1438,7 +1471,7 @@ mod holds {
             "{lines}"
         );
         // The compact layout says it in one row a line.
-        let lines = pane_lines(&app, 80, 24);
+        let lines = pane_lines(&mut app, 80, 24);
         for needle in [
             " answer: holds, makespan 40 vs 49 · t applies",
             "   right 8 at its start",
@@ -1447,13 +1480,13 @@ mod holds {
         ] {
             assert!(lines.contains(needle), "{needle:?} in\n{lines}");
         }
-        let screen = screen(&app, 80, 24);
+        let screen = screen(&mut app, 80, 24);
         assert!(
             screen.contains("right 9 at via point 1 (its sample 10)"),
             "{screen}"
         );
         let mut buf = ratatui::buffer::Buffer::empty(ratatui::layout::Rect::new(0, 0, 80, 24));
-        let report = workcell::tui::ui::render_report(
+        let report = workcell::tui::view::screen::render_report(
             &app,
             ratatui::layout::Rect::new(0, 0, 80, 24),
             &mut buf,
@@ -1472,7 +1505,7 @@ mod holds {
         // inner via points (samples 10
         // and 30 of 40), robot 1 at one (10 of 20); as programmed own sample = global sample.
         app.update(Action::SwitchPlan);
-        assert_eq!(app.shown_plan, PlanKind::StartDelay);
+        assert_eq!(app.shown_plan(), PlanKind::StartDelay);
         let m = marks(&app);
         let vias = |r: usize| -> Vec<usize> {
             m.iter()
@@ -1500,7 +1533,7 @@ mod holds {
     fn shown_but_not_applied_the_timeline_marks_where_each_hold_would_begin() {
         let app = app_on("pick-and-place-hold.toml");
         // Shown first (no start delay works), not applied.
-        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.shown_plan(), PlanKind::Holds);
         assert!(!app.holds_applied());
         let m = marks(&app);
         // As programmed, own sample = global sample: "left" would be held at its sample 10.
@@ -1513,14 +1546,14 @@ mod holds {
 
     #[test]
     fn seconds_follow_samples_when_the_scenario_has_a_period() {
-        let app = app_on("pick-and-place-hold.toml");
+        let mut app = app_on("pick-and-place-hold.toml");
         // period_s = 0.02: 12 samples are 0.24 s; the run as programmed is 25 samples, 0.5 s.
         assert_eq!(app.sample_text(12), "12 (0.24 s)");
-        let status = screen(&app, 160, 50);
+        let status = screen(&mut app, 160, 50);
         assert!(status.contains("t = 0 (0 s) of 25 (0.5 s)"), "{status}");
-        let plain = app_on("holds-beat-delay.toml");
+        let mut plain = app_on("holds-beat-delay.toml");
         assert_eq!(plain.sample_text(12), "12");
-        assert!(screen(&plain, 160, 50).contains("t = 0 of 40 "));
+        assert!(screen(&mut plain, 160, 50).contains("t = 0 of 40 "));
     }
 
     #[test]
@@ -1549,7 +1582,7 @@ mod holds {
             if step % 20 == 0 {
                 let w = 60 + (state % 120) as u16;
                 let h = 20 + ((state >> 8) % 40) as u16;
-                let _ = render_buffer(&app, w, h);
+                let _ = render_frame(&mut app, w, h);
             }
         }
     }
@@ -1557,27 +1590,27 @@ mod holds {
     #[test]
     fn i_writes_the_holds_as_waits_in_one_undoable_edit() {
         let mut app = app_on("pick-and-place-hold.toml");
-        let before = app.editor.as_ref().unwrap().text().to_string();
+        let before = app.editor().as_ref().unwrap().text().to_string();
         assert_eq!(view(press(KeyCode::Char('I'))), Some(Action::HoldsToWaits));
         app.update(Action::HoldsToWaits);
-        let after = app.editor.as_ref().unwrap().text().to_string();
+        let after = app.editor().as_ref().unwrap().text().to_string();
         assert!(
             after.contains("{ wait = 7 }"),
             "a wait of 7 samples in the file:\n{after}"
         );
         // The programme as written now is the plan with holds: free as programmed.
         let analysis = app.analysis().unwrap();
-        assert!(analysis.as_programmed.collision_free, "{:?}", app.message);
+        assert!(analysis.as_programmed.collision_free, "{:?}", app.message());
         assert_eq!(
-            app.scenario.robots[0].motion.duration(),
+            app.scenario().robots[0].motion.duration(),
             20 + 7,
             "two moves of 10 and the wait"
         );
-        assert!(!app.delay_applied);
+        assert!(!app.delay_applied());
         app.update(Action::Undo);
-        assert_eq!(app.editor.as_ref().unwrap().text(), before);
+        assert_eq!(app.editor().as_ref().unwrap().text(), before);
         app.update(Action::Redo);
-        assert_eq!(app.editor.as_ref().unwrap().text(), after);
+        assert_eq!(app.editor().as_ref().unwrap().text(), after);
     }
 
     #[test]
@@ -1597,20 +1630,15 @@ mod holds {
         let _ = std::fs::remove_file(&path);
         assert!(app.holds_plan().is_none_or(|h| h.path.is_none()));
         app.update(Action::SwitchPlan);
-        assert_eq!(app.shown_plan, PlanKind::StartDelay);
-        let msg = app.message.clone().unwrap();
+        assert_eq!(app.shown_plan(), PlanKind::StartDelay);
+        let msg = app.message().unwrap().to_string();
         assert!(msg.starts_with("no holds plan"), "{msg}");
         app.update(Action::ToggleDelay);
         assert!(!app.holds_applied());
         app.update(Action::HoldsToWaits);
-        assert!(
-            app.message
-                .clone()
-                .unwrap()
-                .starts_with("no holds to insert")
-        );
+        assert!(app.message().unwrap().starts_with("no holds to insert"));
         assert!(!app.dirty());
-        let _ = render_buffer(&app, 80, 24);
+        let _ = render_frame(&mut app, 80, 24);
     }
 
     #[test]
@@ -1628,15 +1656,15 @@ mod holds {
             .collect();
         assert_eq!(held, vec![(0, 5), (2, 11)]);
         app.update(Action::SwitchPlan);
-        assert_eq!(app.shown_plan, PlanKind::Holds);
+        assert_eq!(app.shown_plan(), PlanKind::Holds);
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
         assert_eq!(app.horizon(), 61);
         assert!(!app.dirty());
     }
 
-    fn screen(app: &App, w: u16, h: u16) -> String {
-        buffer_to_text(&render_buffer(app, w, h))
+    fn screen(app: &mut App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_frame(app, w, h))
     }
 
     #[test]
@@ -1645,7 +1673,7 @@ mod holds {
             let mut app = app_on(config);
             app.update(Action::Resize(140, 44));
             // Both configs' holds beat (or are the only fix): shown first.
-            assert_eq!(app.shown_plan, PlanKind::Holds, "{config}");
+            assert_eq!(app.shown_plan(), PlanKind::Holds, "{config}");
             app.update(Action::ToggleDelay);
             assert!(app.holds_applied(), "{config}");
             app.update(Action::JumpStart);
@@ -1653,12 +1681,12 @@ mod holds {
                 app.update(Action::StepForward);
             }
             let name = config.trim_end_matches(".toml");
-            insta::assert_snapshot!(format!("{name}_holds_scene"), screen(&app, 140, 44));
+            insta::assert_snapshot!(format!("{name}_holds_scene"), screen(&mut app, 140, 44));
             app.update(Action::ToggleMapView);
             // Without colour the paths are glyphs, which the text snapshot shows.
-            app.colors = workcell::tui::ColorMode::Mono;
+            app.set_colors(workcell::tui::ColorMode::Mono);
             app.prepare();
-            insta::assert_snapshot!(format!("{name}_holds_map"), screen(&app, 140, 44));
+            insta::assert_snapshot!(format!("{name}_holds_map"), screen(&mut app, 140, 44));
         }
     }
 }
@@ -1668,12 +1696,12 @@ mod holds {
 mod hints {
     use super::*;
     use workcell::edit::FieldId;
-    use workcell::tui::app::{MainView, PaneId, PlanKind};
-    use workcell::tui::bars::{Offer, hints};
     use workcell::tui::keymap::{
         Binding, EDIT_BINDINGS, HELP_BINDINGS, LOG_BINDINGS, PANE_BINDINGS, QUESTION_BINDINGS,
         TYPING_BINDINGS,
     };
+    use workcell::tui::state::{MainView, PaneId, PlanKind};
+    use workcell::tui::view::bars::{Offer, hints};
 
     /// The config, opened from a fresh copy (a key offered may save it).
     fn config(name: &str) -> App {
@@ -1747,7 +1775,7 @@ mod hints {
                 offer.keys,
                 offer.what
             );
-            let said = fresh.message.clone().unwrap_or_default();
+            let said = fresh.message().unwrap_or_default();
             for refusal in [
                 "nothing to apply",
                 "no delay to apply",
@@ -1835,7 +1863,7 @@ mod hints {
                     let mut a = default_app();
                     a.update(Action::EnterEdit);
                     a.update(Action::AdjustMargin(10.0));
-                    a.selected = 2;
+                    a.update(workcell::tui::Action::SelectField(2));
                     a
                 }),
             ),
@@ -1844,7 +1872,7 @@ mod hints {
                 Box::new(|| {
                     let mut a = default_app();
                     a.update(Action::EnterEdit);
-                    a.selected = 0;
+                    a.update(workcell::tui::Action::SelectField(0));
                     a
                 }),
             ),
@@ -1853,11 +1881,13 @@ mod hints {
                 Box::new(|| {
                     let mut a = config("configs/holds-beat-delay.toml");
                     a.update(Action::EnterEdit);
-                    let fields = a.editor.as_ref().unwrap().fields();
-                    a.selected = fields
-                        .iter()
-                        .position(|f| f.id == FieldId::MoveSamples(0, 1))
-                        .unwrap();
+                    let fields = a.editor().as_ref().unwrap().fields();
+                    a.update(workcell::tui::Action::SelectField(
+                        fields
+                            .iter()
+                            .position(|f| f.id == FieldId::MoveSamples(0, 1))
+                            .unwrap(),
+                    ));
                     a
                 }),
             ),
@@ -1866,7 +1896,7 @@ mod hints {
                 Box::new(|| {
                     let mut a = default_app();
                     a.update(Action::EnterEdit);
-                    a.selected = 2;
+                    a.update(workcell::tui::Action::SelectField(2));
                     a.update(Action::StartTyping);
                     a
                 }),
@@ -1876,7 +1906,7 @@ mod hints {
                 Box::new(|| {
                     let mut a = default_app();
                     a.update(Action::EnterEdit);
-                    a.selected = 2;
+                    a.update(workcell::tui::Action::SelectField(2));
                     a.update(Action::StartTyping);
                     a.update(Action::TypeChar('7'));
                     a
@@ -1920,7 +1950,11 @@ mod hints {
         let mut app = default_app();
         assert!(keys_of(&app).contains(&("t".into(), "apply delay".into())));
         app.update(Action::NextDelayedRobot);
-        assert_eq!(app.found.unwrap().delay, None, "no delay of robot 1 works");
+        assert_eq!(
+            app.found().unwrap().delay,
+            None,
+            "no delay of robot 1 works"
+        );
         assert!(!has(&app, "t"), "{:?}", keys_of(&app));
         assert!(
             keys_of(&app).contains(&("n".into(), "delay robot 2".into())),
@@ -1929,7 +1963,7 @@ mod hints {
         );
         // And t, pressed anyway, applies nothing.
         app.update(Action::ToggleDelay);
-        assert!(!app.delay_applied);
+        assert!(!app.delay_applied());
     }
 
     #[test]
@@ -1947,18 +1981,18 @@ mod hints {
             assert_eq!(app.t_offer(), None, "{config_name}");
             assert!(!has(&app, "t"), "{config_name}: {:?}", keys_of(&app));
             for (w, h) in [(80, 24), (120, 40), (200, 60)] {
-                let s = buffer_to_text(&render_buffer(&app, w, h));
+                let s = buffer_to_text(&render_frame(&mut app, w, h));
                 assert!(!s.contains("t applies"), "{config_name} {w}×{h}:\n{s}");
             }
-            let lines = pane_lines(&app, 200, 60);
+            let lines = pane_lines(&mut app, 200, 60);
             assert!(
                 lines.contains("answer: no delay needed, collision-free as programmed"),
                 "{lines}"
             );
             app.update(Action::ToggleDelay);
-            assert!(!app.delay_applied);
+            assert!(!app.delay_applied());
             assert_eq!(
-                app.message.as_deref(),
+                app.message(),
                 Some("nothing to apply: the plan as programmed is collision-free already")
             );
         }
@@ -1984,7 +2018,7 @@ mod hints {
         // Their holds (at the starts of cubic motions) shown: t applies them, but I cannot
         // write waits into cubics, so it is not offered.
         three.update(Action::SwitchPlan);
-        assert_eq!(three.shown_plan, PlanKind::Holds);
+        assert_eq!(three.shown_plan(), PlanKind::Holds);
         assert!(
             has(&three, "t") && !has(&three, "I"),
             "{:?}",
@@ -1992,19 +2026,15 @@ mod hints {
         );
         three.update(Action::HoldsToWaits);
         assert!(
-            three
-                .message
-                .as_deref()
-                .unwrap_or("")
-                .contains("no programme"),
+            three.message().unwrap_or("").contains("no programme"),
             "{:?}",
-            three.message
+            three.message()
         );
         assert!(has(&default_app(), "c"));
         // In the map, M and m back; Esc only with a pane focused.
         let mut map = config("configs/three-arms.toml");
         map.update(Action::ToggleMapView);
-        assert_eq!(map.main_view, MainView::Map);
+        assert_eq!(map.main_view(), MainView::Map);
         let k = keys_of(&map);
         assert!(k.contains(&("M".into(), "next pair".into())), "{k:?}");
         assert!(k.contains(&("m".into(), "back".into())), "{k:?}");
@@ -2014,14 +2044,14 @@ mod hints {
         map.update(Action::FocusNext);
         assert!(keys_of(&map).contains(&("Esc".into(), "back".into())));
         map.update(Action::Cancel);
-        assert_eq!(map.main_view, MainView::Scene);
-        assert!(map.focus.is_some());
+        assert_eq!(map.main_view(), MainView::Scene);
+        assert!(map.focus().is_some());
         assert!(keys_of(&map).contains(&("Esc".into(), "release".into())));
         // A focused pane: scrolling keys; PgDn pages the pane instead of stepping in time.
         let mut focused = config("configs/four-arm-cell.toml");
         focused.update(Action::Resize(80, 24));
         focused.update(Action::FocusNext);
-        assert_eq!(focused.focus, Some(PaneId::Search));
+        assert_eq!(focused.focus(), Some(PaneId::Search));
         let k = keys_of(&focused);
         for want in [("↓↑", "scroll"), ("PgDn PgUp", "page"), ("Esc", "release")] {
             assert!(k.contains(&(want.0.into(), want.1.into())), "{k:?}");
@@ -2038,16 +2068,16 @@ mod hints {
         // The edit form: stepping only where a field steps.
         let mut form = default_app();
         form.update(Action::EnterEdit);
-        form.selected = 0; // the name: text
+        form.update(Action::SelectField(0)); // the name: text
         assert!(
             !has(&form, "←→") && !has(&form, "H L"),
             "{:?}",
             keys_of(&form)
         );
-        form.selected = 2; // the margin
+        form.update(Action::SelectField(2)); // the margin
         assert!(has(&form, "←→") && has(&form, "H L"));
         assert!(!has(&form, "a w x"), "no move selected");
-        assert_eq!(form.scenario.robots.len(), 2);
+        assert_eq!(form.scenario().robots.len(), 2);
         assert!(keys_of(&form).contains(&("A".into(), "add robot".into())));
     }
 }
@@ -2056,8 +2086,8 @@ mod hints {
 mod status_line {
     use super::*;
 
-    fn status(app: &App, w: u16, h: u16) -> String {
-        buffer_to_text(&render_buffer(app, w, h))
+    fn status(app: &mut App, w: u16, h: u16) -> String {
+        buffer_to_text(&render_frame(app, w, h))
             .lines()
             .nth(usize::from(h) - 2)
             .unwrap()
@@ -2071,13 +2101,13 @@ mod status_line {
         let mut app = App::with_editor(Editor::open(&path).unwrap());
         app.update(Action::ToggleDelay);
         assert!(app.holds_applied());
-        let message = app.message.clone().unwrap();
+        let message = app.message().unwrap().to_string();
         assert!(
             message.starts_with("holds applied, makespan 40 (a start delay: 49): right holds 8"),
             "{message}"
         );
         // Wide: everything, the message whole.
-        let wide = status(&app, 400, 60);
+        let wide = status(&mut app, 400, 60);
         assert!(wide.contains(&message), "{wide}");
         assert!(
             wide.contains("paused") && wide.contains("view 3/4"),
@@ -2085,7 +2115,7 @@ mod status_line {
         );
         // 120 columns: the play state and the view give way, the plan's text shortens, and the
         // message keeps the rest of the line.
-        let s = status(&app, 120, 40);
+        let s = status(&mut app, 120, 40);
         let parts: Vec<&str> = s.trim().split(" │ ").collect();
         assert_eq!(parts[0], "t = 0 of 40", "{s}");
         assert_eq!(parts[1], "clear", "{s}");
@@ -2098,7 +2128,7 @@ mod status_line {
         assert_eq!(parts.len(), 4, "no play state, no view: {s}");
         // Once stale, the message gives way to them again.
         app.update(Action::StepForward);
-        let s = status(&app, 120, 40);
+        let s = status(&mut app, 120, 40);
         assert!(s.contains("⏸") && s.contains("3/4"), "{s}");
         assert!(!s.contains("holds applied,"), "{s}");
     }
@@ -2109,8 +2139,8 @@ mod status_line {
 mod space {
     use super::*;
     use ratatui::layout::Rect;
-    use workcell::tui::app::PaneId;
-    use workcell::tui::ui::{screen_layout, side_panes};
+    use workcell::tui::layout::screen::{screen_layout, side_panes};
+    use workcell::tui::state::PaneId;
 
     #[test]
     fn the_side_column_is_two_fifths_of_the_terminal_with_a_floor() {
@@ -2135,7 +2165,7 @@ mod space {
         let distances = panes.iter().find(|p| p.id == PaneId::Distances).unwrap();
         let mut pair_rows = 0;
         for (i, line) in distances.lines.iter().enumerate() {
-            let text = workcell::tui::fit::line_text(line);
+            let text = workcell::tui::text_fit::line_text(line);
             if text.contains(" − ") && text.contains(" = ") && !text.contains("dist") {
                 pair_rows += 1;
                 let rows = distances.rows.iter().filter(|r| r.source == i).count();
@@ -2151,7 +2181,7 @@ mod space {
         use workcell::draw::scene::{CellBounds, WorldSolids, fitted_camera, fitted_camera_to};
         use workcell::kernel::geometry::Volume;
         let app = default_app();
-        let planned = app.planned.as_ref().unwrap();
+        let planned = app.planned().unwrap();
         let bounds = planned.bounds;
         // The robots' box, computed here from every volume and every link solid at every
         // sample (T = 50).
@@ -2178,7 +2208,7 @@ mod space {
             }
         }
         for k in 0..=50 {
-            for solid in WorldSolids::at(&app.scenario, &[0, 0], k).solids {
+            for solid in WorldSolids::at(app.scenario(), &[0, 0], k).solids {
                 for v in solid.vertices {
                     grow(v.coords.into(), 0.0);
                 }
@@ -2210,8 +2240,8 @@ mod space {
         }
         let grid: CellBounds = grid;
         let vp = Viewport::from_cells(72, 30, 2, 4);
-        let robots = fitted_camera_to(&app.camera, &vp, &bounds, &planned.fit_points).zoom;
-        let floor = fitted_camera(&app.camera, &vp, &grid).zoom;
+        let robots = fitted_camera_to(app.camera(), &vp, &bounds, &planned.fit_points).zoom;
+        let floor = fitted_camera(app.camera(), &vp, &grid).zoom;
         assert!(robots > floor * 1.2, "robots {robots} vs grid {floor}");
     }
 
@@ -2222,14 +2252,14 @@ mod space {
         let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("configs/panda-pair.toml");
         let mut app = App::new(Scenario::load(&path).unwrap());
         app.update(Action::Resize(120, 40));
-        app.sample = 25;
+        app.update(workcell::tui::Action::Seek(25));
         let l = screen_layout(app.area()).unwrap();
         let panes = side_panes(&app, l.side, l.compact);
         let distances = panes.iter().find(|p| p.id == PaneId::Distances).unwrap();
         let texts: Vec<String> = distances
             .lines
             .iter()
-            .map(workcell::tui::fit::line_text)
+            .map(workcell::tui::text_fit::line_text)
             .collect();
         let mut sums = 0;
         for (i, text) in texts.iter().enumerate() {
@@ -2254,11 +2284,11 @@ mod space {
     }
 
     /// The first and last columns and rows of the 3-D view's inside that hold a robot's colour.
-    fn robot_extent(app: &App, w: u16, h: u16) -> (u16, u16, u16, u16) {
+    fn robot_extent(app: &mut App, w: u16, h: u16) -> (u16, u16, u16, u16) {
         use workcell::tui::palette::robot_color;
-        let buf = render_buffer(app, w, h);
+        let buf = render_frame(app, w, h);
         let view = screen_layout(Rect::new(0, 0, w, h)).unwrap().view;
-        let colours: Vec<_> = (0..app.scenario.robots.len()).map(robot_color).collect();
+        let colours: Vec<_> = (0..app.scenario().robots.len()).map(robot_color).collect();
         let (mut x0, mut x1, mut y0, mut y1) = (u16::MAX, 0, u16::MAX, 0);
         for y in view.y + 1..view.bottom() - 1 {
             for x in view.x + 1..view.right() - 1 {
@@ -2294,8 +2324,8 @@ mod space {
                 app.update(Action::Resize(w, h));
                 let mut u = (u16::MAX, 0, u16::MAX, 0);
                 for k in 0..=app.horizon() {
-                    app.sample = k;
-                    let (x0, x1, y0, y1) = robot_extent(&app, w, h);
+                    app.update(workcell::tui::Action::Seek(k));
+                    let (x0, x1, y0, y1) = robot_extent(&mut app, w, h);
                     u = (u.0.min(x0), u.1.max(x1), u.2.min(y0), u.3.max(y1));
                 }
                 let view = screen_layout(Rect::new(0, 0, w, h)).unwrap().view;
@@ -2339,7 +2369,7 @@ mod space {
         };
         let before = height(&app, PaneId::Search);
         keys(&mut app, &[press(KeyCode::Tab)]);
-        assert_eq!(app.focus, Some(PaneId::Search));
+        assert_eq!(app.focus(), Some(PaneId::Search));
         let grown = height(&app, PaneId::Search);
         assert!(grown > before, "{before} → {grown}");
         assert!(
@@ -2347,22 +2377,25 @@ mod space {
             "the summary keeps a row"
         );
         // PgDn scrolls the focused pane a page, and leaves time alone.
-        let sample = app.sample;
+        let sample = app.sample();
         keys(&mut app, &[press(KeyCode::PageDown)]);
-        assert_eq!(app.sample, sample);
+        assert_eq!(app.sample(), sample);
         let page = usize::from(grown - 2) - 1;
         assert_eq!(
-            app.pane_scroll[PaneId::Search.index()],
+            app.pane_scroll()[PaneId::Search.index()],
             page.max(1)
-                .min(workcell::tui::ui::pane_max_scroll(&app, PaneId::Search))
+                .min(workcell::tui::layout::screen::pane_max_scroll(
+                    &app,
+                    PaneId::Search
+                ))
         );
-        assert!(app.pane_scroll[PaneId::Search.index()] > 0);
+        assert!(app.pane_scroll()[PaneId::Search.index()] > 0);
         keys(&mut app, &[press(KeyCode::PageUp)]);
-        assert_eq!(app.pane_scroll[PaneId::Search.index()], 0);
+        assert_eq!(app.pane_scroll()[PaneId::Search.index()], 0);
         // Released, PgDn steps a tenth of the run again.
         keys(&mut app, &[press(KeyCode::Esc), press(KeyCode::PageDown)]);
-        assert_eq!(app.focus, None);
-        assert_eq!(app.sample, sample + 5);
+        assert_eq!(app.focus(), None);
+        assert_eq!(app.sample(), sample + 5);
     }
 
     fn keys(app: &mut App, codes: &[KeyEvent]) {

@@ -7,11 +7,12 @@ use std::path::Path;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use workcell::edit::Editor;
-use workcell::tui::app::{MainView, PaneId};
-use workcell::tui::fit::ELLIPSIS;
-use workcell::tui::pane::PaneReport;
-use workcell::tui::text_render::buffer_to_text;
-use workcell::tui::ui::{self, Report};
+use workcell::tui::layout::screen as ui;
+use workcell::tui::state::{MainView, PaneId};
+use workcell::tui::text_fit::ELLIPSIS;
+use workcell::tui::view::screen::{Report, render_report};
+use workcell::tui::view::scroll_pane::PaneReport;
+use workcell::tui::view::text_render::buffer_to_text;
 use workcell::tui::{Action, App, ColorMode};
 
 const SIZES: [(u16, u16); 3] = [(80, 24), (120, 40), (200, 60)];
@@ -24,11 +25,11 @@ fn configs() -> Vec<(&'static str, App)> {
     let mut two = App::with_editor(Editor::builtin().unwrap());
     two.update(Action::JumpWorst);
     let mut three = open("configs/three-arms.toml");
+    three.update(workcell::tui::Action::Seek(40));
     three.update(Action::ToggleDelay);
-    three.sample = 40;
     let mut four = open("configs/four-arm-cell.toml");
+    four.update(workcell::tui::Action::Seek(23));
     four.update(Action::ToggleDelay);
-    four.sample = 23;
     vec![
         ("two_arms", two),
         ("three_arms", three),
@@ -40,10 +41,16 @@ fn configs() -> Vec<(&'static str, App)> {
 const VIEWS: [&str; 5] = ["main", "help", "map", "chart", "form"];
 
 fn show(app: &mut App, view: &str) {
-    app.show_help = false;
-    app.form_open = false;
-    app.mode = workcell::tui::app::Mode::View;
-    app.main_view = MainView::Scene;
+    // Back to the plain view, by the keys a user would press.
+    if app.help().is_some() || app.form_open() {
+        app.update(Action::Cancel);
+    }
+    match app.main_view() {
+        MainView::Map => app.update(Action::ToggleMapView),
+        MainView::Sweep => app.update(Action::ToggleSweepView),
+        MainView::Scene => {}
+    }
+    assert!(app.help().is_none() && !app.form_open() && app.main_view() == MainView::Scene);
     match view {
         "help" => app.update(Action::ToggleHelp),
         "map" => app.update(Action::ToggleMapView),
@@ -51,7 +58,6 @@ fn show(app: &mut App, view: &str) {
         "form" => app.update(Action::EnterEdit),
         _ => {}
     }
-    app.message = None;
 }
 
 fn draw(app: &mut App, (w, h): (u16, u16)) -> (Buffer, Report) {
@@ -59,7 +65,7 @@ fn draw(app: &mut App, (w, h): (u16, u16)) -> (Buffer, Report) {
     app.prepare();
     let area = Rect::new(0, 0, w, h);
     let mut buf = Buffer::empty(area);
-    let report = ui::render_report(app, area, &mut buf);
+    let report = render_report(app, area, &mut buf);
     (buf, report)
 }
 
@@ -151,7 +157,7 @@ fn every_view_at_every_size_shows_all_rows_or_says_what_it_hides() {
         for view in VIEWS {
             show(&mut app, view);
             for colors in [ColorMode::TrueColor, ColorMode::Mono] {
-                app.colors = colors;
+                app.set_colors(colors);
                 for size in SIZES {
                     let what = format!("{name} {view} {}x{} {colors:?}", size.0, size.1);
                     let (buf, report) = draw(&mut app, size);
@@ -169,7 +175,7 @@ fn every_view_at_every_size_shows_all_rows_or_says_what_it_hides() {
                     // The compact layout's other panes, one Tab at a time.
                     if view == "main" && report.layout.is_some_and(|l| l.compact) {
                         for id in ui::TABS {
-                            app.focus = Some(id);
+                            app.update(workcell::tui::Action::Focus(Some(id)));
                             let (buf, report) = draw(&mut app, size);
                             let shown: Vec<&str> =
                                 report.panes.iter().map(|p| p.name.as_str()).collect();
@@ -178,11 +184,11 @@ fn every_view_at_every_size_shows_all_rows_or_says_what_it_hides() {
                                 check_pane(p, &buf, &format!("{what} tab {id:?}"));
                             }
                         }
-                        app.focus = None;
+                        app.update(workcell::tui::Action::Focus(None));
                     }
                 }
             }
-            app.colors = ColorMode::TrueColor;
+            app.set_colors(ColorMode::TrueColor);
         }
     }
     assert!(checked > 200, "{checked}");
@@ -191,7 +197,7 @@ fn every_view_at_every_size_shows_all_rows_or_says_what_it_hides() {
 #[test]
 fn the_compact_layout_still_says_collision_delay_worst_pair_and_joint_angles() {
     let mut app = App::with_editor(Editor::builtin().unwrap());
-    app.sample = 36;
+    app.update(workcell::tui::Action::Seek(36));
     let (buf, report) = draw(&mut app, (80, 24));
     let screen = buffer_to_text(&buf);
     assert!(report.layout.unwrap().compact);
@@ -229,7 +235,7 @@ fn the_help_scrolls_at_80x24_and_searches() {
     let (buf, _) = draw(&mut app, (80, 24));
     let end = buffer_to_text(&buf);
     assert!(end.contains("the ghost (p)"), "{end}");
-    assert!(app.show_help, "scrolling keeps the help open");
+    assert!(app.help().is_some(), "scrolling keeps the help open");
     app.update(Action::HelpSearch);
     for c in "ghost".chars() {
         app.update(Action::TypeChar(c));
@@ -243,11 +249,14 @@ fn the_help_scrolls_at_80x24_and_searches() {
     assert!(!help.hides_rows());
     app.update(Action::Cancel);
     assert!(
-        app.help_query.is_empty() && app.show_help,
+        app.help()
+            .map_or(String::new(), |h| h.query.clone())
+            .is_empty()
+            && app.help().is_some(),
         "Esc clears the search first"
     );
     app.update(Action::Cancel);
-    assert!(!app.show_help, "then closes the help");
+    assert!(app.help().is_none(), "then closes the help");
 }
 
 #[test]
@@ -255,12 +264,12 @@ fn every_pane_is_reachable_in_full_by_scrolling() {
     let (_, mut app) = configs().pop().unwrap();
     app.update(Action::Resize(120, 40));
     for id in ui::focus_order(&app) {
-        app.focus = Some(id);
+        app.update(workcell::tui::Action::Focus(Some(id)));
         let max = ui::pane_max_scroll(&app, id);
         for _ in 0..=max {
             app.update(Action::Scroll(1));
         }
-        assert_eq!(app.pane_scroll[id.index()], max, "{id:?}");
+        assert_eq!(app.pane_scroll()[id.index()], max, "{id:?}");
         let (buf, report) = draw(&mut app, (120, 40));
         let p = report.panes.iter().find(|p| p.name == id.name()).unwrap();
         assert_eq!(
@@ -270,7 +279,7 @@ fn every_pane_is_reachable_in_full_by_scrolling() {
         );
         check_pane(p, &buf, &format!("{id:?} scrolled"));
     }
-    assert_ne!(app.focus, Some(PaneId::Summary));
+    assert_ne!(app.focus(), Some(PaneId::Summary));
 }
 
 mod snapshots {
@@ -295,8 +304,8 @@ mod snapshots {
     #[test]
     fn without_colour_the_map_and_the_collisions_are_glyphs() {
         let mut app = App::with_editor(Editor::builtin().unwrap());
-        app.colors = ColorMode::Mono;
-        app.sample = 36;
+        app.set_colors(ColorMode::Mono);
+        app.update(workcell::tui::Action::Seek(36));
         let (buf, _) = draw(&mut app, (80, 24));
         assert!(
             buf.content

@@ -391,7 +391,7 @@ fn shipped_pair_scenarios_collide_and_a_delay_fixes_them() {
 /// The Panda pair's scene at sample 25 (the arms meet in the middle), close up, as text.
 fn panda_pair_scene(wireframe: bool) -> String {
     use workcell::cli::render::{RenderOptions, app_for};
-    use workcell::tui::text_render::{buffer_to_text, render_buffer};
+    use workcell::tui::view::text_render::{buffer_to_text, render_frame};
     use workcell::tui::{ColorMode, MarkerKind};
     let path = root().join("configs/panda-pair.toml");
     let scenario = parse_scenario(&path, &std::fs::read_to_string(&path).unwrap()).unwrap();
@@ -406,18 +406,19 @@ fn panda_pair_scene(wireframe: bool) -> String {
             wireframe,
             volumes: false,
             help_overlay: false,
-            show: workcell::tui::app::MainView::Scene,
+            show: workcell::tui::state::MainView::Scene,
             ansi: false,
             color: ColorMode::TrueColor,
         },
     );
     // Closer than the default view of the whole cell: the arms fill the scene pane.
-    app.camera = workcell::draw::projection::Camera {
+    let camera = workcell::draw::projection::Camera {
         target: Point3::new(550.0, 0.0, 450.0),
-        zoom: app.camera.zoom * 2.5,
-        ..app.camera
+        zoom: app.camera().zoom * 2.5,
+        ..*app.camera()
     };
-    buffer_to_text(&render_buffer(&app, 120, 40))
+    app.update(workcell::tui::Action::SetCamera(camera));
+    buffer_to_text(&render_frame(&mut app, 120, 40))
 }
 
 #[test]

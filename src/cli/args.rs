@@ -125,8 +125,8 @@ pub enum Command {
         #[arg(long)]
         help_overlay: bool,
         /// What the main area shows: the 3-D scene, or the sweep chart.
-        #[arg(long, value_enum, default_value_t = crate::tui::app::MainView::Scene)]
-        show: crate::tui::app::MainView,
+        #[arg(long, value_enum, default_value_t = crate::tui::state::MainView::Scene)]
+        show: crate::tui::state::MainView,
         /// Keep colours, as ANSI escape codes.
         #[arg(long)]
         ansi: bool,

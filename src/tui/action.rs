@@ -57,9 +57,19 @@ pub enum MouseKind {
     WheelDown,
 }
 
-/// A message to [`App::update`](crate::tui::app::App::update).
+/// A message to [`App::update`](crate::tui::state::App::update).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Action {
+    /// Show global sample k (clamped to the plan's last): a click on the timeline, a script.
+    Seek(usize),
+    /// Give the keys to a side pane, or to the view (None).
+    Focus(Option<crate::tui::pane_id::PaneId>),
+    /// Select the edit form's field at this index (clamped to the last).
+    SelectField(usize),
+    /// Show the collision map of robots (A, B), 0-based.
+    ShowMapPair(usize, usize),
+    /// Put the camera here (a saved view).
+    SetCamera(crate::draw::projection::Camera),
     /// Leave the app (or close the help overlay first).
     Quit,
     /// Suspend the app (Ctrl-Z); the event loop stops the process and redraws on return.

@@ -5,25 +5,13 @@
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
-use ratatui::widgets::{Block, Widget};
+use ratatui::widgets::Widget;
 
 use crate::plan::search::exact::intervals;
 use crate::report::text::format_intervals;
-use crate::tui::app::{App, PlanKind};
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
-use crate::tui::pane;
-
-/// The sample under a column of the strip drawn in `area`, if the column is on the strip.
-#[must_use]
-pub fn sample_at(app: &App, area: Rect, column: u16) -> Option<usize> {
-    let inner = Block::bordered().inner(area);
-    if column < inner.x || column >= inner.x + inner.width {
-        return None;
-    }
-    let n = app.horizon() + 1;
-    let width = usize::from(inner.width).max(1);
-    Some((usize::from(column - inner.x) * n / width).min(n - 1))
-}
+use crate::tui::state::{App, PlanKind};
+use crate::tui::view::scroll_pane;
 
 const LEVELS: [&str; 9] = [" ", "▁", "▂", "▃", "▄", "▅", "▆", "▇", "█"];
 
@@ -93,10 +81,10 @@ pub fn marks(app: &App) -> Vec<Option<Mark>> {
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let clearance = app.planned.as_ref().and(app.timeline());
     let Some(clearance) = clearance else {
-        pane::block(
+        scroll_pane::block(
             &format!(" clearance over time: {} ", app.working_text()),
             area.width,
-            pane::Frame::default(),
+            scroll_pane::Frame::default(),
         )
         .render(area, buf);
         return;
@@ -117,7 +105,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         let list = format_intervals(&collisions);
         title.push_str(&format!("; collides at t = {} ", list));
     }
-    let block = pane::block(&title, area.width, pane::Frame::default());
+    let block = scroll_pane::block(&title, area.width, scroll_pane::Frame::default());
     let inner = block.inner(area);
     block.render(area, buf);
     let width = usize::from(inner.width);

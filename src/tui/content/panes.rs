@@ -1,6 +1,6 @@
 //! What the side panes say: the summary, the searches and the schedule, joint angles, the
 //! distance table with the margin, and the warnings. Each is a list of logical lines;
-//! [`crate::tui::pane`] wraps and scrolls them.
+//! [`crate::tui::view::scroll_pane`] wraps and scrolls them.
 
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
@@ -8,9 +8,9 @@ use ratatui::text::{Line, Span};
 use crate::collision::PairDistance;
 use crate::kernel::geometry::Volume;
 use crate::report::text::{self, format_intervals, format_number, robot_name, volume_short};
-use crate::tui::app::{App, PaneId, PlanKind};
-use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
+use crate::tui::state::{App, PaneId, PlanKind};
+use crate::tui::text_fit;
 
 const DIM: Style = Style::new().fg(Color::DarkGray);
 const WARN: Style = Style::new().fg(Color::Red).add_modifier(Modifier::BOLD);
@@ -626,7 +626,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
     }
     // Holds at via points (two robots) when they hold a robot past its start: beside the
     // start delay, or why there are none.
-    if crate::tui::bars::holds_worth_a_key(app) {
+    if app.holds_worth_a_key() {
         let shown = app.shown_plan == PlanKind::Holds;
         lines.push(Line::from(Span::styled(
             format!(
@@ -680,7 +680,7 @@ fn joints(app: &App, width: usize) -> Vec<Line<'static>> {
     if full || now_only {
         let mut header = vec![Span::styled(" θ  ", DIM)];
         for (r, robot) in robots.iter().enumerate() {
-            let name = fit::fit_str(&robot.name, col - 1);
+            let name = text_fit::fit_str(&robot.name, col - 1);
             header.push(Span::styled(
                 format!("{name:<w$} ", w = col - 1),
                 name_style(r),
@@ -864,8 +864,8 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
     };
     let label_w = labels
         .iter()
-        .map(|l| fit::str_width(l))
-        .chain(single.map(|g| fit::str_width(&group_title(g))))
+        .map(|l| text_fit::str_width(l))
+        .chain(single.map(|g| text_fit::str_width(&group_title(g))))
         .max()
         .unwrap_or(7)
         .max(7);
@@ -907,7 +907,7 @@ fn distances(app: &App, width: usize) -> Vec<Line<'static>> {
         (" HIT", " ok")
     };
     let group_line = |(a, b): (usize, usize), rest: String| {
-        let pad = label_w.saturating_sub(fit::str_width(&group_title((a, b))));
+        let pad = label_w.saturating_sub(text_fit::str_width(&group_title((a, b))));
         Line::from(vec![
             Span::raw(" "),
             Span::styled(

@@ -1,80 +1,23 @@
 //! Boxes over the screen: the message log (`:`) and the prompts for questions and paths.
 
+use crate::tui::layout::log::log_geometry;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Clear, Widget};
 
-use crate::tui::app::{App, Mode, Question, Typing};
-use crate::tui::fit::{self, Row};
-use crate::tui::pane::{self, PaneReport};
-
-/// Where the log goes and its rows.
-#[derive(Debug, Clone)]
-pub struct LogGeometry {
-    /// The box, border included.
-    pub rect: Rect,
-    /// Rows shown at once.
-    pub inner_height: usize,
-    /// Every wrapped row.
-    pub rows: Vec<Row>,
-    /// The logical lines.
-    pub lines: Vec<Line<'static>>,
-}
-
-impl LogGeometry {
-    /// The largest scroll offset.
-    #[must_use]
-    pub fn max_scroll(&self) -> usize {
-        pane::max_scroll(self.rows.len(), self.inner_height)
-    }
-}
-
-/// The log's layout over `area`: every message in full, oldest first.
-#[must_use]
-pub fn log_geometry(app: &App, area: Rect) -> LogGeometry {
-    let width = area.width.saturating_sub(4).min(110);
-    let height = area.height.saturating_sub(4).max(3).min(area.height);
-    let rect = Rect {
-        x: area.x + (area.width - width) / 2,
-        y: area.y + (area.height - height) / 2,
-        width,
-        height,
-    };
-    let mut lines: Vec<Line<'static>> = app
-        .log
-        .iter()
-        .enumerate()
-        .map(|(i, m)| {
-            Line::from(vec![
-                Span::styled(
-                    format!(" {:>3} ", i + 1),
-                    Style::default().fg(Color::DarkGray),
-                ),
-                Span::raw(m.clone()),
-            ])
-        })
-        .collect();
-    if lines.is_empty() {
-        lines.push(Line::from(" no messages yet"));
-    }
-    let rows = fit::wrap_hanging(&lines, usize::from(width.saturating_sub(2)), Some(5));
-    LogGeometry {
-        rect,
-        inner_height: usize::from(height.saturating_sub(2)),
-        rows,
-        lines,
-    }
-}
+use crate::tui::state::{App, Mode, Question, Typing};
+use crate::tui::text_fit::{self};
+use crate::tui::view::scroll_pane::{self, PaneReport};
 
 /// Draws the log over `area`.
 pub fn render_log(app: &App, area: Rect, buf: &mut Buffer) -> PaneReport {
     let g = log_geometry(app, area);
     Clear.render(g.rect, buf);
     let max = g.max_scroll();
-    let scroll = app.log_scroll.unwrap_or(max).min(max);
-    pane::draw_rows(
+    let scroll = app.log_scroll().unwrap_or(max).min(max);
+    scroll_pane::draw_rows(
         "log",
         &format!(
             " messages, newest last ({}) · ↓↑ scroll · Esc closes ",
@@ -83,7 +26,7 @@ pub fn render_log(app: &App, area: Rect, buf: &mut Buffer) -> PaneReport {
         &g.lines,
         g.rows,
         scroll,
-        pane::Frame {
+        scroll_pane::Frame {
             focused: true,
             color: Some(Color::Cyan),
         },
@@ -139,7 +82,7 @@ pub fn render_prompt(app: &App, area: Rect, buf: &mut Buffer) -> Option<PaneRepo
         _ => return None,
     };
     let width = 70.min(area.width);
-    let rows = fit::wrap(&lines, usize::from(width.saturating_sub(2)));
+    let rows = text_fit::wrap(&lines, usize::from(width.saturating_sub(2)));
     let height = u16::try_from(rows.len() + 2)
         .unwrap_or(u16::MAX)
         .min(area.height);
@@ -150,13 +93,13 @@ pub fn render_prompt(app: &App, area: Rect, buf: &mut Buffer) -> Option<PaneRepo
         height,
     };
     Clear.render(rect, buf);
-    Some(pane::draw_rows(
+    Some(scroll_pane::draw_rows(
         "prompt",
         title,
         &lines,
         rows,
         0,
-        pane::Frame {
+        scroll_pane::Frame {
             focused: false,
             color: Some(Color::Yellow),
         },

@@ -1,83 +1,20 @@
 //! Getting around: pane focus and scrolling, the help and the log, jumps in time, the mouse,
 //! and the message log.
 
+use crate::tui::state::{Drag, LOG_LIMIT, Overlay};
 use ratatui::layout::{Position, Rect};
 
 use crate::plan::search::exact::intervals;
 use crate::tui::action::{Action, MouseInput, MouseKind, SearchKind};
-use crate::tui::app::{App, Found, MainView, Mode, PlayState};
 use crate::tui::keymap::{ORBIT_STEP_DEG, ZOOM_STEP};
-use crate::tui::{help, map_view, overlay, timeline, ui};
-
-/// The message log keeps this many messages.
-pub const LOG_LIMIT: usize = 500;
+use crate::tui::layout::{help, log, map, screen, timeline};
+use crate::tui::state::{App, Found, MainView, Mode, PlayState};
 
 /// Rows the mouse wheel scrolls.
 const WHEEL_ROWS: i32 = 3;
 
 /// Degrees of orbit per cell dragged.
 const DRAG_DEG_PER_CELL: f64 = ORBIT_STEP_DEG / 2.5;
-
-/// One of the side panes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum PaneId {
-    /// The verdict at a glance: now, the answer, the worst pair.
-    Summary,
-    /// The searches and the schedule.
-    Search,
-    /// Joint angles.
-    Joints,
-    /// Volume-pair distances now, with the margin.
-    Distances,
-    /// Warnings about the heuristic and the joint ranges.
-    Warnings,
-}
-
-impl PaneId {
-    /// How many panes there are.
-    pub const COUNT: usize = 5;
-    /// Every pane, top to bottom.
-    pub const ALL: [Self; Self::COUNT] = [
-        Self::Summary,
-        Self::Search,
-        Self::Joints,
-        Self::Distances,
-        Self::Warnings,
-    ];
-
-    /// Index into per-pane arrays.
-    #[must_use]
-    pub fn index(self) -> usize {
-        match self {
-            Self::Summary => 0,
-            Self::Search => 1,
-            Self::Joints => 2,
-            Self::Distances => 3,
-            Self::Warnings => 4,
-        }
-    }
-
-    /// Name for display.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Summary => "summary",
-            Self::Search => "search",
-            Self::Joints => "joint angles",
-            Self::Distances => "distances",
-            Self::Warnings => "warnings",
-        }
-    }
-}
-
-/// What a left-button drag moves.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Drag {
-    /// The camera, from this cell.
-    Orbit(u16, u16),
-    /// The time cursor along the timeline.
-    Seek,
-}
 
 fn add_clamped(value: usize, delta: i32, max: usize) -> usize {
     let magnitude = usize::try_from(delta.unsigned_abs()).unwrap_or(usize::MAX);
@@ -113,8 +50,8 @@ impl App {
     pub fn poll(&mut self) -> bool {
         let before = self.message.clone();
         let mut changed = self.poll_jobs();
-        changed |= self.settle(crate::tui::app::SETTLE);
-        changed |= self.poll_map();
+        changed |= self.settle(crate::tui::state::SETTLE);
+        changed |= self.poll_results();
         if self.message != before
             && let Some(m) = self.message.clone()
         {
@@ -133,46 +70,43 @@ impl App {
 
     /// Handles the keys of the open help; false when the action closes it.
     pub(crate) fn help_action(&mut self, action: Action) -> bool {
-        if self.help_typing {
+        let geometry = help::geometry(self, self.area());
+        let max = geometry.max_scroll();
+        let Some(Overlay::Help(h)) = &mut self.overlay else {
+            return false;
+        };
+        if h.typing {
             match action {
-                Action::TypeChar(c) if self.help_query.chars().count() < 64 => {
-                    self.help_query.push(c);
-                }
+                Action::TypeChar(c) if h.query.chars().count() < 64 => h.query.push(c),
                 Action::Backspace => {
-                    self.help_query.pop();
+                    h.query.pop();
                 }
-                Action::Confirm => self.help_typing = false,
+                Action::Confirm => h.typing = false,
                 Action::Cancel => {
-                    self.help_typing = false;
-                    self.help_query.clear();
+                    h.typing = false;
+                    h.query.clear();
                 }
                 _ => {}
             }
-            self.help_scroll = 0;
+            h.scroll = 0;
             return true;
         }
-        let geometry = help::geometry(self, self.area());
-        let max = geometry.max_scroll();
         match action {
-            Action::Scroll(n) => self.help_scroll = add_clamped(self.help_scroll, n, max),
+            Action::Scroll(n) => h.scroll = add_clamped(h.scroll, n, max),
             Action::ScrollPage { down } => {
                 let p = page(geometry.inner_height);
-                self.help_scroll = add_clamped(self.help_scroll, if down { p } else { -p }, max);
+                h.scroll = add_clamped(h.scroll, if down { p } else { -p }, max);
             }
-            Action::ScrollEdge { end } => self.help_scroll = if end { max } else { 0 },
+            Action::ScrollEdge { end } => h.scroll = if end { max } else { 0 },
             Action::HelpSearch => {
-                self.help_typing = true;
-                self.help_query.clear();
-                self.help_scroll = 0;
+                h.typing = true;
+                h.query.clear();
+                h.scroll = 0;
             }
-            Action::Cancel if !self.help_query.is_empty() => self.help_query.clear(),
+            Action::Cancel if !h.query.is_empty() => h.query.clear(),
             Action::Mouse(m) => match m.kind {
-                MouseKind::WheelUp => {
-                    self.help_scroll = add_clamped(self.help_scroll, -WHEEL_ROWS, max);
-                }
-                MouseKind::WheelDown => {
-                    self.help_scroll = add_clamped(self.help_scroll, WHEEL_ROWS, max);
-                }
+                MouseKind::WheelUp => h.scroll = add_clamped(h.scroll, -WHEEL_ROWS, max),
+                MouseKind::WheelDown => h.scroll = add_clamped(h.scroll, WHEEL_ROWS, max),
                 MouseKind::Drag | MouseKind::Release => {}
                 MouseKind::Press => return false,
             },
@@ -183,9 +117,9 @@ impl App {
 
     /// Handles the keys of the open log; false when the action closes it.
     pub(crate) fn log_action(&mut self, action: Action) -> bool {
-        let geometry = overlay::log_geometry(self, self.area());
+        let geometry = log::log_geometry(self, self.area());
         let max = geometry.max_scroll();
-        let current = self.log_scroll.unwrap_or(max).min(max);
+        let current = self.log_scroll().unwrap_or(max).min(max);
         let next = match action {
             Action::Scroll(n) => add_clamped(current, n, max),
             Action::ScrollPage { down } => {
@@ -208,7 +142,9 @@ impl App {
             _ => return false,
         };
         // Back at the end, the log follows new messages again.
-        self.log_scroll = if next >= max { None } else { Some(next) };
+        self.overlay = Some(Overlay::Log {
+            scroll: if next >= max { None } else { Some(next) },
+        });
         true
     }
 
@@ -216,28 +152,34 @@ impl App {
     pub(crate) fn update_nav(&mut self, action: Action) -> bool {
         match action {
             Action::Suspend => self.suspend_requested = true,
+            Action::Seek(k) => self.sample = k.min(self.horizon()),
+            Action::Focus(id) => self.focus = id,
+            Action::ShowMapPair(a, b) => {
+                let n = self.scenario.robots.len();
+                if a < n && b < n && a != b {
+                    self.map_pair = Some((a, b));
+                }
+            }
+            Action::SetCamera(camera) => self.camera = camera,
             Action::FocusNext => self.cycle_focus(true),
             Action::FocusPrev => self.cycle_focus(false),
             Action::Scroll(n) => self.scroll_focused(n),
             Action::ScrollPage { down } => {
                 if let Some(id) = self.focus {
-                    let rows = ui::pane_inner_height(self, id);
+                    let rows = screen::pane_inner_height(self, id);
                     self.scroll_focused(if down { page(rows) } else { -page(rows) });
                 }
             }
             Action::ScrollEdge { end } => {
                 if let Some(id) = self.focus {
                     self.pane_scroll[id.index()] = if end {
-                        ui::pane_max_scroll(self, id)
+                        screen::pane_max_scroll(self, id)
                     } else {
                         0
                     };
                 }
             }
-            Action::ToggleLog => {
-                self.show_log = true;
-                self.log_scroll = None;
-            }
+            Action::ToggleLog => self.overlay = Some(Overlay::Log { scroll: None }),
             Action::BigStep { forward } => {
                 let horizon = self.horizon();
                 let step = (horizon / 10).max(1);
@@ -292,7 +234,7 @@ impl App {
     }
 
     fn cycle_focus(&mut self, forward: bool) {
-        let order = ui::focus_order(self);
+        let order = screen::focus_order(self);
         if order.is_empty() {
             return;
         }
@@ -306,7 +248,7 @@ impl App {
         };
         self.focus = next;
         if let Some(id) = next {
-            if id != crate::tui::app::PaneId::Summary {
+            if id != crate::tui::state::PaneId::Summary {
                 self.tab_pane = id;
             }
             self.message = Some(format!(
@@ -326,8 +268,8 @@ impl App {
         self.scroll_pane(id, rows);
     }
 
-    fn scroll_pane(&mut self, id: crate::tui::app::PaneId, rows: i32) {
-        let max = ui::pane_max_scroll(self, id);
+    fn scroll_pane(&mut self, id: crate::tui::state::PaneId, rows: i32) {
+        let max = screen::pane_max_scroll(self, id);
         let current = self.pane_scroll[id.index()].min(max);
         let next = add_clamped(current, rows, max);
         if next == current {
@@ -401,7 +343,7 @@ impl App {
             ));
             return;
         }
-        let (a, b) = map_view::map_robots(self);
+        let (a, b) = map::map_robots(self);
         let current = (a.min(b), a.max(b));
         let pairs: Vec<(usize, usize)> = (0..n)
             .flat_map(|i| (i + 1..n).map(move |j| (i, j)))
@@ -425,7 +367,7 @@ impl App {
 
     fn mouse(&mut self, m: MouseInput) {
         let area = self.area();
-        let Some(layout) = ui::screen_layout(area) else {
+        let Some(layout) = screen::screen_layout(area) else {
             return;
         };
         let at = Position::new(m.column, m.row);
@@ -456,7 +398,7 @@ impl App {
                 } else if layout.view.contains(at) {
                     match self.main_view {
                         MainView::Map => {
-                            if let Some((i, j)) = map_view::cell_at(self, layout.view, at) {
+                            if let Some((i, j)) = map::cell_at(self, layout.view, at) {
                                 self.jump_to_cell(i, j);
                             }
                         }
@@ -465,10 +407,10 @@ impl App {
                     }
                 } else if layout.side.contains(at)
                     && !self.form_open
-                    && let Some(id) = ui::pane_at(self, at)
+                    && let Some(id) = screen::pane_at(self, at)
                 {
                     self.focus = Some(id);
-                    if id != crate::tui::app::PaneId::Summary {
+                    if id != crate::tui::state::PaneId::Summary {
                         self.tab_pane = id;
                     }
                 }
@@ -485,7 +427,7 @@ impl App {
                         if self.mode == Mode::Edit {
                             self.update_state(action);
                         }
-                    } else if let Some(id) = ui::pane_at(self, at) {
+                    } else if let Some(id) = screen::pane_at(self, at) {
                         self.scroll_pane(id, if up { -WHEEL_ROWS } else { WHEEL_ROWS });
                     }
                 } else if layout.view.contains(at) && self.main_view == MainView::Scene {
@@ -507,12 +449,12 @@ impl App {
     /// Shows the map cell (A's sample `i`, B's sample `j`): as a trial delay of B when the
     /// delays are the single delayed robot's, else the nearest sample of the current path.
     fn jump_to_cell(&mut self, i: usize, j: usize) {
-        let (a, b) = map_view::map_robots(self);
+        let (a, b) = map::map_robots(self);
         let name = |r: usize| crate::report::text::robot_name(&self.scenario, r);
         let single =
             self.schedule_delays().is_none() && b == self.delayed_robot() && !self.holds_applied();
         if single && i >= j {
-            self.shown_plan = crate::tui::app::PlanKind::StartDelay;
+            self.shown_plan = crate::tui::state::PlanKind::StartDelay;
             self.plan_chosen = true;
             let d = i - j;
             self.found = Some(Found {

@@ -7,11 +7,11 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 
-use crate::tui::app::{App, Mode, PaneId, Typing};
-use crate::tui::fit::{self, Row};
+use crate::tui::content::panes;
 use crate::tui::palette::robot_color;
-use crate::tui::pane::{self, PaneReport};
-use crate::tui::panes;
+use crate::tui::state::{App, Mode, PaneId, Typing};
+use crate::tui::text_fit::{self, Row};
+use crate::tui::view::scroll_pane::{self, PaneReport};
 
 /// Width of the label column.
 const LABEL_WIDTH: usize = 15;
@@ -22,7 +22,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
     let width = usize::from(area.width.saturating_sub(2));
     // The result strip: now, the answer, the worst clearance.
     let result = panes::lines(app, PaneId::Summary, width, false);
-    let result_rows = fit::wrap(&result, width);
+    let result_rows = text_fit::wrap(&result, width);
     let strip_h = u16::try_from(result_rows.len() + 2)
         .unwrap_or(5)
         .min(area.height / 3)
@@ -31,13 +31,13 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
         height: strip_h,
         ..area
     };
-    reports.push(pane::draw_rows(
+    reports.push(scroll_pane::draw_rows(
         "result",
         " while editing: the result ",
         &result,
         result_rows,
         0,
-        pane::Frame::default(),
+        scroll_pane::Frame::default(),
         strip,
         buf,
     ));
@@ -47,12 +47,12 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
             height: area.height - strip_h,
             ..area
         };
-        reports.push(pane::draw(
+        reports.push(scroll_pane::draw(
             "form",
             " edit ",
             &[Line::from(" read-only scenario")],
             0,
-            pane::Frame::default(),
+            scroll_pane::Frame::default(),
             rest,
             buf,
         ));
@@ -85,7 +85,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
             Style::default().fg(Color::Yellow),
         )));
     }
-    let input_rows = fit::wrap(&input, width);
+    let input_rows = text_fit::wrap(&input, width);
     let rest_h = area.height - strip_h;
     let input_h = if input_rows.is_empty() {
         0
@@ -128,7 +128,10 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
         let mut line = Line::from(vec![
             mark,
             Span::styled(
-                format!("{:<LABEL_WIDTH$}", fit::fit_str(&field.label, LABEL_WIDTH)),
+                format!(
+                    "{:<LABEL_WIDTH$}",
+                    text_fit::fit_str(&field.label, LABEL_WIDTH)
+                ),
                 label_style,
             ),
             Span::styled(format!(" {}", field.value), value_style),
@@ -137,11 +140,14 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
             line = line.style(Style::default().add_modifier(Modifier::REVERSED));
         }
         // A field is one row; a long value ends in `…` (Enter shows it in full to edit).
-        let full = fit::line_text(&line);
-        let cut = fit::str_width(&full) > width;
-        let shown = fit::truncate(&line, width);
+        let full = text_fit::line_text(&line);
+        let cut = text_fit::str_width(&full) > width;
+        let shown = text_fit::truncate(&line, width);
         let kept = if cut {
-            fit::line_text(&shown).chars().count().saturating_sub(1)
+            text_fit::line_text(&shown)
+                .chars()
+                .count()
+                .saturating_sub(1)
         } else {
             full.chars().count()
         };
@@ -156,17 +162,20 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
     }
     // Keep the selection in view, a third of the way down where possible.
     let visible = usize::from(form.height.saturating_sub(2));
-    let first = app
-        .selected
-        .saturating_sub(visible / 3)
-        .min(pane::max_scroll(fields.len(), visible));
-    reports.push(pane::draw_rows(
+    let first =
+        app.selected
+            .saturating_sub(visible / 3)
+            .min(crate::tui::layout::scroll::max_scroll(
+                fields.len(),
+                visible,
+            ));
+    reports.push(scroll_pane::draw_rows(
         "form",
         &title,
         &lines,
         rows,
         first,
-        pane::Frame {
+        scroll_pane::Frame {
             focused: app.mode == Mode::Edit,
             color: None,
         },
@@ -179,8 +188,9 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
             height: input_h,
             ..area
         };
-        let max = pane::max_scroll(input_rows.len(), usize::from(input_h - 2));
-        reports.push(pane::draw_rows(
+        let max =
+            crate::tui::layout::scroll::max_scroll(input_rows.len(), usize::from(input_h - 2));
+        reports.push(scroll_pane::draw_rows(
             "input",
             if matches!(app.mode, Mode::Typing { .. }) {
                 " typing (Enter accepts, Esc cancels) "
@@ -191,7 +201,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) -> Vec<PaneReport> {
             input_rows,
             // The end of a long message is where the typed value and the reason are.
             max,
-            pane::Frame::default(),
+            scroll_pane::Frame::default(),
             input_area,
             buf,
         ));

@@ -16,12 +16,12 @@ use crate::draw::projection::{Camera, ViewPreset};
 use crate::edit::FieldKind;
 use crate::report::text::robot_name;
 use crate::tui::action::Action;
-use crate::tui::app::{App, MainView, Mode, PlanKind, PlayState, Question, Typing};
-use crate::tui::fit;
 use crate::tui::keymap::{
     BINDINGS, Binding, EDIT_BINDINGS, HELP_BINDINGS, Hint, KeyContext, LOG_BINDINGS, PANE_BINDINGS,
     QUESTION_BINDINGS, TYPING_BINDINGS, action_for,
 };
+use crate::tui::state::{App, MainView, Mode, PlanKind, PlayState, Question, Typing};
+use crate::tui::text_fit;
 
 /// One part of the status line.
 #[derive(Debug, Clone)]
@@ -55,8 +55,8 @@ impl Part {
 const SEPARATOR: &str = " │ ";
 
 fn total(parts: &[Part]) -> usize {
-    let text: usize = parts.iter().map(|p| fit::str_width(&p.text)).sum();
-    text + fit::str_width(SEPARATOR) * parts.len().saturating_sub(1)
+    let text: usize = parts.iter().map(|p| text_fit::str_width(&p.text)).sum();
+    text + text_fit::str_width(SEPARATOR) * parts.len().saturating_sub(1)
 }
 
 /// One way to make the status line shorter.
@@ -119,9 +119,9 @@ fn fit_parts(mut parts: Vec<Part>, width: usize) -> Vec<Part> {
                 }
                 Step::Cut(q, keep) if p.priority == q && p.message => {
                     let over = total(&parts) - width;
-                    let w = fit::str_width(&parts[i].text);
+                    let w = text_fit::str_width(&parts[i].text);
                     if w >= over + keep {
-                        parts[i].text = fit::fit_str(&parts[i].text, w - over);
+                        parts[i].text = text_fit::fit_str(&parts[i].text, w - over);
                     }
                 }
                 Step::Drop(q) if p.priority == q => {
@@ -352,21 +352,6 @@ pub fn render_status(app: &App, area: Rect, buf: &mut Buffer) {
         .render(area, buf);
 }
 
-/// Whether the hint bar offers `H` (and the search pane shows the holds): the holds are
-/// shown, they hold a robot somewhere other than at its start (where a start delay would
-/// do), or one of two robots has via points between its start and end.
-#[must_use]
-pub fn holds_worth_a_key(app: &App) -> bool {
-    app.shown_plan == PlanKind::Holds
-        || app.holds_list().iter().any(|x| x.via_point > 0)
-        || (app.scenario.robots.len() >= 2
-            && app
-                .scenario
-                .robots
-                .iter()
-                .any(|r| r.motion.via_points().len() > 2))
-}
-
 /// One entry of the key hint bar.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Offer {
@@ -473,16 +458,16 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
             };
             return same(what);
         }
-        Mode::Edit if !app.show_help && !app.show_log => {
+        Mode::Edit if app.overlay.is_none() => {
             return offered_in_form(app, action, hint, binding);
         }
         _ => {}
     }
-    if app.show_help || app.show_log {
-        let can_scroll = if app.show_help {
-            crate::tui::help::geometry(app, app.area()).max_scroll() > 0
+    if app.overlay.is_some() {
+        let can_scroll = if app.help().is_some() {
+            crate::tui::layout::help::geometry(app, app.area()).max_scroll() > 0
         } else {
-            crate::tui::overlay::log_geometry(app, app.area()).max_scroll() > 0
+            crate::tui::layout::log::log_geometry(app, app.area()).max_scroll() > 0
         };
         return match action {
             Action::Scroll(_) | Action::ScrollPage { .. } if !can_scroll => None,
@@ -502,7 +487,7 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
             .flatten(),
         Action::ToggleDelay => app.t_offer().and_then(&same),
         Action::SwitchPlan => {
-            let worth = holds_worth_a_key(app)
+            let worth = app.holds_worth_a_key()
                 && (app.shown_plan == PlanKind::Holds
                     || (app.holds_retiming().is_some() && !app.holds_list().is_empty()));
             worth
@@ -562,7 +547,7 @@ pub fn offered(app: &App, action: Action, hint: Hint, binding: &'static str) -> 
         }),
         Action::Scroll(_) | Action::ScrollPage { .. } => app
             .focus
-            .is_some_and(|id| crate::tui::ui::pane_max_scroll(app, id) > 0)
+            .is_some_and(|id| crate::tui::layout::screen::pane_max_scroll(app, id) > 0)
             .then(|| same(hint.what))
             .flatten(),
         // Esc closes the map or the chart first, then releases the pane.
@@ -641,7 +626,7 @@ pub fn render_hints(app: &App, area: Rect, buf: &mut Buffer) {
     let what = Style::default().fg(Color::Gray);
     let width = usize::from(area.width);
     let mut items = hints(app);
-    let item_width = |o: &Offer| fit::str_width(&o.keys) + 1 + fit::str_width(&o.what);
+    let item_width = |o: &Offer| text_fit::str_width(&o.keys) + 1 + text_fit::str_width(&o.what);
     let help_width = " ? help".len();
     loop {
         let used: usize = items.iter().map(|i| item_width(i) + 2).sum::<usize>() + 1;
@@ -664,6 +649,6 @@ pub fn render_hints(app: &App, area: Rect, buf: &mut Buffer) {
     }
     spans.push(Span::styled("?", key));
     spans.push(Span::styled(" help", what));
-    let line = fit::truncate(&Line::from(spans), width);
+    let line = text_fit::truncate(&Line::from(spans), width);
     Paragraph::new(line).render(area, buf);
 }

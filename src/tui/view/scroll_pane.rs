@@ -1,11 +1,12 @@
 //! A bordered, scrollable pane of wrapped text that says what it hides.
 //!
 //! Every text pane of the app is drawn here: its lines wrap with a hanging indent
-//! ([`crate::tui::fit`]); when they do not all fit, the bottom border says `+N more ↓`, the top
+//! ([`crate::tui::text_fit`]); when they do not all fit, the bottom border says `+N more ↓`, the top
 //! border `↑ N above`, and a scrollbar runs down the right border. A focused pane has a thick
 //! border (visible without colour). Each draw returns a [`PaneReport`] so tests can check that
 //! nothing is lost silently.
 
+use crate::tui::layout::scroll::window;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier, Style};
@@ -15,8 +16,7 @@ use ratatui::widgets::{
     Block, BorderType, Scrollbar, ScrollbarOrientation, ScrollbarState, StatefulWidget, Widget,
 };
 
-use crate::tui::fit::{self, Row};
-
+use crate::tui::text_fit::{self, Row};
 /// What a drawn pane showed, for checks.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PaneReport {
@@ -44,20 +44,6 @@ impl PaneReport {
     }
 }
 
-/// The rows a pane of `inner_height` rows shows from `scroll`: `(first, shown)`.
-#[must_use]
-pub fn window(total: usize, inner_height: usize, scroll: usize) -> (usize, usize) {
-    let shown = total.min(inner_height);
-    let first = scroll.min(total - shown);
-    (first, shown)
-}
-
-/// The largest useful scroll offset for `total` rows in `inner_height`.
-#[must_use]
-pub fn max_scroll(total: usize, inner_height: usize) -> usize {
-    total.saturating_sub(inner_height)
-}
-
 /// How to draw a pane's frame.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Frame {
@@ -71,7 +57,7 @@ pub struct Frame {
 #[must_use]
 pub fn block(title: &str, width: u16, frame: Frame) -> Block<'static> {
     let room = usize::from(width.saturating_sub(4));
-    let title = fit::fit_str(title, room);
+    let title = text_fit::fit_str(title, room);
     let mut style = Style::default();
     if let Some(c) = frame.color {
         style = style.fg(c);
@@ -99,7 +85,7 @@ pub fn draw(
     buf: &mut Buffer,
 ) -> PaneReport {
     let inner_width = usize::from(area.width.saturating_sub(2));
-    let rows = fit::wrap(lines, inner_width);
+    let rows = text_fit::wrap(lines, inner_width);
     draw_rows(name, title, lines, rows, scroll, frame, area, buf)
 }
 
@@ -127,7 +113,7 @@ pub fn draw_rows(
         name: name.to_string(),
         area,
         title: title.to_string(),
-        sources: lines.iter().map(fit::line_text).collect(),
+        sources: lines.iter().map(text_fit::line_text).collect(),
         rows,
         first,
         shown,
@@ -166,8 +152,8 @@ pub fn mark(area: Rect, above: usize, below: usize, buf: &mut Buffer) {
         parts.push(format!("+{below} more ↓"));
     }
     let text = format!(" {} ", parts.join(" · "));
-    let text = fit::fit_str(&text, usize::from(area.width.saturating_sub(2)));
-    let w = u16::try_from(fit::str_width(&text)).unwrap_or(u16::MAX);
+    let text = text_fit::fit_str(&text, usize::from(area.width.saturating_sub(2)));
+    let w = u16::try_from(text_fit::str_width(&text)).unwrap_or(u16::MAX);
     buf.set_string(
         right.saturating_sub(w),
         area.y + area.height - 1,

@@ -9,353 +9,21 @@
 //! SIMD kernel ([`CollisionMap::clearance_grid`]) as a [`Job`] keyed on the analysis, the pair
 //! and the grid's size, before the frame is drawn (inline for tests and `workcell render`).
 
-use std::sync::Arc;
+use crate::tui::layout::map::{MapGeometry, geometry, grid_key, map_robots};
+use crate::tui::state::map_grid::{MapGrid, sample_of};
+use crate::tui::view::scroll_pane;
 
 use ratatui::buffer::Buffer;
-use ratatui::layout::{Position, Rect};
+use ratatui::layout::Rect;
 use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
-use crate::plan::analysis::{Analysis, Observer};
 use crate::plan::retimed::Retiming;
 use crate::report::text::{format_intervals, format_number, robot_name};
-use crate::tui::app::{App, MainView, PlanKind, Runner};
-use crate::tui::fit;
-use crate::tui::jobs::{Job, Poll, Progress};
 use crate::tui::palette::{ColorMode, HEAT_GLYPHS, HEAT_RAMP_16, heat, heat_level};
-use crate::tui::pane;
-
-/// The robots the map shows: (A, not delayed; B, delayed), the user's pair when chosen.
-#[must_use]
-pub fn map_robots(app: &App) -> (usize, usize) {
-    let n = app.scenario.robots.len();
-    if let Some((a, b)) = app.map_pair
-        && a < n
-        && b < n
-        && a != b
-    {
-        return (a, b);
-    }
-    let b = app.delayed_robot();
-    let a = if b == 0 { 1 } else { 0 };
-    (a, b)
-}
-
-/// What a grid was computed for.
-#[derive(Debug, Clone)]
-pub struct GridKey {
-    /// The analysis.
-    pub analysis: Arc<Analysis>,
-    /// Robot A (columns) and robot B (rows).
-    pub robots: (usize, usize),
-    /// Columns and pixel rows.
-    pub size: (usize, usize),
-}
-
-impl PartialEq for GridKey {
-    fn eq(&self, other: &Self) -> bool {
-        Arc::ptr_eq(&self.analysis, &other.analysis)
-            && self.robots == other.robots
-            && self.size == other.size
-    }
-}
-
-/// The map's clearance at each drawn pixel, and the free delays along its edge.
-#[derive(Debug, Clone)]
-pub struct MapGrid {
-    /// What it was computed for.
-    pub key: GridKey,
-    /// Clearance, mm, pixel rows top to bottom, `size.0` per row.
-    pub values: Vec<f64>,
-    /// The largest finite clearance (at least 1), the top of the colour scale.
-    pub top: f64,
-    /// B's free start delays against A, closed intervals.
-    pub free: Vec<(usize, usize)>,
-    /// Whether `free` counts only this pair (not every robot and the substeps).
-    pub pair_only: bool,
-}
-
-/// The sample of cell `cell` of `cells` over samples `0..=t`.
-fn sample_of(cell: usize, cells: usize, t: usize) -> usize {
-    (cell * (t + 1) / cells.max(1)).min(t)
-}
-
-/// Computes the grid for `key` (None when cancelled or the pair does not exist).
-#[must_use]
-pub fn compute_grid(key: &GridKey, progress: &Progress) -> Option<MapGrid> {
-    let analysis = key.analysis.as_ref();
-    let tracks = analysis.tracks();
-    let (a, b) = key.robots;
-    let (cols, pixel_rows) = key.size;
-    // Rows are B's samples, columns A's: consecutive columns take the dense kernel.
-    // The analysis keeps its maps: the view's pair is usually one the searches built.
-    let map = analysis.map(b, a).ok()?;
-    let (ta, tb) = (tracks.duration(a), tracks.duration(b));
-    let mut rows: Vec<usize> = (0..pixel_rows)
-        .map(|py| sample_of(pixel_rows - 1 - py, pixel_rows, tb))
-        .collect();
-    let col_samples: Vec<usize> = (0..cols).map(|px| sample_of(px, cols, ta)).collect();
-    rows.dedup();
-    let mut unique_rows = rows.clone();
-    unique_rows.sort_unstable();
-    unique_rows.dedup();
-    progress.progress(0.1);
-    if progress.cancelled() {
-        return None;
-    }
-    // Every column of A when that is not much more work than the drawn ones (the dense
-    // kernel is about five times faster per cell than gathering).
-    let dense = ta < 5 * cols;
-    let columns: Vec<usize> = if dense {
-        (0..=ta).collect()
-    } else {
-        col_samples.clone()
-    };
-    let grid = map.clearance_grid(&unique_rows, &columns);
-    let width = columns.len();
-    let mut values = Vec::with_capacity(cols * pixel_rows);
-    for py in 0..pixel_rows {
-        let j = sample_of(pixel_rows - 1 - py, pixel_rows, tb);
-        let r = unique_rows.binary_search(&j).unwrap_or(0);
-        for (px, &i) in col_samples.iter().enumerate() {
-            let c = if dense { i } else { px };
-            values.push(grid.get(r * width + c).copied().unwrap_or(f64::INFINITY));
-        }
-    }
-    progress.progress(0.9);
-    let top = values
-        .iter()
-        .copied()
-        .filter(|c| c.is_finite())
-        .fold(1.0_f64, f64::max);
-    let whole = tracks.robots() == 2 && b == analysis.delayed_robot();
-    let free = if whole {
-        analysis.exact.free_delays.clone()
-    } else {
-        analysis
-            .map(a, b)
-            .map(|m| m.free_delays(analysis.max_delay()))
-            .unwrap_or_default()
-    };
-    Some(MapGrid {
-        key: key.clone(),
-        values,
-        top,
-        free,
-        pair_only: !whole,
-    })
-}
-
-/// Where the parts of the map are drawn.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MapGeometry {
-    /// The heat map's cells.
-    pub plot: Rect,
-    /// The row of free-delay marks, under the plot.
-    pub edge_y: u16,
-    /// The row of A's tick labels.
-    pub ticks_y: Option<u16>,
-    /// The legend row.
-    pub legend_y: Option<u16>,
-    /// The left margin with B's ticks.
-    pub margin: Rect,
-    /// A and B.
-    pub robots: (usize, usize),
-    /// A's and B's last samples.
-    pub durations: (usize, usize),
-    /// Pixels per cell, vertically (2 with half blocks, 1 with glyphs).
-    pub per_cell: usize,
-}
-
-impl MapGeometry {
-    /// Columns and pixel rows of the grid.
-    #[must_use]
-    pub fn grid_size(&self) -> (usize, usize) {
-        (
-            usize::from(self.plot.width),
-            usize::from(self.plot.height) * self.per_cell,
-        )
-    }
-}
-
-fn block(app: &App, area: Rect) -> ratatui::widgets::Block<'static> {
-    let (a, b) = map_robots(app);
-    let title = format!(
-        " collision map: {} samples → × {} samples ↑ │ m: back to the 3-D view{} ",
-        robot_name(&app.scenario, a),
-        robot_name(&app.scenario, b),
-        if app.scenario.robots.len() > 2 {
-            " · M: next pair"
-        } else {
-            ""
-        }
-    );
-    pane::block(&title, area.width, pane::Frame::default())
-}
-
-/// The map's layout in `area` (the whole main view), once the analysis is ready.
-#[must_use]
-pub fn geometry(app: &App, area: Rect) -> Option<MapGeometry> {
-    let planned = app.planned.as_ref()?;
-    let tracks = planned.analysis.tracks();
-    let (a, b) = map_robots(app);
-    if tracks.robots() < 2 || a >= tracks.robots() || b >= tracks.robots() {
-        return None;
-    }
-    let inner = block(app, area).inner(area);
-    let (ta, tb) = (tracks.duration(a), tracks.duration(b));
-    let margin_w = u16::try_from(tb.to_string().len() + 1).unwrap_or(4);
-    // Under the plot: the free-delay edge, A's ticks, the legend, as rows allow.
-    let below: u16 = if inner.height >= 10 {
-        3
-    } else if inner.height >= 6 {
-        2
-    } else {
-        1
-    };
-    if inner.width < margin_w + 8 || inner.height < below + 3 {
-        return None;
-    }
-    let plot = Rect {
-        x: inner.x + margin_w,
-        y: inner.y,
-        width: inner.width - margin_w,
-        height: inner.height - below,
-    };
-    let edge_y = plot.y + plot.height;
-    Some(MapGeometry {
-        plot,
-        edge_y,
-        ticks_y: (below >= 2).then_some(edge_y + 1),
-        legend_y: (below >= 3).then_some(edge_y + 2),
-        margin: Rect {
-            x: inner.x,
-            y: inner.y,
-            width: margin_w,
-            height: plot.height + 1,
-        },
-        robots: (a, b),
-        durations: (ta, tb),
-        per_cell: if app.colors.glyphs() { 1 } else { 2 },
-    })
-}
-
-/// The key of the grid the map needs in `area`.
-#[must_use]
-pub fn grid_key(app: &App, area: Rect) -> Option<GridKey> {
-    let g = geometry(app, area)?;
-    Some(GridKey {
-        analysis: Arc::clone(&app.planned.as_ref()?.analysis),
-        robots: g.robots,
-        size: g.grid_size(),
-    })
-}
-
-/// The map cell (A's sample, B's sample) under a screen position, if it is on the plot or the
-/// free-delay edge (the edge is B's sample 0).
-#[must_use]
-pub fn cell_at(app: &App, area: Rect, at: Position) -> Option<(usize, usize)> {
-    let g = geometry(app, area)?;
-    let (cols, pixel_rows) = g.grid_size();
-    if at.x < g.plot.x || at.x >= g.plot.x + g.plot.width {
-        return None;
-    }
-    let px = usize::from(at.x - g.plot.x);
-    let i = sample_of(px, cols, g.durations.0);
-    if at.y == g.edge_y {
-        return Some((i, 0));
-    }
-    if !g.plot.contains(at) {
-        return None;
-    }
-    let py = usize::from(at.y - g.plot.y) * g.per_cell;
-    let j = sample_of(pixel_rows - 1 - py, pixel_rows, g.durations.1);
-    Some((i, j))
-}
-
-impl App {
-    /// Makes sure the map's grid for the next frame is computed or being computed: inline
-    /// with [`Runner::Inline`], as a job otherwise. Called before each draw.
-    pub fn prepare(&mut self) {
-        if self.main_view != MainView::Map {
-            self.pending_map = None;
-            return;
-        }
-        let Some(layout) = crate::tui::ui::screen_layout(self.area()) else {
-            return;
-        };
-        let Some(key) = grid_key(self, layout.view) else {
-            return;
-        };
-        if self
-            .map_grid
-            .borrow()
-            .as_ref()
-            .is_some_and(|g| g.key == key)
-        {
-            self.pending_map = None;
-            return;
-        }
-        if self.pending_map.as_ref().is_some_and(|(k, _)| *k == key) {
-            return;
-        }
-        match self.runner {
-            Runner::Inline => {
-                self.pending_map = None;
-                let grid = compute_grid(&key, &Progress::default());
-                self.map_grid.replace(grid.map(Arc::new));
-            }
-            Runner::Background => {
-                let job_key = key.clone();
-                self.pending_map = Some((
-                    key,
-                    Job::spawn(move |progress| compute_grid(&job_key, progress)),
-                ));
-            }
-        }
-    }
-
-    /// Picks up a finished map grid. Returns whether one arrived.
-    pub(crate) fn poll_map(&mut self) -> bool {
-        let Some((_, job)) = &self.pending_map else {
-            return false;
-        };
-        match job.poll() {
-            Poll::Pending => false,
-            Poll::Done(grid) => {
-                self.map_grid.replace(Some(Arc::new(grid)));
-                self.pending_map = None;
-                true
-            }
-            Poll::Failed => {
-                self.pending_map = None;
-                false
-            }
-        }
-    }
-
-    /// How far the map's grid is, in percent, while it is computed.
-    #[must_use]
-    pub fn map_percent(&self) -> Option<u32> {
-        self.pending_map.as_ref().map(|(_, j)| j.percent())
-    }
-
-    /// The grid for `key`: the cached one, or (inline runner) computed now.
-    fn grid_for(&self, key: &GridKey) -> Option<Arc<MapGrid>> {
-        if let Some(g) = self.map_grid.borrow().as_ref()
-            && g.key == *key
-        {
-            return Some(Arc::clone(g));
-        }
-        if self.runner == Runner::Background {
-            return None;
-        }
-        let grid = Arc::new(compute_grid(key, &Progress::default())?);
-        self.map_grid.replace(Some(Arc::clone(&grid)));
-        Some(grid)
-    }
-}
+use crate::tui::state::{App, PlanKind};
+use crate::tui::text_fit;
 
 /// Draws the map into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
@@ -369,7 +37,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     let (Some(g), Some(key)) = (geometry(app, area), grid_key(app, area)) else {
         return;
     };
-    let Some(grid) = app.grid_for(&key) else {
+    let Some(grid) = app.map_grid(&key) else {
         let text = app.map_percent().map_or_else(
             || "computing the map…".to_string(),
             |p| format!("computing the map… {p} %"),
@@ -500,10 +168,10 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         render_a_ticks(app, &g, y, buf);
     }
     if let Some(y) = g.legend_y {
-        let line = legend(mode, grid.top, &grid, holds_shown, start_found);
+        let line = legend(mode, grid.top, grid, holds_shown, start_found);
         let x = g.margin.x;
         let width = g.plot.width + g.margin.width;
-        buf.set_line(x, y, &fit::truncate(&line, usize::from(width)), width);
+        buf.set_line(x, y, &text_fit::truncate(&line, usize::from(width)), width);
     }
 }
 
@@ -585,7 +253,7 @@ fn render_a_ticks(app: &App, g: &MapGeometry, y: u16, buf: &mut Buffer) {
     let label = format!(" {} sample →", robot_name(&app.scenario, a));
     // The axis name goes in the widest gap, between 0 and the middle.
     let gap = (width / 2).saturating_sub(mid_text.len() / 2 + 2);
-    if fit::str_width(&label) <= gap {
+    if text_fit::str_width(&label) <= gap {
         put(2, &label);
     }
     let text: String = row.into_iter().collect();
@@ -670,4 +338,19 @@ fn legend(
         dim,
     ));
     Line::from(spans)
+}
+
+fn block(app: &App, area: Rect) -> ratatui::widgets::Block<'static> {
+    let (a, b) = map_robots(app);
+    let title = format!(
+        " collision map: {} samples → × {} samples ↑ │ m: back to the 3-D view{} ",
+        robot_name(&app.scenario, a),
+        robot_name(&app.scenario, b),
+        if app.scenario.robots.len() > 2 {
+            " · M: next pair"
+        } else {
+            ""
+        }
+    );
+    scroll_pane::block(&title, area.width, scroll_pane::Frame::default())
 }

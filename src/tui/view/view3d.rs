@@ -10,10 +10,10 @@ use ratatui::widgets::canvas::{Canvas, Context, Line as CanvasLine};
 
 use crate::draw::projection::Viewport;
 use crate::draw::scene::{SceneOptions, StrokeKind, frame_strokes};
-use crate::tui::app::{App, MarkerKind};
-use crate::tui::fit;
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
-use crate::tui::pane;
+use crate::tui::state::{App, MarkerKind};
+use crate::tui::text_fit;
+use crate::tui::view::scroll_pane;
 
 /// A stroke's dash pattern, dots on and off (None: solid).
 #[must_use]
@@ -110,8 +110,9 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
             "as programmed"
         }
     );
-    let legend = fit::truncate(&legend(app), usize::from(area.width.saturating_sub(4)));
-    let block = pane::block(&title, area.width, pane::Frame::default()).title_bottom(legend);
+    let legend = text_fit::truncate(&legend(app), usize::from(area.width.saturating_sub(4)));
+    let block =
+        scroll_pane::block(&title, area.width, scroll_pane::Frame::default()).title_bottom(legend);
     let inner = block.inner(area);
     block.render(area, buf);
     let Some(planned) = &app.planned else {
@@ -125,7 +126,10 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         show_volumes: app.show_volumes,
         bounds: planned.bounds,
     };
-    let camera = app.drawn_camera(planned, &vp);
+    let Some(camera) = app.drawn_camera(planned, &vp) else {
+        Span::styled("fitting the view…", Style::default().fg(Color::Yellow)).render(inner, buf);
+        return;
+    };
     let (delays, at) = app.frame_at(app.sample);
     let ghost = if app.ghost && app.retimed() {
         let mut renderer = app.renderer.borrow_mut();

@@ -1,23 +1,13 @@
-//! Drawing the app: `impl Widget for &App` and the layout. Reads only the app and the area; no
-//! clock, no I/O.
-//!
-//! The screen: the main view (3-D, map or chart) with the side column beside it, the timeline
-//! strip, the status line and the key hint bar. The side column stacks the panes, each given
-//! its rows or a visible "+N more" ([`crate::tui::pane`]); below 100 columns or 34 rows it is
-//! compact: the summary (collision now, the answer, the worst pair, the selected robot's joint
-//! angles) over one pane at a time, chosen with Tab.
+//! The screen's layout: the main area, the side column and its panes, the bars; and which pane
+//! lies under a point. Shared by the views that draw and the mouse that hits.
 
-use ratatui::buffer::Buffer;
+use crate::tui::layout::scroll;
 use ratatui::layout::{Constraint, Layout, Position, Rect};
 use ratatui::text::Line;
-use ratatui::widgets::{Paragraph, Widget, Wrap};
 
-use crate::tui::app::{App, MainView, PaneId};
-use crate::tui::fit::{self, Row};
-use crate::tui::pane::{self, PaneReport};
-use crate::tui::{
-    bars, form, help, map_view, overlay, palette, panes, sweep_view, timeline, view3d,
-};
+use crate::tui::content::panes;
+use crate::tui::state::{App, PaneId};
+use crate::tui::text_fit::{self, Row};
 
 /// Smallest usable terminal, columns × rows.
 pub const MIN_SIZE: (u16, u16) = (80, 24);
@@ -134,7 +124,7 @@ fn pane_content(
     } else {
         panes::lines(app, id, inner, compact)
     };
-    let rows = fit::wrap(&lines, inner);
+    let rows = text_fit::wrap(&lines, inner);
     (lines, rows)
 }
 
@@ -307,7 +297,7 @@ pub fn pane_max_scroll(app: &App, id: PaneId) -> usize {
         .into_iter()
         .find(|p| p.id == id)
         .map_or(0, |p| {
-            pane::max_scroll(p.rows.len(), usize::from(p.area.height.saturating_sub(2)))
+            scroll::max_scroll(p.rows.len(), usize::from(p.area.height.saturating_sub(2)))
         })
 }
 
@@ -320,90 +310,8 @@ pub fn pane_inner_height(app: &App, id: PaneId) -> usize {
         .map_or(1, |p| usize::from(p.area.height.saturating_sub(2)))
 }
 
-/// What one frame drew: every text pane's report, for checks.
-#[derive(Debug, Clone, Default)]
-pub struct Report {
-    /// The layout, unless the terminal was too small.
-    pub layout: Option<ScreenLayout>,
-    /// Every text pane drawn, overlays last.
-    pub panes: Vec<PaneReport>,
-}
-
-impl Widget for &App {
-    fn render(self, area: Rect, buf: &mut Buffer) {
-        let _ = render_report(self, area, buf);
-    }
-}
-
-/// Draws the app into `area` and says what each pane showed.
-pub fn render_report(app: &App, area: Rect, buf: &mut Buffer) -> Report {
-    let mut report = Report::default();
-    let Some(layout) = screen_layout(area) else {
-        render_too_small(area, buf);
-        palette::adapt(buf, app.colors);
-        return report;
-    };
-    report.layout = Some(layout);
-    match app.main_view {
-        MainView::Scene => view3d::render(app, layout.view, buf),
-        MainView::Sweep => sweep_view::render(app, layout.view, buf),
-        MainView::Map => map_view::render(app, layout.view, buf),
-    }
-    if app.form_open {
-        report.panes.extend(form::render(app, layout.side, buf));
-    } else {
-        for p in side_panes(app, layout.side, layout.compact) {
-            let frame = pane::Frame {
-                focused: app.focus == Some(p.id),
-                color: None,
-            };
-            report.panes.push(pane::draw_rows(
-                p.id.name(),
-                &p.title,
-                &p.lines,
-                p.rows,
-                app.pane_scroll[p.id.index()],
-                frame,
-                p.area,
-                buf,
-            ));
-        }
-    }
-    timeline::render(app, layout.strip, buf);
-    bars::render_status(app, layout.status, buf);
-    bars::render_hints(app, layout.hints, buf);
-    report.panes.extend(overlay::render_prompt(app, area, buf));
-    if app.show_log {
-        report.panes.push(overlay::render_log(app, area, buf));
-    }
-    if app.show_help {
-        report.panes.push(help::render(app, area, buf));
-    }
-    palette::adapt(buf, app.colors);
-    report
-}
-
-fn render_too_small(area: Rect, buf: &mut Buffer) {
-    let text = vec![
-        Line::from("terminal too small"),
-        Line::from(format!(
-            "{}×{} here; workcell needs {}×{}",
-            area.width, area.height, MIN_SIZE.0, MIN_SIZE.1
-        )),
-        Line::from("resize, or press q to quit"),
-    ];
-    let height = u16::try_from(text.len()).unwrap_or(3).min(area.height);
-    let y = area.y + area.height.saturating_sub(height) / 2;
-    Paragraph::new(text)
-        .alignment(ratatui::layout::Alignment::Center)
-        .wrap(Wrap { trim: true })
-        .render(
-            Rect {
-                x: area.x,
-                y,
-                width: area.width,
-                height,
-            },
-            buf,
-        );
+/// The 3-D view's drawing area inside its border.
+#[must_use]
+pub fn scene_inner(view: Rect) -> Rect {
+    ratatui::widgets::Block::bordered().inner(view)
 }

@@ -7,9 +7,19 @@ use ratatui::layout::Rect;
 use ratatui::style::{Color, Modifier};
 use ratatui::widgets::Widget;
 
-use crate::tui::app::App;
+use crate::tui::state::App;
 
-/// Renders the app into a fresh buffer of `width` × `height` cells.
+/// A frame as the event loop makes it: the terminal's size given to the app, the frame's
+/// results made ([`App::prepare`]), then the frame drawn into a fresh buffer.
+#[must_use]
+pub fn render_frame(app: &mut App, width: u16, height: u16) -> Buffer {
+    app.update(crate::tui::action::Action::Resize(width, height));
+    app.prepare();
+    render_buffer(app, width, height)
+}
+
+/// Draws the app as it is into a fresh buffer of `width` × `height` cells (the results it
+/// shows are those made for its own size: see [`render_frame`]).
 #[must_use]
 pub fn render_buffer(app: &App, width: u16, height: u16) -> Buffer {
     let area = Rect::new(0, 0, width, height);

@@ -1,5 +1,7 @@
 //! The sweep chart: delay against base distance (the paper's Fig. 4.3), for the current scenario.
 
+use crate::tui::text_fit;
+use crate::tui::view::scroll_pane;
 use ratatui::buffer::Buffer;
 use ratatui::layout::Rect;
 use ratatui::layout::Rect as Area;
@@ -11,15 +13,14 @@ use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget, Wrap}
 use crate::input::motion::to_f64;
 use crate::plan::sweep::collision_free_from_mm;
 use crate::report::text::format_number;
-use crate::tui::app::App;
-use crate::tui::{fit, pane};
+use crate::tui::state::App;
 
 /// Draws the chart into `area`.
 pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
-    let block = pane::block(
+    let block = scroll_pane::block(
         " delay against base distance (Fig. 4.3) │ c: back to the 3-D view ",
         area.width,
-        pane::Frame::default(),
+        scroll_pane::Frame::default(),
     );
     let rows = match &app.sweep {
         None => {
@@ -99,7 +100,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         .map(|v| Line::from(format_number(v.round())))
         .collect();
     let block = block.title_bottom(Span::styled(
-        fit::fit_str(
+        text_fit::fit_str(
             &format!(" {title} "),
             usize::from(area.width.saturating_sub(4)),
         ),
@@ -121,7 +122,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     buf.set_line(
         inner.x,
         inner.y,
-        &fit::truncate(
+        &text_fit::truncate(
             &Line::from(Span::styled(" ↑ delay, samples", dim)),
             usize::from(inner.width),
         ),
@@ -133,8 +134,8 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
         ..inner
     };
     let x_name = format!("base distance {} to {}, mm →", names(0), names(1));
-    let x_name = fit::fit_str(&x_name, usize::from(inner.width));
-    let x_w = u16::try_from(fit::str_width(&x_name)).unwrap_or(0);
+    let x_name = text_fit::fit_str(&x_name, usize::from(inner.width));
+    let x_w = u16::try_from(text_fit::str_width(&x_name)).unwrap_or(0);
     buf.set_string(
         inner.x + inner.width.saturating_sub(x_w),
         inner.y + inner.height - 2,
@@ -157,7 +158,7 @@ pub fn render(app: &App, area: Rect, buf: &mut Buffer) {
     buf.set_line(
         inner.x,
         inner.y + inner.height - 1,
-        &fit::truncate(&Line::from(legend), usize::from(inner.width)),
+        &text_fit::truncate(&Line::from(legend), usize::from(inner.width)),
         inner.width,
     );
     Chart::new(datasets)
