@@ -2,6 +2,7 @@
 //! back (no cycle, not even inside one folder), and each layer imports only from those below
 //! it: leaves (action, keymap, line_edit, jobs, palette, pane_id, text_fit) < state <
 //! content < layout < view, update < the event loop (`tui.rs`, `still.rs`).
+#![allow(clippy::unwrap_used, clippy::expect_used, clippy::panic)]
 
 use std::collections::{BTreeMap, BTreeSet};
 use std::path::{Path, PathBuf};
