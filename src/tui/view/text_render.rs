@@ -110,3 +110,69 @@ pub fn buffer_to_ansi(buf: &Buffer) -> String {
     }
     out
 }
+
+/// The buffer's symbols with its styles, for snapshots that must see a change of colour or
+/// emphasis: each row of symbols is followed by a row of one letter per cell naming its style
+/// (`.` the default style), and a legend at the end says what each letter is, in the order
+/// the letters first appear. Deterministic: the same buffer gives the same text.
+#[must_use]
+pub fn buffer_to_styled(buf: &Buffer) -> String {
+    const LETTERS: &str = "abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ0123456789";
+    let mut legend: Vec<String> = Vec::new();
+    let mut out = String::new();
+    let area = buf.area;
+    for y in area.top()..area.bottom() {
+        let mut symbols = String::new();
+        let mut styles = String::new();
+        for x in area.left()..area.right() {
+            let Some(cell) = buf.cell((x, y)) else {
+                continue;
+            };
+            symbols.push_str(cell.symbol());
+            let style = style_name(cell.fg, cell.bg, cell.modifier);
+            let letter = if style.is_empty() {
+                '.'
+            } else {
+                let k = legend.iter().position(|s| *s == style).unwrap_or_else(|| {
+                    legend.push(style);
+                    legend.len() - 1
+                });
+                LETTERS.chars().nth(k).unwrap_or('?')
+            };
+            // One letter per column a symbol takes (a wide symbol's second cell is blank).
+            styles.push(letter);
+        }
+        out.push_str(symbols.trim_end());
+        out.push('\n');
+        out.push_str(styles.trim_end_matches('.'));
+        out.push('\n');
+    }
+    out.push_str("styles:\n");
+    for (k, s) in legend.iter().enumerate() {
+        let _ = writeln!(out, "  {}: {s}", LETTERS.chars().nth(k).unwrap_or('?'));
+    }
+    out
+}
+
+/// A cell's style in words: `fg Red bg Rgb(1, 2, 3) bold reversed`; empty for the default.
+fn style_name(fg: Color, bg: Color, modifier: Modifier) -> String {
+    let mut parts = Vec::new();
+    if fg != Color::Reset {
+        parts.push(format!("fg {fg:?}"));
+    }
+    if bg != Color::Reset {
+        parts.push(format!("bg {bg:?}"));
+    }
+    for (m, name) in [
+        (Modifier::BOLD, "bold"),
+        (Modifier::DIM, "dim"),
+        (Modifier::ITALIC, "italic"),
+        (Modifier::UNDERLINED, "underlined"),
+        (Modifier::REVERSED, "reversed"),
+    ] {
+        if modifier.contains(m) {
+            parts.push(name.to_string());
+        }
+    }
+    parts.join(" ")
+}
