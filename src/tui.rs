@@ -38,7 +38,7 @@ use crossterm::event::{
     self, DisableMouseCapture, EnableMouseCapture, Event, KeyEventKind, MouseButton, MouseEventKind,
 };
 
-pub use action::{Action, MouseInput, MouseKind, SearchKind};
+pub use action::{Action, MouseInput, MouseKind};
 pub use palette::{ColorChoice, ColorMode};
 pub use state::{App, MarkerKind, PlayState};
 

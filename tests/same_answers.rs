@@ -12,7 +12,8 @@ use std::process::Command;
 
 use serde_json::Value;
 use workcell::input::scenario::Scenario;
-use workcell::tui::{Action, App, SearchKind};
+use workcell::plan::search::SearchKind;
+use workcell::tui::{Action, App};
 
 /// Every scenario under `configs/`, sorted.
 fn shipped() -> Vec<PathBuf> {

@@ -6,9 +6,11 @@ use workcell::draw::projection::{Camera, ViewPreset};
 use workcell::edit::Editor;
 use workcell::input::scenario::Scenario;
 use workcell::input::scenario::builtin::default_scenario;
+use workcell::plan::search::SearchKind;
 use workcell::tui::keymap::{BINDINGS, EDIT_BINDINGS, KeyContext, action_for};
+use workcell::tui::state::DelaySource;
 use workcell::tui::view::text_render::{buffer_to_text, render_frame};
-use workcell::tui::{Action, App, PlayState, SearchKind};
+use workcell::tui::{Action, App, PlayState};
 
 fn default_app() -> App {
     App::with_editor(Editor::builtin().unwrap())
@@ -287,14 +289,14 @@ fn rerunning_the_heuristic_finds_its_own_answer_and_counts_checks() {
     app.update(Action::RunSearch(SearchKind::Heuristic));
     let found = app.found().unwrap();
     assert_eq!(
-        (found.kind, found.delay, found.checks),
-        (SearchKind::Heuristic, Some(3), 5)
+        (found.source, found.delay, found.checks),
+        (DelaySource::Search(SearchKind::Heuristic), Some(3), 5)
     );
     app.update(Action::RunSearch(SearchKind::Blind));
     let found = app.found().unwrap();
     assert_eq!(
-        (found.kind, found.delay, found.checks),
-        (SearchKind::Blind, Some(2), 2)
+        (found.source, found.delay, found.checks),
+        (DelaySource::Search(SearchKind::Blind), Some(2), 2)
     );
 }
 
@@ -865,7 +867,10 @@ mod navigation {
         assert!(i >= j, "{i} {j}");
         click(&mut app, MouseKind::Press, at.x, at.y);
         let found = app.found().unwrap();
-        assert_eq!((found.kind, found.delay), (SearchKind::Map, Some(i - j)));
+        assert_eq!(
+            (found.source, found.delay),
+            (DelaySource::MapClick, Some(i - j))
+        );
         assert_eq!(app.sample(), i);
         let delays = app.delays();
         let tracks = app.analysis().unwrap().tracks();

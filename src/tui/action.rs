@@ -2,35 +2,6 @@
 
 use crate::draw::projection::ViewPreset;
 
-/// Which search a key reruns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum SearchKind {
-    /// The paper's halving search.
-    Heuristic,
-    /// The paper's blind search.
-    Blind,
-    /// Every delay checked.
-    Exact,
-    /// A delay given on the command line (`render --delay`).
-    Given,
-    /// A delay chosen by clicking the collision map.
-    Map,
-}
-
-impl SearchKind {
-    /// Name for display.
-    #[must_use]
-    pub fn name(self) -> &'static str {
-        match self {
-            Self::Heuristic => "heuristic",
-            Self::Blind => "blind",
-            Self::Exact => "exact",
-            Self::Given => "--delay",
-            Self::Map => "map click",
-        }
-    }
-}
-
 /// A mouse button or wheel event, at a cell of the terminal.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct MouseInput {
@@ -150,7 +121,7 @@ pub enum Action {
     /// Outline every collision volume, or only the colliding ones.
     ToggleVolumes,
     /// Rerun a search.
-    RunSearch(SearchKind),
+    RunSearch(crate::plan::search::SearchKind),
     /// Apply the found delay or go back to the plan as programmed (Fig. 4.2 / Fig. 4.1).
     ToggleDelay,
     /// Show (and apply, when a plan is applied) the holds at via points instead of the start

@@ -3,7 +3,8 @@
 use crossterm::event::{KeyCode, KeyEvent, KeyModifiers};
 
 use crate::draw::projection::ViewPreset;
-use crate::tui::action::{Action, SearchKind};
+use crate::plan::search::SearchKind;
+use crate::tui::action::Action;
 use crate::tui::line_edit::LineKey;
 
 /// One key binding as the help overlay lists it, and as the hint bar offers it.

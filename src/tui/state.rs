@@ -10,7 +10,7 @@ use crate::draw::scene::{CellBounds, cell_bounds};
 use crate::edit::{Editor, FieldId};
 use crate::input::scenario::Scenario;
 use crate::plan::analysis::Analysis;
-use crate::tui::action::SearchKind;
+use crate::plan::search::SearchKind;
 use crate::tui::jobs::Job;
 use crate::tui::palette::ColorMode;
 
@@ -72,14 +72,37 @@ impl MarkerKind {
     }
 }
 
-/// The result of the last search the user ran.
+/// Where the start delay shown came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum DelaySource {
+    /// A search the analysis or a key ran.
+    Search(SearchKind),
+    /// A delay given on the command line (`render --delay`).
+    Given,
+    /// A delay chosen by clicking the collision map.
+    MapClick,
+}
+
+impl DelaySource {
+    /// Name for display.
+    #[must_use]
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Search(kind) => kind.name(),
+            Self::Given => "--delay",
+            Self::MapClick => "map click",
+        }
+    }
+}
+
+/// The start delay shown, and where it came from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Found {
-    /// Which search.
-    pub kind: SearchKind,
+    /// Which search, or the command line, or a click on the map.
+    pub source: DelaySource,
     /// Its delay, or None when it found none.
     pub delay: Option<usize>,
-    /// Its check count (for exact: delays checked).
+    /// Its check count (for exact: delays checked; 0 for a given or clicked delay).
     pub checks: usize,
 }
 

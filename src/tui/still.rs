@@ -3,7 +3,7 @@
 
 use crate::draw::projection::{Camera, ViewPreset};
 use crate::input::scenario::Scenario;
-use crate::tui::action::{Action, SearchKind};
+use crate::tui::action::Action;
 use crate::tui::state::{App, Found, MainView, MarkerKind, PlanKind};
 
 /// What to render.
@@ -53,7 +53,7 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
     }
     if let Some(d) = o.delay {
         app.found = Some(Found {
-            kind: SearchKind::Given,
+            source: crate::tui::state::DelaySource::Given,
             delay: Some(d),
             checks: 0,
         });

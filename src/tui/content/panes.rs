@@ -593,7 +593,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
         let text = if secondary {
             format!(
                 "   found by {}: {} (the schedule is {})",
-                found.kind.name(),
+                found.source.name(),
                 delay_text(found.delay),
                 if app.t_offer().is_some() {
                     "what t applies"
@@ -615,7 +615,7 @@ fn search(app: &App) -> Vec<Line<'static>> {
             };
             format!(
                 " found by {}: {} — {applied}",
-                found.kind.name(),
+                found.source.name(),
                 seconds_text(app, found.delay)
             )
         };

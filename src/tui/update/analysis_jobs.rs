@@ -4,7 +4,6 @@ use std::sync::Arc;
 use std::time::Duration;
 
 use crate::plan::analysis::Analysis;
-use crate::tui::action::SearchKind;
 use crate::tui::jobs::{Job, Poll};
 use crate::tui::state::{App, Found, MainView, PlanKind, Planned, Runner, SWEEP_RANGE_MM};
 
@@ -94,7 +93,7 @@ impl App {
             .analysis
             .found(crate::plan::search::SearchKind::Exact);
         self.found = Some(Found {
-            kind: SearchKind::Exact,
+            source: crate::tui::state::DelaySource::Search(crate::plan::search::SearchKind::Exact),
             delay,
             checks,
         });

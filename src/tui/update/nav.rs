@@ -5,7 +5,7 @@ use crate::tui::state::{Drag, LOG_LIMIT, Overlay};
 use ratatui::layout::{Position, Rect};
 
 use crate::plan::search::exact::intervals;
-use crate::tui::action::{Action, MouseInput, MouseKind, SearchKind};
+use crate::tui::action::{Action, MouseInput, MouseKind};
 use crate::tui::keymap::{ORBIT_STEP_DEG, ZOOM_STEP};
 use crate::tui::layout::{help, log, map, screen, timeline};
 use crate::tui::state::{App, Found, MainView, Mode, PlayState};
@@ -458,7 +458,7 @@ impl App {
             self.plan_chosen = true;
             let d = i - j;
             self.found = Some(Found {
-                kind: SearchKind::Map,
+                source: crate::tui::state::DelaySource::MapClick,
                 delay: Some(d),
                 checks: 0,
             });

@@ -1,7 +1,7 @@
 //! The plan keys: run a search, switch between start delay and holds, apply or remove.
 
-use crate::tui::action::SearchKind;
-use crate::tui::state::{App, Found, PlanKind};
+use crate::plan::search::SearchKind;
+use crate::tui::state::{App, DelaySource, Found, PlanKind};
 
 impl App {
     /// Shows (and makes applicable) the stored result of search `kind`: every search was
@@ -11,34 +11,23 @@ impl App {
             self.message = Some("still planning; try again in a moment".to_string());
             return;
         };
-        let core = match kind {
-            SearchKind::Heuristic => crate::plan::search::SearchKind::Heuristic,
-            SearchKind::Blind => crate::plan::search::SearchKind::Blind,
-            SearchKind::Exact | SearchKind::Given | SearchKind::Map => {
-                crate::plan::search::SearchKind::Exact
-            }
-        };
-        let (delay, checks) = analysis.found(core);
+        let (delay, checks) = analysis.found(kind);
         self.shown_plan = PlanKind::StartDelay;
         self.plan_chosen = true;
         let found = Found {
-            kind: match core {
-                crate::plan::search::SearchKind::Heuristic => SearchKind::Heuristic,
-                crate::plan::search::SearchKind::Blind => SearchKind::Blind,
-                crate::plan::search::SearchKind::Exact => SearchKind::Exact,
-            },
+            source: DelaySource::Search(kind),
             delay,
             checks,
         };
         self.message = Some(match found.delay {
             Some(d) => format!(
                 "{} search: delay {d} in {} checks",
-                found.kind.name(),
+                found.source.name(),
                 found.checks
             ),
             None => format!(
                 "{} search: no delay found in {} checks",
-                found.kind.name(),
+                found.source.name(),
                 found.checks
             ),
         });
