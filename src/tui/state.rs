@@ -227,7 +227,14 @@ pub enum Question {
     NewUnsaved,
 }
 
-/// The app's whole state.
+/// The app's whole state. Its fields are private outside the app: the front ends and the
+/// tests read it through queries and change it through [`App::update`].
+///
+/// ```compile_fail
+/// let scenario = workcell::input::scenario::builtin::default_scenario().unwrap();
+/// let mut app = workcell::tui::App::new(scenario);
+/// app.sample = 3; // private: use `app.update(Action::Seek(3))`
+/// ```
 #[derive(Debug)]
 pub struct App {
     /// The scenario being simulated (the editor's, when there is one).

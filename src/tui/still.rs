@@ -67,5 +67,7 @@ pub fn app_for(scenario: Scenario, o: &RenderOptions) -> App {
         MainView::Sweep => app.update(Action::ToggleSweepView),
         MainView::Map => app.update(Action::ToggleMapView),
     }
+    // The fields above were set directly: make the frame's results for them.
+    app.prepare();
     app
 }
