@@ -57,83 +57,18 @@ impl App {
 
     /// Handles the editing actions; returns whether the action was consumed.
     pub(in crate::tui) fn update_editing(&mut self, action: Action) -> bool {
+        match self.mode {
+            Mode::Typing { .. } => {
+                self.update_typing(action);
+                return true;
+            }
+            Mode::Question(_) => {
+                self.update_question(action);
+                return true;
+            }
+            Mode::View | Mode::Edit => {}
+        }
         match (&self.mode, action) {
-            (Mode::Typing { .. }, Action::TypeChar(c)) => {
-                if let Mode::Typing { line, .. } = &mut self.mode {
-                    line.insert(c);
-                }
-            }
-            (Mode::Typing { .. }, Action::Backspace) => {
-                if let Mode::Typing { line, .. } = &mut self.mode {
-                    line.backspace();
-                }
-            }
-            (Mode::Typing { .. }, Action::Line(key)) => {
-                if let Mode::Typing { line, .. } = &mut self.mode {
-                    line.key(key);
-                }
-            }
-            (Mode::Typing { .. }, Action::Cancel) => {
-                self.mode = self.base_mode();
-                self.quit_after_save = false;
-                self.message = Some("cancelled".to_string());
-            }
-            (Mode::Typing { purpose, line }, Action::Confirm) => {
-                let (purpose, buffer) = (*purpose, line.text());
-                match purpose {
-                    Typing::Field(id) => {
-                        let before = self.editor.as_ref().map(Editor::text);
-                        let old = self.scenario.clone();
-                        if self.edit(|e| e.set_text(id, &buffer)) {
-                            self.mode = self.base_mode();
-                            let same = self.editor.as_ref().map(Editor::text) == before;
-                            if self.message.is_none() {
-                                self.message = self.field_note(id, &old);
-                            }
-                            if self.message.is_none() {
-                                self.message =
-                                    Some(if same { "unchanged" } else { "changed" }.to_string());
-                            }
-                        }
-                        // A refused value keeps the typed text so it can be corrected.
-                    }
-                    Typing::SavePath => {
-                        self.mode = self.base_mode();
-                        if buffer.trim().is_empty() {
-                            self.message = Some("no path given; not saved".to_string());
-                        } else {
-                            self.save_as(PathBuf::from(buffer.trim()), false);
-                        }
-                    }
-                }
-            }
-            (Mode::Typing { .. }, Action::Quit) => self.update_quit_request(),
-            (Mode::Typing { .. }, _) => {}
-            (Mode::Question(q), Action::Answer(c)) => {
-                let q = q.clone();
-                self.mode = self.base_mode();
-                match (q, c) {
-                    (Question::Overwrite { path: None, .. }, 'y') => self.save_own(true),
-                    (Question::Overwrite { path: Some(p), .. }, 'y') => self.save_as(p, true),
-                    (Question::QuitUnsaved, 's' | 'y') => {
-                        self.quit_after_save = true;
-                        self.save_own(false);
-                    }
-                    (Question::QuitUnsaved, 'd') => self.should_quit = true,
-                    (Question::NewUnsaved, 'y' | 'd') => self.new_scenario(),
-                    _ => {
-                        self.quit_after_save = false;
-                        self.message = Some("cancelled".to_string());
-                    }
-                }
-            }
-            (Mode::Question(_), Action::Cancel) => {
-                self.mode = self.base_mode();
-                self.quit_after_save = false;
-                self.message = Some("cancelled".to_string());
-            }
-            (Mode::Question(_), Action::Quit) => self.update_quit_request(),
-            (Mode::Question(_), _) => {}
             (_, Action::EnterEdit) => {
                 if self.editor.is_some() {
                     self.mode = Mode::Edit;
@@ -223,6 +158,99 @@ impl App {
             _ => return false,
         }
         true
+    }
+
+    /// A key while a value or a path is typed: every key stays with the line.
+    fn update_typing(&mut self, action: Action) {
+        match action {
+            Action::TypeChar(c) => {
+                if let Mode::Typing { line, .. } = &mut self.mode {
+                    line.insert(c);
+                }
+            }
+            Action::Backspace => {
+                if let Mode::Typing { line, .. } = &mut self.mode {
+                    line.backspace();
+                }
+            }
+            Action::Line(key) => {
+                if let Mode::Typing { line, .. } = &mut self.mode {
+                    line.key(key);
+                }
+            }
+            Action::Cancel => {
+                self.mode = self.base_mode();
+                self.quit_after_save = false;
+                self.message = Some("cancelled".to_string());
+            }
+            Action::Confirm => {
+                let Mode::Typing { purpose, line } = &self.mode else {
+                    return;
+                };
+                let (purpose, buffer) = (*purpose, line.text());
+                match purpose {
+                    Typing::Field(id) => {
+                        let before = self.editor.as_ref().map(Editor::text);
+                        let old = self.scenario.clone();
+                        if self.edit(|e| e.set_text(id, &buffer)) {
+                            self.mode = self.base_mode();
+                            let same = self.editor.as_ref().map(Editor::text) == before;
+                            if self.message.is_none() {
+                                self.message = self.field_note(id, &old);
+                            }
+                            if self.message.is_none() {
+                                self.message =
+                                    Some(if same { "unchanged" } else { "changed" }.to_string());
+                            }
+                        }
+                        // A refused value keeps the typed text so it can be corrected.
+                    }
+                    Typing::SavePath => {
+                        self.mode = self.base_mode();
+                        if buffer.trim().is_empty() {
+                            self.message = Some("no path given; not saved".to_string());
+                        } else {
+                            self.save_as(PathBuf::from(buffer.trim()), false);
+                        }
+                    }
+                }
+            }
+            Action::Quit => self.update_quit_request(),
+            _ => {}
+        }
+    }
+
+    /// A key while a question waits for its answer: every key stays with it.
+    fn update_question(&mut self, action: Action) {
+        match action {
+            Action::Answer(c) => {
+                let Mode::Question(q) = self.mode.clone() else {
+                    return;
+                };
+                self.mode = self.base_mode();
+                match (q, c) {
+                    (Question::Overwrite { path: None, .. }, 'y') => self.save_own(true),
+                    (Question::Overwrite { path: Some(p), .. }, 'y') => self.save_as(p, true),
+                    (Question::QuitUnsaved, 's' | 'y') => {
+                        self.quit_after_save = true;
+                        self.save_own(false);
+                    }
+                    (Question::QuitUnsaved, 'd') => self.should_quit = true,
+                    (Question::NewUnsaved, 'y' | 'd') => self.new_scenario(),
+                    _ => {
+                        self.quit_after_save = false;
+                        self.message = Some("cancelled".to_string());
+                    }
+                }
+            }
+            Action::Cancel => {
+                self.mode = self.base_mode();
+                self.quit_after_save = false;
+                self.message = Some("cancelled".to_string());
+            }
+            Action::Quit => self.update_quit_request(),
+            _ => {}
+        }
     }
 
     /// What a change of a robot's motion kind or model did, beyond its field, in words.
