@@ -418,7 +418,6 @@ fn summary(app: &App, compact: bool) -> Vec<Line<'static>> {
 }
 
 fn search(app: &App) -> Vec<Line<'static>> {
-    let delayed = app.delayed_robot();
     let Some(plan) = app.analysis() else {
         return vec![Line::from(Span::styled(
             format!(" {}", app.working_text()),
@@ -426,13 +425,25 @@ fn search(app: &App) -> Vec<Line<'static>> {
         ))];
     };
     let mut lines = Vec::new();
-    lines.push(if plan.as_programmed.collision_free {
+    lines.push(as_programmed_line(app, plan));
+    let has_schedule = schedule_lines(app, plan, &mut lines);
+    lines.extend(certification_line(app));
+    // The single-robot searches: primary for two robots, secondary beside a schedule.
+    let secondary = has_schedule;
+    single_robot_lines(app, plan, secondary, &mut lines);
+    lines.extend(found_line(app, secondary));
+    lines.extend(holds_line(app));
+    lines
+}
+
+/// The plan as programmed: collision-free, or where it collides.
+fn as_programmed_line(app: &App, plan: &crate::plan::analysis::Analysis) -> Line<'static> {
+    if plan.as_programmed.collision_free {
         Line::from(Span::styled(" as programmed: collision-free", GOOD))
     } else {
-        let timeline = plan.timeline(&crate::collision::delays::Delays::none(
-            app.scenario.robots.len(),
-        ));
-        let hits = crate::plan::search::exact::intervals(timeline.iter().map(|c| *c < 0.0));
+        let hits = app.programmed_timeline().map_or_else(Vec::new, |t| {
+            crate::plan::search::exact::intervals(t.iter().map(|c| *c < 0.0))
+        });
         Line::from(Span::styled(
             format!(
                 " as programmed: COLLIDES (min clearance {:.0} mm) at t = {}",
@@ -441,7 +452,15 @@ fn search(app: &App) -> Vec<Line<'static>> {
             ),
             WARN,
         ))
-    });
+    }
+}
+
+/// The schedule of three or more robots, right under the verdict; whether it has one.
+fn schedule_lines(
+    app: &App,
+    plan: &crate::plan::analysis::Analysis,
+    lines: &mut Vec<Line<'static>>,
+) -> bool {
     let schedule = plan.schedule.as_ref();
     let has_schedule = schedule.is_some_and(|s| s.best.is_some());
     // For three or more robots the schedule is the answer: it goes right under the verdict,
@@ -478,30 +497,42 @@ fn search(app: &App) -> Vec<Line<'static>> {
             ))),
         }
     }
-    if let Some(c) = app.certification() {
-        let (text, style) = if c.certified_clear {
-            (
-                format!(
-                    " between samples: CERTIFIED clear (≥ {:.0} mm)",
-                    c.worst_bound_mm
-                ),
-                GOOD,
-            )
-        } else if c.clear_at_samples {
-            (
-                format!(
-                    " between samples: clear at samples only (bound {:.0} mm)",
-                    c.worst_bound_mm
-                ),
-                Style::default().fg(Color::Yellow),
-            )
-        } else {
-            (" between samples: collides at samples".to_string(), DIM)
-        };
-        lines.push(Line::from(Span::styled(text, style)));
-    }
-    // The single-robot searches: primary for two robots, secondary beside a schedule.
-    let secondary = has_schedule;
+    has_schedule
+}
+
+/// The certification of the delays in use, when it has been made.
+fn certification_line(app: &App) -> Option<Line<'static>> {
+    let c = app.certification()?;
+    let (text, style) = if c.certified_clear {
+        (
+            format!(
+                " between samples: CERTIFIED clear (≥ {:.0} mm)",
+                c.worst_bound_mm
+            ),
+            GOOD,
+        )
+    } else if c.clear_at_samples {
+        (
+            format!(
+                " between samples: clear at samples only (bound {:.0} mm)",
+                c.worst_bound_mm
+            ),
+            Style::default().fg(Color::Yellow),
+        )
+    } else {
+        (" between samples: collides at samples".to_string(), DIM)
+    };
+    Some(Line::from(Span::styled(text, style)))
+}
+
+/// The single-robot searches (blind, heuristic, exact, other robots), and why none works.
+fn single_robot_lines(
+    app: &App,
+    plan: &crate::plan::analysis::Analysis,
+    secondary: bool,
+    lines: &mut Vec<Line<'static>>,
+) {
+    let delayed = app.delayed_robot();
     let plain = if secondary { DIM } else { Style::default() };
     if secondary {
         lines.push(Line::from(Span::styled(
@@ -589,59 +620,65 @@ fn search(app: &App) -> Vec<Line<'static>> {
             DIM,
         )));
     }
-    if let Some(found) = app.found {
-        let text = if secondary {
-            format!(
-                "   found by {}: {} (the schedule is {})",
-                found.source.name(),
-                delay_text(found.delay),
-                if app.t_offer().is_some() {
-                    "what t applies"
-                } else {
-                    "the answer"
-                }
-            )
+}
+
+/// The delay shown and where it came from.
+fn found_line(app: &App, secondary: bool) -> Option<Line<'static>> {
+    let found = app.found?;
+    let text = if secondary {
+        format!(
+            "   found by {}: {} (the schedule is {})",
+            found.source.name(),
+            delay_text(found.delay),
+            if app.t_offer().is_some() {
+                "what t applies"
+            } else {
+                "the answer"
+            }
+        )
+    } else {
+        let applied = if app.holds_applied() {
+            "not applied (the holds are)"
+        } else if app.delay_applied {
+            "applied"
+        } else if app.shown_plan == PlanKind::Holds {
+            "not applied (H shows it)"
+        } else if app.t_offer().is_some() {
+            "not applied (t)"
         } else {
-            let applied = if app.holds_applied() {
-                "not applied (the holds are)"
-            } else if app.delay_applied {
-                "applied"
-            } else if app.shown_plan == PlanKind::Holds {
-                "not applied (H shows it)"
-            } else if app.t_offer().is_some() {
-                "not applied (t)"
-            } else {
-                "not applied"
-            };
-            format!(
-                " found by {}: {} — {applied}",
-                found.source.name(),
-                seconds_text(app, found.delay)
-            )
+            "not applied"
         };
-        lines.push(Line::from(Span::styled(
-            text,
-            if secondary { DIM } else { BOLD },
-        )));
+        format!(
+            " found by {}: {} — {applied}",
+            found.source.name(),
+            seconds_text(app, found.delay)
+        )
+    };
+    Some(Line::from(Span::styled(
+        text,
+        if secondary { DIM } else { BOLD },
+    )))
+}
+
+/// Holds at via points (two robots) when they hold a robot past its start: beside the
+/// start delay, or why there are none.
+fn holds_line(app: &App) -> Option<Line<'static>> {
+    if !app.holds_worth_a_key() {
+        return None;
     }
-    // Holds at via points (two robots) when they hold a robot past its start: beside the
-    // start delay, or why there are none.
-    if app.holds_worth_a_key() {
-        let shown = app.shown_plan == PlanKind::Holds;
-        lines.push(Line::from(Span::styled(
-            format!(
-                " {}{}",
-                app.holds_text(),
-                if shown { "" } else { " (H shows)" }
-            ),
-            if shown {
-                Style::default().fg(Color::Magenta)
-            } else {
-                DIM
-            },
-        )));
-    }
-    lines
+    let shown = app.shown_plan == PlanKind::Holds;
+    Some(Line::from(Span::styled(
+        format!(
+            " {}{}",
+            app.holds_text(),
+            if shown { "" } else { " (H shows)" }
+        ),
+        if shown {
+            Style::default().fg(Color::Magenta)
+        } else {
+            DIM
+        },
+    )))
 }
 
 /// A delay as shown where there is room: `7`, `7 (0.14 s)` with a sampling period, `none`.

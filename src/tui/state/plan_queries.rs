@@ -285,6 +285,14 @@ impl App {
             .map(|(_, t)| Arc::clone(t))
     }
 
+    /// The smallest clearance at each global sample of the plan as programmed (None until
+    /// it has been made).
+    #[must_use]
+    pub fn programmed_timeline(&self) -> Option<Arc<Vec<f64>>> {
+        self.analysis()?;
+        self.results.programmed_timeline.clone()
+    }
+
     /// Words on the holds plan for the status line and the log: its makespan beside the start
     /// delay's and the idealized bound, or plainly why there is none.
     #[must_use]

@@ -34,6 +34,8 @@ pub struct ViewFitKey {
 pub struct Results {
     /// The smallest clearance at each global sample, for this retiming.
     pub(in crate::tui) timeline: Option<(Retiming, Arc<Vec<f64>>)>,
+    /// The smallest clearance at each global sample of the plan as programmed.
+    pub(in crate::tui) programmed_timeline: Option<Arc<Vec<f64>>>,
     /// The certification of these start delays.
     pub(in crate::tui) certification: Option<(Delays, Certification)>,
     /// A certification being computed off the UI thread, for these delays.

@@ -28,6 +28,10 @@ impl App {
             self.results.timeline = None;
             return;
         };
+        if self.results.programmed_timeline.is_none() {
+            let none = crate::collision::delays::Delays::none(self.scenario.robots.len());
+            self.results.programmed_timeline = Some(planned.analysis.timeline(&none));
+        }
         let retiming = self.retiming();
         if self
             .results
