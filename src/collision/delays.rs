@@ -1,8 +1,8 @@
 //! Per-robot start delays, and the global time they imply.
 //!
-//! Time follows the paper (PAPER.md §5): a robot delayed by `d` holds its start pose for `d`
-//! samples, then runs its motion of duration `T` over global samples `d..=d + T`, then holds
-//! its end pose. A check runs over global samples `0..=horizon`, where the horizon is the last
+//! Time follows the paper's rewritten schedule (Lee & Lee, §3.3 and Fig. 3.7): a robot delayed
+//! by `d` holds its start pose for `d` samples, then runs its motion of duration `T` over global
+//! samples `d..=d + T`, then holds its end pose. A check runs over global samples `0..=horizon`, where the horizon is the last
 //! robot's finish, `max_r(d_r + T_r)`. Those three rules are written here once.
 //!
 //! ```

@@ -18,7 +18,7 @@
 //! use workcell::input::model::builtin::builtin_model;
 //!
 //! let model = builtin_model("puma560").unwrap().unwrap();
-//! // PAPER.md §5: the wrist centre (origin of frame 5) at q = 0.
+//! // The paper's PUMA560 (Lee & Lee, §3.1): the wrist centre (origin of frame 5) at q = 0.
 //! let frames = model.chain().frames(&[0.0; 6]);
 //! let wrist = frames[5].translation.vector;
 //! assert!((wrist.x - 411.48).abs() < 0.01 && (wrist.y - 149.09).abs() < 0.01);

@@ -8,9 +8,10 @@
 //! [`best_order`] tries every order for up to [`MAX_EXHAUSTIVE_ROBOTS`] robots and keeps the one
 //! with the smallest makespan.
 //!
-//! Time follows the paper's conventions (PAPER.md §5): a robot delayed by `d` holds its start
-//! pose for `d` samples, a finished robot holds its end pose, and a pair collides at a global
-//! sample when any of its volume pairs is strictly closer than `r_a + r_b + margin`.
+//! Time follows the paper's conventions (Lee & Lee, §3.2 and §3.3): a robot delayed by `d`
+//! holds its start pose for `d` samples, a finished robot holds its end pose, and a pair
+//! collides at a global sample when any of its volume pairs is strictly closer than
+//! `r_a + r_b + margin`.
 //!
 //! # Why every pairwise check is O(1)
 //! Whether robots `a` and `b` collide at delays `(d_a, d_b)` depends only on the offset
