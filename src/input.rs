@@ -5,9 +5,13 @@
 //! - [`scenario`]: scenario files, read raw and then validated.
 //! - [`limits`]: every bound on what files, the edit form and the flags accept.
 //! - [`error`]: input errors with file, line and key.
+//! - [`file_read`]: reading files, regular ones only and within the size limit.
+//! - [`toml_span`]: key paths in a TOML document, and where their values are.
 
 pub mod error;
+pub mod file_read;
 pub mod limits;
 pub mod model;
 pub mod motion;
 pub mod scenario;
+pub mod toml_span;

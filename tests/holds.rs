@@ -9,10 +9,10 @@ use std::process::Command;
 
 use proptest::prelude::*;
 
-use workcell::cli::holds_report::holds_of;
 use workcell::collision::CollisionMap;
 use workcell::input::scenario::{Scenario, parse_scenario};
 use workcell::plan::analysis::Analysis;
+use workcell::report::holds::holds_of;
 
 const BOUND: usize = 15;
 
@@ -320,7 +320,7 @@ fn when_nothing_works_it_says_who_blocks_whom_and_which_volumes() {
     let a = Analysis::new(&s);
     let map = a.map(0, 1).unwrap();
     assert_eq!(brute_force(&map, &vias(&s, 0), &vias(&s, 1)), None);
-    let report = workcell::cli::holds_report::holds_report(&a).unwrap();
+    let report = workcell::report::holds::holds_report(&a).unwrap();
     assert_eq!(report.makespan, None);
     assert_eq!(report.start_delay_makespan, None);
     let why = report.blocked.unwrap();

@@ -13,8 +13,8 @@ use workcell::input::scenario::DelayedRobot;
 use workcell::input::scenario::Scenario;
 use workcell::input::scenario::builtin::default_scenario;
 use workcell::plan::analysis::Analysis as Plan;
-use workcell::plan::schedule::programme_text;
 use workcell::plan::sweep;
+use workcell::report::programme::programme_text;
 
 fn config(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))

@@ -381,8 +381,8 @@ fn random_key_sequences_never_panic() {
 
 mod snapshots {
     use super::*;
-    use workcell::cli::render::{RenderOptions, app_for};
     use workcell::tui::MarkerKind;
+    use workcell::tui::still::{RenderOptions, app_for};
 
     fn options() -> RenderOptions {
         RenderOptions {

@@ -390,7 +390,7 @@ fn shipped_pair_scenarios_collide_and_a_delay_fixes_them() {
 
 /// The Panda pair's scene at sample 25 (the arms meet in the middle), close up, as text.
 fn panda_pair_scene(wireframe: bool) -> String {
-    use workcell::cli::render::{RenderOptions, app_for};
+    use workcell::tui::still::{RenderOptions, app_for};
     use workcell::tui::view::text_render::{buffer_to_text, render_frame};
     use workcell::tui::{ColorMode, MarkerKind};
     let path = root().join("configs/panda-pair.toml");

@@ -19,7 +19,9 @@ fn table_2_literal_lets_robot_1_wait_10_rather_than_robot_2_wait_15() {
     for extra in ["", "delayed_robot = \"auto\""] {
         let s = table2_without_delayed_robot(extra);
         assert_eq!(s.delayed_robot, DelayedRobot::Auto);
-        let prepared = workcell::cli::prepare(s, &workcell::cli::Overrides::default()).unwrap();
+        let prepared =
+            workcell::cli::scenario::prepare(s, &workcell::cli::args::Overrides::default())
+                .unwrap();
         let plan = Analysis::new(&prepared);
         assert_eq!(
             (plan.delayed_robot(), plan.waiting.chosen_by),
@@ -38,11 +40,11 @@ fn a_named_robot_or_the_flag_forces_the_choice() {
     let s = table2_without_delayed_robot("delayed_robot = 2");
     assert_eq!(s.delayed_robot, DelayedRobot::Fixed(1));
     let s = table2_without_delayed_robot("");
-    let overrides = workcell::cli::Overrides {
+    let overrides = workcell::cli::args::Overrides {
         delayed_robot: Some("2".into()),
         ..Default::default()
     };
-    let prepared = workcell::cli::prepare(s, &overrides).unwrap();
+    let prepared = workcell::cli::scenario::prepare(s, &overrides).unwrap();
     assert_eq!(prepared.delayed_robot, DelayedRobot::Fixed(1));
     let plan = Analysis::new(&prepared);
     assert_eq!(plan.exact.delay, Some(15));

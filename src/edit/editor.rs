@@ -19,7 +19,8 @@ use toml_edit::{Array, DocumentMut, Item, TableLike, Value};
 use crate::edit::field::{Field, FieldId, FieldKind, fields};
 use crate::edit::save::{OnDisk, SaveError, SaveLock, on_disk, real_path, write_atomically};
 use crate::edit::template::TEMPLATE_TOML;
-use crate::input::error::{InputError, read_text};
+use crate::input::error::InputError;
+use crate::input::file_read::read_text;
 use crate::input::model::builtin::{BUILTIN_MODELS, builtin_model};
 use crate::input::motion::Motion;
 use crate::input::scenario::Scenario;
@@ -1213,7 +1214,7 @@ fn shift_positions(table: &mut toml_edit::Table, by: isize) {
 }
 
 fn fmt(x: f64) -> String {
-    crate::report::text::format_number(x)
+    crate::kernel::format::format_number(x)
 }
 
 fn pose_array(pose: &[f64]) -> Value {

@@ -125,7 +125,7 @@ const COEFFICIENT_STEPS: [(f64, f64); 4] =
 
 /// Formats a value for the form.
 fn num(x: f64) -> String {
-    crate::report::text::format_number(x)
+    crate::kernel::format::format_number(x)
 }
 
 /// `R1 `: the label prefix of robot `r`'s fields.

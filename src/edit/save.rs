@@ -183,7 +183,7 @@ pub fn on_disk(real: &Path) -> OnDisk {
     match std::fs::metadata(real) {
         Err(_) => OnDisk::Missing,
         Ok(meta) => OnDisk::File {
-            text: crate::input::error::read_text(real).ok(),
+            text: crate::input::file_read::read_text(real).ok(),
             read_only: meta.permissions().readonly(),
         },
     }

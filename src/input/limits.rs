@@ -248,14 +248,14 @@ fn integer_to_f64(n: i64) -> f64 {
     n as f64
 }
 
-/// A TOML array for messages: numbers as [`crate::kernel::format::fmt_number`] writes them, anything
+/// A TOML array for messages: numbers as [`crate::kernel::format::format_number`] writes them, anything
 /// else as TOML.
 #[must_use]
 pub fn fmt_values(values: &[toml::Value]) -> String {
     let items: Vec<String> = values
         .iter()
         .map(|v| match v {
-            toml::Value::Float(x) => crate::kernel::format::fmt_number(*x),
+            toml::Value::Float(x) => crate::kernel::format::format_number(*x),
             toml::Value::Integer(n) => n.to_string(),
             other => other.to_string(),
         })

@@ -16,7 +16,8 @@ use std::sync::Arc;
 
 use nalgebra::{Isometry3, Translation3, UnitQuaternion, Vector3};
 
-use crate::input::error::{InputError, read_text};
+use crate::input::error::InputError;
+use crate::input::file_read::read_text;
 use crate::input::model::RobotModel;
 use crate::input::motion::{Motion, PoseDeg};
 

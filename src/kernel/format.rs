@@ -1,18 +1,36 @@
-//! Numbers and raw text made printable: compact numbers (never `-0`), numbers for messages,
-//! and text with every character a terminal would not show escaped.
+//! Numbers and raw text made printable: one number formatter ([`format_number`]: compact,
+//! never `-0`, exponent form for huge and tiny numbers), and text with every character a
+//! terminal would not show escaped.
 //!
-//! The ground floor's formatters, for the file readers' messages and the limits as well as for
-//! [`crate::report::text`], which re-exports [`format_number`].
+//! The ground floor's formatters: every layer above reaches them here, by this one path.
 
-/// Formats a number compactly: at most 9 decimals, trailing zeros trimmed, never `-0`.
+/// A number as people read it, in messages, reports, the app and the files the editor writes:
+/// at most 9 decimals, trailing zeros trimmed, never `-0` (`150`, `0.3`, `-0.00144`); in
+/// exponent form outside [1e-6, 1e16) in size, with the same at most 9 decimals (`1e308`,
+/// `-1.797e308`, `1.5e-7`, not 309 digits or a tiny number rounded to `0`). Not finite: `inf`,
+/// `-inf`, `NaN`.
 #[must_use]
 pub fn format_number(x: f64) -> String {
+    if x.is_finite() && x != 0.0 && !(1e-6..1e16).contains(&x.abs()) {
+        let s = format!("{x:.9e}");
+        return match s.split_once('e') {
+            Some((mantissa, exponent)) => format!("{}e{exponent}", trim_decimals(mantissa)),
+            None => s,
+        };
+    }
     let s = format!("{x:.9}");
-    let s = s.trim_end_matches('0').trim_end_matches('.');
-    if s == "-0" {
-        "0".to_string()
+    match trim_decimals(&s) {
+        "-0" => "0".to_string(),
+        t => t.to_string(),
+    }
+}
+
+/// `text` without trailing zeros after its decimal point, nor a bare point.
+fn trim_decimals(text: &str) -> &str {
+    if text.contains('.') {
+        text.trim_end_matches('0').trim_end_matches('.')
     } else {
-        s.to_string()
+        text
     }
 }
 
@@ -60,20 +78,42 @@ pub fn escape_text(text: &str) -> String {
     out
 }
 
-/// A number for messages: as written for everyday sizes, in exponent form for huge or tiny
-/// ones (`1e308`, not 309 digits).
+/// A list of numbers for messages, each by [`format_number`]: `[1, 2.5, 1e308]`.
 #[must_use]
-pub fn fmt_number(x: f64) -> String {
-    if x.is_finite() && x != 0.0 && !(1e-6..1e16).contains(&x.abs()) {
-        format!("{x:e}")
-    } else {
-        format!("{x}")
-    }
+pub fn format_numbers(values: &[f64]) -> String {
+    let items: Vec<String> = values.iter().map(|&x| format_number(x)).collect();
+    format!("[{}]", items.join(", "))
 }
 
-/// A list of numbers for messages: `[1, 2.5, 1e308]`.
-#[must_use]
-pub fn fmt_numbers(values: &[f64]) -> String {
-    let items: Vec<String> = values.iter().map(|&x| fmt_number(x)).collect();
-    format!("[{}]", items.join(", "))
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn numbers_are_compact_and_never_minus_zero() {
+        assert_eq!(format_number(150.0), "150");
+        assert_eq!(format_number(0.1 + 0.2), "0.3");
+        assert_eq!(format_number(-0.00144), "-0.00144");
+        assert_eq!(format_number(-0.0), "0");
+        assert_eq!(format_number(0.0), "0");
+        assert_eq!(format_number(1e-6), "0.000001");
+        assert_eq!(format_number(123_456.123_456_789_9), "123456.12345679");
+    }
+
+    #[test]
+    fn huge_and_tiny_numbers_print_in_exponent_form() {
+        assert_eq!(format_number(1e308), "1e308");
+        assert_eq!(format_number(-1.797e308), "-1.797e308");
+        assert_eq!(format_number(1e16), "1e16");
+        assert_eq!(format_number(9_999_999_999_999_998.0), "9999999999999998");
+        assert_eq!(format_number(100_000.0), "100000");
+        assert_eq!(format_number(-0.5), "-0.5");
+        assert_eq!(format_number(1e-9), "1e-9");
+        assert_eq!(format_number(-1.5e-7), "-1.5e-7");
+        assert_eq!(format_number(1.234_567_890_123e-7), "1.23456789e-7");
+        assert_eq!(
+            format_numbers(&[0.0, f64::NEG_INFINITY, f64::NAN]),
+            "[0, -inf, NaN]"
+        );
+    }
 }

@@ -6,10 +6,10 @@
 //! [`format_number`] and intervals by [`format_intervals`], with one range syntax, `a..=b`
 //! (both ends included), everywhere.
 
-pub use crate::kernel::format::format_number;
-
 use crate::collision::{PairDistance, VolumeId};
 use crate::input::scenario::{RangeWarning, Scenario};
+use crate::kernel::format::format_number;
+use crate::plan::analysis::AsProgrammed;
 use crate::plan::certify::Certification;
 use crate::plan::search::NoDelayReason;
 use crate::plan::search::heuristic::{FreeShape, HeuristicWarning};
@@ -142,6 +142,31 @@ pub fn pair_text(s: &Scenario, p: &PairDistance) -> String {
         p.distance_mm,
         p.threshold_mm
     )
+}
+
+/// The plan as programmed (no delay), in one line: "as programmed: collision-free; min
+/// clearance 12.3 mm at sample 25 (left links 3-4 vs right links 5-6)", "as programmed:
+/// COLLIDES; …", or "as programmed: collision-free (no volume pairs)". The one wording of it,
+/// for `plan` and the app alike.
+#[must_use]
+pub fn as_programmed(s: &Scenario, p: &AsProgrammed) -> String {
+    match p.worst {
+        Some((k, pair)) => {
+            let state = if p.collision_free {
+                "collision-free"
+            } else {
+                "COLLIDES"
+            };
+            format!(
+                "as programmed: {state}; min clearance {:.1} mm at sample {k}{} ({} vs {})",
+                p.min_clearance_mm(),
+                seconds(s, k),
+                volume_label(s, pair.a),
+                volume_label(s, pair.b)
+            )
+        }
+        None => "as programmed: collision-free (no volume pairs)".to_string(),
+    }
 }
 
 /// A joint value outside its range, with 1-based robot and joint numbers; loud when the

@@ -52,7 +52,7 @@ impl ColorMode {
 }
 
 /// `--color`: whether to use colour.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum ColorChoice {
     /// Colour unless `NO_COLOR` is set or `TERM=dumb`; the depth from `COLORTERM` and `TERM`.
     #[default]

@@ -50,7 +50,7 @@ pub enum PlayState {
 }
 
 /// The canvas marker, for fonts with or without braille.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MarkerKind {
     /// 2×4 braille dots per cell.
     Braille,
@@ -171,7 +171,7 @@ impl PlanKind {
 }
 
 /// What the main area shows.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MainView {
     /// The 3-D view of the cell.
     Scene,
@@ -462,7 +462,7 @@ impl App {
         match self.scenario.period_s {
             Some(p) => format!(
                 "{k} ({} s)",
-                crate::report::text::format_number(
+                crate::kernel::format::format_number(
                     (crate::input::motion::to_f64(k) * p * 1e6).round() / 1e6
                 )
             ),

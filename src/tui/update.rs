@@ -172,7 +172,10 @@ impl App {
                 if (margin - self.scenario.margin_mm).abs() > f64::EPSILON {
                     if self.editor.is_some() {
                         self.edit(|e| {
-                            e.set_text(FieldId::Margin, &crate::report::text::format_number(margin))
+                            e.set_text(
+                                FieldId::Margin,
+                                &crate::kernel::format::format_number(margin),
+                            )
                         });
                     } else {
                         self.scenario.margin_mm = margin;
@@ -180,7 +183,7 @@ impl App {
                     }
                     self.message = Some(format!(
                         "margin {} mm",
-                        crate::report::text::format_number(self.scenario.margin_mm)
+                        crate::kernel::format::format_number(self.scenario.margin_mm)
                     ));
                 }
             }

@@ -9,7 +9,7 @@ use std::path::Path;
 use nalgebra::{Point3, Vector3};
 use serde::Deserialize;
 
-use crate::input::error::{InputError, KeySeg, fmt_number, invalid, quoted};
+use crate::input::error::{InputError, invalid, quoted};
 use crate::input::limits::{
     ANGLE_DEG, COORDINATE_MM, RADIUS_MM, RealRange, fmt_values, name_problem, to_numbers,
 };
@@ -17,6 +17,8 @@ use crate::input::model::dh::DhJoint;
 use crate::input::model::robot_model::{LinkSolid, LinkVolume, RobotModel};
 use crate::input::model::solid::{Solid, SolidDefect};
 use crate::input::model::urdf::{Files, Resolver, parse_urdf};
+use crate::input::toml_span::KeySeg;
+use crate::kernel::format::format_number;
 use crate::kernel::geometry::{Capsule, Segment, Sphere, Volume};
 use crate::kernel::pose::MAX_JOINTS;
 
@@ -97,7 +99,7 @@ fn fixed<const N: usize>(
             format!(
                 "each value must be {}; {} is not",
                 range.describe(),
-                fmt_number(v)
+                format_number(v)
             )
         } else {
             format!("values must be finite numbers; {v} is not")
@@ -197,7 +199,7 @@ pub fn parse_robot_model_in(
             if !range.contains(v) {
                 return Err(bad(
                     &[KeySeg::Key("joint"), KeySeg::Index(i), KeySeg::Key(key)],
-                    fmt_number(v),
+                    format_number(v),
                     format!("must be {}", range.describe()),
                 ));
             }
@@ -403,7 +405,7 @@ fn with_urdf(
     let dir = file.parent().unwrap_or_else(|| Path::new(""));
     let urdf_path = dir.join(urdf);
     let text = match files {
-        Files::Disk => crate::input::error::read_text(&urdf_path)?,
+        Files::Disk => crate::input::file_read::read_text(&urdf_path)?,
         Files::Embedded(_) => {
             let bytes = files_read(files, &urdf_path)
                 .ok_or_else(|| bad("urdf", quoted(urdf), "no such embedded file".into()))?;
@@ -627,7 +629,7 @@ fn parse_volumes(
         if !RADIUS_MM.contains(v.radius_mm) {
             return Err(bad(
                 &at("radius_mm"),
-                fmt_number(v.radius_mm),
+                format_number(v.radius_mm),
                 format!("must be {}", RADIUS_MM.describe()),
             ));
         }

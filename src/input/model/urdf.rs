@@ -20,12 +20,13 @@ use std::sync::RwLock;
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::input::error::{InputError, Location, quoted, read_bytes};
+use crate::input::error::{InputError, Location, quoted};
+use crate::input::file_read::read_bytes;
 use crate::input::limits::ANGLE_DEG;
 use crate::input::model::chain::{AxisJoint, Chain, JointKind};
 use crate::input::model::collision_shape::{CollisionShape, ShapeKind};
 use crate::input::model::feature_edges::{EDGE_BUDGET, feature_edge_indices};
-use crate::input::model::fit::{fit_box, fit_cylinder, fit_points, fit_sphere};
+use crate::input::model::fit::{Fitted, fit_box, fit_cylinder, fit_points, fit_sphere};
 use crate::input::model::mesh::{Mesh, parse_mesh};
 use crate::input::model::occluder::{OCCLUDER_BUDGET, edge_faces, simplify_to_budget};
 use crate::input::model::piece_fit::{PIECES_PER_SHAPE, fit_pieces};
@@ -229,6 +230,79 @@ impl Ctx<'_> {
             .file_name()
             .map_or_else(|| filename.to_owned(), |n| n.to_string_lossy().into_owned());
         Ok((name, mesh))
+    }
+    /// A collision shape's single fit (None for a mesh no capsule fits), its name for the fit
+    /// table and its kind; a mesh is also kept in `meshes` (at `frame_from_shape`), to be drawn
+    /// when the link has no visual mesh.
+    fn shape_fit(
+        &self,
+        link: &str,
+        geometry: &urdf_rs::Geometry,
+        frame_from_shape: Isometry3<f64>,
+        meshes: &mut Vec<(Isometry3<f64>, Mesh)>,
+    ) -> Result<(String, Option<Fitted>, ShapeKind), InputError> {
+        Ok(match geometry {
+            urdf_rs::Geometry::Sphere { radius } => {
+                self.finite(link, "sphere radius", &[*radius])?;
+                let radius_mm = radius * MM_PER_M;
+                (
+                    "sphere".to_owned(),
+                    Some(fit_sphere(radius_mm)),
+                    ShapeKind::Sphere { radius_mm },
+                )
+            }
+            urdf_rs::Geometry::Cylinder { radius, length } => {
+                self.finite(link, "cylinder size", &[*radius, *length])?;
+                let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
+                (
+                    "cylinder".to_owned(),
+                    Some(fit_cylinder(radius_mm, length_mm)),
+                    ShapeKind::Cylinder {
+                        radius_mm,
+                        length_mm,
+                    },
+                )
+            }
+            urdf_rs::Geometry::Capsule { radius, length } => {
+                self.finite(link, "capsule size", &[*radius, *length])?;
+                let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
+                // Exact: a capsule is one.
+                let mut f = fit_cylinder(radius_mm, length_mm);
+                f.shape = capsule_z(radius_mm, length_mm);
+                f.added_volume_fraction = Some(0.0);
+                (
+                    "capsule".to_owned(),
+                    Some(f),
+                    ShapeKind::Capsule {
+                        radius_mm,
+                        length_mm,
+                    },
+                )
+            }
+            urdf_rs::Geometry::Box { size } => {
+                self.finite(link, "box size", &size.0)?;
+                let size_mm = size.0.map(|s| s * MM_PER_M);
+                (
+                    "box".to_owned(),
+                    Some(fit_box(size_mm)),
+                    ShapeKind::Box { size_mm },
+                )
+            }
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let (name, mesh) = self.mesh(link, filename, scale.as_ref())?;
+                let fitted = fit_points(&mesh.vertices, mesh.signed_volume());
+                let welded = mesh.welded();
+                meshes.push((frame_from_shape, mesh));
+                (
+                    format!("mesh {name}"),
+                    fitted,
+                    ShapeKind::Mesh {
+                        vertices: welded.vertices,
+                        triangles: welded.triangles,
+                    },
+                )
+            }
+        })
     }
 }
 
@@ -503,68 +577,12 @@ pub fn parse_urdf(
         for (k, c) in link.collision.iter().enumerate() {
             let link_from_shape = cx.pose(&link.name, "collision origin", &c.origin)?;
             let frame_from_shape = frame_from_link * link_from_shape;
-            let (source, fitted, kind) = match &c.geometry {
-                urdf_rs::Geometry::Sphere { radius } => {
-                    cx.finite(&link.name, "sphere radius", &[*radius])?;
-                    let radius_mm = radius * MM_PER_M;
-                    (
-                        "sphere".to_owned(),
-                        Some(fit_sphere(radius_mm)),
-                        ShapeKind::Sphere { radius_mm },
-                    )
-                }
-                urdf_rs::Geometry::Cylinder { radius, length } => {
-                    cx.finite(&link.name, "cylinder size", &[*radius, *length])?;
-                    let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
-                    (
-                        "cylinder".to_owned(),
-                        Some(fit_cylinder(radius_mm, length_mm)),
-                        ShapeKind::Cylinder {
-                            radius_mm,
-                            length_mm,
-                        },
-                    )
-                }
-                urdf_rs::Geometry::Capsule { radius, length } => {
-                    cx.finite(&link.name, "capsule size", &[*radius, *length])?;
-                    let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
-                    // Exact: a capsule is one.
-                    let mut f = fit_cylinder(radius_mm, length_mm);
-                    f.shape = capsule_z(radius_mm, length_mm);
-                    f.added_volume_fraction = Some(0.0);
-                    (
-                        "capsule".to_owned(),
-                        Some(f),
-                        ShapeKind::Capsule {
-                            radius_mm,
-                            length_mm,
-                        },
-                    )
-                }
-                urdf_rs::Geometry::Box { size } => {
-                    cx.finite(&link.name, "box size", &size.0)?;
-                    let size_mm = size.0.map(|s| s * MM_PER_M);
-                    (
-                        "box".to_owned(),
-                        Some(fit_box(size_mm)),
-                        ShapeKind::Box { size_mm },
-                    )
-                }
-                urdf_rs::Geometry::Mesh { filename, scale } => {
-                    let (name, mesh) = cx.mesh(&link.name, filename, scale.as_ref())?;
-                    let fitted = fit_points(&mesh.vertices, mesh.signed_volume());
-                    let welded = mesh.welded();
-                    collision_meshes.push((frame_from_shape, mesh));
-                    (
-                        format!("mesh {name}"),
-                        fitted,
-                        ShapeKind::Mesh {
-                            vertices: welded.vertices,
-                            triangles: welded.triangles,
-                        },
-                    )
-                }
-            };
+            let (source, fitted, kind) = cx.shape_fit(
+                &link.name,
+                &c.geometry,
+                frame_from_shape,
+                &mut collision_meshes,
+            )?;
             let Some(fitted) = fitted else { continue };
             let bad_size = match fitted.shape {
                 crate::kernel::geometry::Volume::Capsule(c) => {
@@ -618,37 +636,7 @@ pub fn parse_urdf(
         } else {
             visual_meshes
         };
-        let mut drawing = LinkMesh {
-            link: link.name.clone(),
-            frame,
-            edges: Vec::new(),
-            vertices: Vec::new(),
-            faces: Vec::new(),
-            edge_vertices: Vec::new(),
-            edge_faces: Vec::new(),
-        };
-        for (frame_from_shape, mesh) in &drawn {
-            let (welded, edges) = feature_edge_indices(mesh);
-            let offset = drawing.vertices.len();
-            drawing
-                .vertices
-                .extend(welded.vertices.iter().map(|p| frame_from_shape * p));
-            drawing.faces.extend(
-                welded
-                    .triangles
-                    .iter()
-                    .map(|t| t.iter().map(|&i| offset + i).collect()),
-            );
-            for [a, b] in edges {
-                if let (Some(&pa), Some(&pb)) = (
-                    drawing.vertices.get(offset + a),
-                    drawing.vertices.get(offset + b),
-                ) {
-                    drawing.edges.push([pa, pb]);
-                    drawing.edge_vertices.push([offset + a, offset + b]);
-                }
-            }
-        }
+        let drawing = link_drawing(&link.name, frame, &drawn);
         if !drawing.edges.is_empty() {
             meshes.push(drawing);
         }
@@ -683,6 +671,43 @@ pub fn parse_urdf(
         fits,
         shapes,
     ))
+}
+
+/// A link's drawing: the feature edges and faces of its meshes (`drawn`, each at its pose in
+/// the link's chain frame `frame`).
+fn link_drawing(link: &str, frame: usize, drawn: &[(Isometry3<f64>, Mesh)]) -> LinkMesh {
+    let mut drawing = LinkMesh {
+        link: link.to_owned(),
+        frame,
+        edges: Vec::new(),
+        vertices: Vec::new(),
+        faces: Vec::new(),
+        edge_vertices: Vec::new(),
+        edge_faces: Vec::new(),
+    };
+    for (frame_from_shape, mesh) in drawn {
+        let (welded, edges) = feature_edge_indices(mesh);
+        let offset = drawing.vertices.len();
+        drawing
+            .vertices
+            .extend(welded.vertices.iter().map(|p| frame_from_shape * p));
+        drawing.faces.extend(
+            welded
+                .triangles
+                .iter()
+                .map(|t| t.iter().map(|&i| offset + i).collect()),
+        );
+        for [a, b] in edges {
+            if let (Some(&pa), Some(&pb)) = (
+                drawing.vertices.get(offset + a),
+                drawing.vertices.get(offset + b),
+            ) {
+                drawing.edges.push([pa, pb]);
+                drawing.edge_vertices.push([offset + a, offset + b]);
+            }
+        }
+    }
+    drawing
 }
 
 /// The tight volumes of every collision shape ([`fit_pieces`], the shapes fitted on every

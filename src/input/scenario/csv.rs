@@ -10,7 +10,8 @@
 
 use std::path::Path;
 
-use crate::input::error::{InputError, Location, quoted, read_text};
+use crate::input::error::{InputError, Location, quoted};
+use crate::input::file_read::read_text;
 use crate::input::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG, SAMPLES};
 use crate::input::motion::PoseDeg;
 

@@ -10,7 +10,8 @@
 
 use std::path::Path;
 
-use crate::input::error::{InputError, Location, quoted, read_text};
+use crate::input::error::{InputError, Location, quoted};
+use crate::input::file_read::read_text;
 use crate::input::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG};
 use crate::input::model::RobotModel;
 use crate::input::motion::{PoseDeg, to_f64};

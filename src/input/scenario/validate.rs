@@ -12,9 +12,8 @@ use std::sync::Arc;
 use nalgebra::Vector3;
 use unicode_normalization::UnicodeNormalization as _;
 
-use crate::input::error::{
-    InputError, KeySeg, file_problem, fmt_number, invalid, quoted, read_text, show_path,
-};
+use crate::input::error::{InputError, invalid, quoted, show_path};
+use crate::input::file_read::{file_problem, read_text};
 use crate::input::limits::{
     ANGLE_DEG, COEFFICIENT, COORDINATE_MM, MARGIN_MM, MAX_DELAY, MAX_ROBOT_SAMPLES,
     MOTION_ANGLE_DEG, ROBOTS, RealRange, SAMPLES, SUBSTEPS, fmt_values, name_problem,
@@ -27,6 +26,8 @@ use crate::input::motion::{Motion, PoseDeg, to_f64};
 use crate::input::scenario::csv::read_motion_csv;
 use crate::input::scenario::raw::{RawMotion, RawRobot, RawRobotRef, RawScenario};
 use crate::input::scenario::{DelayedRobot, Robot, Scenario};
+use crate::input::toml_span::KeySeg;
+use crate::kernel::format::format_number;
 
 /// Parses and validates scenario text read from `file` (used for messages and relative paths).
 ///
@@ -120,7 +121,7 @@ impl Validator<'_> {
     fn path_text(&self, path: &[KeySeg<'_>], text: &str) -> Result<(), InputError> {
         match text
             .chars()
-            .find(|&c| crate::input::error::is_hidden_char(c))
+            .find(|&c| crate::kernel::format::is_hidden_char(c))
         {
             None => Ok(()),
             Some(c) => Err(self.bad(
@@ -154,7 +155,7 @@ impl Validator<'_> {
         if !MARGIN_MM.contains(raw.margin_mm) {
             return Err(self.bad(
                 &[KeySeg::Key("margin_mm")],
-                fmt_number(raw.margin_mm),
+                format_number(raw.margin_mm),
                 format!("must be {}", MARGIN_MM.describe()),
             ));
         }
@@ -455,7 +456,7 @@ impl Validator<'_> {
                 format!(
                     "{noun} must each be {}; {} is not",
                     range.describe(),
-                    fmt_number(v)
+                    format_number(v)
                 ),
             ));
         }
@@ -490,7 +491,7 @@ impl Validator<'_> {
         if !ANGLE_DEG.contains(base_yaw_deg) {
             return Err(self.bad(
                 &at("base_yaw_deg"),
-                fmt_number(base_yaw_deg),
+                format_number(base_yaw_deg),
                 format!("must be {}", ANGLE_DEG.describe()),
             ));
         }
@@ -708,7 +709,7 @@ impl Validator<'_> {
                                     "θ{} reaches {} degrees at t = {}; joint angles must stay \
                                      from {} to {} degrees over the whole motion (t = 0..{samples})",
                                     j + 1,
-                                    fmt_number(v),
+                                    format_number(v),
                                     crate::kernel::format::format_number((t * 1000.0).round() / 1000.0),
                                     MOTION_ANGLE_DEG.min,
                                     MOTION_ANGLE_DEG.max,

@@ -6,8 +6,9 @@ use ratatui::style::{Color, Modifier, Style};
 use ratatui::text::{Line, Span};
 
 use crate::collision::PairDistance;
+use crate::kernel::format::format_number;
 use crate::kernel::geometry::Volume;
-use crate::report::text::{self, format_intervals, format_number, robot_name, volume_short};
+use crate::report::text::{self, format_intervals, robot_name, volume_short};
 use crate::tui::palette::{COLLISION_COLOR, robot_color};
 use crate::tui::state::{App, PaneId, PlanKind};
 use crate::tui::text_fit;

@@ -328,7 +328,7 @@ impl App {
             self.message = Some(format!(
                 "worst sample: t = {}, clearance {} mm",
                 self.sample_text(k),
-                crate::report::text::format_number(c.round())
+                crate::kernel::format::format_number(c.round())
             ));
         }
     }

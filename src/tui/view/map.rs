@@ -19,8 +19,9 @@ use ratatui::style::{Color, Style};
 use ratatui::text::{Line, Span};
 use ratatui::widgets::{Paragraph, Widget};
 
+use crate::kernel::format::format_number;
 use crate::plan::retimed::Retiming;
-use crate::report::text::{format_intervals, format_number, robot_name};
+use crate::report::text::{format_intervals, robot_name};
 use crate::tui::palette::{ColorMode, HEAT_GLYPHS, HEAT_RAMP_16, heat, heat_level};
 use crate::tui::state::{App, PlanKind};
 use crate::tui::text_fit;

@@ -11,8 +11,8 @@ use ratatui::text::{Line, Span};
 use ratatui::widgets::{Axis, Chart, Dataset, GraphType, Paragraph, Widget, Wrap};
 
 use crate::input::motion::to_f64;
+use crate::kernel::format::format_number;
 use crate::plan::sweep::collision_free_from_mm;
-use crate::report::text::format_number;
 use crate::tui::state::App;
 
 /// Draws the chart into `area`.

@@ -1,12 +1,14 @@
 //! Validating programmes (`kind = "programme"`) and timed logs (`time_column`,
 //! `rest_speed_deg_s`): the checks that issue 12 added, beside the older kinds' in the parent.
 
-use crate::input::error::{InputError, KeySeg, fmt_number, quoted};
+use crate::input::error::{InputError, quoted};
 use crate::input::limits::{MAX_CSV_ROWS, SAMPLES};
 use crate::input::motion::Motion;
 use crate::input::motion::programme::{Move, Profile, Programme, ProgrammeError};
 use crate::input::scenario::raw::{RawMotion, RawMove};
 use crate::input::scenario::timed_log::{read_timed_log, rest_samples};
+use crate::input::toml_span::KeySeg;
+use crate::kernel::format::format_number;
 
 use super::Validator;
 
@@ -44,7 +46,7 @@ impl Validator<'_> {
                 return not("time_column", quoted(t));
             }
             if let Some(v) = m.rest_speed_deg_s {
-                return not("rest_speed_deg_s", fmt_number(v));
+                return not("rest_speed_deg_s", format_number(v));
             }
         }
         if m.kind == "programme" {
@@ -187,7 +189,7 @@ impl Validator<'_> {
                     if !(x.is_finite() && x > 0.0 && x <= 1e7) {
                         return Err(self.bad(
                             &move_path(i, k, key),
-                            fmt_number(x),
+                            format_number(x),
                             "must be a finite number > 0 and <= 10000000",
                         ));
                     }
@@ -276,11 +278,11 @@ impl Validator<'_> {
         let rest = match m.rest_speed_deg_s {
             None => Vec::new(),
             Some(v) => {
-                let p = need_period("rest_speed_deg_s", fmt_number(v))?;
+                let p = need_period("rest_speed_deg_s", format_number(v))?;
                 if !(v.is_finite() && v > 0.0) {
                     return Err(self.bad(
                         &at("rest_speed_deg_s"),
-                        fmt_number(v),
+                        format_number(v),
                         "must be a finite number > 0 (degrees per second)",
                     ));
                 }
@@ -304,7 +306,7 @@ impl Validator<'_> {
             Some(p) if p.is_finite() && p > 0.0 && p <= MAX_PERIOD_S => Ok(Some(p)),
             Some(p) => Err(self.bad(
                 &[KeySeg::Key("period_s")],
-                fmt_number(p),
+                format_number(p),
                 format!("must be a finite number > 0 and <= {MAX_PERIOD_S} (seconds per sample)"),
             )),
         }

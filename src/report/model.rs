@@ -1,73 +1,15 @@
-//! `workcell model FILE`: a model's chain, and at one pose every link's frame and every volume.
+//! `model`: a robot model's chain, and at one pose every link's frame and every volume, as text
+//! or JSON.
 
 use std::fmt::Write as _;
-use std::path::Path;
 
 use nalgebra::Isometry3;
 use serde_json::{Value, json};
 
-use crate::cli::CliError;
-use crate::input::error::{InputError, read_text};
-use crate::input::model::RobotModel;
-use crate::input::model::builtin::builtin_model;
-use crate::input::model::containment::link_fits;
-use crate::input::model::robot_file::parse_robot_model;
-use crate::input::model::urdf::{Resolver, parse_urdf};
+use crate::input::model::containment::LinkFit;
+use crate::input::model::{JointKind, RobotModel};
+use crate::kernel::format::format_number;
 use crate::kernel::geometry::Volume;
-
-/// Reads a model: a URDF (by extension), a model TOML, or a built-in model's name.
-///
-/// # Errors
-/// The file's [`InputError`].
-pub fn load_model(file: &Path) -> Result<RobotModel, InputError> {
-    let is_urdf = file
-        .extension()
-        .is_some_and(|e| e.eq_ignore_ascii_case("urdf"));
-    if !is_urdf
-        && std::fs::symlink_metadata(file).is_err()
-        && let Some(model) = file.to_str().and_then(builtin_model)
-    {
-        return model;
-    }
-    let text = read_text(file)?;
-    if is_urdf {
-        parse_urdf(file, &text, &Resolver::disk(Vec::new()), None)
-    } else {
-        parse_robot_model(file, &text)
-    }
-}
-
-/// Parses `--joints-deg a,b,...` for a model of `n` joints (none: all zero).
-///
-/// # Errors
-/// A value that is no finite number, or the wrong count.
-pub fn parse_joints(text: Option<&str>, n: usize) -> Result<Vec<f64>, CliError> {
-    let Some(text) = text else {
-        return Ok(vec![0.0; n]);
-    };
-    let values: Vec<f64> = text
-        .split(',')
-        .map(|v| {
-            v.trim()
-                .parse::<f64>()
-                .ok()
-                .filter(|x| crate::input::limits::MOTION_ANGLE_DEG.contains(*x))
-                .ok_or_else(|| {
-                    CliError::Flag(format!(
-                        "--joints-deg: '{}' is not a finite joint value",
-                        crate::input::error::escape_text(v.trim())
-                    ))
-                })
-        })
-        .collect::<Result<_, _>>()?;
-    if values.len() != n {
-        return Err(CliError::Flag(format!(
-            "--joints-deg: the model has {n} joints, {} values given",
-            values.len()
-        )));
-    }
-    Ok(values)
-}
 
 fn matrix(m: &Isometry3<f64>) -> Vec<Vec<f64>> {
     let h = m.to_homogeneous();
@@ -80,9 +22,10 @@ fn point(p: &nalgebra::Point3<f64>) -> [f64; 3] {
     [p.x, p.y, p.z]
 }
 
-/// The report of `model` at `q_deg` (in the base frame), as JSON.
+/// The report of `model` at `q_deg` (in the base frame), with its volumes' fit per link, as
+/// JSON.
 #[must_use]
-pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
+pub fn model_json(model: &RobotModel, q_deg: &[f64], per_link: &[LinkFit]) -> Value {
     let links: Vec<Value> = model
         .link_frames
         .iter()
@@ -116,7 +59,7 @@ pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
             "link": f.link, "source": f.source, "added_volume_fraction": f.added_volume_fraction
         })).collect::<Vec<_>>(),
         "fit": model.fit.name(),
-        "link_fits": link_fits(model).iter().map(|f| json!({
+        "link_fits": per_link.iter().map(|f| json!({
             "link": f.link, "volumes": f.volumes,
             "added_volume_fraction": f.added_volume_fraction,
             "stick_out_mm": f.stick_out_mm
@@ -128,20 +71,20 @@ pub fn model_json(model: &RobotModel, q_deg: &[f64]) -> Value {
 /// every digit).
 fn two_decimals(x: f64) -> String {
     if x.is_finite() && x.abs() < 1e12 {
-        crate::kernel::format::format_number((x * 100.0).round() / 100.0)
+        format_number((x * 100.0).round() / 100.0)
     } else {
-        crate::kernel::format::fmt_number(x)
+        format_number(x)
     }
 }
 
-/// The report of `model` at `q_deg` as text.
+/// The report of `model` at `q_deg`, with its volumes' fit per link, as text.
 #[must_use]
-pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
+pub fn model_text(model: &RobotModel, q_deg: &[f64], per_link: &[LinkFit]) -> String {
     let mut out = String::new();
     let n = model.joints.len();
     let _ = writeln!(out, "model {}: {n} joints", model.name);
     for (j, q) in model.joints.iter().zip(q_deg) {
-        let unit = if j.kind == crate::input::model::JointKind::Prismatic {
+        let unit = if j.kind == JointKind::Prismatic {
             "mm"
         } else {
             "deg"
@@ -188,7 +131,6 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
             ),
         };
     }
-    let per_link = link_fits(model);
     if !per_link.is_empty() {
         let _ = writeln!(
             out,
@@ -196,7 +138,7 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
              the volumes stick out beyond them):",
             model.fit.name()
         );
-        for f in &per_link {
+        for f in per_link {
             let added = f.added_volume_fraction.map_or_else(
                 || "n/a (open mesh)".to_owned(),
                 |a| format!("{:+.1} %", a * 100.0),
@@ -225,35 +167,4 @@ pub fn model_text(model: &RobotModel, q_deg: &[f64]) -> String {
         }
     }
     out
-}
-
-/// `workcell model FILE [--joints-deg ...] [--json]`.
-///
-/// # Errors
-/// A bad file or flag.
-pub fn model(
-    file: &Path,
-    joints_deg: Option<&str>,
-    fit: Option<&str>,
-    json: bool,
-) -> Result<String, CliError> {
-    let mut model = load_model(file)?;
-    if let Some(name) = fit {
-        let mode = crate::input::model::FitMode::from_name(name).ok_or_else(|| {
-            CliError::Flag(format!(
-                "--fit {}: use 'tight' or 'single'",
-                crate::input::error::quoted(name)
-            ))
-        })?;
-        model = model.with_fit(mode);
-    }
-    let q = parse_joints(joints_deg, model.joints.len())?;
-    Ok(if json {
-        let mut s = serde_json::to_string_pretty(&model_json(&model, &q))
-            .map_err(|e| CliError::Flag(e.to_string()))?;
-        s.push('\n');
-        s
-    } else {
-        model_text(&model, &q)
-    })
 }

@@ -1,4 +1,4 @@
-//! The `holds` section of `plan --json` and its lines in `plan`'s text.
+//! Holds at via points: the `holds` section of `plan --json` and its lines in `plan`'s text.
 
 use std::fmt::Write as _;
 

@@ -3,15 +3,55 @@
 //! Nothing is overwritten: when any file it would write exists, it writes none and exits 2
 //! naming it (as `workcell new` does). The folder is made when missing.
 
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use crate::cli::CliError;
-use crate::cli::holds_report::holds_of;
+use crate::cli::args::Overrides;
+use crate::cli::scenario::{analyse, load_scenario, prepare};
 use crate::edit::SaveError;
 use crate::edit::save::write_new;
 use crate::input::error::show_path;
+use crate::input::file_read::read_text;
 use crate::plan::analysis::Analysis;
 use crate::plan::export::{Retimed, by_delays, csv_name, csv_text, retimed_toml};
+
+/// `workcell export`'s arguments.
+#[derive(Debug, clap::Args)]
+#[command(group(clap::ArgGroup::new("mode").required(true).args(["delay", "holds"])))]
+pub struct Args {
+    /// Scenario file.
+    pub file: PathBuf,
+    /// Mode: retime by this start delay of the delayed robot.
+    #[arg(long, value_name = "D")]
+    pub delay: Option<usize>,
+    /// Mode: retime by the holds at via points (two robots: the holds plan; three or more:
+    /// the prioritized schedule with holds).
+    #[arg(long)]
+    pub holds: bool,
+    /// Folder for the CSVs (made if missing), one per robot named after it.
+    #[arg(long)]
+    pub csv: PathBuf,
+    /// Also write the retimed scenario here.
+    #[arg(long)]
+    pub toml: Option<PathBuf>,
+    #[command(flatten)]
+    pub overrides: Overrides,
+}
+
+/// `workcell export`: writes the files; returns what it wrote, in words.
+///
+/// # Errors
+/// A bad file or flag, a scenario the analysis refuses, or a failed export (see [`export`]).
+pub fn run(args: &Args) -> Result<String, CliError> {
+    let scenario = prepare(load_scenario(Some(&args.file))?, &args.overrides)?;
+    let analysis = analyse(&scenario)?;
+    let how = if args.holds {
+        How::Holds
+    } else {
+        How::Delay(args.delay.unwrap_or(0))
+    };
+    export(&analysis, &args.file, how, &args.csv, args.toml.as_deref())
+}
 
 /// How to retime.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -69,7 +109,7 @@ pub fn export(
             own.into_iter().map(|own| Retimed { own }).collect()
         }
         How::Holds => {
-            let Some(h) = holds_of(a) else {
+            let Some(h) = a.holds.as_ref() else {
                 return Err(CliError::Flag(format!(
                     "--holds: holds are computed for two robots; {} has {}",
                     show_path(file),
@@ -109,7 +149,7 @@ pub fn export(
     }
     let toml_text = match toml {
         Some(path) => {
-            let source = crate::input::error::read_text(file)?;
+            let source = read_text(file)?;
             Some((
                 path,
                 retimed_toml(s, &source, &retimed)
