@@ -1,8 +1,10 @@
 //! The command-line front end: argument parsing and the headless commands.
 //!
-//! - [`args`]: the top-level clap definitions, the argument groups the commands share, and
-//!   the command line's own names for the app's choices (marker, colour, view).
+//! - [`args`]: the top-level clap definitions: the global options and the commands.
 //! - [`commands`]: one file per command, each with its clap `Args` and its `run`.
+//! - [`shared`]: the argument groups the commands share, and the command line's own names for
+//!   the app's choices (marker, colour, view).
+//! - [`error`]: why a command failed, and its exit status.
 //! - [`scenario`]: the scenario a command reads: loaded, overridden by flags, analysed.
 //! - [`suggest`]: `workcell exprot FILE` answered with "did you mean 'export'?".
 //!
@@ -15,7 +17,9 @@
 
 pub mod args;
 pub mod commands;
+pub mod error;
 pub mod scenario;
+pub mod shared;
 pub mod suggest;
 
 use std::io::Write as _;
@@ -25,40 +29,8 @@ use std::process::ExitCode;
 use clap::Parser as _;
 
 use crate::cli::args::{Cli, Command};
-use crate::input::error::InputError;
+use crate::cli::error::CliError;
 use crate::kernel::format::escape_text;
-
-/// Why a command failed.
-#[derive(Debug, thiserror::Error)]
-#[non_exhaustive]
-pub enum CliError {
-    /// A bad file.
-    #[error("{0}")]
-    Input(#[from] InputError),
-    /// A bad flag value.
-    #[error("{0}")]
-    Flag(String),
-    /// Writing the output failed.
-    #[error("cannot write output: {0}")]
-    Output(#[from] std::io::Error),
-    /// The terminal UI failed.
-    #[error("terminal: {0}")]
-    Terminal(String),
-    /// The analysis refuses the scenario (the file is valid, but too much work to check).
-    #[error("{0}")]
-    Refused(String),
-}
-
-impl CliError {
-    /// The process exit code for this error.
-    #[must_use]
-    pub fn exit_code(&self) -> u8 {
-        match self {
-            Self::Input(_) | Self::Flag(_) | Self::Refused(_) => 2,
-            Self::Output(_) | Self::Terminal(_) => 1,
-        }
-    }
-}
 
 /// Parses the process arguments and runs the command.
 #[must_use]

@@ -20,7 +20,7 @@ fn table_2_literal_lets_robot_1_wait_10_rather_than_robot_2_wait_15() {
         let s = table2_without_delayed_robot(extra);
         assert_eq!(s.delayed_robot, DelayedRobot::Auto);
         let prepared =
-            workcell::cli::scenario::prepare(s, &workcell::cli::args::Overrides::default())
+            workcell::cli::scenario::prepare(s, &workcell::cli::shared::Overrides::default())
                 .unwrap();
         let plan = Analysis::new(&prepared);
         assert_eq!(
@@ -40,7 +40,7 @@ fn a_named_robot_or_the_flag_forces_the_choice() {
     let s = table2_without_delayed_robot("delayed_robot = 2");
     assert_eq!(s.delayed_robot, DelayedRobot::Fixed(1));
     let s = table2_without_delayed_robot("");
-    let overrides = workcell::cli::args::Overrides {
+    let overrides = workcell::cli::shared::Overrides {
         delayed_robot: Some("2".into()),
         ..Default::default()
     };

@@ -1,4 +1,4 @@
-//! One file per command: its clap `Args` (sharing the groups of [`crate::cli::args`]) and its
+//! One file per command: its clap `Args` (sharing the groups of [`crate::cli::shared`]) and its
 //! `run`, which does the command's work and hands the typed results to [`crate::report`].
 
 pub mod check;

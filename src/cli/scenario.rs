@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use crate::cli::CliError;
-use crate::cli::args::{Overrides, ScenarioFile};
+use crate::cli::error::CliError;
+use crate::cli::shared::{Overrides, ScenarioFile};
 use crate::input::error::InputError;
 use crate::input::scenario::Scenario;
 use crate::input::scenario::builtin::default_scenario;

@@ -3,8 +3,8 @@
 
 use std::path::Path;
 
-use crate::cli::CliError;
 use crate::cli::args::Cli;
+use crate::cli::error::CliError;
 use crate::kernel::format::escape_text;
 
 /// `workcell WORD` where WORD is no file and looks like a mistyped command, not a path: say so,

@@ -8,29 +8,8 @@
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use crate::input::toml_span::{KeySeg, key_path_display, key_path_of_span, locate};
+use crate::input::toml_span::{KeySeg, Location, key_path_display, key_path_of_span, locate};
 use crate::kernel::format::{escape_text, is_hidden_char};
-
-/// A position in a text file, 1-based.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub struct Location {
-    /// Line number, from 1.
-    pub line: usize,
-    /// Column number in characters, from 1.
-    pub column: usize,
-}
-
-impl Location {
-    /// The line and column of byte offset `offset` in `source`.
-    #[must_use]
-    pub fn of_offset(source: &str, offset: usize) -> Self {
-        let before = source.get(..offset.min(source.len())).unwrap_or(source);
-        let line = before.matches('\n').count() + 1;
-        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
-        let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
-        Self { line, column }
-    }
-}
 
 /// Something wrong with an input file.
 ///

@@ -3,8 +3,9 @@
 
 use std::path::Path;
 
-use crate::input::error::{InputError, Location};
+use crate::input::error::InputError;
 use crate::input::limits::MAX_FILE_BYTES;
+use crate::input::toml_span::Location;
 
 /// What is wrong with `file` as something to read, if anything: missing, a broken symbolic
 /// link, a directory, a FIFO, a device or a socket (only regular files are read, after

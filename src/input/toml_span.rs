@@ -1,7 +1,27 @@
 //! Where things are in a TOML document: key paths (`robot[2].motion.from_deg`), the line and
-//! column of the value at a path, and the key path of a span that the TOML parser names.
+//! column of the value at a path, and the key path of a span that the TOML parser names; and
+//! [`Location`], a line and column in any text file.
 
-use crate::input::error::Location;
+/// A position in a text file, 1-based.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Location {
+    /// Line number, from 1.
+    pub line: usize,
+    /// Column number in characters, from 1.
+    pub column: usize,
+}
+
+impl Location {
+    /// The line and column of byte offset `offset` in `source`.
+    #[must_use]
+    pub fn of_offset(source: &str, offset: usize) -> Self {
+        let before = source.get(..offset.min(source.len())).unwrap_or(source);
+        let line = before.matches('\n').count() + 1;
+        let line_start = before.rfind('\n').map_or(0, |i| i + 1);
+        let column = before.get(line_start..).map_or(0, |s| s.chars().count()) + 1;
+        Self { line, column }
+    }
+}
 
 /// One step of a key path inside a TOML document.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]

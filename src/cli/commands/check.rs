@@ -1,8 +1,8 @@
 //! `workcell check`: validate a scenario, print its warnings and its verdict.
 
-use crate::cli::CliError;
-use crate::cli::args::{JsonFlag, ScenarioFile, VerdictFlags};
+use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load_scenario};
+use crate::cli::shared::{JsonFlag, ScenarioFile, VerdictFlags};
 use crate::report::check::check;
 
 /// `workcell check`'s arguments.

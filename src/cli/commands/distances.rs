@@ -2,9 +2,9 @@
 
 use std::io::Write;
 
-use crate::cli::CliError;
-use crate::cli::args::{Overrides, ScenarioFile, TableFlags, check_delay};
+use crate::cli::error::CliError;
 use crate::cli::scenario::{delayed_robot, load};
+use crate::cli::shared::{Overrides, ScenarioFile, TableFlags, check_delay};
 use crate::collision::Tracks;
 use crate::collision::delays::Delays;
 use crate::report::distances::{Pairs, end, head, sample};

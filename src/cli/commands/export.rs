@@ -5,9 +5,9 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cli::CliError;
-use crate::cli::args::Overrides;
+use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load_scenario, prepare};
+use crate::cli::shared::Overrides;
 use crate::edit::SaveError;
 use crate::edit::save::write_new;
 use crate::input::error::show_path;

@@ -9,9 +9,9 @@
 
 use std::io::Write;
 
-use crate::cli::CliError;
-use crate::cli::args::{Overrides, ScenarioFile, resolve_robot};
+use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load};
+use crate::cli::shared::{Overrides, ScenarioFile, resolve_robot};
 use crate::input::scenario::Scenario;
 use crate::kernel::simd::Isa;
 use crate::plan::analysis::Analysis;

@@ -2,7 +2,7 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cli::CliError;
+use crate::cli::error::CliError;
 use crate::input::error::{InputError, quoted};
 use crate::input::file_read::read_text;
 use crate::input::model::RobotModel;

@@ -2,7 +2,7 @@
 
 use std::path::PathBuf;
 
-use crate::cli::CliError;
+use crate::cli::error::CliError;
 use crate::input::error::show_path;
 
 /// `workcell new`'s arguments.

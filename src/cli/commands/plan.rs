@@ -1,8 +1,8 @@
 //! `workcell plan`: the collision check and the searches for the smallest start delay.
 
-use crate::cli::CliError;
-use crate::cli::args::{JsonFlag, Overrides, ScenarioFile, VerdictFlags};
+use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load};
+use crate::cli::shared::{JsonFlag, Overrides, ScenarioFile, VerdictFlags};
 use crate::report::output::pretty;
 use crate::report::plan_json::{plan_report, plan_schema};
 use crate::report::plan_text::plan_text;

@@ -1,9 +1,9 @@
 //! `workcell programme`: the rewritten schedule with the start delay applied (the paper's
 //! Table 4).
 
-use crate::cli::CliError;
-use crate::cli::args::{JsonFlag, Overrides, ScenarioFile, check_delay};
+use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load};
+use crate::cli::shared::{JsonFlag, Overrides, ScenarioFile, check_delay};
 use crate::plan::analysis::Analysis;
 use crate::report::programme::{Shown, programme};
 

@@ -1,8 +1,8 @@
 //! `workcell render`: one frame of the simulator as text.
 
-use crate::cli::CliError;
-use crate::cli::args::{Color, Marker, Overrides, ScenarioFile, Show, check_delay};
+use crate::cli::error::CliError;
 use crate::cli::scenario::load;
+use crate::cli::shared::{Color, Marker, Overrides, ScenarioFile, Show, check_delay};
 use crate::draw::projection::ViewPreset;
 use crate::input::limits::{MAX_DELAY, SAMPLES};
 use crate::input::scenario::Scenario;

@@ -2,8 +2,8 @@
 
 use std::path::{Path, PathBuf};
 
-use crate::cli::CliError;
-use crate::cli::args::{Color, Marker};
+use crate::cli::error::CliError;
+use crate::cli::shared::{Color, Marker};
 
 /// `workcell run`'s arguments.
 #[derive(Debug, clap::Args)]

@@ -1,9 +1,9 @@
 //! `workcell sweep`: the delay against the distance between the two bases (the paper's Fig. 4.3),
 //! and against the margin too.
 
-use crate::cli::CliError;
-use crate::cli::args::{Overrides, ScenarioFile, TableFlags};
+use crate::cli::error::CliError;
 use crate::cli::scenario::{delayed_robot, load};
+use crate::cli::shared::{Overrides, ScenarioFile, TableFlags};
 use crate::input::limits::{COORDINATE_MM, MARGIN_MM};
 use crate::input::scenario::Scenario;
 use crate::kernel::format::format_number;

@@ -20,7 +20,7 @@ use std::sync::RwLock;
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::input::error::{InputError, Location, quoted};
+use crate::input::error::{InputError, quoted};
 use crate::input::file_read::read_bytes;
 use crate::input::limits::ANGLE_DEG;
 use crate::input::model::chain::{AxisJoint, Chain, JointKind};
@@ -31,6 +31,7 @@ use crate::input::model::mesh::{Mesh, parse_mesh};
 use crate::input::model::occluder::{OCCLUDER_BUDGET, edge_faces, simplify_to_budget};
 use crate::input::model::piece_fit::{PIECES_PER_SHAPE, fit_pieces};
 use crate::input::model::robot_model::{Fit, Joint, LinkFrame, LinkMesh, LinkVolume, RobotModel};
+use crate::input::toml_span::Location;
 use crate::kernel::pose::MAX_JOINTS;
 
 /// Metres to mm.
@@ -231,6 +232,64 @@ impl Ctx<'_> {
             .map_or_else(|| filename.to_owned(), |n| n.to_string_lossy().into_owned());
         Ok((name, mesh))
     }
+    /// Link `link`'s collision shapes, at its placement: each one's single fit, fit-table
+    /// entry and shape added to `out`; its meshes kept in `meshes` (to be drawn when the link
+    /// has no visual mesh).
+    fn link_collisions(
+        &self,
+        link: &urdf_rs::Link,
+        (frame, frame_from_link): Placement,
+        meshes: &mut Vec<(Isometry3<f64>, Mesh)>,
+        out: &mut Collisions,
+    ) -> Result<(), InputError> {
+        for (k, c) in link.collision.iter().enumerate() {
+            let link_from_shape = self.pose(&link.name, "collision origin", &c.origin)?;
+            let frame_from_shape = frame_from_link * link_from_shape;
+            let (source, fitted, kind) =
+                self.shape_fit(&link.name, &c.geometry, frame_from_shape, meshes)?;
+            let Some(fitted) = fitted else { continue };
+            let bad_size = match fitted.shape {
+                crate::kernel::geometry::Volume::Capsule(c) => {
+                    c.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+                }
+                crate::kernel::geometry::Volume::Sphere(s) => {
+                    s.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+                }
+            };
+            if bad_size {
+                return Err(self.err(
+                    Some(&link.name),
+                    format!(
+                        "link {}: collision shape {} has no size",
+                        quoted(&link.name),
+                        k + 1
+                    ),
+                ));
+            }
+            let shape = CollisionShape {
+                link: link.name.clone(),
+                frame,
+                source: source.clone(),
+                frame_from_shape,
+                kind,
+            };
+            let single = LinkVolume {
+                name: format!("{} {}", link.name, k + 1),
+                link: link.name.clone(),
+                frame,
+                shape: fitted.shape.transformed(&frame_from_shape),
+            };
+            out.volumes.push(single);
+            out.fits.push(Fit {
+                link: link.name.clone(),
+                source,
+                added_volume_fraction: fitted.added_volume_fraction,
+            });
+            out.shapes.push(shape);
+        }
+        Ok(())
+    }
+
     /// A collision shape's single fit (None for a mesh no capsule fits), its name for the fit
     /// table and its kind; a mesh is also kept in `meshes` (at `frame_from_shape`), to be drawn
     /// when the link has no visual mesh.
@@ -306,32 +365,19 @@ impl Ctx<'_> {
     }
 }
 
-/// Where each link sits: its chain frame and `frame_from_link`.
-type Placement = (usize, Isometry3<f64>);
+/// The links by name, the joint whose child each link is, and each link's child joints.
+type JointTables<'r> = (HashMap<&'r str, usize>, Vec<Option<usize>>, Vec<Vec<usize>>);
 
-/// Parses a URDF file's text into a model; meshes are found through `resolver`.
-///
-/// # Errors
-/// Not a URDF, not a serial chain, `tip_link` not a link, a joint type workcell does not move
-/// (floating, planar), a revolute or prismatic joint without `<limit>`, a non-finite number,
-/// a mesh that does not exist or cannot be read.
-#[allow(clippy::too_many_lines)]
-pub fn parse_urdf(
-    file: &Path,
-    source: &str,
-    resolver: &Resolver,
-    tip_link: Option<&str>,
-) -> Result<RobotModel, InputError> {
-    let cx = Ctx {
-        file,
-        source,
-        resolver,
-    };
-    let robot = urdf_rs::read_from_string(source)
-        .map_err(|e| cx.err(None, format!("not a valid URDF file: {e}")))?;
-    if robot.links.is_empty() {
-        return Err(cx.err(None, "the URDF has no <link>".into()));
-    }
+/// The root, the links in depth-first order, and each link's depth (movable, all joints).
+type DepthFirst = (usize, Vec<usize>, Vec<(usize, usize)>);
+
+/// The links by name, and the joint whose child each link is, checked to make a tree: every
+/// name once, every joint between links the file defines, no link the child of two joints,
+/// only joint types workcell moves.
+fn joint_tables<'r>(
+    cx: &Ctx<'_>,
+    robot: &'r urdf_rs::Robot,
+) -> Result<JointTables<'r>, InputError> {
     let link_index: HashMap<&str, usize> = robot
         .links
         .iter()
@@ -405,6 +451,18 @@ pub fn parse_urdf(
             }
         }
     }
+    Ok((link_index, parent_joint, children))
+}
+
+/// The tree's root, its links in depth-first order from the root (a parent before its
+/// children), and each link's depth (movable joints, all joints) on the way from the root.
+fn depth_first(
+    cx: &Ctx<'_>,
+    robot: &urdf_rs::Robot,
+    link_index: &HashMap<&str, usize>,
+    parent_joint: &[Option<usize>],
+    children: &[Vec<usize>],
+) -> Result<DepthFirst, InputError> {
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&l| parent_joint.get(l).is_some_and(Option::is_none))
         .collect();
@@ -429,12 +487,7 @@ pub fn parse_urdf(
         }
     };
     // Depth-first from the root: every link's path length (movable, all joints).
-    let movable = |j: usize| {
-        robot
-            .joints
-            .get(j)
-            .is_some_and(|jt| jt.joint_type != urdf_rs::JointType::Fixed)
-    };
+    let movable = |j: usize| movable_joint(robot, j);
     let mut order = Vec::with_capacity(robot.links.len());
     let mut depth = vec![(0usize, 0usize); robot.links.len()];
     let mut stack = vec![root];
@@ -460,6 +513,55 @@ pub fn parse_urdf(
             "not a serial chain: some links are not connected to the root".into(),
         ));
     }
+    Ok((root, order, depth))
+}
+
+/// Whether joint `j` moves (is not fixed).
+fn movable_joint(robot: &urdf_rs::Robot, j: usize) -> bool {
+    robot
+        .joints
+        .get(j)
+        .is_some_and(|jt| jt.joint_type != urdf_rs::JointType::Fixed)
+}
+
+/// The collision shapes of the links, in link order: each one's single fit, its entry in the
+/// fit table, and the shape itself.
+#[derive(Debug, Default)]
+struct Collisions {
+    volumes: Vec<LinkVolume>,
+    fits: Vec<Fit>,
+    shapes: Vec<CollisionShape>,
+}
+
+/// Where each link sits: its chain frame and `frame_from_link`.
+type Placement = (usize, Isometry3<f64>);
+
+/// Parses a URDF file's text into a model; meshes are found through `resolver`.
+///
+/// # Errors
+/// Not a URDF, not a serial chain, `tip_link` not a link, a joint type workcell does not move
+/// (floating, planar), a revolute or prismatic joint without `<limit>`, a non-finite number,
+/// a mesh that does not exist or cannot be read.
+#[allow(clippy::too_many_lines)]
+pub fn parse_urdf(
+    file: &Path,
+    source: &str,
+    resolver: &Resolver,
+    tip_link: Option<&str>,
+) -> Result<RobotModel, InputError> {
+    let cx = Ctx {
+        file,
+        source,
+        resolver,
+    };
+    let robot = urdf_rs::read_from_string(source)
+        .map_err(|e| cx.err(None, format!("not a valid URDF file: {e}")))?;
+    if robot.links.is_empty() {
+        return Err(cx.err(None, "the URDF has no <link>".into()));
+    }
+    let (link_index, parent_joint, children) = joint_tables(&cx, &robot)?;
+    let (root, order, depth) = depth_first(&cx, &robot, &link_index, &parent_joint, &children)?;
+    let movable = |j: usize| movable_joint(&robot, j);
     let tip = match tip_link {
         Some(name) => *link_index.get(name).ok_or_else(|| {
             cx.err(
@@ -558,9 +660,7 @@ pub fn parse_urdf(
     let chain = Chain::from_axes(&axis_joints);
 
     let mut link_frames = Vec::new();
-    let mut volumes = Vec::new();
-    let mut shapes = Vec::new();
-    let mut fits = Vec::new();
+    let mut collisions = Collisions::default();
     let mut meshes = Vec::new();
     for &l in &order {
         let (Some(link), Some((frame, frame_from_link))) =
@@ -574,55 +674,12 @@ pub fn parse_urdf(
             frame_from_link,
         });
         let mut collision_meshes = Vec::new();
-        for (k, c) in link.collision.iter().enumerate() {
-            let link_from_shape = cx.pose(&link.name, "collision origin", &c.origin)?;
-            let frame_from_shape = frame_from_link * link_from_shape;
-            let (source, fitted, kind) = cx.shape_fit(
-                &link.name,
-                &c.geometry,
-                frame_from_shape,
-                &mut collision_meshes,
-            )?;
-            let Some(fitted) = fitted else { continue };
-            let bad_size = match fitted.shape {
-                crate::kernel::geometry::Volume::Capsule(c) => {
-                    c.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-                }
-                crate::kernel::geometry::Volume::Sphere(s) => {
-                    s.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-                }
-            };
-            if bad_size {
-                return Err(cx.err(
-                    Some(&link.name),
-                    format!(
-                        "link {}: collision shape {} has no size",
-                        quoted(&link.name),
-                        k + 1
-                    ),
-                ));
-            }
-            let shape = CollisionShape {
-                link: link.name.clone(),
-                frame,
-                source: source.clone(),
-                frame_from_shape,
-                kind,
-            };
-            let single = LinkVolume {
-                name: format!("{} {}", link.name, k + 1),
-                link: link.name.clone(),
-                frame,
-                shape: fitted.shape.transformed(&frame_from_shape),
-            };
-            volumes.push(single);
-            fits.push(Fit {
-                link: link.name.clone(),
-                source,
-                added_volume_fraction: fitted.added_volume_fraction,
-            });
-            shapes.push(shape);
-        }
+        cx.link_collisions(
+            link,
+            (frame, frame_from_link),
+            &mut collision_meshes,
+            &mut collisions,
+        )?;
         let mut visual_meshes = Vec::new();
         for v in &link.visual {
             if let urdf_rs::Geometry::Mesh { filename, scale } = &v.geometry {
@@ -641,6 +698,11 @@ pub fn parse_urdf(
             meshes.push(drawing);
         }
     }
+    let Collisions {
+        volumes,
+        fits,
+        shapes,
+    } = collisions;
     let tight = tight_volumes(&shapes, &volumes);
     trim_to_budget(&mut meshes, EDGE_BUDGET);
     simplify_to_budget(&mut meshes, OCCLUDER_BUDGET);

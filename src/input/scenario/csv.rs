@@ -10,10 +10,11 @@
 
 use std::path::Path;
 
-use crate::input::error::{InputError, Location, quoted};
+use crate::input::error::{InputError, quoted};
 use crate::input::file_read::read_text;
 use crate::input::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG, SAMPLES};
 use crate::input::motion::PoseDeg;
+use crate::input::toml_span::Location;
 
 /// Reads and checks a motion CSV.
 ///

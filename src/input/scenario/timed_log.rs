@@ -10,12 +10,13 @@
 
 use std::path::Path;
 
-use crate::input::error::{InputError, Location, quoted};
+use crate::input::error::{InputError, quoted};
 use crate::input::file_read::read_text;
 use crate::input::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG};
 use crate::input::model::RobotModel;
 use crate::input::motion::{PoseDeg, to_f64};
 use crate::input::scenario::csv::field_location;
+use crate::input::toml_span::Location;
 
 impl RobotModel {
     /// The joints' names as logs and exports write them (the model's own: `joint1..jointN`
