@@ -20,16 +20,18 @@ use std::sync::RwLock;
 
 use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
-use crate::input::error::{InputError, Location, quoted, read_bytes};
+use crate::input::error::{InputError, quoted};
+use crate::input::file_read::read_bytes;
 use crate::input::limits::ANGLE_DEG;
 use crate::input::model::chain::{AxisJoint, Chain, JointKind};
 use crate::input::model::collision_shape::{CollisionShape, ShapeKind};
 use crate::input::model::feature_edges::{EDGE_BUDGET, feature_edge_indices};
-use crate::input::model::fit::{fit_box, fit_cylinder, fit_points, fit_sphere};
+use crate::input::model::fit::{Fitted, fit_box, fit_cylinder, fit_points, fit_sphere};
 use crate::input::model::mesh::{Mesh, parse_mesh};
 use crate::input::model::occluder::{OCCLUDER_BUDGET, edge_faces, simplify_to_budget};
 use crate::input::model::piece_fit::{PIECES_PER_SHAPE, fit_pieces};
 use crate::input::model::robot_model::{Fit, Joint, LinkFrame, LinkMesh, LinkVolume, RobotModel};
+use crate::input::toml_span::Location;
 use crate::kernel::pose::MAX_JOINTS;
 
 /// Metres to mm.
@@ -230,34 +232,152 @@ impl Ctx<'_> {
             .map_or_else(|| filename.to_owned(), |n| n.to_string_lossy().into_owned());
         Ok((name, mesh))
     }
+    /// Link `link`'s collision shapes, at its placement: each one's single fit, fit-table
+    /// entry and shape added to `out`; its meshes kept in `meshes` (to be drawn when the link
+    /// has no visual mesh).
+    fn link_collisions(
+        &self,
+        link: &urdf_rs::Link,
+        (frame, frame_from_link): Placement,
+        meshes: &mut Vec<(Isometry3<f64>, Mesh)>,
+        out: &mut Collisions,
+    ) -> Result<(), InputError> {
+        for (k, c) in link.collision.iter().enumerate() {
+            let link_from_shape = self.pose(&link.name, "collision origin", &c.origin)?;
+            let frame_from_shape = frame_from_link * link_from_shape;
+            let (source, fitted, kind) =
+                self.shape_fit(&link.name, &c.geometry, frame_from_shape, meshes)?;
+            let Some(fitted) = fitted else { continue };
+            let bad_size = match fitted.shape {
+                crate::kernel::geometry::Volume::Capsule(c) => {
+                    c.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+                }
+                crate::kernel::geometry::Volume::Sphere(s) => {
+                    s.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
+                }
+            };
+            if bad_size {
+                return Err(self.err(
+                    Some(&link.name),
+                    format!(
+                        "link {}: collision shape {} has no size",
+                        quoted(&link.name),
+                        k + 1
+                    ),
+                ));
+            }
+            let shape = CollisionShape {
+                link: link.name.clone(),
+                frame,
+                source: source.clone(),
+                frame_from_shape,
+                kind,
+            };
+            let single = LinkVolume {
+                name: format!("{} {}", link.name, k + 1),
+                link: link.name.clone(),
+                frame,
+                shape: fitted.shape.transformed(&frame_from_shape),
+            };
+            out.volumes.push(single);
+            out.fits.push(Fit {
+                link: link.name.clone(),
+                source,
+                added_volume_fraction: fitted.added_volume_fraction,
+            });
+            out.shapes.push(shape);
+        }
+        Ok(())
+    }
+
+    /// A collision shape's single fit (None for a mesh no capsule fits), its name for the fit
+    /// table and its kind; a mesh is also kept in `meshes` (at `frame_from_shape`), to be drawn
+    /// when the link has no visual mesh.
+    fn shape_fit(
+        &self,
+        link: &str,
+        geometry: &urdf_rs::Geometry,
+        frame_from_shape: Isometry3<f64>,
+        meshes: &mut Vec<(Isometry3<f64>, Mesh)>,
+    ) -> Result<(String, Option<Fitted>, ShapeKind), InputError> {
+        Ok(match geometry {
+            urdf_rs::Geometry::Sphere { radius } => {
+                self.finite(link, "sphere radius", &[*radius])?;
+                let radius_mm = radius * MM_PER_M;
+                (
+                    "sphere".to_owned(),
+                    Some(fit_sphere(radius_mm)),
+                    ShapeKind::Sphere { radius_mm },
+                )
+            }
+            urdf_rs::Geometry::Cylinder { radius, length } => {
+                self.finite(link, "cylinder size", &[*radius, *length])?;
+                let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
+                (
+                    "cylinder".to_owned(),
+                    Some(fit_cylinder(radius_mm, length_mm)),
+                    ShapeKind::Cylinder {
+                        radius_mm,
+                        length_mm,
+                    },
+                )
+            }
+            urdf_rs::Geometry::Capsule { radius, length } => {
+                self.finite(link, "capsule size", &[*radius, *length])?;
+                let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
+                // Exact: a capsule is one.
+                let mut f = fit_cylinder(radius_mm, length_mm);
+                f.shape = capsule_z(radius_mm, length_mm);
+                f.added_volume_fraction = Some(0.0);
+                (
+                    "capsule".to_owned(),
+                    Some(f),
+                    ShapeKind::Capsule {
+                        radius_mm,
+                        length_mm,
+                    },
+                )
+            }
+            urdf_rs::Geometry::Box { size } => {
+                self.finite(link, "box size", &size.0)?;
+                let size_mm = size.0.map(|s| s * MM_PER_M);
+                (
+                    "box".to_owned(),
+                    Some(fit_box(size_mm)),
+                    ShapeKind::Box { size_mm },
+                )
+            }
+            urdf_rs::Geometry::Mesh { filename, scale } => {
+                let (name, mesh) = self.mesh(link, filename, scale.as_ref())?;
+                let fitted = fit_points(&mesh.vertices, mesh.signed_volume());
+                let welded = mesh.welded();
+                meshes.push((frame_from_shape, mesh));
+                (
+                    format!("mesh {name}"),
+                    fitted,
+                    ShapeKind::Mesh {
+                        vertices: welded.vertices,
+                        triangles: welded.triangles,
+                    },
+                )
+            }
+        })
+    }
 }
 
-/// Where each link sits: its chain frame and `frame_from_link`.
-type Placement = (usize, Isometry3<f64>);
+/// The links by name, the joint whose child each link is, and each link's child joints.
+type JointTables<'r> = (HashMap<&'r str, usize>, Vec<Option<usize>>, Vec<Vec<usize>>);
 
-/// Parses a URDF file's text into a model; meshes are found through `resolver`.
-///
-/// # Errors
-/// Not a URDF, not a serial chain, `tip_link` not a link, a joint type workcell does not move
-/// (floating, planar), a revolute or prismatic joint without `<limit>`, a non-finite number,
-/// a mesh that does not exist or cannot be read.
-#[allow(clippy::too_many_lines)]
-pub fn parse_urdf(
-    file: &Path,
-    source: &str,
-    resolver: &Resolver,
-    tip_link: Option<&str>,
-) -> Result<RobotModel, InputError> {
-    let cx = Ctx {
-        file,
-        source,
-        resolver,
-    };
-    let robot = urdf_rs::read_from_string(source)
-        .map_err(|e| cx.err(None, format!("not a valid URDF file: {e}")))?;
-    if robot.links.is_empty() {
-        return Err(cx.err(None, "the URDF has no <link>".into()));
-    }
+/// The root, the links in depth-first order, and each link's depth (movable, all joints).
+type DepthFirst = (usize, Vec<usize>, Vec<(usize, usize)>);
+
+/// The links by name, and the joint whose child each link is, checked to make a tree: every
+/// name once, every joint between links the file defines, no link the child of two joints,
+/// only joint types workcell moves.
+fn joint_tables<'r>(
+    cx: &Ctx<'_>,
+    robot: &'r urdf_rs::Robot,
+) -> Result<JointTables<'r>, InputError> {
     let link_index: HashMap<&str, usize> = robot
         .links
         .iter()
@@ -331,6 +451,18 @@ pub fn parse_urdf(
             }
         }
     }
+    Ok((link_index, parent_joint, children))
+}
+
+/// The tree's root, its links in depth-first order from the root (a parent before its
+/// children), and each link's depth (movable joints, all joints) on the way from the root.
+fn depth_first(
+    cx: &Ctx<'_>,
+    robot: &urdf_rs::Robot,
+    link_index: &HashMap<&str, usize>,
+    parent_joint: &[Option<usize>],
+    children: &[Vec<usize>],
+) -> Result<DepthFirst, InputError> {
     let roots: Vec<usize> = (0..robot.links.len())
         .filter(|&l| parent_joint.get(l).is_some_and(Option::is_none))
         .collect();
@@ -355,12 +487,7 @@ pub fn parse_urdf(
         }
     };
     // Depth-first from the root: every link's path length (movable, all joints).
-    let movable = |j: usize| {
-        robot
-            .joints
-            .get(j)
-            .is_some_and(|jt| jt.joint_type != urdf_rs::JointType::Fixed)
-    };
+    let movable = |j: usize| movable_joint(robot, j);
     let mut order = Vec::with_capacity(robot.links.len());
     let mut depth = vec![(0usize, 0usize); robot.links.len()];
     let mut stack = vec![root];
@@ -386,6 +513,55 @@ pub fn parse_urdf(
             "not a serial chain: some links are not connected to the root".into(),
         ));
     }
+    Ok((root, order, depth))
+}
+
+/// Whether joint `j` moves (is not fixed).
+fn movable_joint(robot: &urdf_rs::Robot, j: usize) -> bool {
+    robot
+        .joints
+        .get(j)
+        .is_some_and(|jt| jt.joint_type != urdf_rs::JointType::Fixed)
+}
+
+/// The collision shapes of the links, in link order: each one's single fit, its entry in the
+/// fit table, and the shape itself.
+#[derive(Debug, Default)]
+struct Collisions {
+    volumes: Vec<LinkVolume>,
+    fits: Vec<Fit>,
+    shapes: Vec<CollisionShape>,
+}
+
+/// Where each link sits: its chain frame and `frame_from_link`.
+type Placement = (usize, Isometry3<f64>);
+
+/// Parses a URDF file's text into a model; meshes are found through `resolver`.
+///
+/// # Errors
+/// Not a URDF, not a serial chain, `tip_link` not a link, a joint type workcell does not move
+/// (floating, planar), a revolute or prismatic joint without `<limit>`, a non-finite number,
+/// a mesh that does not exist or cannot be read.
+#[allow(clippy::too_many_lines)]
+pub fn parse_urdf(
+    file: &Path,
+    source: &str,
+    resolver: &Resolver,
+    tip_link: Option<&str>,
+) -> Result<RobotModel, InputError> {
+    let cx = Ctx {
+        file,
+        source,
+        resolver,
+    };
+    let robot = urdf_rs::read_from_string(source)
+        .map_err(|e| cx.err(None, format!("not a valid URDF file: {e}")))?;
+    if robot.links.is_empty() {
+        return Err(cx.err(None, "the URDF has no <link>".into()));
+    }
+    let (link_index, parent_joint, children) = joint_tables(&cx, &robot)?;
+    let (root, order, depth) = depth_first(&cx, &robot, &link_index, &parent_joint, &children)?;
+    let movable = |j: usize| movable_joint(&robot, j);
     let tip = match tip_link {
         Some(name) => *link_index.get(name).ok_or_else(|| {
             cx.err(
@@ -484,9 +660,7 @@ pub fn parse_urdf(
     let chain = Chain::from_axes(&axis_joints);
 
     let mut link_frames = Vec::new();
-    let mut volumes = Vec::new();
-    let mut shapes = Vec::new();
-    let mut fits = Vec::new();
+    let mut collisions = Collisions::default();
     let mut meshes = Vec::new();
     for &l in &order {
         let (Some(link), Some((frame, frame_from_link))) =
@@ -500,111 +674,12 @@ pub fn parse_urdf(
             frame_from_link,
         });
         let mut collision_meshes = Vec::new();
-        for (k, c) in link.collision.iter().enumerate() {
-            let link_from_shape = cx.pose(&link.name, "collision origin", &c.origin)?;
-            let frame_from_shape = frame_from_link * link_from_shape;
-            let (source, fitted, kind) = match &c.geometry {
-                urdf_rs::Geometry::Sphere { radius } => {
-                    cx.finite(&link.name, "sphere radius", &[*radius])?;
-                    let radius_mm = radius * MM_PER_M;
-                    (
-                        "sphere".to_owned(),
-                        Some(fit_sphere(radius_mm)),
-                        ShapeKind::Sphere { radius_mm },
-                    )
-                }
-                urdf_rs::Geometry::Cylinder { radius, length } => {
-                    cx.finite(&link.name, "cylinder size", &[*radius, *length])?;
-                    let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
-                    (
-                        "cylinder".to_owned(),
-                        Some(fit_cylinder(radius_mm, length_mm)),
-                        ShapeKind::Cylinder {
-                            radius_mm,
-                            length_mm,
-                        },
-                    )
-                }
-                urdf_rs::Geometry::Capsule { radius, length } => {
-                    cx.finite(&link.name, "capsule size", &[*radius, *length])?;
-                    let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
-                    // Exact: a capsule is one.
-                    let mut f = fit_cylinder(radius_mm, length_mm);
-                    f.shape = capsule_z(radius_mm, length_mm);
-                    f.added_volume_fraction = Some(0.0);
-                    (
-                        "capsule".to_owned(),
-                        Some(f),
-                        ShapeKind::Capsule {
-                            radius_mm,
-                            length_mm,
-                        },
-                    )
-                }
-                urdf_rs::Geometry::Box { size } => {
-                    cx.finite(&link.name, "box size", &size.0)?;
-                    let size_mm = size.0.map(|s| s * MM_PER_M);
-                    (
-                        "box".to_owned(),
-                        Some(fit_box(size_mm)),
-                        ShapeKind::Box { size_mm },
-                    )
-                }
-                urdf_rs::Geometry::Mesh { filename, scale } => {
-                    let (name, mesh) = cx.mesh(&link.name, filename, scale.as_ref())?;
-                    let fitted = fit_points(&mesh.vertices, mesh.signed_volume());
-                    let welded = mesh.welded();
-                    collision_meshes.push((frame_from_shape, mesh));
-                    (
-                        format!("mesh {name}"),
-                        fitted,
-                        ShapeKind::Mesh {
-                            vertices: welded.vertices,
-                            triangles: welded.triangles,
-                        },
-                    )
-                }
-            };
-            let Some(fitted) = fitted else { continue };
-            let bad_size = match fitted.shape {
-                crate::kernel::geometry::Volume::Capsule(c) => {
-                    c.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-                }
-                crate::kernel::geometry::Volume::Sphere(s) => {
-                    s.radius.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater)
-                }
-            };
-            if bad_size {
-                return Err(cx.err(
-                    Some(&link.name),
-                    format!(
-                        "link {}: collision shape {} has no size",
-                        quoted(&link.name),
-                        k + 1
-                    ),
-                ));
-            }
-            let shape = CollisionShape {
-                link: link.name.clone(),
-                frame,
-                source: source.clone(),
-                frame_from_shape,
-                kind,
-            };
-            let single = LinkVolume {
-                name: format!("{} {}", link.name, k + 1),
-                link: link.name.clone(),
-                frame,
-                shape: fitted.shape.transformed(&frame_from_shape),
-            };
-            volumes.push(single);
-            fits.push(Fit {
-                link: link.name.clone(),
-                source,
-                added_volume_fraction: fitted.added_volume_fraction,
-            });
-            shapes.push(shape);
-        }
+        cx.link_collisions(
+            link,
+            (frame, frame_from_link),
+            &mut collision_meshes,
+            &mut collisions,
+        )?;
         let mut visual_meshes = Vec::new();
         for v in &link.visual {
             if let urdf_rs::Geometry::Mesh { filename, scale } = &v.geometry {
@@ -618,41 +693,16 @@ pub fn parse_urdf(
         } else {
             visual_meshes
         };
-        let mut drawing = LinkMesh {
-            link: link.name.clone(),
-            frame,
-            edges: Vec::new(),
-            vertices: Vec::new(),
-            faces: Vec::new(),
-            edge_vertices: Vec::new(),
-            edge_faces: Vec::new(),
-        };
-        for (frame_from_shape, mesh) in &drawn {
-            let (welded, edges) = feature_edge_indices(mesh);
-            let offset = drawing.vertices.len();
-            drawing
-                .vertices
-                .extend(welded.vertices.iter().map(|p| frame_from_shape * p));
-            drawing.faces.extend(
-                welded
-                    .triangles
-                    .iter()
-                    .map(|t| t.iter().map(|&i| offset + i).collect()),
-            );
-            for [a, b] in edges {
-                if let (Some(&pa), Some(&pb)) = (
-                    drawing.vertices.get(offset + a),
-                    drawing.vertices.get(offset + b),
-                ) {
-                    drawing.edges.push([pa, pb]);
-                    drawing.edge_vertices.push([offset + a, offset + b]);
-                }
-            }
-        }
+        let drawing = link_drawing(&link.name, frame, &drawn);
         if !drawing.edges.is_empty() {
             meshes.push(drawing);
         }
     }
+    let Collisions {
+        volumes,
+        fits,
+        shapes,
+    } = collisions;
     let tight = tight_volumes(&shapes, &volumes);
     trim_to_budget(&mut meshes, EDGE_BUDGET);
     simplify_to_budget(&mut meshes, OCCLUDER_BUDGET);
@@ -683,6 +733,43 @@ pub fn parse_urdf(
         fits,
         shapes,
     ))
+}
+
+/// A link's drawing: the feature edges and faces of its meshes (`drawn`, each at its pose in
+/// the link's chain frame `frame`).
+fn link_drawing(link: &str, frame: usize, drawn: &[(Isometry3<f64>, Mesh)]) -> LinkMesh {
+    let mut drawing = LinkMesh {
+        link: link.to_owned(),
+        frame,
+        edges: Vec::new(),
+        vertices: Vec::new(),
+        faces: Vec::new(),
+        edge_vertices: Vec::new(),
+        edge_faces: Vec::new(),
+    };
+    for (frame_from_shape, mesh) in drawn {
+        let (welded, edges) = feature_edge_indices(mesh);
+        let offset = drawing.vertices.len();
+        drawing
+            .vertices
+            .extend(welded.vertices.iter().map(|p| frame_from_shape * p));
+        drawing.faces.extend(
+            welded
+                .triangles
+                .iter()
+                .map(|t| t.iter().map(|&i| offset + i).collect()),
+        );
+        for [a, b] in edges {
+            if let (Some(&pa), Some(&pb)) = (
+                drawing.vertices.get(offset + a),
+                drawing.vertices.get(offset + b),
+            ) {
+                drawing.edges.push([pa, pb]);
+                drawing.edge_vertices.push([offset + a, offset + b]);
+            }
+        }
+    }
+    drawing
 }
 
 /// The tight volumes of every collision shape ([`fit_pieces`], the shapes fitted on every
