@@ -437,23 +437,19 @@ fn search(app: &App) -> Vec<Line<'static>> {
     lines
 }
 
-/// The plan as programmed: collision-free, or where it collides.
+/// The plan as programmed, in the words the command line uses, and where it collides.
 fn as_programmed_line(app: &App, plan: &crate::plan::analysis::Analysis) -> Line<'static> {
+    let words = text::as_programmed(&app.scenario, &plan.as_programmed);
     if plan.as_programmed.collision_free {
-        Line::from(Span::styled(" as programmed: collision-free", GOOD))
-    } else {
-        let hits = app.programmed_timeline().map_or_else(Vec::new, |t| {
-            crate::plan::search::exact::intervals(t.iter().map(|c| *c < 0.0))
-        });
-        Line::from(Span::styled(
-            format!(
-                " as programmed: COLLIDES (min clearance {:.0} mm) at t = {}",
-                plan.as_programmed.min_clearance_mm(),
-                format_intervals(&hits)
-            ),
-            WARN,
-        ))
+        return Line::from(Span::styled(format!(" {words}"), GOOD));
     }
+    let hits = app.programmed_timeline().map_or_else(Vec::new, |t| {
+        crate::plan::search::exact::intervals(t.iter().map(|c| *c < 0.0))
+    });
+    Line::from(Span::styled(
+        format!(" {words}; collides at t = {}", format_intervals(&hits)),
+        WARN,
+    ))
 }
 
 /// The schedule of three or more robots, right under the verdict; whether it has one.
