@@ -138,7 +138,6 @@ pub fn parse_robot_model(file: &Path, source: &str) -> Result<RobotModel, InputE
 ///
 /// # Errors
 /// As [`parse_robot_model`], and the URDF's errors ([`crate::input::model::urdf::parse_urdf`]).
-#[allow(clippy::too_many_lines)]
 pub fn parse_robot_model_in(
     file: &Path,
     source: &str,
@@ -189,8 +188,64 @@ pub fn parse_robot_model_in(
         ));
     }
     let n = raw.joint.len();
-    let mut joints = Vec::with_capacity(n);
-    for (i, j) in raw.joint.iter().enumerate() {
+    let joints = dh_joints(file, source, &raw.joint)?;
+    let frame_ok = |f: i64| usize::try_from(f).ok().filter(|&f| f <= n);
+    let links = raw
+        .link
+        .into_iter()
+        .enumerate()
+        .map(|(i, l)| link_solid(file, source, i, l, n))
+        .collect::<Result<Vec<_>, _>>()?;
+
+    let volumes = parse_volumes(file, source, &raw.volume, &|v, at| {
+        let Some(f) = v.frame else {
+            return Err(invalid(
+                file,
+                source,
+                &at("kind"),
+                quoted(&v.name),
+                "a volume needs 'frame' (a DH frame number)".to_owned(),
+            ));
+        };
+        frame_ok(f)
+            .map(|f| (f, format!("link{f}"), nalgebra::Isometry3::identity()))
+            .ok_or_else(|| {
+                invalid(
+                    file,
+                    source,
+                    &at("frame"),
+                    f.to_string(),
+                    format!("must be a DH frame from 0 to {n}"),
+                )
+            })
+    })?;
+    if volumes.is_empty() {
+        return Err(bad(
+            &[KeySeg::Key("name")],
+            quoted(&raw.name),
+            "a model needs at least one [[volume]] to check collisions".into(),
+        ));
+    }
+    Ok(if modified {
+        RobotModel::new_modified_dh(raw.name, joints, links, volumes)
+    } else {
+        RobotModel::new(raw.name, joints, links, volumes)
+    })
+}
+
+/// The `[[joint]]` tables of a DH model, checked: ranges, names unique.
+fn dh_joints(
+    file: &Path,
+    source: &str,
+    raw_joints: &[RawJoint],
+) -> Result<Vec<DhJoint>, InputError> {
+    let bad = |path: &[KeySeg<'_>], value: String, message: String| {
+        invalid(file, source, path, value, message)
+    };
+    let check_name =
+        |path: &[KeySeg<'_>], name: &str, what: &str| check_name(file, source, path, name, what);
+    let mut joints = Vec::with_capacity(raw_joints.len());
+    for (i, j) in raw_joints.iter().enumerate() {
         for (key, v, range) in [
             ("alpha_deg", j.alpha_deg, ANGLE_DEG),
             ("a_mm", j.a_mm, COORDINATE_MM),
@@ -239,137 +294,116 @@ pub fn parse_robot_model_in(
             range_deg: [lo, hi],
         });
     }
-    let frame_ok = |f: i64| usize::try_from(f).ok().filter(|&f| f <= n);
-    let mut links = Vec::with_capacity(raw.link.len());
-    for (i, l) in raw.link.into_iter().enumerate() {
-        let at = |key: &'static str| [KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key(key)];
-        check_name(&at("name"), &l.name, "link")?;
-        let frame = frame_ok(l.frame).ok_or_else(|| {
+    Ok(joints)
+}
+
+/// Link `i`'s `[[link]]` table as a checked wireframe solid on DH frame 0..=n.
+fn link_solid(
+    file: &Path,
+    source: &str,
+    i: usize,
+    l: RawLink,
+    n: usize,
+) -> Result<LinkSolid, InputError> {
+    let bad = |path: &[KeySeg<'_>], value: String, message: String| {
+        invalid(file, source, path, value, message)
+    };
+    let check_name =
+        |path: &[KeySeg<'_>], name: &str, what: &str| check_name(file, source, path, name, what);
+    let at = |key: &'static str| [KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key(key)];
+    check_name(&at("name"), &l.name, "link")?;
+    let frame = usize::try_from(l.frame)
+        .ok()
+        .filter(|&f| f <= n)
+        .ok_or_else(|| {
             bad(
                 &at("frame"),
                 l.frame.to_string(),
                 format!("must be a DH frame from 0 to {n}"),
             )
         })?;
-        let mut vertices = Vec::with_capacity(l.vertices_mm.len());
-        for (k, v) in l.vertices_mm.iter().enumerate() {
-            let p = fixed::<3>(v, "x, y, z", COORDINATE_MM).map_err(|m| {
-                bad(
-                    &[
-                        KeySeg::Key("link"),
-                        KeySeg::Index(i),
-                        KeySeg::Key("vertices_mm"),
-                        KeySeg::Index(k),
-                    ],
-                    fmt_values(v),
-                    format!("vertex {} of link {}: {m}", k + 1, quoted(&l.name)),
-                )
-            })?;
-            vertices.push(Point3::new(p[0], p[1], p[2]));
-        }
-        if l.faces.is_empty() {
-            return Err(bad(
-                &at("faces"),
-                "[]".into(),
-                format!(
-                    "link {} has no faces; a solid needs faces that close it",
-                    quoted(&l.name)
-                ),
-            ));
-        }
-        let mut faces = Vec::with_capacity(l.faces.len());
-        for (f, face) in l.faces.iter().enumerate() {
-            let mut out = Vec::with_capacity(face.len());
-            for &n in face {
-                let idx = usize::try_from(n)
-                    .ok()
-                    .filter(|&n| (1..=l.vertices_mm.len()).contains(&n))
-                    .ok_or_else(|| {
-                        bad(
-                            &[KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key("faces"), KeySeg::Index(f)],
-                            format!("{face:?}"),
-                            format!(
-                                "face {} of link {} names vertex {n}, but vertices are numbered 1 to {}",
-                                f + 1,
-                                quoted(&l.name),
-                                l.vertices_mm.len()
-                            ),
-                        )
-                    })?;
-                out.push(idx - 1);
-            }
-            faces.push(out);
-        }
-        let solid = Solid { vertices, faces };
-        solid.validate().map_err(|defect| {
-            // Point at the face the defect names, when it names one.
-            let face =
-                defect_face(&defect).and_then(|f| Some((f, l.faces.get(f.checked_sub(1)?)?)));
-            match face {
-                Some((f, vertices)) => bad(
-                    &[
-                        KeySeg::Key("link"),
-                        KeySeg::Index(i),
-                        KeySeg::Key("faces"),
-                        KeySeg::Index(f - 1),
-                    ],
-                    format!("{vertices:?}"),
-                    format!("link {}: {defect}", quoted(&l.name)),
-                ),
-                None if defect == SolidDefect::InsideOut && encloses_no_volume(&solid) => bad(
-                    &at("faces"),
-                    format!("link {}", quoted(&l.name)),
-                    "the faces are closed but enclose no volume (a flat solid); \
-                     a link solid needs a volume"
-                        .into(),
-                ),
-                None => bad(
-                    &at("faces"),
-                    format!("link {}", quoted(&l.name)),
-                    defect.to_string(),
-                ),
-            }
+    let mut vertices = Vec::with_capacity(l.vertices_mm.len());
+    for (k, v) in l.vertices_mm.iter().enumerate() {
+        let p = fixed::<3>(v, "x, y, z", COORDINATE_MM).map_err(|m| {
+            bad(
+                &[
+                    KeySeg::Key("link"),
+                    KeySeg::Index(i),
+                    KeySeg::Key("vertices_mm"),
+                    KeySeg::Index(k),
+                ],
+                fmt_values(v),
+                format!("vertex {} of link {}: {m}", k + 1, quoted(&l.name)),
+            )
         })?;
-        links.push(LinkSolid {
-            name: l.name,
-            frame,
-            solid,
-        });
+        vertices.push(Point3::new(p[0], p[1], p[2]));
     }
-
-    let volumes = parse_volumes(file, source, &raw.volume, &|v, at| {
-        let Some(f) = v.frame else {
-            return Err(invalid(
-                file,
-                source,
-                &at("kind"),
-                quoted(&v.name),
-                "a volume needs 'frame' (a DH frame number)".to_owned(),
-            ));
-        };
-        frame_ok(f)
-            .map(|f| (f, format!("link{f}"), nalgebra::Isometry3::identity()))
-            .ok_or_else(|| {
-                invalid(
-                    file,
-                    source,
-                    &at("frame"),
-                    f.to_string(),
-                    format!("must be a DH frame from 0 to {n}"),
-                )
-            })
-    })?;
-    if volumes.is_empty() {
+    if l.faces.is_empty() {
         return Err(bad(
-            &[KeySeg::Key("name")],
-            quoted(&raw.name),
-            "a model needs at least one [[volume]] to check collisions".into(),
+            &at("faces"),
+            "[]".into(),
+            format!(
+                "link {} has no faces; a solid needs faces that close it",
+                quoted(&l.name)
+            ),
         ));
     }
-    Ok(if modified {
-        RobotModel::new_modified_dh(raw.name, joints, links, volumes)
-    } else {
-        RobotModel::new(raw.name, joints, links, volumes)
+    let mut faces = Vec::with_capacity(l.faces.len());
+    for (f, face) in l.faces.iter().enumerate() {
+        let mut out = Vec::with_capacity(face.len());
+        for &n in face {
+            let idx = usize::try_from(n)
+                .ok()
+                .filter(|&n| (1..=l.vertices_mm.len()).contains(&n))
+                .ok_or_else(|| {
+                    bad(
+                        &[KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key("faces"), KeySeg::Index(f)],
+                        format!("{face:?}"),
+                        format!(
+                            "face {} of link {} names vertex {n}, but vertices are numbered 1 to {}",
+                            f + 1,
+                            quoted(&l.name),
+                            l.vertices_mm.len()
+                        ),
+                    )
+                })?;
+            out.push(idx - 1);
+        }
+        faces.push(out);
+    }
+    let solid = Solid { vertices, faces };
+    solid.validate().map_err(|defect| {
+        // Point at the face the defect names, when it names one.
+        let face = defect_face(&defect).and_then(|f| Some((f, l.faces.get(f.checked_sub(1)?)?)));
+        match face {
+            Some((f, vertices)) => bad(
+                &[
+                    KeySeg::Key("link"),
+                    KeySeg::Index(i),
+                    KeySeg::Key("faces"),
+                    KeySeg::Index(f - 1),
+                ],
+                format!("{vertices:?}"),
+                format!("link {}: {defect}", quoted(&l.name)),
+            ),
+            None if defect == SolidDefect::InsideOut && encloses_no_volume(&solid) => bad(
+                &at("faces"),
+                format!("link {}", quoted(&l.name)),
+                "the faces are closed but enclose no volume (a flat solid); \
+                 a link solid needs a volume"
+                    .into(),
+            ),
+            None => bad(
+                &at("faces"),
+                format!("link {}", quoted(&l.name)),
+                defect.to_string(),
+            ),
+        }
+    })?;
+    Ok(LinkSolid {
+        name: l.name,
+        frame,
+        solid,
     })
 }
 
