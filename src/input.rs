@@ -3,6 +3,8 @@
 //! - [`model`]: DH chains, URDF arms, wireframe solids and collision volumes of an arm.
 //! - [`motion`]: joint angles at each sample (moves, programmes, logs).
 //! - [`scenario`]: scenario files, read raw and then validated.
+//! - [`ros2`]: ROS 2 files read and written directly: rosbag2 bags (MCAP, SQLite), joint
+//!   trajectories (YAML, JSON), xacro models.
 //! - [`limits`]: every bound on what files, the edit form and the flags accept.
 //! - [`error`]: input errors with file, line and key.
 //! - [`file_read`]: reading files, regular ones only and within the size limit.
@@ -13,5 +15,6 @@ pub mod file_read;
 pub mod limits;
 pub mod model;
 pub mod motion;
+pub mod ros2;
 pub mod scenario;
 pub mod toml_span;
