@@ -94,6 +94,7 @@ pub fn run(cli: Cli) -> Result<u8, CliError> {
         Some(Command::Check(args)) => return print(check::run(&args)?),
         Some(Command::Render(args)) => render::run(&args)?,
         Some(Command::Model(args)) => model::run(&args)?,
+        Some(Command::Bag(args)) => commands::bag::run(&args)?,
         Some(Command::Sweep(args)) => sweep::run(&args)?,
         Some(Command::New(args)) => new::run(&args)?,
         Some(Command::Export(args)) => export::run(&args)?,

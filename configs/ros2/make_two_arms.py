@@ -11,7 +11,7 @@ workcell), so that the tests read bags from a writer of another project:
   messages), the joints of two UR5s named left_<joint> and right_<joint>, stamped from
   START_NS. Each arm swings shoulder_pan_joint from +pi/2 to -pi/2 along the rest-to-rest cubic
   q(t) = q0 + (q1 - q0) (3u^2 - 2u^3), u = clamp((t - t0) / 2 s, 0, 1), the left from
-  t0 = 0.5 s, the right from t0 = 1.5 s; shoulder_lift_joint stays at -20 deg and elbow_joint
+  t0 = 0.5 s, the right from t0 = 0.7 s; shoulder_lift_joint stays at -20 deg and elbow_joint
   at +20 deg, the wrists at 0.
 - /left_arm_controller/joint_trajectory (trajectory_msgs/msg/JointTrajectory): one message, the
   left arm's swing as three points (0 s, 1 s, 2 s) with velocities, header stamp zero (the
@@ -68,7 +68,7 @@ def messages():
         out.append(("/joint_states", "sensor_msgs/msg/JointState", JOINT_STATE, {
             "header": {"stamp": stamp(ns), "frame_id": ""},
             "name": ["left_" + j for j in JOINTS] + ["right_" + j for j in JOINTS],
-            "position": pose(t, 0.5) + pose(t, 1.5),
+            "position": pose(t, 0.5) + pose(t, 0.7),
             "velocity": [], "effort": [],
         }, ns))
         if k == 50:

@@ -6,7 +6,7 @@ use std::path::PathBuf;
 use clap::{Parser, Subcommand};
 
 use crate::cli::commands::{
-    check, distances, export, map, model, new, plan, programme, render, run, sweep,
+    bag, check, distances, export, map, model, new, plan, programme, render, run, sweep,
 };
 use crate::cli::shared::{Color, Marker};
 
@@ -43,6 +43,9 @@ pub enum Command {
     New(new::Args),
     /// Print a robot model's chain and, at one pose, every link's frame and every volume.
     Model(model::Args),
+    /// List a ROS 2 bag's topics, types, message counts, time span and joint names (a rosbag2
+    /// folder, a .mcap or a .db3 file).
+    Bag(bag::Args),
     /// Print one frame of the simulator as text (screenshots for docs, checks in scripts).
     Render(render::Args),
     /// Check for collisions and search for the smallest start delay (blind, heuristic, exact).
@@ -65,9 +68,12 @@ pub enum Command {
     /// The collision map of two robots: the clearance of every (sample of A, sample of B) cell.
     Map(map::Args),
     /// Write what a controller needs: one CSV per robot (every global sample of the retimed
-    /// plan) and, with --toml, the retimed scenario as programmes (refuses to overwrite files).
+    /// plan), one ROS 2 JointTrajectory YAML per robot, one MCAP of every robot's joint
+    /// states and, with --toml, the retimed scenario as programmes (refuses to overwrite
+    /// files).
     ///
-    /// The retiming is one of two modes: --delay D or --holds.
+    /// The retiming is one of two modes: --delay D or --holds. At least one of --csv,
+    /// --joint-trajectory and --mcap says what to write.
     Export(export::Args),
     /// Print the rewritten schedule with the start delay applied (the paper's Table 4).
     Programme(programme::Args),

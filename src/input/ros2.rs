@@ -94,14 +94,35 @@ impl JointSpec {
     /// A ROS value (rad, m) in workcell's units (deg, mm).
     #[must_use]
     pub fn from_ros(&self, v: f64) -> f64 {
-        if self.prismatic { v * 1000.0 } else { v.to_degrees() }
+        if self.prismatic {
+            v * 1000.0
+        } else {
+            v.to_degrees()
+        }
     }
 
     /// A workcell value (deg, mm) in ROS units (rad, m).
     #[must_use]
     pub fn to_ros(&self, v: f64) -> f64 {
-        if self.prismatic { v / 1000.0 } else { v.to_radians() }
+        if self.prismatic {
+            v / 1000.0
+        } else {
+            v.to_radians()
+        }
     }
+}
+
+/// A model's joints as ROS 2 files name and measure them.
+#[must_use]
+pub fn joint_specs(model: &crate::input::model::RobotModel) -> Vec<JointSpec> {
+    model
+        .joints
+        .iter()
+        .map(|j| JointSpec {
+            name: j.name.clone(),
+            prismatic: j.kind == crate::input::model::chain::JointKind::Prismatic,
+        })
+        .collect()
 }
 
 /// Motion samples read from a ROS 2 file: one row per sample of the period, in workcell's

@@ -38,6 +38,9 @@ pub struct Robot {
     pub base_yaw_deg: f64,
     /// The programmed motion.
     pub motion: Motion,
+    /// What a ROS 2 motion's file put before each joint name (`left_`); empty otherwise.
+    /// Exports to ROS name the joints with it again.
+    pub joint_prefix: String,
 }
 
 impl Robot {

@@ -230,3 +230,88 @@ fn pose_array(p: &Pose) -> Array {
 fn to_i64(n: usize) -> i64 {
     i64::try_from(n).unwrap_or(i64::MAX)
 }
+
+/// A file stem for a robot: its name as [`csv_name`] makes it, without the extension.
+#[must_use]
+pub fn file_stem(name: &str) -> String {
+    let mut stem = csv_name(name);
+    stem.truncate(stem.len().saturating_sub(".csv".len()));
+    stem
+}
+
+/// A ROS 2 topic name for a robot: `/<name>/joint_states`, the name's characters other than
+/// ASCII letters, digits and `_` replaced by `_` (ROS names allow no others), and `_` put
+/// first where it would start with a digit.
+#[must_use]
+pub fn ros_topic(name: &str) -> String {
+    let mut stem: String = name
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() { c } else { '_' })
+        .collect();
+    if stem.is_empty() || stem.starts_with(|c: char| c.is_ascii_digit()) {
+        stem.insert(0, '_');
+    }
+    format!("/{stem}/joint_states")
+}
+
+/// One robot's poses at every global sample of its retiming (degrees, mm).
+fn rows_of(s: &Scenario, r: usize, retimed: &Retimed) -> Vec<Vec<f64>> {
+    let Some(robot) = s.robots.get(r) else {
+        return Vec::new();
+    };
+    retimed
+        .own
+        .iter()
+        .map(|&own| robot.motion.pose_deg(own).iter().copied().collect())
+        .collect()
+}
+
+/// One robot's plan as a ROS 2 `JointTrajectory`: one point per global sample (holds and the
+/// start delay as points that hold still), positions in radians (metres), `time_from_start`
+/// = sample × `period_s`, joints named as the model names them, with the motion's
+/// `joint_prefix`.
+#[must_use]
+pub fn joint_trajectory(
+    s: &Scenario,
+    r: usize,
+    retimed: &Retimed,
+    period_s: f64,
+) -> crate::input::ros2::msgs::JointTrajectory {
+    let Some(robot) = s.robots.get(r) else {
+        return crate::input::ros2::msgs::JointTrajectory::default();
+    };
+    let joints = crate::input::ros2::joint_specs(&robot.model);
+    crate::input::ros2::trajectory::from_samples(
+        &rows_of(s, r, retimed),
+        &joints,
+        &robot.joint_prefix,
+        period_s,
+    )
+}
+
+/// Every robot's plan as joint states, one MCAP topic per robot ([`ros_topic`]), stamped
+/// sample × `period_s` from 0.
+#[must_use]
+pub fn mcap_topics(
+    s: &Scenario,
+    retimed: &[Retimed],
+    period_s: f64,
+) -> Vec<crate::input::ros2::mcap_out::OutTopic> {
+    s.robots
+        .iter()
+        .zip(retimed)
+        .enumerate()
+        .map(|(r, (robot, rt))| {
+            let t = joint_trajectory(s, r, rt, period_s);
+            crate::input::ros2::mcap_out::OutTopic {
+                topic: ros_topic(&robot.name),
+                joint_names: t.joint_names,
+                states: t
+                    .points
+                    .into_iter()
+                    .map(|p| (p.time_from_start_ns, p.positions))
+                    .collect(),
+            }
+        })
+        .collect()
+}

@@ -1,4 +1,5 @@
-//! `workcell export FILE (--delay D | --holds) --csv DIR [--toml FILE]`.
+//! `workcell export FILE (--delay D | --holds) [--csv DIR] [--joint-trajectory DIR]
+//! [--mcap FILE] [--toml FILE]`.
 //!
 //! Nothing is overwritten: when any file it would write exists, it writes none and exits 2
 //! naming it (as `workcell new` does). The folder is made when missing.
@@ -12,12 +13,23 @@ use crate::edit::SaveError;
 use crate::edit::save::write_new;
 use crate::input::error::show_path;
 use crate::input::file_read::read_text;
+use crate::input::ros2::mcap_out::{Compression, write_mcap};
+use crate::input::ros2::trajectory_file::to_yaml;
 use crate::plan::analysis::Analysis;
-use crate::plan::export::{Retimed, by_delays, csv_name, csv_text, retimed_toml};
+use crate::plan::export::{
+    Retimed, by_delays, csv_name, csv_text, file_stem, joint_trajectory, mcap_topics, retimed_toml,
+    ros_topic,
+};
 
 /// `workcell export`'s arguments.
 #[derive(Debug, clap::Args)]
 #[command(group(clap::ArgGroup::new("mode").required(true).args(["delay", "holds"])))]
+#[command(group(
+    clap::ArgGroup::new("output")
+        .required(true)
+        .multiple(true)
+        .args(["csv", "joint_trajectory", "mcap"])
+))]
 pub struct Args {
     /// Scenario file.
     pub file: PathBuf,
@@ -30,7 +42,14 @@ pub struct Args {
     pub holds: bool,
     /// Folder for the CSVs (made if missing), one per robot named after it.
     #[arg(long)]
-    pub csv: PathBuf,
+    pub csv: Option<PathBuf>,
+    /// Folder for the ROS 2 JointTrajectory YAML files (made if missing), one per robot
+    /// named after it (needs period_s).
+    #[arg(long, value_name = "DIR")]
+    pub joint_trajectory: Option<PathBuf>,
+    /// One MCAP file with every robot's joint states, one topic per robot (needs period_s).
+    #[arg(long, value_name = "FILE")]
+    pub mcap: Option<PathBuf>,
     /// Also write the retimed scenario here.
     #[arg(long)]
     pub toml: Option<PathBuf>,
@@ -50,7 +69,26 @@ pub fn run(args: &Args) -> Result<String, CliError> {
     } else {
         How::Delay(args.delay.unwrap_or(0))
     };
-    export(&analysis, &args.file, how, &args.csv, args.toml.as_deref())
+    let outputs = Outputs {
+        csv: args.csv.as_deref(),
+        joint_trajectory: args.joint_trajectory.as_deref(),
+        mcap: args.mcap.as_deref(),
+        toml: args.toml.as_deref(),
+    };
+    export(&analysis, &args.file, how, &outputs)
+}
+
+/// What to write, and where.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct Outputs<'a> {
+    /// Folder of CSVs.
+    pub csv: Option<&'a Path>,
+    /// Folder of ROS 2 `JointTrajectory` YAML files.
+    pub joint_trajectory: Option<&'a Path>,
+    /// One MCAP file.
+    pub mcap: Option<&'a Path>,
+    /// The retimed scenario.
+    pub toml: Option<&'a Path>,
 }
 
 /// How to retime.
@@ -62,7 +100,7 @@ pub enum How {
     Holds,
 }
 
-/// Writes the CSVs (and the TOML); returns what it wrote, in words.
+/// Writes the CSVs, the ROS 2 files (and the TOML); returns what it wrote, in words.
 ///
 /// # Errors
 /// A file that exists, holds that do not exist, a motion `--toml` cannot write, or a write that
@@ -71,9 +109,9 @@ pub fn export(
     a: &Analysis,
     file: &Path,
     how: How,
-    dir: &Path,
-    toml: Option<&Path>,
+    outputs: &Outputs<'_>,
 ) -> Result<String, CliError> {
+    let toml = outputs.toml;
     let s = a.scenario();
     let retimed: Vec<Retimed> = match how {
         How::Delay(d) => {
@@ -134,19 +172,54 @@ pub fn export(
             out
         }
     };
-    let names: Vec<std::path::PathBuf> = s
-        .robots
-        .iter()
-        .map(|r| dir.join(csv_name(&r.name)))
-        .collect();
-    for (i, n) in names.iter().enumerate() {
-        if names.iter().take(i).any(|m| m == n) {
+    let mut names: Vec<std::path::PathBuf> = Vec::new();
+    if let Some(dir) = outputs.csv {
+        names.extend(s.robots.iter().map(|r| dir.join(csv_name(&r.name))));
+    }
+    let yaml_names: Vec<std::path::PathBuf> = outputs
+        .joint_trajectory
+        .map(|dir| {
+            s.robots
+                .iter()
+                .map(|r| dir.join(format!("{}.yaml", file_stem(&r.name))))
+                .collect()
+        })
+        .unwrap_or_default();
+    for (i, n) in names.iter().chain(&yaml_names).enumerate() {
+        if names.iter().chain(&yaml_names).take(i).any(|m| m == n) {
             return Err(CliError::Flag(format!(
                 "{}: two robots' names make the same file name; rename one",
                 show_path(n)
             )));
         }
     }
+    let topics: Vec<String> = s.robots.iter().map(|r| ros_topic(&r.name)).collect();
+    if outputs.mcap.is_some() {
+        for (i, t) in topics.iter().enumerate() {
+            if topics.iter().take(i).any(|u| u == t) {
+                return Err(CliError::Flag(format!(
+                    "--mcap: two robots' names make the same topic {t}; rename one"
+                )));
+            }
+        }
+    }
+    let ros_period = if outputs.joint_trajectory.is_some() || outputs.mcap.is_some() {
+        let Some(p) = s.period_s else {
+            let flag = if outputs.joint_trajectory.is_some() {
+                "--joint-trajectory"
+            } else {
+                "--mcap"
+            };
+            return Err(CliError::Flag(format!(
+                "{flag}: {} has no period_s; ROS 2 trajectories are timed in seconds (add \
+                 period_s = seconds per sample)",
+                show_path(file)
+            )));
+        };
+        Some(p)
+    } else {
+        None
+    };
     let toml_text = match toml {
         Some(path) => {
             let source = read_text(file)?;
@@ -160,8 +233,10 @@ pub fn export(
     };
     let targets = names
         .iter()
+        .chain(&yaml_names)
         .map(std::path::PathBuf::as_path)
-        .chain(toml_text.as_ref().map(|(p, _)| *p));
+        .chain(toml_text.as_ref().map(|(p, _)| *p))
+        .chain(outputs.mcap);
     for t in targets {
         if std::fs::symlink_metadata(t).is_ok() {
             return Err(CliError::Flag(format!(
@@ -170,14 +245,42 @@ pub fn export(
             )));
         }
     }
-    std::fs::create_dir_all(dir)
-        .map_err(|e| CliError::Flag(format!("{}: cannot make the folder: {e}", show_path(dir))))?;
+    for dir in [outputs.csv, outputs.joint_trajectory]
+        .into_iter()
+        .flatten()
+    {
+        std::fs::create_dir_all(dir).map_err(|e| {
+            CliError::Flag(format!("{}: cannot make the folder: {e}", show_path(dir)))
+        })?;
+    }
     let mut out = String::new();
     let makespan = retimed.first().map_or(0, |r| r.own.len().saturating_sub(1));
     for (r, path) in names.iter().enumerate() {
         let Some(rt) = retimed.get(r) else { continue };
         write(path, &csv_text(s, r, rt))?;
         out.push_str(&format!("wrote {}\n", show_path(path)));
+    }
+    if let Some(period) = ros_period {
+        for (r, path) in yaml_names.iter().enumerate() {
+            let Some(rt) = retimed.get(r) else { continue };
+            write(path, &to_yaml(&joint_trajectory(s, r, rt, period)))?;
+            out.push_str(&format!("wrote {} (JointTrajectory)\n", show_path(path)));
+        }
+        if let Some(path) = outputs.mcap {
+            let mut bytes = std::io::Cursor::new(Vec::new());
+            write_mcap(
+                &mut bytes,
+                &mcap_topics(s, &retimed, period),
+                Compression::Zstd,
+            )
+            .map_err(|e| CliError::Flag(format!("{}: {e}", show_path(path))))?;
+            write_bytes(path, bytes.get_ref())?;
+            out.push_str(&format!(
+                "wrote {} (topics {})\n",
+                show_path(path),
+                topics.join(", ")
+            ));
+        }
     }
     if let Some((path, text)) = &toml_text {
         write(path, text)?;
@@ -191,6 +294,19 @@ pub fn export(
         crate::report::text::samples_with_seconds(s, makespan)
     ));
     Ok(out)
+}
+
+/// A new file holding `bytes` (never one that exists).
+fn write_bytes(path: &Path, bytes: &[u8]) -> Result<(), CliError> {
+    use std::io::Write as _;
+    let mut f = std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(path)
+        .map_err(|e| CliError::Flag(format!("{}: could not write: {e}", show_path(path))))?;
+    f.write_all(bytes)
+        .and_then(|()| f.sync_all())
+        .map_err(|e| CliError::Flag(format!("{}: could not write: {e}", show_path(path))))
 }
 
 fn write(path: &Path, text: &str) -> Result<(), CliError> {

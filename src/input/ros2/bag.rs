@@ -165,10 +165,7 @@ pub fn read_bag(path: &Path, keep: &dyn Fn(&str, &str) -> bool) -> Result<Bag, R
             Storage::Sqlite => read_db3(file, keep, &mut topics, &mut messages, &mut span)?,
         }
     }
-    let messages = messages
-        .into_iter()
-        .map(|(k, v)| (k, v.sorted()))
-        .collect();
+    let messages = messages.into_iter().map(|(k, v)| (k, v.sorted())).collect();
     Ok(Bag {
         path: path.to_path_buf(),
         storage,
@@ -219,10 +216,7 @@ fn bag_files(path: &Path) -> Result<(Storage, Vec<PathBuf>), Ros2Error> {
         return Ok((storage, vec![path.to_path_buf()]));
     }
     if !meta.is_dir() {
-        return Err(Ros2Error::file(
-            path,
-            "neither a file nor a folder".into(),
-        ));
+        return Err(Ros2Error::file(path, "neither a file nor a folder".into()));
     }
     let metadata_path = path.join("metadata.yaml");
     if metadata_path.is_file() {
@@ -268,7 +262,10 @@ fn bag_files(path: &Path) -> Result<(Storage, Vec<PathBuf>), Ros2Error> {
             if !f.is_file() {
                 return Err(Ros2Error::file(
                     &metadata_path,
-                    format!("relative_file_paths names {}, which does not exist", f.display()),
+                    format!(
+                        "relative_file_paths names {}, which does not exist",
+                        f.display()
+                    ),
                 ));
             }
         }
@@ -297,8 +294,8 @@ fn bag_files(path: &Path) -> Result<(Storage, Vec<PathBuf>), Ros2Error> {
 }
 
 fn read_file_bytes(file: &Path) -> Result<Vec<u8>, Ros2Error> {
-    let meta = std::fs::metadata(file)
-        .map_err(|e| Ros2Error::file(file, format!("cannot read: {e}")))?;
+    let meta =
+        std::fs::metadata(file).map_err(|e| Ros2Error::file(file, format!("cannot read: {e}")))?;
     if !meta.is_file() {
         return Err(Ros2Error::file(file, "not a regular file".into()));
     }
@@ -369,7 +366,12 @@ fn read_mcap(
                 .schema
                 .as_ref()
                 .map_or_else(String::new, |s| s.name.clone());
-            let i = add_topic(topics, &channel.topic, &type_name, &channel.message_encoding);
+            let i = add_topic(
+                topics,
+                &channel.topic,
+                &type_name,
+                &channel.message_encoding,
+            );
             let kept = keep(&channel.topic, &type_name);
             channels.insert(id, (i, kept));
             (i, kept)
@@ -398,8 +400,8 @@ fn read_db3(
     span: &mut Option<(i64, i64)>,
 ) -> Result<(), Ros2Error> {
     use rusqlite::{Connection, OpenFlags};
-    let meta = std::fs::metadata(file)
-        .map_err(|e| Ros2Error::file(file, format!("cannot read: {e}")))?;
+    let meta =
+        std::fs::metadata(file).map_err(|e| Ros2Error::file(file, format!("cannot read: {e}")))?;
     if !meta.is_file() {
         return Err(Ros2Error::file(file, "not a regular file".into()));
     }

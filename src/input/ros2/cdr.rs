@@ -367,7 +367,12 @@ mod tests {
         assert!(CdrReader::new(&[0, 1]).is_err());
         assert!(CdrReader::new(&[0, 7, 0, 0]).is_err());
         let mut r = CdrReader::new(&[0, 1, 0, 0, 1, 2]).unwrap();
-        assert!(r.u32("sec").unwrap_err().message.contains("ends inside sec"));
+        assert!(
+            r.u32("sec")
+                .unwrap_err()
+                .message
+                .contains("ends inside sec")
+        );
         // A string without its NUL.
         let bytes = [0, 1, 0, 0, 1, 0, 0, 0, b'a'];
         assert!(CdrReader::new(&bytes).unwrap().str("s").is_err());

@@ -7,9 +7,9 @@ use std::path::Path;
 
 use serde::Serialize;
 
+use super::Ros2Error;
 use super::bag::read_bag;
 use super::msgs::{JointStateRef, JointTrajectory, Kind};
-use super::Ros2Error;
 
 /// One topic listed.
 #[derive(Debug, Clone, PartialEq, Serialize)]

@@ -217,7 +217,12 @@ impl JointTrajectory {
 
 /// Encodes a `sensor_msgs/msg/JointState` (no velocities or efforts).
 #[must_use]
-pub fn encode_joint_state(stamp_ns: i64, frame_id: &str, names: &[&str], positions: &[f64]) -> Vec<u8> {
+pub fn encode_joint_state(
+    stamp_ns: i64,
+    frame_id: &str,
+    names: &[&str],
+    positions: &[f64],
+) -> Vec<u8> {
     let mut w = CdrWriter::new();
     write_time(&mut w, stamp_ns);
     w.str(frame_id);
@@ -314,7 +319,10 @@ mod tests {
 
     #[test]
     fn type_names_are_recognised_with_or_without_msg() {
-        assert_eq!(Kind::of("sensor_msgs/msg/JointState"), Some(Kind::JointState));
+        assert_eq!(
+            Kind::of("sensor_msgs/msg/JointState"),
+            Some(Kind::JointState)
+        );
         assert_eq!(Kind::of("sensor_msgs/JointState"), Some(Kind::JointState));
         assert_eq!(
             Kind::of(FJT_FEEDBACK_MESSAGE),

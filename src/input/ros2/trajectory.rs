@@ -88,30 +88,31 @@ pub fn map_trajectory(
         accelerations: Vec::new(),
     };
     for (i, p) in trajectory.points.iter().enumerate() {
-        let field = |values: &[f64], what: &str, required: bool| -> Result<Option<Vec<f64>>, String> {
-            if values.is_empty() && !required {
-                return Ok(None);
-            }
-            if values.len() != names.len() {
-                return Err(format!(
-                    "points[{i}].{what} has {} values for {} joint_names",
-                    values.len(),
-                    names.len()
-                ));
-            }
-            let mut row = Vec::with_capacity(columns.len());
-            for &c in &columns {
-                let v = values.get(c).copied().unwrap_or(f64::NAN);
-                if !v.is_finite() {
+        let field =
+            |values: &[f64], what: &str, required: bool| -> Result<Option<Vec<f64>>, String> {
+                if values.is_empty() && !required {
+                    return Ok(None);
+                }
+                if values.len() != names.len() {
                     return Err(format!(
-                        "points[{i}].{what} of joint '{}' is {v}",
-                        names.get(c).map_or("", String::as_str)
+                        "points[{i}].{what} has {} values for {} joint_names",
+                        values.len(),
+                        names.len()
                     ));
                 }
-                row.push(v);
-            }
-            Ok(Some(row))
-        };
+                let mut row = Vec::with_capacity(columns.len());
+                for &c in &columns {
+                    let v = values.get(c).copied().unwrap_or(f64::NAN);
+                    if !v.is_finite() {
+                        return Err(format!(
+                            "points[{i}].{what} of joint '{}' is {v}",
+                            names.get(c).map_or("", String::as_str)
+                        ));
+                    }
+                    row.push(v);
+                }
+                Ok(Some(row))
+            };
         let positions = field(&p.positions, "positions", true)?.unwrap_or_default();
         let velocities = field(&p.velocities, "velocities", false)?;
         let accelerations = field(&p.accelerations, "accelerations", false)?;
@@ -178,22 +179,26 @@ pub fn interpolate(
                         p0,
                         v0,
                         0.5 * a0,
-                        (-20.0 * p0 + 20.0 * p1 - 3.0 * a0 * t2 + a1 * t2 - 12.0 * v0 * big_t
+                        (-20.0 * p0 + 20.0 * p1 - 3.0 * a0 * t2 + a1 * t2
+                            - 12.0 * v0 * big_t
                             - 8.0 * v1 * big_t)
                             / (2.0 * t2 * big_t),
                         (30.0 * p0 - 30.0 * p1 + 3.0 * a0 * t2 - 2.0 * a1 * t2
                             + 16.0 * v0 * big_t
                             + 14.0 * v1 * big_t)
                             / (2.0 * t2 * t2),
-                        (-12.0 * p0 + 12.0 * p1 - a0 * t2 + a1 * t2 - 6.0 * v0 * big_t
+                        (-12.0 * p0 + 12.0 * p1 - a0 * t2 + a1 * t2
+                            - 6.0 * v0 * big_t
                             - 6.0 * v1 * big_t)
                             / (2.0 * t2 * t2 * big_t),
                     ];
                     c.iter().rev().fold(0.0, |acc, &ci| acc * t + ci)
                 }
                 (Some(v0), Some(v1), _, _) => {
-                    let c2 = (-3.0 * p0 + 3.0 * p1 - 2.0 * v0 * big_t - v1 * big_t) / (big_t * big_t);
-                    let c3 = (2.0 * p0 - 2.0 * p1 + v0 * big_t + v1 * big_t) / (big_t * big_t * big_t);
+                    let c2 =
+                        (-3.0 * p0 + 3.0 * p1 - 2.0 * v0 * big_t - v1 * big_t) / (big_t * big_t);
+                    let c3 =
+                        (2.0 * p0 - 2.0 * p1 + v0 * big_t + v1 * big_t) / (big_t * big_t * big_t);
                     ((c3 * t + c2) * t + v0) * t + p0
                 }
                 _ => p0 + (p1 - p0) * (t / big_t),
@@ -248,7 +253,11 @@ impl Mapped {
 ///
 /// # Errors
 /// More samples than `max_samples`.
-#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss)]
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)]
 pub fn sample_trajectory(
     mapped: &Mapped,
     joints: &[JointSpec],
@@ -260,7 +269,11 @@ pub fn sample_trajectory(
     let duration = mapped.duration_ns();
     let whole = (duration as f64 / period_ns + 1e-9).floor() as usize;
     let t_of = |k: usize| (k as f64 * period_ns).round() as i64;
-    let count = if t_of(whole) >= duration { whole + 1 } else { whole + 2 };
+    let count = if t_of(whole) >= duration {
+        whole + 1
+    } else {
+        whole + 2
+    };
     if count > max_samples {
         return Err(format!(
             "{} s at period_s = {} s is {count} samples, more than {max_samples}",
@@ -319,7 +332,11 @@ pub fn from_samples(
 /// # Errors
 /// A corrupt message, a bad trajectory (as [`map_trajectory`]), starts that go back, an empty
 /// window, too many samples.
-#[allow(clippy::cast_possible_truncation, clippy::cast_sign_loss, clippy::cast_precision_loss)]
+#[allow(
+    clippy::cast_possible_truncation,
+    clippy::cast_sign_loss,
+    clippy::cast_precision_loss
+)]
 pub fn sample_bag_trajectories(
     bag: &super::bag::Bag,
     topic: &str,
@@ -372,7 +389,9 @@ pub fn sample_bag_trajectories(
     let finish = last_start + last.duration_ns();
     let end = options.to_s.map_or(finish, |s| to_ns(s).min(finish));
     if end < begin {
-        return Err(err("the window from_s..to_s holds no part of the trajectories".into()));
+        return Err(err(
+            "the window from_s..to_s holds no part of the trajectories".into(),
+        ));
     }
     let period_ns = options.period_s * 1e9;
     let count = ((end - begin) as f64 / period_ns + 1e-9).floor() as usize + 1;
@@ -403,9 +422,6 @@ pub fn sample_bag_trajectories(
             pieces.len()
         ));
     }
-    let warnings = warnings
-        .into_iter()
-        .map(|w| err(w).to_string())
-        .collect();
+    let warnings = warnings.into_iter().map(|w| err(w).to_string()).collect();
     Ok(Sampled { rows, warnings })
 }

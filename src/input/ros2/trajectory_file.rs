@@ -11,8 +11,8 @@ use std::path::Path;
 
 use serde::Deserialize;
 
-use super::msgs::{JointTrajectory, TrajectoryPoint};
 use super::Ros2Error;
+use super::msgs::{JointTrajectory, TrajectoryPoint};
 
 #[derive(Debug, Deserialize)]
 struct FileTrajectory {
@@ -81,7 +81,9 @@ pub fn read_trajectory_file(file: &Path) -> Result<JointTrajectory, Ros2Error> {
 /// As [`read_trajectory_file`].
 pub fn parse_trajectory(file: &Path, text: &str) -> Result<JointTrajectory, Ros2Error> {
     let bad = |m: String| Ros2Error::file(file, m);
-    let is_json = file.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let is_json = file
+        .extension()
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
     let goal_like = text
         .lines()
         .any(|l| l.starts_with("trajectory:") || l.trim_start().starts_with("{\"trajectory\""));
@@ -188,7 +190,8 @@ pub fn yaml_float(v: f64) -> String {
 
 fn yaml_string(s: &str) -> String {
     let plain = !s.is_empty()
-        && s.chars().all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '/')
+        && s.chars()
+            .all(|c| c.is_ascii_alphanumeric() || c == '_' || c == '/')
         && !s.chars().next().is_some_and(|c| c.is_ascii_digit());
     if plain {
         s.to_owned()

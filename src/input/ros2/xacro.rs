@@ -63,8 +63,17 @@ pub fn expand_xacro(
     args: &BTreeMap<String, String>,
     package_paths: &[PathBuf],
 ) -> Result<String, Ros2Error> {
+    // The top file's `<xacro:arg>` defaults count from the start, as in ROS's xacro, so that
+    // `<robot name="$(arg name)">` may come before the argument's declaration (as in the UR
+    // description); given arguments win.
+    let mut all: std::collections::HashMap<String, String> = std::fs::read_to_string(file)
+        .map(|text| declared_defaults(&text))
+        .unwrap_or_default()
+        .into_iter()
+        .collect();
+    all.extend(args.iter().map(|(k, v)| (k.clone(), v.clone())));
     let processor = XacroProcessor::builder()
-        .with_args(args.iter().map(|(k, v)| (k.clone(), v.clone())).collect())
+        .with_args(all)
         .clear_extensions()
         .with_extension(Box::new(FindInPackagePaths {
             package_paths: package_paths.to_vec(),
@@ -72,6 +81,28 @@ pub fn expand_xacro(
         .with_ros_yaml_units()
         .build();
     processor.run(file).map_err(|e| located(file, &e))
+}
+
+/// `<xacro:arg name="N" default="V"/>` declarations whose default is plain text (no
+/// substitution in it).
+fn declared_defaults(text: &str) -> Vec<(String, String)> {
+    let attr = |element: &str, key: &str| -> Option<String> {
+        let at = element.find(&format!(" {key}="))? + key.len() + 2;
+        let rest = element.get(at..)?;
+        let quote = rest.chars().next()?;
+        let rest = rest.get(1..)?;
+        let end = rest.find(quote)?;
+        Some(rest.get(..end)?.to_owned())
+    };
+    text.match_indices("<xacro:arg ")
+        .filter_map(|(i, _)| {
+            let element = text.get(i..)?;
+            let element = element.get(..element.find('>')?)?;
+            let name = attr(element, "name")?;
+            let default = attr(element, "default")?;
+            (!default.contains("$(") && !default.contains("${")).then_some((name, default))
+        })
+        .collect()
 }
 
 /// The error with the innermost file it names and the line of the first name it quotes.
@@ -88,7 +119,13 @@ fn located(top: &Path, e: &xacro_rs::XacroError) -> Ros2Error {
         ),
         other => (other.to_string(), top.to_path_buf()),
     };
-    let mut message = inner.lines().next().unwrap_or("").trim().to_owned();
+    // The crate's message may run over several lines (a reason after a blank line): one line.
+    let mut message = inner
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join(" ");
     if let xacro_rs::XacroError::WithContext { context, .. } = e
         && let Some(m) = context.macro_stack.last()
     {
@@ -119,12 +156,13 @@ fn quoted_names(message: &str) -> Vec<String> {
 fn line_naming(file: &Path, name: &str) -> Option<usize> {
     let text = std::fs::read_to_string(file).ok()?;
     let word = |c: char| c.is_alphanumeric() || c == '_';
-    text.lines().position(|l| {
-        l.match_indices(name).any(|(i, _)| {
-            let before = l.get(..i).and_then(|s| s.chars().next_back());
-            let after = l.get(i + name.len()..).and_then(|s| s.chars().next());
-            !before.is_some_and(word) && !after.is_some_and(word)
+    text.lines()
+        .position(|l| {
+            l.match_indices(name).any(|(i, _)| {
+                let before = l.get(..i).and_then(|s| s.chars().next_back());
+                let after = l.get(i + name.len()..).and_then(|s| s.chars().next());
+                !before.is_some_and(word) && !after.is_some_and(word)
+            })
         })
-    })
-    .map(|i| i + 1)
+        .map(|i| i + 1)
 }

@@ -75,6 +75,9 @@ pub struct RawRobot {
     /// `tight` (the default) or `single`: which collision volumes a URDF arm gets.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub fit: Option<String>,
+    /// A `.xacro` model's arguments (`$(arg name)`), as `xacro name:=value` takes them.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub xacro_args: Option<std::collections::BTreeMap<String, toml::Value>>,
     pub motion: RawMotion,
 }
 
@@ -93,6 +96,22 @@ pub struct RawMotion {
     pub time_column: Option<String>,
     /// A log's samples where every joint is slower than this are rest points.
     pub rest_speed_deg_s: Option<f64>,
+    /// A ROS 2 motion's file: a rosbag2 folder, a `.mcap` or `.db3` (`ros2_bag`), or a
+    /// `JointTrajectory` YAML or JSON (`joint_trajectory`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub file: Option<String>,
+    /// A bag's topic.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub topic: Option<String>,
+    /// The file names this robot's joints `<joint_prefix><joint>`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub joint_prefix: Option<String>,
+    /// A bag's window: seconds from its first message.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub from_s: Option<f64>,
+    /// A bag's window: seconds from its first message.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub to_s: Option<f64>,
 }
 
 /// One move of a programme: `{ to_deg, samples, profile }`, `{ wait }` or

@@ -4,6 +4,7 @@
 //! command (no coordinate, angle or count that a renderer or a kernel cannot handle).
 
 mod moves;
+mod ros2_motion;
 
 use std::collections::HashMap;
 use std::path::Path;
@@ -61,6 +62,8 @@ pub fn parse_scenario_in(file: &Path, base: &Path, source: &str) -> Result<Scena
         timing: std::cell::Cell::default(),
         warnings: std::cell::RefCell::default(),
         joint_names: std::cell::RefCell::default(),
+        joint_specs: std::cell::RefCell::default(),
+        bags: std::cell::RefCell::default(),
         package_paths,
     }
     .scenario(raw)
@@ -93,6 +96,10 @@ struct Validator<'a> {
     warnings: std::cell::RefCell<Vec<String>>,
     /// The joint names of the robot being read (timed logs match their header to them).
     joint_names: std::cell::RefCell<Vec<String>>,
+    /// The same joints as ROS 2 files name and measure them.
+    joint_specs: std::cell::RefCell<Vec<crate::input::ros2::JointSpec>>,
+    /// Bags already read, by file and topic: robots reading one topic read it once.
+    bags: std::cell::RefCell<ros2_motion::BagCache>,
     /// The scenario's `package_paths`, resolved against its folder (URDF `package://` names).
     package_paths: Vec<std::path::PathBuf>,
 }
@@ -465,7 +472,7 @@ impl Validator<'_> {
 
     fn robot(&self, i: usize, r: &RawRobot, samples: usize) -> Result<Robot, InputError> {
         let at = |key: &'static str| [KeySeg::Key("robot"), KeySeg::Index(i), KeySeg::Key(key)];
-        let mut model = self.model(&at("model"), &r.model)?;
+        let mut model = self.model_with_args(i, r)?;
         if let Some(fit) = &r.fit {
             let Some(mode) = crate::input::model::FitMode::from_name(fit) else {
                 return Err(self.bad(
@@ -496,6 +503,8 @@ impl Validator<'_> {
             ));
         }
         self.joint_names.replace(model.joint_names());
+        self.joint_specs
+            .replace(crate::input::ros2::joint_specs(&model));
         let motion = self.motion(i, &r.motion, samples, model.joints.len())?;
         Ok(Robot {
             name: r.name.clone(),
@@ -504,6 +513,11 @@ impl Validator<'_> {
             base_mm: Vector3::new(x, y, z),
             base_yaw_deg,
             motion,
+            joint_prefix: if ros2_motion::is_ros2_kind(&r.motion.kind) {
+                r.motion.joint_prefix.clone().unwrap_or_default()
+            } else {
+                String::new()
+            },
         })
     }
 
@@ -627,6 +641,7 @@ impl Validator<'_> {
         });
         let csv_given = m.csv.as_deref().map(quoted);
         self.new_keys_unused(i, m)?;
+        self.ros2_keys_unused(i, m)?;
         let (samples_given, period_s) = self.timing.get();
         if !samples_given && matches!(m.kind.as_str(), "cubic" | "polynomial") {
             return Err(self.bad(
@@ -642,6 +657,15 @@ impl Validator<'_> {
         }
         match m.kind.as_str() {
             "programme" => self.programme(i, m, n, period_s),
+            kind if ros2_motion::is_ros2_kind(kind) => {
+                unused(&[
+                    ("from_deg", from_given),
+                    ("to_deg", to_given),
+                    ("coefficients", coefficients_given),
+                    ("csv", csv_given),
+                ])?;
+                self.ros2_motion(i, m, period_s)
+            }
             "cubic" => {
                 unused(&[("coefficients", coefficients_given), ("csv", csv_given)])?;
                 Ok(Motion::Cubic {
@@ -776,7 +800,8 @@ impl Validator<'_> {
             other => Err(self.bad(
                 &at("kind"),
                 quoted(other),
-                "unknown motion kind; use 'cubic', 'polynomial', 'samples' or 'programme'",
+                "unknown motion kind; use 'cubic', 'polynomial', 'samples', 'programme', 'ros2_bag' or \
+                 'joint_trajectory'",
             )),
         }
     }
