@@ -42,6 +42,11 @@
 //!   2026-12-23, the same Xeon, quiet, after the search moved to the rest rows and columns
 //!   (diagonal runs between them): plan_holds 10.4 ms (17.7 ms under load ≈ 5.7);
 //!   collision_bits 0.72 ms.
+//! - `ros2`: loading a 10-minute `/joint_states` bag at 500 Hz of two UR5s on one topic
+//!   (300,000 messages of 12 joints, zstd MCAP, made once in a temporary file) as a scenario
+//!   does: one read of the topic, both robots' joints resampled to 0.02 s. Measured
+//!   2026-12-24 on the 2-core AMD EPYC under KVM while another build ran (load ≈ 4–6): 313 ms
+//!   median (311–315); the target is 1 s.
 //! - `frame`: one TUI frame at 160×50 (`text_render::render_buffer` of `App::new` on the
 //!   default scenario, hidden lines on), the same frame drawn through ratatui's `Terminal` on a
 //!   160×50 `TestBackend` (`terminal_draw`, with the diff against the previous frame), and an
@@ -848,11 +853,100 @@ fn robots(c: &mut Criterion) {
     group.finish();
 }
 
+/// A 10-minute `/joint_states` recording at 500 Hz of two UR5s on one topic (300,000
+/// messages, 12 joints each, names `left_…` and `right_…`), as a zstd MCAP in a temporary
+/// file, made once.
+fn ros2_bag_file() -> std::path::PathBuf {
+    use workcell::input::ros2::mcap_out::{Compression, OutTopic, write_mcap};
+    let path = std::env::temp_dir().join(format!("workcell-bench-{}.mcap", std::process::id()));
+    let joints = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ];
+    let names: Vec<String> = ["left_", "right_"]
+        .iter()
+        .flat_map(|p| joints.iter().map(move |j| format!("{p}{j}")))
+        .collect();
+    let states = (0..300_000i64)
+        .map(|k| {
+            let t = k as f64 / 500.0;
+            let q = (0..12).map(|j| (t * 0.3 + f64::from(j)).sin()).collect();
+            (1_700_000_000_000_000_000 + k * 2_000_000, q)
+        })
+        .collect();
+    let topic = OutTopic {
+        topic: "/joint_states".into(),
+        joint_names: names,
+        states,
+    };
+    if let Ok(file) = std::fs::File::create(&path) {
+        let _ = write_mcap(std::io::BufWriter::new(file), &[topic], Compression::Zstd);
+    }
+    path
+}
+
+/// Loading a bag as a scenario does: one read of the topic, then each robot's joints
+/// resampled to period_s = 0.02 s.
+fn ros2(c: &mut Criterion) {
+    use workcell::input::ros2::JointSpec;
+    use workcell::input::ros2::bag::read_bag;
+    use workcell::input::ros2::stream::{StreamOptions, sample_joint_states};
+    let path = ros2_bag_file();
+    let joints: Vec<JointSpec> = [
+        "shoulder_pan_joint",
+        "shoulder_lift_joint",
+        "elbow_joint",
+        "wrist_1_joint",
+        "wrist_2_joint",
+        "wrist_3_joint",
+    ]
+    .iter()
+    .map(|n| JointSpec {
+        name: (*n).into(),
+        prismatic: false,
+    })
+    .collect();
+    let mut g = c.benchmark_group("ros2");
+    g.sample_size(10);
+    g.throughput(Throughput::Elements(300_000));
+    g.bench_function(
+        BenchmarkId::new("load_joint_states_two_robots", 300_000),
+        |b| {
+            b.iter(|| {
+                let bag = read_bag(black_box(&path), &|t, _| t == "/joint_states").ok();
+                let rows: usize = ["left_", "right_"]
+                    .iter()
+                    .map(|prefix| {
+                        let options = StreamOptions {
+                            joints: &joints,
+                            prefix,
+                            period_s: 0.02,
+                            from_s: None,
+                            to_s: None,
+                            max_samples: 1_000_001,
+                        };
+                        bag.as_ref()
+                            .and_then(|b| sample_joint_states(b, "/joint_states", &options).ok())
+                            .map_or(0, |s| s.rows.len())
+                    })
+                    .sum();
+                black_box(rows)
+            });
+        },
+    );
+    g.finish();
+    let _ = std::fs::remove_file(&path);
+}
+
 criterion_group! {
     name = benches;
     config = Criterion::default()
         .warm_up_time(Duration::from_secs(1))
         .measurement_time(Duration::from_secs(3));
-    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame, robots, holds
+    targets = fk, distance, parry, throughput, delay_check, map, exact, plan, sweep_group, frame, robots, holds, ros2
 }
 criterion_main!(benches);

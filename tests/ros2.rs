@@ -1,6 +1,8 @@
 //! ROS 2 files: bags (MCAP zstd / lz4 / none, SQLite), joint-state resampling, trajectory
 //! interpolation against ros2_control's formulas, trajectory files, xacro, and every bad input.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 use std::collections::BTreeMap;
 use std::f64::consts::PI;
 use std::path::{Path, PathBuf};
@@ -846,7 +848,7 @@ fn xacro_errors_name_the_file_the_line_and_the_macro_or_property() {
     let e = expand_xacro(
         &dir.join("arm.urdf.xacro"),
         &BTreeMap::new(),
-        &[dir.clone()],
+        std::slice::from_ref(&dir),
     )
     .unwrap_err()
     .to_string();

@@ -1105,7 +1105,7 @@ impl Editor {
         Ok(path.to_path_buf())
     }
 
-    /// The document with every relative model and CSV path rewritten for a file at `target`,
+    /// The document with every relative model, CSV and ROS 2 file path rewritten for a file at `target`,
     /// when any changes.
     fn rebased_for(&self, target: &Path) -> Option<(DocumentMut, String)> {
         let from = self
@@ -1131,15 +1131,18 @@ impl Editor {
                 set_item(item, Value::from(new));
                 changed = true;
             }
-            if let Some(item) = robot
-                .get_mut("motion")
-                .and_then(Item::as_table_like_mut)
-                .and_then(|m| m.get_mut("csv"))
-                && let Some(csv) = item.as_str()
-                && let Some(new) = rebase(csv, &from_dir, &to_dir)
-            {
-                set_item(item, Value::from(new));
-                changed = true;
+            // `csv` of a samples motion, `file` of a ROS 2 motion (bag or trajectory).
+            for key in ["csv", "file"] {
+                if let Some(item) = robot
+                    .get_mut("motion")
+                    .and_then(Item::as_table_like_mut)
+                    .and_then(|m| m.get_mut(key))
+                    && let Some(path) = item.as_str()
+                    && let Some(new) = rebase(path, &from_dir, &to_dir)
+                {
+                    set_item(item, Value::from(new));
+                    changed = true;
+                }
             }
         }
         if !changed {
