@@ -1071,3 +1071,62 @@ fn a_xacro_model_in_a_scenario_takes_its_args_and_package_paths() {
         "{err}"
     );
 }
+
+#[test]
+fn follow_joint_trajectory_feedback_is_read_by_its_actual_point() {
+    use workcell::input::ros2::cdr::CdrWriter;
+    use workcell::input::ros2::msgs::FJT_FEEDBACK_MESSAGE;
+    // goal_id (16 bytes), header, joint_names, desired (0.9 rad: not what the arm did), actual.
+    let feedback = |stamp_s: i32, actual: f64| {
+        let mut w = CdrWriter::new();
+        for _ in 0..4 {
+            w.u32(0xdead_beef);
+        }
+        w.i32(stamp_s);
+        w.u32(0);
+        w.str("");
+        w.len(1);
+        w.str("a");
+        for positions in [[0.9], [actual]] {
+            w.f64_seq(&positions);
+            w.f64_seq(&[]);
+            w.f64_seq(&[]);
+            w.f64_seq(&[]);
+            w.i32(0);
+            w.u32(0);
+        }
+        w.finish()
+    };
+    let path = tmp("feedback.mcap");
+    write_raw(
+        &path,
+        &[
+            (
+                "/arm/follow_joint_trajectory/_action/feedback",
+                FJT_FEEDBACK_MESSAGE,
+                0,
+                feedback(1, 0.0),
+            ),
+            (
+                "/arm/follow_joint_trajectory/_action/feedback",
+                FJT_FEEDBACK_MESSAGE,
+                1,
+                feedback(2, 1.0),
+            ),
+        ],
+        None,
+    );
+    let s = load(
+        &path,
+        "/arm/follow_joint_trajectory/_action/feedback",
+        &joints(&["a"]),
+        "",
+        0.5,
+    )
+    .unwrap();
+    let got: Vec<f64> = s.rows.iter().map(|r| r[0].to_radians()).collect();
+    assert_eq!(got.len(), 3);
+    for (g, w) in got.iter().zip([0.0, 0.5, 1.0]) {
+        assert!((g - w).abs() < 1e-12, "{got:?}");
+    }
+}
