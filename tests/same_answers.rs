@@ -43,6 +43,9 @@ fn shipped() -> Vec<PathBuf> {
 fn with_substeps(path: &Path, n: usize, dir: &Path) -> PathBuf {
     let text = std::fs::read_to_string(path).unwrap();
     let text = text.replacen("\n[[robot]]", &format!("\nsubsteps = {n}\n\n[[robot]]"), 1);
+    // A ROS 2 motion's `file` is relative to the scenario: the copy names it absolutely.
+    let folder = path.parent().unwrap().display().to_string();
+    let text = text.replace("\nfile = \"", &format!("\nfile = \"{folder}/"));
     let out = dir.join(path.file_name().unwrap());
     std::fs::write(&out, text).unwrap();
     out

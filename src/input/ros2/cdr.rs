@@ -197,6 +197,13 @@ impl<'a> CdrReader<'a> {
     pub fn f64_seq_into(&mut self, out: &mut Vec<f64>, what: &str) -> Result<(), CdrError> {
         let n = self.u32(what)?;
         let n = usize::try_from(n).unwrap_or(usize::MAX);
+        // The count is checked before the padding, so that a huge one says so.
+        if n.saturating_mul(8) > self.remaining() {
+            return Err(self.error(format!(
+                "{what} claims {n} numbers; only {} bytes remain",
+                self.remaining()
+            )));
+        }
         if n > 0 {
             self.align(8)?;
         }
@@ -220,6 +227,13 @@ impl<'a> CdrReader<'a> {
     pub fn skip_f64_seq(&mut self, what: &str) -> Result<(), CdrError> {
         let n = self.u32(what)?;
         let n = usize::try_from(n).unwrap_or(usize::MAX);
+        // The count is checked before the padding, so that a huge one says so.
+        if n.saturating_mul(8) > self.remaining() {
+            return Err(self.error(format!(
+                "{what} claims {n} numbers; only {} bytes remain",
+                self.remaining()
+            )));
+        }
         if n > 0 {
             self.align(8)?;
         }

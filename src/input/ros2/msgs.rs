@@ -269,9 +269,8 @@ mod tests {
         b.extend(1u32.to_le_bytes());
         b.extend(2u32.to_le_bytes());
         b.extend([b'a', 0]);
-        b.extend([0, 0]); // pad to 4 (offset 24 from the header)
-        b.extend(1u32.to_le_bytes()); // position count at 24..28; f64 aligned to 32
-        b.extend([0, 0, 0, 0]);
+        b.extend([0, 0]); // pad to 4: offset 28 from the header
+        b.extend(1u32.to_le_bytes()); // position count at 28..32; the f64 at 32, aligned
         b.extend(0.5f64.to_le_bytes());
         b.extend(0u32.to_le_bytes());
         b.extend(0u32.to_le_bytes());
