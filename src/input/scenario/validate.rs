@@ -680,86 +680,7 @@ impl Validator<'_> {
                     ("to_deg", to_given),
                     ("csv", csv_given),
                 ])?;
-                let Some(rows) = &m.coefficients else {
-                    return Err(self.bad(
-                        &at("coefficients"),
-                        "(missing)",
-                        format!("a polynomial motion needs [[c0, c1, c2, c3], ...] for {n} joints"),
-                    ));
-                };
-                if rows.len() != n {
-                    return Err(self.bad(
-                        &at("coefficients"),
-                        format!("{} rows", rows.len()),
-                        format!("needs {n} rows of [c0, c1, c2, c3], one per joint"),
-                    ));
-                }
-                let mut coefficients = vec![[0.0; 4]; n];
-                for (j, row) in rows.iter().enumerate() {
-                    let path = [
-                        KeySeg::Key("robot"),
-                        KeySeg::Index(i),
-                        KeySeg::Key("motion"),
-                        KeySeg::Key("coefficients"),
-                        KeySeg::Index(j),
-                    ];
-                    if row.len() != 4 {
-                        return Err(self.bad(
-                            &path,
-                            fmt_values(row),
-                            format!(
-                                "joint {} needs 4 coefficients [c0, c1, c2, c3], found {}",
-                                j + 1,
-                                row.len()
-                            ),
-                        ));
-                    }
-                    let c = self.numbers::<4>(
-                        &path,
-                        row,
-                        "c0, c1, c2, c3",
-                        "coefficients",
-                        COEFFICIENT,
-                    )?;
-                    // The angles themselves, over the whole motion (between samples too).
-                    let peak = polynomial_peak(c, to_f64(samples));
-                    match peak {
-                        Some((_, v)) if MOTION_ANGLE_DEG.contains(v) => {}
-                        Some((t, v)) => {
-                            return Err(self.bad(
-                                &path,
-                                fmt_values(row),
-                                format!(
-                                    "θ{} reaches {} degrees at t = {}; joint angles must stay \
-                                     from {} to {} degrees over the whole motion (t = 0..{samples})",
-                                    j + 1,
-                                    format_number(v),
-                                    crate::kernel::format::format_number((t * 1000.0).round() / 1000.0),
-                                    MOTION_ANGLE_DEG.min,
-                                    MOTION_ANGLE_DEG.max,
-                                ),
-                            ));
-                        }
-                        None => {
-                            return Err(self.bad(
-                                &path,
-                                fmt_values(row),
-                                format!(
-                                    "θ{} overflows over t = 0..{samples}; joint angles must stay \
-                                     from {} to {} degrees over the whole motion",
-                                    j + 1,
-                                    MOTION_ANGLE_DEG.min,
-                                    MOTION_ANGLE_DEG.max,
-                                ),
-                            ));
-                        }
-                    }
-                    coefficients[j] = c;
-                }
-                Ok(Motion::Polynomial {
-                    coefficients,
-                    samples,
-                })
+                self.polynomial_motion(i, m, samples, n)
             }
             "samples" => {
                 unused(&[
@@ -767,35 +688,7 @@ impl Validator<'_> {
                     ("to_deg", to_given),
                     ("coefficients", coefficients_given),
                 ])?;
-                let Some(csv) = &m.csv else {
-                    return Err(self.bad(
-                        &at("kind"),
-                        "'samples'",
-                        "a samples motion needs csv = \"path\"",
-                    ));
-                };
-                self.path_text(&at("csv"), csv)?;
-                let file = self.relative(csv);
-                if let Some(problem) = file_problem(&file) {
-                    return Err(self.bad(
-                        &at("csv"),
-                        quoted(csv),
-                        format!("CSV file {} {problem}", show_path(&file)),
-                    ));
-                }
-                if m.time_column.is_some() || m.rest_speed_deg_s.is_some() {
-                    let names = self.joint_names.take();
-                    let (motion, warnings) =
-                        self.timed_samples(i, m, csv, &file, &names, period_s)?;
-                    self.warnings.borrow_mut().extend(warnings);
-                    return Ok(motion);
-                }
-                let rows = read_motion_csv(&file, n)?;
-                Ok(Motion::Samples {
-                    csv: csv.into(),
-                    rows,
-                    rest_samples: Vec::new(),
-                })
+                self.samples_motion(i, m, n, period_s)
             }
             other => Err(self.bad(
                 &at("kind"),
@@ -804,6 +697,144 @@ impl Validator<'_> {
                  'joint_trajectory'",
             )),
         }
+    }
+
+    /// A polynomial motion's coefficients, checked row by row and over the whole motion.
+    fn polynomial_motion(
+        &self,
+        i: usize,
+        m: &RawMotion,
+        samples: usize,
+        n: usize,
+    ) -> Result<Motion, InputError> {
+        let at = |key: &'static str| {
+            [
+                KeySeg::Key("robot"),
+                KeySeg::Index(i),
+                KeySeg::Key("motion"),
+                KeySeg::Key(key),
+            ]
+        };
+        let Some(rows) = &m.coefficients else {
+            return Err(self.bad(
+                &at("coefficients"),
+                "(missing)",
+                format!("a polynomial motion needs [[c0, c1, c2, c3], ...] for {n} joints"),
+            ));
+        };
+        if rows.len() != n {
+            return Err(self.bad(
+                &at("coefficients"),
+                format!("{} rows", rows.len()),
+                format!("needs {n} rows of [c0, c1, c2, c3], one per joint"),
+            ));
+        }
+        let mut coefficients = vec![[0.0; 4]; n];
+        for (j, row) in rows.iter().enumerate() {
+            let path = [
+                KeySeg::Key("robot"),
+                KeySeg::Index(i),
+                KeySeg::Key("motion"),
+                KeySeg::Key("coefficients"),
+                KeySeg::Index(j),
+            ];
+            if row.len() != 4 {
+                return Err(self.bad(
+                    &path,
+                    fmt_values(row),
+                    format!(
+                        "joint {} needs 4 coefficients [c0, c1, c2, c3], found {}",
+                        j + 1,
+                        row.len()
+                    ),
+                ));
+            }
+            let c = self.numbers::<4>(&path, row, "c0, c1, c2, c3", "coefficients", COEFFICIENT)?;
+            // The angles themselves, over the whole motion (between samples too).
+            let peak = polynomial_peak(c, to_f64(samples));
+            match peak {
+                Some((_, v)) if MOTION_ANGLE_DEG.contains(v) => {}
+                Some((t, v)) => {
+                    return Err(self.bad(
+                        &path,
+                        fmt_values(row),
+                        format!(
+                            "θ{} reaches {} degrees at t = {}; joint angles must stay \
+                             from {} to {} degrees over the whole motion (t = 0..{samples})",
+                            j + 1,
+                            format_number(v),
+                            crate::kernel::format::format_number((t * 1000.0).round() / 1000.0),
+                            MOTION_ANGLE_DEG.min,
+                            MOTION_ANGLE_DEG.max,
+                        ),
+                    ));
+                }
+                None => {
+                    return Err(self.bad(
+                        &path,
+                        fmt_values(row),
+                        format!(
+                            "θ{} overflows over t = 0..{samples}; joint angles must stay \
+                             from {} to {} degrees over the whole motion",
+                            j + 1,
+                            MOTION_ANGLE_DEG.min,
+                            MOTION_ANGLE_DEG.max,
+                        ),
+                    ));
+                }
+            }
+            coefficients[j] = c;
+        }
+        Ok(Motion::Polynomial {
+            coefficients,
+            samples,
+        })
+    }
+
+    /// A samples motion: a CSV of joint angles, or a timed log resampled to the period.
+    fn samples_motion(
+        &self,
+        i: usize,
+        m: &RawMotion,
+        n: usize,
+        period_s: Option<f64>,
+    ) -> Result<Motion, InputError> {
+        let at = |key: &'static str| {
+            [
+                KeySeg::Key("robot"),
+                KeySeg::Index(i),
+                KeySeg::Key("motion"),
+                KeySeg::Key(key),
+            ]
+        };
+        let Some(csv) = &m.csv else {
+            return Err(self.bad(
+                &at("kind"),
+                "'samples'",
+                "a samples motion needs csv = \"path\"",
+            ));
+        };
+        self.path_text(&at("csv"), csv)?;
+        let file = self.relative(csv);
+        if let Some(problem) = file_problem(&file) {
+            return Err(self.bad(
+                &at("csv"),
+                quoted(csv),
+                format!("CSV file {} {problem}", show_path(&file)),
+            ));
+        }
+        if m.time_column.is_some() || m.rest_speed_deg_s.is_some() {
+            let names = self.joint_names.take();
+            let (motion, warnings) = self.timed_samples(i, m, csv, &file, &names, period_s)?;
+            self.warnings.borrow_mut().extend(warnings);
+            return Ok(motion);
+        }
+        let rows = read_motion_csv(&file, n)?;
+        Ok(Motion::Samples {
+            csv: csv.into(),
+            rows,
+            rest_samples: Vec::new(),
+        })
     }
 }
 
