@@ -51,6 +51,10 @@ pub fn main() -> ExitCode {
                 let _ = writeln!(std::io::stderr(), "error: {message}");
                 return ExitCode::from(mistyped.exit_code());
             }
+            if let Some(line) = flag_value_error(&e) {
+                let _ = writeln!(std::io::stderr(), "error: {}", escape_text(&line));
+                return ExitCode::from(2);
+            }
             e.exit();
         }
     };
@@ -64,6 +68,24 @@ pub fn main() -> ExitCode {
             ExitCode::from(e.exit_code())
         }
     }
+}
+
+/// A flag's value that its parser refused (`--delay 4294967296`), as one line in the form every
+/// other flag error takes: `--delay '4294967296': must be ...`.
+fn flag_value_error(e: &clap::Error) -> Option<String> {
+    use clap::error::{ContextKind, ContextValue};
+    if e.kind() != clap::error::ErrorKind::ValueValidation {
+        return None;
+    }
+    let (Some(ContextValue::String(arg)), Some(ContextValue::String(value))) = (
+        e.get(ContextKind::InvalidArg),
+        e.get(ContextKind::InvalidValue),
+    ) else {
+        return None;
+    };
+    let flag = arg.split_once(' ').map_or(arg.as_str(), |(flag, _)| flag);
+    let reason = std::error::Error::source(e).map(ToString::to_string)?;
+    Some(format!("{flag} '{value}': {reason}"))
 }
 
 /// Runs one parsed command line; returns the exit status (0, or the verdict's for `plan` and

@@ -7,6 +7,7 @@
 //! - [`error`]: input errors with file, line and key.
 //! - [`file_read`]: reading files, regular ones only and within the size limit.
 //! - [`toml_span`]: key paths in a TOML document, and where their values are.
+//! - [`xml_depth`]: how deep an XML document nests, before it is parsed.
 
 pub mod error;
 pub mod file_read;
@@ -15,3 +16,4 @@ pub mod model;
 pub mod motion;
 pub mod scenario;
 pub mod toml_span;
+pub mod xml_depth;

@@ -155,3 +155,111 @@ proptest! {
         let _ = std::fs::remove_file(&file);
     }
 }
+
+/// A scratch file for one test.
+fn scratch(name: &str, text: &str) -> std::path::PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join("bounded-work");
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join(format!("{}-{name}", std::process::id()));
+    std::fs::write(&file, text).unwrap();
+    file
+}
+
+#[test]
+fn xml_nested_20000_deep_is_refused_before_parsing() {
+    // It used to overflow the parser's stack and abort.
+    let urdf = format!(
+        "<?xml version=\"1.0\"?>\n<robot name=\"deep\">\n{}{}</robot>\n",
+        "<link name=\"a\">".repeat(20_000),
+        "</link>".repeat(20_000)
+    );
+    let file = scratch("deep.urdf", &urdf);
+    let (code, out, err) = run(&["model", file.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(out.is_empty());
+    assert_eq!(err.lines().count(), 1, "{err}");
+    // The 256th <link> opens depth 257: line 3, column 1 + 255 tags of 15 characters.
+    assert!(
+        err.contains(&format!("deep.urdf:3:{}:", 1 + 255 * 15))
+            && err.contains("nest more than 256 deep"),
+        "{err}"
+    );
+}
+
+#[test]
+fn substeps_that_would_not_fit_in_memory_are_refused_naming_the_knob() {
+    // 100,000 samples with 100 substeps: two arms' volumes at 101 instants a period, about
+    // 20 million sets (~50 GB), refused before any is made.
+    let text = "name = \"fine\"\nsamples = 100000\nsubsteps = 100\n\n\
+         [[robot]]\nname = \"a\"\nmodel = \"puma560\"\nbase_mm = [0.0, 0.0, 0.0]\n\
+         [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\nto_deg = [90, 0, 0, 0, 0, 0]\n\n\
+         [[robot]]\nname = \"b\"\nmodel = \"puma560\"\nbase_mm = [3000.0, 0.0, 0.0]\n\
+         [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\nto_deg = [90, 0, 0, 0, 0, 0]\n";
+    let file = scratch("fine.toml", text);
+    let started = Instant::now();
+    let (code, _, err) = run(&["check", file.to_str().unwrap()]);
+    assert_eq!(code, Some(2), "{err}");
+    assert!(
+        started.elapsed() < Duration::from_secs(10),
+        "{:?}",
+        started.elapsed()
+    );
+    // Samples: 2 × 100,001; fine instants: 2 × (100,000 × 101 + 1). The most that fits:
+    // (4,000,004 − 200,002 − 2) / 200,000 = 19 parts a period, 18 substeps.
+    assert!(
+        err.contains("fine.toml:3:")
+            && err.contains("'substeps' = 100")
+            && err.contains("would be 20400004 sets, more than the 4000004")
+            && err.contains("lower substeps to at most 18"),
+        "{err}"
+    );
+    let fits = scratch(
+        "fits.toml",
+        &text.replace("substeps = 100", "substeps = 18"),
+    );
+    let m = workcell::input::scenario::Scenario::load(&fits).map(|_| ());
+    assert!(m.is_ok(), "{m:?}");
+    let over = scratch(
+        "over.toml",
+        &text.replace("substeps = 100", "substeps = 19"),
+    );
+    assert!(workcell::input::scenario::Scenario::load(&over).is_err());
+}
+
+#[test]
+fn a_timed_log_of_100000_rows_loads_in_linear_time() {
+    // The error-location helper used to run for every row, counting the lines before it: a
+    // quadratic load (more than 20 s at 100,000 rows). Lines are now counted only for a
+    // message.
+    use std::fmt::Write as _;
+    let names: Vec<String> = (1..=6).map(|j| format!("joint{j}")).collect();
+    let mut text = String::from("t,joint1,joint2,joint3,joint4,joint5,joint6\n");
+    for k in 0..100_000 {
+        let _ = writeln!(text, "{},{}.5,0,90,0,0,0", k as f64 * 0.01, k % 360);
+    }
+    let started = Instant::now();
+    let log = workcell::input::scenario::timed_log::parse_timed_log(
+        Path::new("log.csv"),
+        &text,
+        &names,
+        "t",
+        0.01,
+    )
+    .unwrap();
+    let took = started.elapsed();
+    assert_eq!(log.rows.len(), 100_000);
+    assert_eq!(log.rows[99_999].as_slice()[0], 279.5); // 99,999 mod 360 = 279
+    assert!(took < Duration::from_secs(10), "{took:?}");
+    // A bad value at the end still names its line.
+    text.push_str("1000,x,0,0,0,0,0\n");
+    let m = workcell::input::scenario::timed_log::parse_timed_log(
+        Path::new("log.csv"),
+        &text,
+        &names,
+        "t",
+        0.01,
+    )
+    .unwrap_err()
+    .to_string();
+    assert!(m.starts_with("log.csv:100002:6:"), "{m}");
+}

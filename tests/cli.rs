@@ -735,6 +735,43 @@ fn a_delay_near_the_top_of_the_integers_is_refused_not_wrapped() {
 }
 
 #[test]
+fn every_command_refuses_a_delay_beyond_its_limit_in_the_same_words() {
+    // One definition of the range (0 to 10,000,000 samples): `export` used to write a robot
+    // that never moves for 2^64 − 1 and abort allocating 34 GB for 2^32.
+    let file = path("sim1.toml");
+    let dir = std::env::temp_dir().join(format!("workcell-delay-{}", std::process::id()));
+    let csv = dir.to_str().unwrap().to_string();
+    for delay in ["18446744073709551615", "4294967296", "10000001", "-1"] {
+        let said = format!(
+            "error: --delay '{delay}': must be a whole number of samples from 0 to 10000000\n"
+        );
+        // `--delay=D`, so that clap reads `-1` as the flag's value too.
+        let flag = format!("--delay={delay}");
+        for args in [
+            vec![
+                "export",
+                file.as_str(),
+                flag.as_str(),
+                "--csv",
+                csv.as_str(),
+            ],
+            vec!["distances", file.as_str(), flag.as_str()],
+            vec!["render", file.as_str(), flag.as_str()],
+            vec!["programme", file.as_str(), flag.as_str()],
+        ] {
+            assert_eq!(fails_with_2(&args), said, "{args:?}");
+        }
+        let line = fails_with_2(&["plan", &file, &format!("--max-delay={delay}")]);
+        assert_eq!(
+            line,
+            said.replace("--delay", "--max-delay"),
+            "plan --max-delay {delay}"
+        );
+    }
+    assert!(!dir.exists(), "a refused export writes nothing");
+}
+
+#[test]
 fn distances_beyond_max_delay_say_so_and_stream_every_sample() {
     let out = run(&["distances", &path("sim1.toml"), "--delay", "400", "--csv"]);
     assert!(out.status.success());

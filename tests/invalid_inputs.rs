@@ -636,9 +636,63 @@ fn cubic_angles_of_1_797e308_are_refused_instead_of_planned_as_nan() {
             at: Some((13, 12)),
             says: &[
                 "'robot[1].motion.from_deg' = [1.797e308, -90, 90, 0, 0, 0]",
-                "from -1000000000 to 1000000000 (degrees)",
+                "from -3600 to 3600 (degrees)",
             ],
         },
+    );
+}
+
+#[test]
+fn a_programme_target_beyond_ten_turns_is_refused() {
+    // `to_deg` is a pose the file writes, held to ±3600° like a joint's range.
+    let text = "name = \"far\"\nsamples = 20\n\n[[robot]]\nname = \"a\"\nmodel = \"puma560\"\n\
+                base_mm = [0.0, 0.0, 0.0]\n[robot.motion]\nkind = \"programme\"\n\
+                from_deg = [0, 0, 0, 0, 0, 0]\n\
+                moves = [{ to_deg = [-5000, 0, 0, 0, 0, 0], samples = 10 }]\n\n\
+                [[robot]]\nname = \"b\"\nmodel = \"puma560\"\nbase_mm = [3000.0, 0.0, 0.0]\n\
+                [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\n\
+                to_deg = [3601, 0, 0, 0, 0, 0]\n";
+    let m = parse_scenario(Path::new("far.toml"), text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.starts_with("far.toml:11:")
+            && m.contains("to_deg")
+            && m.contains("from -3600 to 3600 (degrees); -5000 is not"),
+        "{m}"
+    );
+    let fixed = text.replace("-5000", "-3600");
+    let m = parse_scenario(Path::new("far.toml"), &fixed)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.contains("robot[2].motion.to_deg") && m.contains("3601 is not"),
+        "{m}"
+    );
+    assert!(parse_scenario(Path::new("far.toml"), &fixed.replace("3601", "3600")).is_ok());
+}
+
+#[test]
+fn two_links_or_two_volumes_of_one_name_in_a_model_file_are_refused() {
+    let link = PUMA560_TOML.replacen("name = \"pedestal column\"", "name = \"foot plate\"", 1);
+    let m = parse_robot_model(Path::new("p.robot.toml"), &link)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.starts_with("p.robot.toml:95:")
+            && m.contains("'foot plate'")
+            && m.contains("another link has this name"),
+        "{m}"
+    );
+    let volume = PUMA560_TOML.replacen("name = \"links 5-6\"", "name = \"links 3-4\"", 1);
+    let m = parse_robot_model(Path::new("p.robot.toml"), &volume)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.starts_with("p.robot.toml:538:")
+            && m.contains("'links 3-4'")
+            && m.contains("another volume has this name"),
+        "{m}"
     );
 }
 

@@ -496,6 +496,62 @@ fn bad_urdfs_exit_2_with_the_file_and_the_reason() {
             "tip-not-found.robot.toml",
             &["tip_link 'no_such_link' is not a link"],
         ),
+        // Every number of a URDF goes through the limits a scenario's own numbers do.
+        (
+            "huge-cylinder.urdf",
+            &[
+                "huge-cylinder.urdf:4:",
+                "cylinder length of 'base'",
+                ">= 0 and <= 100000 (mm)",
+                "1000000000000000 is 1000000000000000000 mm",
+            ],
+        ),
+        (
+            "huge-sphere.urdf",
+            &[
+                "sphere radius of 'base'",
+                ">= 0 and <= 10000 (mm)",
+                "1000000000 is 1000000000000 mm",
+            ],
+        ),
+        ("huge-box.urdf", &["box size of 'base'", "200 is 200000 mm"]),
+        (
+            "huge-origin.urdf",
+            &[
+                "origin xyz of 'j1'",
+                "from -100000 to 100000 (mm)",
+                "1000000000000000 is 1000000000000000000 mm",
+            ],
+        ),
+        (
+            "huge-mesh-scale.urdf",
+            &[
+                "meshes/triangle.stl",
+                "vertex 2 (1, 0, 0) is at (1000000000, 0, 0) mm",
+                "from -100000 to 100000 (mm)",
+            ],
+        ),
+        // One name, one joint (or link): a log column could not tell them apart.
+        (
+            "duplicate-joint.urdf",
+            &["duplicate-joint.urdf:8:", "two joints are named 'j1'"],
+        ),
+        // A mesh path that is there but is no file says what it is.
+        (
+            "mesh-is-a-folder.urdf",
+            &["meshes", "is a directory, not a file"],
+        ),
+        (
+            "package-escape.urdf",
+            &[
+                "package-escape.urdf:4:",
+                "mesh 'package://pkg/../../secret.stl' leaves its package",
+            ],
+        ),
+        (
+            "duplicate-link.urdf",
+            &["duplicate-link.urdf", "two links are named 'tip'"],
+        ),
     ];
     for (file, says) in cases {
         let path = format!("tests/urdf-fixtures/invalid/{file}");

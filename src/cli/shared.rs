@@ -73,7 +73,7 @@ pub struct Overrides {
     #[arg(long, value_name = "MM", allow_negative_numbers = true)]
     pub margin_mm: Option<f64>,
     /// Largest delay to try, samples.
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", value_parser = delay_samples)]
     pub max_delay: Option<usize>,
 }
 
@@ -104,12 +104,6 @@ impl Overrides {
             scenario.margin_mm = m;
         }
         if let Some(d) = self.max_delay {
-            if d > MAX_DELAY.max_usize() {
-                return Err(CliError::Flag(format!(
-                    "--max-delay '{d}': must be a whole number of samples from {} to {}",
-                    MAX_DELAY.min, MAX_DELAY.max
-                )));
-            }
             scenario.max_delay = d;
         }
         Ok(scenario)
@@ -147,19 +141,24 @@ impl VerdictFlags {
     }
 }
 
-/// A start delay given by a flag, checked against [`crate::input::limits`] before any file is
-/// read: no flag takes a command where no file can.
+/// `--delay` and `--max-delay` of every command, as clap parses them: a whole number of
+/// samples within [`MAX_DELAY`]. This is their range's one definition, checked before any file
+/// is read: no flag takes a command where no file can (a delay near 2^64 that wraps, or one of
+/// 2^32 that allocates 34 GB).
 ///
 /// # Errors
-/// A delay beyond `max_delay`'s limit, in one line.
-pub fn check_delay(delay: Option<usize>) -> Result<(), CliError> {
-    match delay {
-        Some(d) if d > MAX_DELAY.max_usize() => Err(CliError::Flag(format!(
-            "--delay '{d}': must be a whole number of samples from {} to {}",
-            MAX_DELAY.min, MAX_DELAY.max
-        ))),
-        _ => Ok(()),
-    }
+/// Not a whole number, or outside the range, in words (the command line names the flag).
+pub fn delay_samples(text: &str) -> Result<usize, String> {
+    text.trim()
+        .parse::<i128>()
+        .ok()
+        .and_then(|d| MAX_DELAY.to_usize(d))
+        .ok_or_else(|| {
+            format!(
+                "must be a whole number of samples from {} to {}",
+                MAX_DELAY.min, MAX_DELAY.max
+            )
+        })
 }
 
 /// `--marker`: the canvas marker, for fonts with or without braille.

@@ -5,7 +5,9 @@
 //! cannot handle (a base at 1e20 mm, an angle whose cubic overflows to NaN, five million CSV
 //! rows). The scenario validator (`scenario::validate`), the model reader
 //! (`model::robot_file`), the CSV reader (`scenario::csv`), the edit form (`edit::field`) and
-//! the command-line flags (`cli::args`) all take their bounds from here.
+//! the command-line flags (`cli::shared`), the URDF reader (`model::urdf`: origins, shape sizes,
+//! joint limits) and the mesh reader (`model::mesh`: every vertex after scaling) all take their
+//! bounds from here.
 //!
 //! The bounds are physical, with room to spare: a work cell fits in a 200 m square, no link or
 //! volume is longer than 100 m, no radius larger than 10 m, and no joint turns more than ten
@@ -140,6 +142,14 @@ pub const COORDINATE_MM: RealRange = RealRange {
     unit: "mm",
 };
 
+/// Sizes of shapes, mm: a URDF box's sides, a cylinder's or a capsule's length. No volume is
+/// longer than 100 m.
+pub const LENGTH_MM: RealRange = RealRange {
+    min: 0.0,
+    max: 100_000.0,
+    unit: "mm",
+};
+
 /// Volume radii, mm. Zero is allowed (a bare segment or point, still padded by the margin).
 pub const RADIUS_MM: RealRange = RealRange {
     min: 0.0,
@@ -182,6 +192,11 @@ pub const COEFFICIENT: RealRange = RealRange {
     max: 48.0 * 1e9,
     unit: "degrees per sample^k",
 };
+
+/// How deep the elements of a URDF or a COLLADA mesh may nest. Real files nest a dozen deep;
+/// checked before parsing ([`crate::input::xml_depth`]), so that a file 20,000 deep is refused
+/// instead of overflowing the parser's stack.
+pub const MAX_XML_DEPTH: usize = 256;
 
 /// Longest name (scenario, robot, model, link, volume), in characters.
 pub const MAX_NAME_CHARS: usize = 256;

@@ -132,15 +132,50 @@ pub fn order_and_delays(
     (names, delays)
 }
 
-/// "robot 1 links 3-4 vs robot 2 links 5-6 (12.0 mm apart, threshold 292.9 mm)".
+/// Most decimals [`telling`] widens to: enough to tell apart any two distinct doubles within
+/// the coordinate limit (±100 m).
+const MOST_DECIMALS: usize = 17;
+
+/// `x` with `decimals` decimals, negative zero written as zero (`-0.04` at one decimal is
+/// `0.0`, not `-0.0`).
+fn fixed(x: f64, decimals: usize) -> String {
+    let text = format!("{x:.decimals$}");
+    match text.strip_prefix('-') {
+        Some(rest) if rest.chars().all(|c| c == '0' || c == '.') => rest.to_string(),
+        _ => text,
+    }
+}
+
+/// `a` and `b` written with one decimal, or with as many more as it takes for them to read
+/// differently when they differ: a collision 369.74 mm apart against a threshold of
+/// 369.75 mm reads "369.74 mm apart, threshold 369.75 mm", never "369.7 … 369.7". The one
+/// rule for numbers printed side by side, so that rounding never hides what they show.
+#[must_use]
+pub fn telling(a: f64, b: f64) -> (String, String) {
+    let decimals = if a == b || !a.is_finite() || !b.is_finite() {
+        1
+    } else {
+        (1..=MOST_DECIMALS)
+            .find(|&d| fixed(a, d) != fixed(b, d))
+            .unwrap_or(MOST_DECIMALS)
+    };
+    (fixed(a, decimals), fixed(b, decimals))
+}
+
+/// `x` (a clearance) with one decimal, or as many as it takes to show its sign against zero.
+fn clearance(x: f64) -> String {
+    telling(x, 0.0).0
+}
+
+/// "robot 1 links 3-4 vs robot 2 links 5-6 (12.0 mm apart, threshold 292.9 mm)", with the
+/// digits that tell the two numbers apart ([`telling`]).
 #[must_use]
 pub fn pair_text(s: &Scenario, p: &PairDistance) -> String {
+    let (distance, threshold) = telling(p.distance_mm, p.threshold_mm);
     format!(
-        "{} vs {} ({:.1} mm apart, threshold {:.1} mm)",
+        "{} vs {} ({distance} mm apart, threshold {threshold} mm)",
         volume_label(s, p.a),
         volume_label(s, p.b),
-        p.distance_mm,
-        p.threshold_mm
     )
 }
 
@@ -158,8 +193,8 @@ pub fn as_programmed(s: &Scenario, p: &AsProgrammed) -> String {
                 "COLLIDES"
             };
             format!(
-                "as programmed: {state}; min clearance {:.1} mm at sample {k}{} ({} vs {})",
-                p.min_clearance_mm(),
+                "as programmed: {state}; min clearance {} mm at sample {k}{} ({} vs {})",
+                clearance(p.min_clearance_mm()),
                 seconds(s, k),
                 volume_label(s, pair.a),
                 volume_label(s, pair.b)
@@ -325,19 +360,19 @@ pub fn certification(s: &Scenario, c: &Certification) -> String {
     if c.certified_clear {
         format!(
             "certified clear: no collision at any instant; the clearance bound is tightest \
-             at {:.1} mm{place}",
-            c.worst_bound_mm
+             at {} mm{place}",
+            clearance(c.worst_bound_mm)
         )
     } else if c.clear_at_samples {
         format!(
-            "clear at samples only: the bound on the clearance drops to {:.1} mm{place}, \
+            "clear at samples only: the bound on the clearance drops to {} mm{place}, \
              so a collision between samples is not ruled out",
-            c.worst_bound_mm
+            clearance(c.worst_bound_mm)
         )
     } else {
         format!(
-            "collides at samples (clearance {:.1} mm)",
-            c.min_clearance_at_samples_mm
+            "collides at samples (clearance {} mm)",
+            clearance(c.min_clearance_at_samples_mm)
         )
     }
 }
@@ -622,5 +657,32 @@ mod tests {
         assert_eq!(format_number(150.0), "150");
         assert_eq!(format_intervals(&[(2, 2), (5, 9)]), "2, 5..=9");
         assert_eq!(format_intervals(&[]), "");
+    }
+
+    #[test]
+    fn numbers_side_by_side_get_the_digits_that_tell_them_apart() {
+        // The issue's case: a collision that read "369.7 mm apart, threshold 369.7 mm".
+        assert_eq!(
+            telling(369.71, 369.74),
+            ("369.71".to_string(), "369.74".to_string())
+        );
+        assert_eq!(
+            telling(369.7_f64.next_down(), 369.7),
+            (
+                "369.6999999999999".to_string(),
+                "369.7000000000000".to_string()
+            )
+        );
+        // Far apart, or equal: one decimal, as before.
+        assert_eq!(
+            telling(12.04, 292.9),
+            ("12.0".to_string(), "292.9".to_string())
+        );
+        assert_eq!(telling(5.0, 5.0), ("5.0".to_string(), "5.0".to_string()));
+        // A clearance just below zero shows its sign, never "-0.0".
+        assert_eq!(clearance(-0.04), "-0.04");
+        assert_eq!(clearance(-0.0), "0.0");
+        assert_eq!(clearance(0.0004), "0.0004");
+        assert_eq!(clearance(-12.34), "-12.3");
     }
 }

@@ -4,7 +4,7 @@ use std::io::Write;
 
 use crate::cli::error::CliError;
 use crate::cli::scenario::{delayed_robot, load};
-use crate::cli::shared::{Overrides, ScenarioFile, TableFlags, check_delay};
+use crate::cli::shared::{Overrides, ScenarioFile, TableFlags, delay_samples};
 use crate::collision::Tracks;
 use crate::collision::delays::Delays;
 use crate::report::distances::{Pairs, end, head, sample};
@@ -15,7 +15,7 @@ pub struct Args {
     #[command(flatten)]
     pub scenario: ScenarioFile,
     /// Start delay of the delayed robot, samples.
-    #[arg(long, default_value_t = 0)]
+    #[arg(long, default_value_t = 0, value_parser = delay_samples)]
     pub delay: usize,
     #[command(flatten)]
     pub overrides: Overrides,
@@ -30,7 +30,6 @@ pub struct Args {
 /// A bad file or flag, a scenario the analysis refuses, or a failed write.
 pub fn run(args: &Args, out: &mut dyn Write) -> Result<(), CliError> {
     let delay = args.delay;
-    check_delay(Some(delay))?;
     let s = load(&args.scenario, &args.overrides)?;
     if delay > s.max_delay {
         let _ = writeln!(

@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 
 use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load_scenario, prepare};
-use crate::cli::shared::Overrides;
+use crate::cli::shared::{Overrides, delay_samples};
 use crate::edit::SaveError;
 use crate::edit::save::write_new;
 use crate::input::error::show_path;
@@ -22,7 +22,7 @@ pub struct Args {
     /// Scenario file.
     pub file: PathBuf,
     /// Mode: retime by this start delay of the delayed robot.
-    #[arg(long, value_name = "D")]
+    #[arg(long, value_name = "D", value_parser = delay_samples)]
     pub delay: Option<usize>,
     /// Mode: retime by the holds at via points (two robots: the holds plan; three or more:
     /// the prioritized schedule with holds).

@@ -3,7 +3,7 @@
 
 use crate::cli::error::CliError;
 use crate::cli::scenario::{analyse, load};
-use crate::cli::shared::{JsonFlag, Overrides, ScenarioFile, check_delay};
+use crate::cli::shared::{JsonFlag, Overrides, ScenarioFile, delay_samples};
 use crate::plan::analysis::Analysis;
 use crate::report::programme::{Shown, programme};
 
@@ -13,7 +13,7 @@ pub struct Args {
     #[command(flatten)]
     pub scenario: ScenarioFile,
     /// Delay to apply (default: the minimal free delay found by the exact search).
-    #[arg(long)]
+    #[arg(long, value_parser = delay_samples)]
     pub delay: Option<usize>,
     #[command(flatten)]
     pub overrides: Overrides,
@@ -26,7 +26,6 @@ pub struct Args {
 /// # Errors
 /// A flag out of range, a bad file, or a scenario the analysis refuses.
 pub fn run(args: &Args) -> Result<String, CliError> {
-    check_delay(args.delay)?;
     let analysis = analyse(&load(&args.scenario, &args.overrides)?)?;
     let shown = choose(&analysis, args.delay);
     Ok(programme(&analysis, &shown, args.json.json))

@@ -2,7 +2,7 @@
 
 use crate::cli::error::CliError;
 use crate::cli::scenario::load;
-use crate::cli::shared::{Color, Marker, Overrides, ScenarioFile, Show, check_delay};
+use crate::cli::shared::{Color, Marker, Overrides, ScenarioFile, Show, delay_samples};
 use crate::draw::projection::ViewPreset;
 use crate::input::limits::{MAX_DELAY, SAMPLES};
 use crate::input::scenario::Scenario;
@@ -18,7 +18,7 @@ pub struct Args {
     #[arg(long, default_value_t = 0)]
     pub sample: usize,
     /// Apply this start delay to the delayed robot (default: none, the plan as programmed).
-    #[arg(long)]
+    #[arg(long, value_parser = delay_samples)]
     pub delay: Option<usize>,
     /// Frame size, COLUMNSxROWS.
     #[arg(long, default_value = "120x40", value_parser = parse_size)]
@@ -104,7 +104,6 @@ pub fn parse_view(text: &str) -> Result<ViewPreset, String> {
 /// A flag out of range, a bad file, a size below the app's smallest, a sample past the plan's
 /// last, or a scenario the analysis refuses.
 pub fn run(args: &Args) -> Result<String, CliError> {
-    check_delay(args.delay)?;
     let horizon = SAMPLES.max_usize() + MAX_DELAY.max_usize();
     if args.sample > horizon {
         return Err(CliError::Flag(format!(

@@ -5,6 +5,18 @@ use std::path::Path;
 use nalgebra::Point3;
 
 use crate::input::error::InputError;
+use crate::input::limits::{COORDINATE_MM, MAX_XML_DEPTH};
+use crate::kernel::format::format_number;
+
+/// The scale from the file's units to mm, for messages: `[1000, 1000, 1000]`.
+fn scale_text(scale: [f64; 3]) -> String {
+    format!(
+        "[{}, {}, {}]",
+        format_number(scale[0]),
+        format_number(scale[1]),
+        format_number(scale[2])
+    )
+}
 
 /// A triangle mesh, coordinates in mm.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -80,6 +92,11 @@ pub fn parse_mesh(file: &Path, bytes: &[u8], scale: [f64; 3]) -> Result<Mesh, In
             "unknown mesh format; workcell reads .stl, .obj and .dae meshes".into(),
         ));
     }
+    if ext == "dae" && crate::input::xml_depth::too_deep(bytes, MAX_XML_DEPTH).is_some() {
+        return Err(fail(format!(
+            "the COLLADA elements nest more than {MAX_XML_DEPTH} deep"
+        )));
+    }
     let loader = mesh_loader::Loader::default().merge_meshes(true);
     let scene = loader
         .load_from_slice(bytes, file)
@@ -100,6 +117,26 @@ pub fn parse_mesh(file: &Path, bytes: &[u8], scale: [f64; 3]) -> Result<Mesh, In
                     v[0],
                     v[1],
                     v[2]
+                )));
+            }
+            // The same bound as every coordinate of a scenario or model file, after the
+            // URDF's scale: a huge vertex or a huge scale is refused, not fitted.
+            if !(COORDINATE_MM.contains(p.x)
+                && COORDINATE_MM.contains(p.y)
+                && COORDINATE_MM.contains(p.z))
+            {
+                return Err(fail(format!(
+                    "vertex {} ({}, {}, {}) is at ({}, {}, {}) mm after the scale {}; every \
+                     coordinate must be {}",
+                    mesh.vertices.len() + 1,
+                    v[0],
+                    v[1],
+                    v[2],
+                    format_number(p.x),
+                    format_number(p.y),
+                    format_number(p.z),
+                    scale_text(scale),
+                    COORDINATE_MM.describe()
                 )));
             }
             mesh.vertices.push(p);

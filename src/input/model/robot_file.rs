@@ -244,6 +244,13 @@ pub fn parse_robot_model_in(
     for (i, l) in raw.link.into_iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key(key)];
         check_name(&at("name"), &l.name, "link")?;
+        if links.iter().any(|other: &LinkSolid| other.name == l.name) {
+            return Err(bad(
+                &at("name"),
+                quoted(&l.name),
+                "another link has this name; every link needs its own".into(),
+            ));
+        }
         let frame = frame_ok(l.frame).ok_or_else(|| {
             bad(
                 &at("frame"),
@@ -595,6 +602,13 @@ fn parse_volumes(
     for (i, v) in raw.iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("volume"), KeySeg::Index(i), KeySeg::Key(key)];
         check_name(&at("name"), &v.name, "volume")?;
+        if raw.iter().take(i).any(|other| other.name == v.name) {
+            return Err(bad(
+                &at("name"),
+                quoted(&v.name),
+                "another volume has this name; every volume needs its own".into(),
+            ));
+        }
         let (frame, link, frame_from_link) = place(v, &at)?;
         let uses: &[&str] = match v.kind.as_str() {
             "capsule" => &["from_mm", "to_mm"],

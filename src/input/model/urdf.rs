@@ -22,7 +22,9 @@ use nalgebra::{Isometry3, Point3, Translation3, Unit, UnitQuaternion, Vector3};
 
 use crate::input::error::{InputError, quoted};
 use crate::input::file_read::read_bytes;
-use crate::input::limits::ANGLE_DEG;
+use crate::input::limits::{
+    ANGLE_DEG, COORDINATE_MM, LENGTH_MM, MAX_XML_DEPTH, RADIUS_MM, RealRange,
+};
 use crate::input::model::chain::{AxisJoint, Chain, JointKind};
 use crate::input::model::collision_shape::{CollisionShape, ShapeKind};
 use crate::input::model::feature_edges::{EDGE_BUDGET, feature_edge_indices};
@@ -47,9 +49,19 @@ pub enum Files {
 }
 
 impl Files {
+    /// Whether anything is at `path`: on disk a file, a folder, a device, a symbolic link
+    /// (even a broken or looping one), so that reading it says what it is rather than that
+    /// it does not exist.
+    fn exists(self, path: &Path) -> bool {
+        match self {
+            Self::Disk => std::fs::symlink_metadata(path).is_ok(),
+            Self::Embedded(files) => files.iter().any(|(p, _)| Path::new(p) == path),
+        }
+    }
+
     fn find(self, path: &Path) -> Option<Result<Vec<u8>, InputError>> {
         match self {
-            Self::Disk => path.is_file().then(|| read_bytes(path)),
+            Self::Disk => self.exists(path).then(|| read_bytes(path)),
             Self::Embedded(files) => files
                 .iter()
                 .find(|(p, _)| Path::new(p) == path)
@@ -137,18 +149,62 @@ impl Ctx<'_> {
         }
     }
 
+    /// The URDF's `values` (in its own unit), finite and, times `scale` (to mm or degrees),
+    /// within `range`: the same bounds as a scenario's or a model file's own numbers
+    /// ([`crate::input::limits`]). The message names the element, the attribute and the value.
+    fn within(
+        &self,
+        near: &str,
+        what: &str,
+        values: &[f64],
+        (scale, range): (f64, RealRange),
+    ) -> Result<Vec<f64>, InputError> {
+        self.finite(near, what, values)?;
+        let scaled: Vec<f64> = values.iter().map(|v| v * scale).collect();
+        match scaled
+            .iter()
+            .zip(values)
+            .find(|(v, _)| !range.contains(**v))
+        {
+            None => Ok(scaled),
+            Some((v, raw)) => Err(self.err(
+                Some(near),
+                format!(
+                    "{what} of {} must each be {}; {raw} is {} {}",
+                    quoted(near),
+                    range.describe(),
+                    crate::kernel::format::format_number(*v),
+                    range.unit
+                ),
+            )),
+        }
+    }
+
     fn pose(
         &self,
         near: &str,
         what: &str,
         p: &urdf_rs::Pose,
     ) -> Result<Isometry3<f64>, InputError> {
-        self.finite(near, &format!("{what} xyz"), &p.xyz.0)?;
-        self.finite(near, &format!("{what} rpy"), &p.rpy.0)?;
-        let [x, y, z] = p.xyz.0;
+        let xyz = self.within(
+            near,
+            &format!("{what} xyz"),
+            &p.xyz.0,
+            (MM_PER_M, COORDINATE_MM),
+        )?;
+        self.within(
+            near,
+            &format!("{what} rpy"),
+            &p.rpy.0,
+            (1.0_f64.to_degrees(), ANGLE_DEG),
+        )?;
         let [r, pi, ya] = p.rpy.0;
         Ok(Isometry3::from_parts(
-            Translation3::new(x * MM_PER_M, y * MM_PER_M, z * MM_PER_M),
+            Translation3::new(
+                xyz.first().copied().unwrap_or(0.0),
+                xyz.get(1).copied().unwrap_or(0.0),
+                xyz.get(2).copied().unwrap_or(0.0),
+            ),
             UnitQuaternion::from_euler_angles(r, pi, ya),
         ))
     }
@@ -157,9 +213,21 @@ impl Ctx<'_> {
     fn mesh_path(&self, link: &str, filename: &str) -> Result<PathBuf, InputError> {
         if let Some(rest) = filename.strip_prefix("package://") {
             let (package, inner) = rest.split_once('/').unwrap_or((rest, ""));
+            if !stays_inside(package, inner) {
+                return Err(self.err(
+                    Some(link),
+                    format!(
+                        "link {}: mesh {} leaves its package; a package:// path names a file \
+                         inside the package {}",
+                        quoted(link),
+                        quoted(filename),
+                        quoted(package)
+                    ),
+                ));
+            }
             for dir in &self.resolver.package_paths {
                 let candidate = dir.join(package).join(inner);
-                if self.resolver.files.find(&candidate).is_some() {
+                if self.resolver.files.exists(&candidate) {
                     return Ok(candidate);
                 }
             }
@@ -198,7 +266,7 @@ impl Ctx<'_> {
                 .parent()
                 .map_or_else(|| p.to_path_buf(), |dir| dir.join(p))
         };
-        if self.resolver.files.find(&path).is_none() {
+        if !self.resolver.files.exists(&path) {
             return Err(self.err(
                 Some(link),
                 format!(
@@ -302,7 +370,7 @@ impl Ctx<'_> {
     ) -> Result<(String, Option<Fitted>, ShapeKind), InputError> {
         Ok(match geometry {
             urdf_rs::Geometry::Sphere { radius } => {
-                self.finite(link, "sphere radius", &[*radius])?;
+                self.within(link, "sphere radius", &[*radius], (MM_PER_M, RADIUS_MM))?;
                 let radius_mm = radius * MM_PER_M;
                 (
                     "sphere".to_owned(),
@@ -311,7 +379,8 @@ impl Ctx<'_> {
                 )
             }
             urdf_rs::Geometry::Cylinder { radius, length } => {
-                self.finite(link, "cylinder size", &[*radius, *length])?;
+                self.within(link, "cylinder radius", &[*radius], (MM_PER_M, RADIUS_MM))?;
+                self.within(link, "cylinder length", &[*length], (MM_PER_M, LENGTH_MM))?;
                 let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
                 (
                     "cylinder".to_owned(),
@@ -323,7 +392,8 @@ impl Ctx<'_> {
                 )
             }
             urdf_rs::Geometry::Capsule { radius, length } => {
-                self.finite(link, "capsule size", &[*radius, *length])?;
+                self.within(link, "capsule radius", &[*radius], (MM_PER_M, RADIUS_MM))?;
+                self.within(link, "capsule length", &[*length], (MM_PER_M, LENGTH_MM))?;
                 let (radius_mm, length_mm) = (radius * MM_PER_M, length * MM_PER_M);
                 // Exact: a capsule is one.
                 let mut f = fit_cylinder(radius_mm, length_mm);
@@ -339,7 +409,7 @@ impl Ctx<'_> {
                 )
             }
             urdf_rs::Geometry::Box { size } => {
-                self.finite(link, "box size", &size.0)?;
+                self.within(link, "box size", &size.0, (MM_PER_M, LENGTH_MM))?;
                 let size_mm = size.0.map(|s| s * MM_PER_M);
                 (
                     "box".to_owned(),
@@ -363,6 +433,30 @@ impl Ctx<'_> {
             }
         })
     }
+}
+
+/// Whether `package://PACKAGE/INNER` names a file inside the package: the package a plain
+/// name, and `INNER` never climbing above the package's folder (`a/../b` stays inside,
+/// `../../etc/passwd` and an absolute `INNER` do not).
+fn stays_inside(package: &str, inner: &str) -> bool {
+    use std::path::Component;
+    let mut plain = Path::new(package).components();
+    if !matches!((plain.next(), plain.next()), (Some(Component::Normal(_)), None)) {
+        return false;
+    }
+    let mut depth = 0usize;
+    for c in Path::new(inner).components() {
+        match c {
+            Component::Normal(_) => depth += 1,
+            Component::CurDir => {}
+            Component::ParentDir => match depth.checked_sub(1) {
+                Some(d) => depth = d,
+                None => return false,
+            },
+            Component::RootDir | Component::Prefix(_) => return false,
+        }
+    }
+    true
 }
 
 /// The links by name, the joint whose child each link is, and each link's child joints.
@@ -394,8 +488,27 @@ fn joint_tables<'r>(
             .unwrap_or_default();
         return Err(cx.err(
             Some(&dup),
-            format!("not a serial chain: two links are named {}", quoted(&dup)),
+            format!(
+                "two links are named {}; every link of a robot needs its own name",
+                quoted(&dup)
+            ),
         ));
+    }
+    // Joint names are how logs, programmes and exports name a joint's column: one name, one
+    // joint.
+    let mut joint_names: HashMap<&str, usize> = HashMap::new();
+    for joint in &robot.joints {
+        let count = joint_names.entry(joint.name.as_str()).or_insert(0);
+        *count += 1;
+        if *count == 2 {
+            return Err(cx.err(
+                Some(&joint.name),
+                format!(
+                    "two joints are named {}; every joint of a robot needs its own name",
+                    quoted(&joint.name)
+                ),
+            ));
+        }
     }
     // The joint whose child each link is.
     let mut parent_joint: Vec<Option<usize>> = vec![None; robot.links.len()];
@@ -554,6 +667,15 @@ pub fn parse_urdf(
         source,
         resolver,
     };
+    if let Some(at) = crate::input::xml_depth::too_deep(source.as_bytes(), MAX_XML_DEPTH) {
+        return Err(InputError::Syntax {
+            file: file.to_path_buf(),
+            location: Some(Location::of_offset(source, at)),
+            message: format!(
+                "the elements nest more than {MAX_XML_DEPTH} deep; a URDF nests a dozen deep"
+            ),
+        });
+    }
     let robot = urdf_rs::read_from_string(source)
         .map_err(|e| cx.err(None, format!("not a valid URDF file: {e}")))?;
     if robot.links.is_empty() {
@@ -856,7 +978,11 @@ fn axis_joint(
 ) -> Result<(Joint, AxisJoint), InputError> {
     let near = joint.name.as_str();
     cx.finite(near, "axis", &joint.axis.xyz.0)?;
+    // Only the direction counts: scaled by its largest component first, so that no size
+    // (1e308) overflows the norm.
     let v = Vector3::from(joint.axis.xyz.0);
+    let largest = v.amax();
+    let v = if largest > 0.0 { v / largest } else { v };
     let axis = Unit::try_new(v, 1e-12).ok_or_else(|| {
         cx.err(
             Some(near),

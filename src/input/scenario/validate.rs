@@ -283,6 +283,7 @@ impl Validator<'_> {
                 )
             })?,
         };
+        self.substep_memory(&robots, substeps, raw.substeps.unwrap_or(0))?;
         let longest = robots
             .iter()
             .map(|r| r.motion.duration())
@@ -562,6 +563,46 @@ impl Validator<'_> {
             .map_or_else(|| p.to_path_buf(), |dir| dir.join(p))
     }
 
+    /// Substeps hold every robot's volumes at `substeps + 1` instants per sampling period
+    /// besides the samples' own, so the samples and the fine instants together are held to
+    /// [`MAX_ROBOT_SAMPLES`], estimated before any is computed (`samples = 100000` with
+    /// `substeps = 100` would need about 50 GB). The message names the knob: the most
+    /// substeps these motions allow.
+    fn substep_memory(
+        &self,
+        robots: &[Robot],
+        substeps: usize,
+        given: i128,
+    ) -> Result<(), InputError> {
+        if substeps == 0 {
+            return Ok(());
+        }
+        let durations: usize = robots.iter().map(|r| r.motion.duration()).sum();
+        let at_samples = durations + robots.len();
+        let parts = substeps + 1;
+        let fine = durations.saturating_mul(parts).saturating_add(robots.len());
+        let total = at_samples.saturating_add(fine);
+        if total <= MAX_ROBOT_SAMPLES {
+            return Ok(());
+        }
+        let room = MAX_ROBOT_SAMPLES.saturating_sub(at_samples + robots.len());
+        let most_parts = room.checked_div(durations).unwrap_or(0);
+        let advice = if most_parts >= 2 {
+            format!("lower substeps to at most {}", most_parts - 1)
+        } else {
+            "the motions are too long for any substeps; use substeps = 0".to_string()
+        };
+        Err(self.bad(
+            &[KeySeg::Key("substeps")],
+            given,
+            format!(
+                "the robots' volumes at the samples and at {parts} instants per sampling period \
+                 would be {total} sets, more than the {MAX_ROBOT_SAMPLES} planning holds in \
+                 memory; {advice}, or use shorter motions"
+            ),
+        ))
+    }
+
     fn pose(
         &self,
         path: &[KeySeg<'_>],
@@ -583,7 +624,10 @@ impl Validator<'_> {
             ));
         }
         let what = format!("θ1..θ{n}");
-        self.numbers_n(path, values, n, &what, "joint angles", MOTION_ANGLE_DEG)
+        // A pose the file writes (a cubic's ends, a programme's start, a move's target) is
+        // within the ten turns of `ANGLE_DEG`, like a joint's range; only values a motion
+        // reaches between them may run wider (`MOTION_ANGLE_DEG`).
+        self.numbers_n(path, values, n, &what, "joint angles", ANGLE_DEG)
             .map(|v| PoseDeg::from_slice(&v))
     }
 
