@@ -673,6 +673,37 @@ fn a_programme_target_beyond_ten_turns_is_refused() {
 }
 
 #[test]
+fn a_trapezoidal_move_too_slow_to_fit_says_how_many_samples_it_needs() {
+    // 90° at 0.0009 °/s in 0.01 s samples: 10 million samples, ten times the longest motion.
+    let text = "name = \"slow\"\nperiod_s = 0.01\n\n[[robot]]\nname = \"a\"\nmodel = \"puma560\"\n\
+                base_mm = [0.0, 0.0, 0.0]\n[robot.motion]\nkind = \"programme\"\n\
+                from_deg = [0, 0, 0, 0, 0, 0]\n\
+                moves = [{ to_deg = [90, 0, 0, 0, 0, 0], max_speed_deg_s = 0.0009, max_accel_deg_s2 = 1000 }]\n\n\
+                [[robot]]\nname = \"b\"\nmodel = \"puma560\"\nbase_mm = [3000.0, 0.0, 0.0]\n\
+                [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\n\
+                to_deg = [10, 0, 0, 0, 0, 0]\n";
+    let m = parse_scenario(Path::new("slow.toml"), text)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.contains("max_speed_deg_s' = 0.0009")
+            && m.contains("the move takes 1000000")
+            && m.contains("more than the longest motion (1000001)"),
+        "{m}"
+    );
+    let zero = text.replace("0.0009", "0");
+    let m = parse_scenario(Path::new("slow.toml"), &zero)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        m.contains(
+            "max_speed_deg_s' = 0: the move's speed and acceleration limits must be positive"
+        ),
+        "{m}"
+    );
+}
+
+#[test]
 fn two_links_or_two_volumes_of_one_name_in_a_model_file_are_refused() {
     let link = PUMA560_TOML.replacen("name = \"pedestal column\"", "name = \"foot plate\"", 1);
     let m = parse_robot_model(Path::new("p.robot.toml"), &link)

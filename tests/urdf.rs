@@ -542,6 +542,14 @@ fn bad_urdfs_exit_2_with_the_file_and_the_reason() {
             &["meshes", "is a directory, not a file"],
         ),
         (
+            "stl-count-mismatch.urdf",
+            &[
+                "meshes/short.stl",
+                "header says 3 triangles (234 bytes), but the file has 134 bytes (1 whole \
+                 triangles)",
+            ],
+        ),
+        (
             "package-escape.urdf",
             &[
                 "package-escape.urdf:4:",
@@ -638,6 +646,14 @@ fn model_command_json_has_the_issues_keys() {
     // A wrong number of joint values is a flag error.
     let out = workcell(&["model", "ur5", "--joints-deg", "1,2"]);
     assert_eq!(out.status.code(), Some(2));
+    // An unknown built-in name lists the built-in names.
+    let out = workcell(&["model", "ur6"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: ur6: is neither a file nor a built-in model; the built-in models are \
+         'puma560', 'puma560-full', 'ur5', 'panda'\n"
+    );
 }
 
 #[test]

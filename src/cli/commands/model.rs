@@ -44,6 +44,20 @@ pub fn load_model(file: &Path) -> Result<RobotModel, InputError> {
     {
         return model;
     }
+    if !is_urdf && std::fs::symlink_metadata(file).is_err() {
+        return Err(InputError::Syntax {
+            file: file.to_path_buf(),
+            location: None,
+            message: format!(
+                "is neither a file nor a built-in model; the built-in models are {}",
+                crate::input::model::builtin::BUILTIN_MODELS
+                    .iter()
+                    .map(|n| quoted(n))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            ),
+        });
+    }
     let text = read_text(file)?;
     if is_urdf {
         parse_urdf(file, &text, &Resolver::disk(Vec::new()), None)

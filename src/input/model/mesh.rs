@@ -72,6 +72,30 @@ impl Mesh {
     }
 }
 
+/// What is wrong with a binary STL's triangle count, if anything: its header (bytes 80..84)
+/// says how many 50-byte triangles follow, and a file holding fewer (cut short) or more (at
+/// least one whole triangle past the count) is refused rather than read as far as the count
+/// goes. An ASCII STL (`solid` ... `facet`) has no count.
+fn binary_stl_count_problem(bytes: &[u8]) -> Option<String> {
+    let head = bytes.get(..bytes.len().min(1024)).unwrap_or(bytes);
+    let ascii =
+        head.trim_ascii_start().starts_with(b"solid") && head.windows(5).any(|w| w == b"facet");
+    let count: [u8; 4] = bytes.get(80..84)?.try_into().ok()?;
+    let claimed = u64::from(u32::from_le_bytes(count));
+    let expected = 84 + 50 * claimed;
+    let len = u64::try_from(bytes.len()).unwrap_or(u64::MAX);
+    if ascii && len != expected {
+        return None;
+    }
+    let holds = len.saturating_sub(84) / 50;
+    (len < expected || holds > claimed).then(|| {
+        format!(
+            "the binary STL header says {claimed} triangles ({expected} bytes), but the file \
+             has {len} bytes ({holds} whole triangles); it is cut short or its count is wrong"
+        )
+    })
+}
+
 /// Parses a mesh file's bytes (the format from `file`'s extension), scaling coordinates by
 /// `scale` (metres to mm and the URDF's own `scale`).
 ///
@@ -96,6 +120,11 @@ pub fn parse_mesh(file: &Path, bytes: &[u8], scale: [f64; 3]) -> Result<Mesh, In
         return Err(fail(format!(
             "the COLLADA elements nest more than {MAX_XML_DEPTH} deep"
         )));
+    }
+    if ext == "stl"
+        && let Some(problem) = binary_stl_count_problem(bytes)
+    {
+        return Err(fail(problem));
     }
     let loader = mesh_loader::Loader::default().merge_meshes(true);
     let scene = loader

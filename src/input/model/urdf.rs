@@ -441,7 +441,10 @@ impl Ctx<'_> {
 fn stays_inside(package: &str, inner: &str) -> bool {
     use std::path::Component;
     let mut plain = Path::new(package).components();
-    if !matches!((plain.next(), plain.next()), (Some(Component::Normal(_)), None)) {
+    if !matches!(
+        (plain.next(), plain.next()),
+        (Some(Component::Normal(_)), None)
+    ) {
         return false;
     }
     let mut depth = 0usize;

@@ -85,14 +85,26 @@ pub enum ProgrammeError {
         /// The move, 0-based.
         index: usize,
     },
-    /// A trapezoidal move whose limits are not positive finite numbers, or which would take
-    /// more samples than a motion may have.
-    #[error(
-        "the move's speed and acceleration limits must be positive, and it must fit in the longest motion"
-    )]
+    /// A trapezoidal move whose limits are not positive finite numbers.
+    #[error("the move's speed and acceleration limits must be positive finite numbers")]
     BadLimits {
         /// The move, 0-based.
         index: usize,
+    },
+    /// A trapezoidal move whose limits are positive but so low that it would take more
+    /// samples than a motion may have.
+    #[error(
+        "at these speed and acceleration limits the move takes {} samples, more than the \
+         longest motion ({most}); raise the limits or split the move",
+        samples.map_or_else(|| "more than 10^12".to_string(), |n| n.to_string())
+    )]
+    TooLong {
+        /// The move, 0-based.
+        index: usize,
+        /// The samples it would take (`None`: more than 10^12).
+        samples: Option<usize>,
+        /// The most a motion may have.
+        most: usize,
     },
 }
 
@@ -200,13 +212,20 @@ impl Programme {
                         .zip(to_deg.iter())
                         .map(|(a, b)| (b - a).abs())
                         .fold(0.0, f64::max);
-                    let p = Trapezoid::fastest(
-                        distance,
-                        max_speed_deg_s * period,
-                        max_accel_deg_s2 * period * period,
-                    )
-                    .filter(|p| p.samples <= crate::input::limits::MAX_CSV_ROWS)
-                    .ok_or(ProgrammeError::BadLimits { index })?;
+                    let (speed, accel) =
+                        (max_speed_deg_s * period, max_accel_deg_s2 * period * period);
+                    let positive = |x: f64| x.is_finite() && x > 0.0;
+                    if !positive(speed) || !positive(accel) {
+                        return Err(ProgrammeError::BadLimits { index });
+                    }
+                    let most = crate::input::limits::MAX_CSV_ROWS;
+                    let p = Trapezoid::fastest(distance, speed, accel)
+                        .filter(|p| p.samples <= most)
+                        .ok_or_else(|| ProgrammeError::TooLong {
+                            index,
+                            samples: Trapezoid::fastest(distance, speed, accel).map(|p| p.samples),
+                            most,
+                        })?;
                     (*to_deg, p.samples, Shape::Trapezoid(p))
                 }
             };

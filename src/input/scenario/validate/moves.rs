@@ -96,10 +96,16 @@ impl Validator<'_> {
         }
         let programme = Programme::new(from_deg, moves, period_s).map_err(|e| {
             let k = match e {
-                ProgrammeError::NoPeriod { index } | ProgrammeError::BadLimits { index } => index,
+                ProgrammeError::NoPeriod { index }
+                | ProgrammeError::BadLimits { index }
+                | ProgrammeError::TooLong { index, .. } => index,
             };
             let path = move_path(i, k, "max_speed_deg_s");
-            self.bad(&path, "", e.to_string())
+            let shown = raw_moves
+                .get(k)
+                .and_then(|m| m.max_speed_deg_s)
+                .map_or_else(|| "(missing)".to_string(), format_number);
+            self.bad(&path, shown, e.to_string())
         })?;
         if programme.duration() > SAMPLES.max_usize() || programme.duration() == 0 {
             return Err(self.bad(

@@ -1,0 +1,7 @@
+<?xml version="1.0"?>
+<!-- A binary STL whose header claims three triangles but which holds one. -->
+<robot name="short_stl">
+  <link name="base"><collision><geometry><mesh filename="meshes/short.stl"/></geometry></collision></link>
+  <link name="tip"><collision><geometry><sphere radius="0.05"/></geometry></collision></link>
+  <joint name="j1" type="revolute"><parent link="base"/><child link="tip"/><axis xyz="0 0 1"/><limit lower="-1" upper="1" effort="1" velocity="1"/></joint>
+</robot>
