@@ -190,7 +190,7 @@ fn xml_nested_20000_deep_is_refused_before_parsing() {
 fn substeps_that_would_not_fit_in_memory_are_refused_naming_the_knob() {
     // 100,000 samples with 100 substeps: two arms' volumes at 101 instants a period, about
     // 20 million sets (~50 GB), refused before any is made.
-    let text = "name = \"fine\"\nsamples = 100000\nsubsteps = 100\n\n\
+    let text = "name = \"fine\"\nsamples = 100000\nsubsteps = 100\nmargin_mm = 10.0\n\n\
          [[robot]]\nname = \"a\"\nmodel = \"puma560\"\nbase_mm = [0.0, 0.0, 0.0]\n\
          [robot.motion]\nkind = \"cubic\"\nfrom_deg = [0, 0, 0, 0, 0, 0]\nto_deg = [90, 0, 0, 0, 0, 0]\n\n\
          [[robot]]\nname = \"b\"\nmodel = \"puma560\"\nbase_mm = [3000.0, 0.0, 0.0]\n\

@@ -645,7 +645,7 @@ fn cubic_angles_of_1_797e308_are_refused_instead_of_planned_as_nan() {
 #[test]
 fn a_programme_target_beyond_ten_turns_is_refused() {
     // `to_deg` is a pose the file writes, held to ±3600° like a joint's range.
-    let text = "name = \"far\"\nsamples = 20\n\n[[robot]]\nname = \"a\"\nmodel = \"puma560\"\n\
+    let text = "name = \"far\"\nsamples = 20\nmargin_mm = 10.0\n\n[[robot]]\nname = \"a\"\nmodel = \"puma560\"\n\
                 base_mm = [0.0, 0.0, 0.0]\n[robot.motion]\nkind = \"programme\"\n\
                 from_deg = [0, 0, 0, 0, 0, 0]\n\
                 moves = [{ to_deg = [-5000, 0, 0, 0, 0, 0], samples = 10 }]\n\n\
@@ -656,7 +656,7 @@ fn a_programme_target_beyond_ten_turns_is_refused() {
         .unwrap_err()
         .to_string();
     assert!(
-        m.starts_with("far.toml:11:")
+        m.starts_with("far.toml:12:")
             && m.contains("to_deg")
             && m.contains("from -3600 to 3600 (degrees); -5000 is not"),
         "{m}"
@@ -675,7 +675,7 @@ fn a_programme_target_beyond_ten_turns_is_refused() {
 #[test]
 fn a_trapezoidal_move_too_slow_to_fit_says_how_many_samples_it_needs() {
     // 90° at 0.0009 °/s in 0.01 s samples: 10 million samples, ten times the longest motion.
-    let text = "name = \"slow\"\nperiod_s = 0.01\n\n[[robot]]\nname = \"a\"\nmodel = \"puma560\"\n\
+    let text = "name = \"slow\"\nperiod_s = 0.01\nmargin_mm = 10.0\n\n[[robot]]\nname = \"a\"\nmodel = \"puma560\"\n\
                 base_mm = [0.0, 0.0, 0.0]\n[robot.motion]\nkind = \"programme\"\n\
                 from_deg = [0, 0, 0, 0, 0, 0]\n\
                 moves = [{ to_deg = [90, 0, 0, 0, 0, 0], max_speed_deg_s = 0.0009, max_accel_deg_s2 = 1000 }]\n\n\
@@ -696,9 +696,7 @@ fn a_trapezoidal_move_too_slow_to_fit_says_how_many_samples_it_needs() {
         .unwrap_err()
         .to_string();
     assert!(
-        m.contains(
-            "max_speed_deg_s' = 0: the move's speed and acceleration limits must be positive"
-        ),
+        m.contains("max_speed_deg_s' = 0: must be a finite number > 0"),
         "{m}"
     );
 }

@@ -503,7 +503,7 @@ fn bad_urdfs_exit_2_with_the_file_and_the_reason() {
                 "huge-cylinder.urdf:4:",
                 "cylinder length of 'base'",
                 ">= 0 and <= 100000 (mm)",
-                "1000000000000000 is 1000000000000000000 mm",
+                "1000000000000000 is 1e18 mm",
             ],
         ),
         (
@@ -520,21 +520,22 @@ fn bad_urdfs_exit_2_with_the_file_and_the_reason() {
             &[
                 "origin xyz of 'j1'",
                 "from -100000 to 100000 (mm)",
-                "1000000000000000 is 1000000000000000000 mm",
+                "1000000000000000 is 1e18 mm",
             ],
         ),
         (
             "huge-mesh-scale.urdf",
             &[
                 "meshes/triangle.stl",
-                "vertex 2 (1, 0, 0) is at (1000000000, 0, 0) mm",
+                "vertex 2 (1, 0, 0) is at (1000000000, 0, 0) mm after scaling by [1000000000, 1000000000, \
+                 1000000000] to mm",
                 "from -100000 to 100000 (mm)",
             ],
         ),
         // One name, one joint (or link): a log column could not tell them apart.
         (
             "duplicate-joint.urdf",
-            &["duplicate-joint.urdf:8:", "two joints are named 'j1'"],
+            &["duplicate-joint.urdf:7:", "two joints are named 'j1'"],
         ),
         // A mesh path that is there but is no file says what it is.
         (

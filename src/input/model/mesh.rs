@@ -155,7 +155,7 @@ pub fn parse_mesh(file: &Path, bytes: &[u8], scale: [f64; 3]) -> Result<Mesh, In
                 && COORDINATE_MM.contains(p.z))
             {
                 return Err(fail(format!(
-                    "vertex {} ({}, {}, {}) is at ({}, {}, {}) mm after the scale {}; every \
+                    "vertex {} ({}, {}, {}) is at ({}, {}, {}) mm after scaling by {} to mm; every \
                      coordinate must be {}",
                     mesh.vertices.len() + 1,
                     v[0],

@@ -170,9 +170,10 @@ impl Ctx<'_> {
             Some((v, raw)) => Err(self.err(
                 Some(near),
                 format!(
-                    "{what} of {} must each be {}; {raw} is {} {}",
+                    "{what} of {} must each be {}; {} is {} {}",
                     quoted(near),
                     range.describe(),
+                    crate::kernel::format::format_number(*raw),
                     crate::kernel::format::format_number(*v),
                     range.unit
                 ),
