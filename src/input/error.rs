@@ -31,7 +31,7 @@ pub enum InputError {
         message: String,
     },
     /// A well-formed value that makes no sense (a negative radius, an unknown model).
-    #[error("{}{}: '{}' = {}: {}", show_path(file), At(*location), escape_text(key), escape_text(value), escape_text(message))]
+    #[error("{}{}: '{}' = {}: {}", show_path(file), At(*location), escape_text(key), shown_value(value), escape_text(message))]
     Invalid {
         file: PathBuf,
         location: Option<Location>,
@@ -41,10 +41,40 @@ pub enum InputError {
     },
 }
 
-/// `text` in single quotes, hidden characters escaped: how messages quote a value.
+/// Most characters of input a message quotes (a name's limit and then some): a 60 MB cell is
+/// not echoed in full, but cut, with its length said.
+pub const MAX_QUOTED_CHARS: usize = 300;
+
+/// `text` as a message quotes it: hidden characters escaped, and cut after
+/// [`MAX_QUOTED_CHARS`] characters with how long it was (`abc… (70000000 characters)`).
+#[must_use]
+pub fn cut_to_a_line(text: &str) -> String {
+    cut_after(text, MAX_QUOTED_CHARS)
+}
+
+/// A value as an [`InputError::Invalid`] shows it: often quoted already, so cut only past
+/// twice the quoting limit (a list of ten thousand numbers, say).
+fn shown_value(text: &str) -> String {
+    cut_after(text, 2 * MAX_QUOTED_CHARS)
+}
+
+fn cut_after(text: &str, most: usize) -> String {
+    let escaped = escape_text(text);
+    match escaped.char_indices().nth(most) {
+        None => escaped,
+        Some((end, _)) => format!(
+            "{}… ({} characters)",
+            escaped.get(..end).unwrap_or(""),
+            text.chars().count()
+        ),
+    }
+}
+
+/// `text` in single quotes, hidden characters escaped, cut to a line ([`cut_to_a_line`]): how
+/// messages quote a value.
 #[must_use]
 pub fn quoted(text: &str) -> String {
-    format!("'{}'", escape_text(text))
+    format!("'{}'", cut_to_a_line(text))
 }
 
 /// A path for messages: as it is when it shows as itself, else in double quotes with its hidden
@@ -143,6 +173,22 @@ pub fn invalid(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn quoted_input_is_cut_to_a_line_with_its_length() {
+        let cell = "x".repeat(1_000_000);
+        let q = quoted(&cell);
+        assert_eq!(q, format!("'{}… (1000000 characters)'", "x".repeat(300)));
+        assert_eq!(quoted(&"y".repeat(300)), format!("'{}'", "y".repeat(300)));
+        let e = InputError::Invalid {
+            file: PathBuf::from("a.toml"),
+            location: None,
+            key: "name".into(),
+            value: q.clone(),
+            message: "bad".into(),
+        };
+        assert_eq!(e.to_string(), format!("a.toml: 'name' = {q}: bad"));
+    }
 
     #[test]
     fn hidden_characters_are_escaped_and_the_rest_is_kept() {

@@ -417,6 +417,22 @@ mod tests {
     }
 
     #[test]
+    fn a_huge_bad_cell_is_quoted_cut_to_a_line() {
+        let cell = "9".repeat(400) + "x";
+        let text = format!("t,joint1,joint2\n0,{cell},0\n");
+        let m = parse_timed_log(Path::new("log.csv"), &text, &names(), "t", 0.1)
+            .unwrap_err()
+            .to_string();
+        assert_eq!(
+            m,
+            format!(
+                "log.csv:2:3: joint1 = '{}… (401 characters)' is not a finite number",
+                "9".repeat(300)
+            )
+        );
+    }
+
+    #[test]
     fn rest_points_are_where_every_joint_is_slow() {
         let rows: Vec<PoseDeg> = [0.0, 10.0, 10.0, 10.05, 20.0]
             .iter()
