@@ -743,3 +743,36 @@ fn ignored_pairs_are_never_checked_by_the_kernel_the_reference_or_the_certificat
         "{err}"
     );
 }
+
+#[test]
+fn a_mesh_path_that_is_a_device_or_a_symlink_loop_says_so() {
+    let dir = std::env::temp_dir().join(format!("workcell-mesh-kinds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let looped = dir.join("loop.stl");
+    let _ = std::fs::remove_file(&looped);
+    std::os::unix::fs::symlink(&looped, &looped).unwrap();
+    for (mesh, says) in [
+        ("/dev/null", "is a character device, not a regular file"),
+        (looped.to_str().unwrap(), "symbolic links"),
+    ] {
+        let urdf = dir.join("arm.urdf");
+        std::fs::write(
+            &urdf,
+            format!(
+                "<robot name=\"r\"><link name=\"base\"><collision><geometry><mesh \
+                 filename=\"{mesh}\"/></geometry></collision></link><link name=\"tip\"/>\
+                 <joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child \
+                 link=\"tip\"/><axis xyz=\"0 0 1\"/></joint></robot>"
+            ),
+        )
+        .unwrap();
+        let out = workcell(&["model", urdf.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{mesh}: {stderr}");
+        assert!(
+            stderr.contains(mesh) && stderr.contains(says) && !stderr.contains("does not exist"),
+            "{mesh}: {stderr}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
