@@ -9,6 +9,7 @@
 //! - [`error`]: input errors with file, line and key.
 //! - [`file_read`]: reading files, regular ones only and within the size limit.
 //! - [`toml_span`]: key paths in a TOML document, and where their values are.
+//! - [`xml_depth`]: how deep an XML document nests, before it is parsed.
 
 pub mod error;
 pub mod file_read;
@@ -18,3 +19,4 @@ pub mod motion;
 pub mod ros2;
 pub mod scenario;
 pub mod toml_span;
+pub mod xml_depth;

@@ -496,6 +496,71 @@ fn bad_urdfs_exit_2_with_the_file_and_the_reason() {
             "tip-not-found.robot.toml",
             &["tip_link 'no_such_link' is not a link"],
         ),
+        // Every number of a URDF goes through the limits a scenario's own numbers do.
+        (
+            "huge-cylinder.urdf",
+            &[
+                "huge-cylinder.urdf:4:",
+                "cylinder length of 'base'",
+                ">= 0 and <= 100000 (mm)",
+                "1000000000000000 is 1e18 mm",
+            ],
+        ),
+        (
+            "huge-sphere.urdf",
+            &[
+                "sphere radius of 'base'",
+                ">= 0 and <= 10000 (mm)",
+                "1000000000 is 1000000000000 mm",
+            ],
+        ),
+        ("huge-box.urdf", &["box size of 'base'", "200 is 200000 mm"]),
+        (
+            "huge-origin.urdf",
+            &[
+                "origin xyz of 'j1'",
+                "from -100000 to 100000 (mm)",
+                "1000000000000000 is 1e18 mm",
+            ],
+        ),
+        (
+            "huge-mesh-scale.urdf",
+            &[
+                "meshes/triangle.stl",
+                "vertex 2 (1, 0, 0) is at (1000000000, 0, 0) mm after scaling by [1000000000, 1000000000, \
+                 1000000000] to mm",
+                "from -100000 to 100000 (mm)",
+            ],
+        ),
+        // One name, one joint (or link): a log column could not tell them apart.
+        (
+            "duplicate-joint.urdf",
+            &["duplicate-joint.urdf:7:", "two joints are named 'j1'"],
+        ),
+        // A mesh path that is there but is no file says what it is.
+        (
+            "mesh-is-a-folder.urdf",
+            &["meshes", "is a directory, not a file"],
+        ),
+        (
+            "stl-count-mismatch.urdf",
+            &[
+                "meshes/short.stl",
+                "header says 3 triangles (234 bytes), but the file has 134 bytes (1 whole \
+                 triangles)",
+            ],
+        ),
+        (
+            "package-escape.urdf",
+            &[
+                "package-escape.urdf:4:",
+                "mesh 'package://pkg/../../secret.stl' leaves its package",
+            ],
+        ),
+        (
+            "duplicate-link.urdf",
+            &["duplicate-link.urdf", "two links are named 'tip'"],
+        ),
     ];
     for (file, says) in cases {
         let path = format!("tests/urdf-fixtures/invalid/{file}");
@@ -582,6 +647,14 @@ fn model_command_json_has_the_issues_keys() {
     // A wrong number of joint values is a flag error.
     let out = workcell(&["model", "ur5", "--joints-deg", "1,2"]);
     assert_eq!(out.status.code(), Some(2));
+    // An unknown built-in name lists the built-in names.
+    let out = workcell(&["model", "ur6"]);
+    assert_eq!(out.status.code(), Some(2));
+    assert_eq!(
+        String::from_utf8_lossy(&out.stderr),
+        "error: ur6: is neither a file nor a built-in model; the built-in models are \
+         'puma560', 'puma560-full', 'ur5', 'panda'\n"
+    );
 }
 
 #[test]
@@ -669,4 +742,37 @@ fn ignored_pairs_are_never_checked_by_the_kernel_the_reference_or_the_certificat
         err.contains("ignore_pairs") && err.contains("no_such_link"),
         "{err}"
     );
+}
+
+#[test]
+fn a_mesh_path_that_is_a_device_or_a_symlink_loop_says_so() {
+    let dir = std::env::temp_dir().join(format!("workcell-mesh-kinds-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let looped = dir.join("loop.stl");
+    let _ = std::fs::remove_file(&looped);
+    std::os::unix::fs::symlink(&looped, &looped).unwrap();
+    for (mesh, says) in [
+        ("/dev/null", "is a character device, not a regular file"),
+        (looped.to_str().unwrap(), "symbolic links"),
+    ] {
+        let urdf = dir.join("arm.urdf");
+        std::fs::write(
+            &urdf,
+            format!(
+                "<robot name=\"r\"><link name=\"base\"><collision><geometry><mesh \
+                 filename=\"{mesh}\"/></geometry></collision></link><link name=\"tip\"/>\
+                 <joint name=\"j1\" type=\"continuous\"><parent link=\"base\"/><child \
+                 link=\"tip\"/><axis xyz=\"0 0 1\"/></joint></robot>"
+            ),
+        )
+        .unwrap();
+        let out = workcell(&["model", urdf.to_str().unwrap()]);
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{mesh}: {stderr}");
+        assert!(
+            stderr.contains(mesh) && stderr.contains(says) && !stderr.contains("does not exist"),
+            "{mesh}: {stderr}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
 }

@@ -196,6 +196,15 @@ pub fn parse_robot_model_in(
         .enumerate()
         .map(|(i, l)| link_solid(file, source, i, l, n))
         .collect::<Result<Vec<_>, _>>()?;
+    for (i, l) in links.iter().enumerate() {
+        if links[..i].iter().any(|other| other.name == l.name) {
+            return Err(bad(
+                &[KeySeg::Key("link"), KeySeg::Index(i), KeySeg::Key("name")],
+                quoted(&l.name),
+                "another link has this name; every link needs its own".into(),
+            ));
+        }
+    }
 
     let volumes = parse_volumes(file, source, &raw.volume, &|v, at| {
         let Some(f) = v.frame else {
@@ -629,6 +638,13 @@ fn parse_volumes(
     for (i, v) in raw.iter().enumerate() {
         let at = |key: &'static str| [KeySeg::Key("volume"), KeySeg::Index(i), KeySeg::Key(key)];
         check_name(&at("name"), &v.name, "volume")?;
+        if raw.iter().take(i).any(|other| other.name == v.name) {
+            return Err(bad(
+                &at("name"),
+                quoted(&v.name),
+                "another volume has this name; every volume needs its own".into(),
+            ));
+        }
         let (frame, link, frame_from_link) = place(v, &at)?;
         let uses: &[&str] = match v.kind.as_str() {
             "capsule" => &["from_mm", "to_mm"],
