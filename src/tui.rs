@@ -146,7 +146,6 @@ fn event_loop(terminal: &mut ratatui::DefaultTerminal, app: &mut App) -> std::io
     let mut owed = 0.0_f64;
     loop {
         app.poll();
-        app.prepare();
         {
             let _screen = SCREEN
                 .lock()

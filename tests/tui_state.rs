@@ -11,7 +11,7 @@ use workcell::edit::Editor;
 use workcell::plan::retimed::Retiming;
 use workcell::tui::layout::map::cell_at;
 use workcell::tui::layout::screen::screen_layout;
-use workcell::tui::state::{DelaySource, Overlay, PlanKind, Runner};
+use workcell::tui::state::{DelaySource, PlanKind, Runner};
 use workcell::tui::still::{RenderOptions, app_for};
 use workcell::tui::view::text_render::{buffer_to_text, render_buffer, render_frame};
 use workcell::tui::{Action, App, ColorMode, MarkerKind};
@@ -130,9 +130,7 @@ fn in_the_background_the_certification_arrives_as_a_job_and_the_frame_says_so_me
             .stored_certification(&delays)
             .is_none()
     );
-    let mut polls = 0;
     while app.certification().is_none() {
-        polls += 1;
         assert!(app.certifying(), "a job runs until it arrives");
         assert!(Instant::now() < deadline, "the certification arrives");
         // Drawing meanwhile computes nothing and does not wait.
@@ -142,7 +140,6 @@ fn in_the_background_the_certification_arrives_as_a_job_and_the_frame_says_so_me
     }
     let expected = app.analysis().unwrap().certification_of(&delays);
     assert_eq!(app.certification(), Some(&expected));
-    let _ = polls;
 }
 
 #[test]
@@ -188,7 +185,6 @@ fn one_overlay_at_a_time_and_any_other_key_closes_it() {
     app.update(Action::ToggleHelp);
     assert!(!app.log_open(), "the log closed");
     assert!(app.help().is_none(), "and that key did nothing else");
-    let _: Option<&Overlay> = None;
 }
 
 #[test]

@@ -190,29 +190,30 @@ impl<'a> CdrReader<'a> {
         })
     }
 
+    /// A `float64[]`'s length, checked against the bytes left before and after its padding
+    /// (before, so that a huge count says so), with the reader at its first number.
+    fn f64_seq_len(&mut self, what: &str) -> Result<usize, CdrError> {
+        let n = self.u32(what)?;
+        let n = usize::try_from(n).unwrap_or(usize::MAX);
+        let fits = |r: &Self| n.saturating_mul(8) <= r.remaining();
+        if fits(self) && n > 0 {
+            self.align(8)?;
+        }
+        if !fits(self) {
+            return Err(self.error(format!(
+                "{what} claims {n} numbers; only {} bytes remain",
+                self.remaining()
+            )));
+        }
+        Ok(n)
+    }
+
     /// A `float64[]` appended to `out`.
     ///
     /// # Errors
     /// The message ends first.
     pub fn f64_seq_into(&mut self, out: &mut Vec<f64>, what: &str) -> Result<(), CdrError> {
-        let n = self.u32(what)?;
-        let n = usize::try_from(n).unwrap_or(usize::MAX);
-        // The count is checked before the padding, so that a huge one says so.
-        if n.saturating_mul(8) > self.remaining() {
-            return Err(self.error(format!(
-                "{what} claims {n} numbers; only {} bytes remain",
-                self.remaining()
-            )));
-        }
-        if n > 0 {
-            self.align(8)?;
-        }
-        if n.saturating_mul(8) > self.remaining() {
-            return Err(self.error(format!(
-                "{what} claims {n} numbers; only {} bytes remain",
-                self.remaining()
-            )));
-        }
+        let n = self.f64_seq_len(what)?;
         out.reserve(n);
         for _ in 0..n {
             out.push(self.f64(what)?);
@@ -225,24 +226,7 @@ impl<'a> CdrReader<'a> {
     /// # Errors
     /// The message ends first.
     pub fn skip_f64_seq(&mut self, what: &str) -> Result<(), CdrError> {
-        let n = self.u32(what)?;
-        let n = usize::try_from(n).unwrap_or(usize::MAX);
-        // The count is checked before the padding, so that a huge one says so.
-        if n.saturating_mul(8) > self.remaining() {
-            return Err(self.error(format!(
-                "{what} claims {n} numbers; only {} bytes remain",
-                self.remaining()
-            )));
-        }
-        if n > 0 {
-            self.align(8)?;
-        }
-        if n.saturating_mul(8) > self.remaining() {
-            return Err(self.error(format!(
-                "{what} claims {n} numbers; only {} bytes remain",
-                self.remaining()
-            )));
-        }
+        let n = self.f64_seq_len(what)?;
         self.at += n * 8;
         Ok(())
     }

@@ -62,15 +62,9 @@ pub fn parse_motion_csv(
         })?;
         // The reader's own line numbers miscount CRLF files; lines are counted from the
         // byte offset instead, when a message needs one.
-        let start = record
-            .position()
-            .map_or(0, |p| usize::try_from(p.byte()).unwrap_or(usize::MAX));
+        let start = record_start(&record);
         // Blank lines, and comment lines indented by spaces.
-        if record.len() == 1
-            && record
-                .get(0)
-                .is_some_and(|f| f.is_empty() || f.starts_with('#'))
-        {
+        if is_blank_or_comment(&record) {
             continue;
         }
         let numbers: Vec<Option<f64>> = record.iter().map(|f| f.parse::<f64>().ok()).collect();
@@ -199,4 +193,19 @@ pub(crate) fn field_location(text: &str, start: usize, field: usize) -> Location
         }
     }
     Location { line, column }
+}
+
+/// A record's byte offset in its file (the reader's own line numbers miscount CRLF files).
+pub(crate) fn record_start(record: &csv::StringRecord) -> usize {
+    record
+        .position()
+        .map_or(0, |p| usize::try_from(p.byte()).unwrap_or(usize::MAX))
+}
+
+/// Whether a record is a blank line or a comment line (indented by spaces or not).
+pub(crate) fn is_blank_or_comment(record: &csv::StringRecord) -> bool {
+    record.len() == 1
+        && record
+            .get(0)
+            .is_some_and(|f| f.is_empty() || f.starts_with('#'))
 }

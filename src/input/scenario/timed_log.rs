@@ -15,7 +15,7 @@ use crate::input::file_read::read_text;
 use crate::input::limits::{MAX_CSV_ROWS, MOTION_ANGLE_DEG};
 use crate::input::model::RobotModel;
 use crate::input::motion::{PoseDeg, to_f64};
-use crate::input::scenario::csv::field_location;
+use crate::input::scenario::csv::{field_location, is_blank_or_comment, record_start};
 use crate::input::toml_span::Location;
 
 impl RobotModel {
@@ -77,14 +77,8 @@ pub fn parse_timed_log(
     let mut poses: Vec<PoseDeg> = Vec::new();
     for record in reader.records() {
         let record = record.map_err(|e| cx.syntax(None, e.to_string()))?;
-        let start = record
-            .position()
-            .map_or(0, |p| usize::try_from(p.byte()).unwrap_or(usize::MAX));
-        if record.len() == 1
-            && record
-                .get(0)
-                .is_some_and(|f| f.is_empty() || f.starts_with('#'))
-        {
+        let start = record_start(&record);
+        if is_blank_or_comment(&record) {
             continue;
         }
         let Some(columns) = &header else {

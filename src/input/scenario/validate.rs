@@ -104,6 +104,16 @@ struct Validator<'a> {
     package_paths: Vec<std::path::PathBuf>,
 }
 
+/// The key path of robot `i`'s motion key `key`: `robot[i].motion.key`.
+fn motion_key(i: usize, key: &'static str) -> [KeySeg<'static>; 4] {
+    [
+        KeySeg::Key("robot"),
+        KeySeg::Index(i),
+        KeySeg::Key("motion"),
+        KeySeg::Key(key),
+    ]
+}
+
 impl Validator<'_> {
     fn bad(
         &self,
@@ -652,14 +662,7 @@ impl Validator<'_> {
         samples: usize,
         n: usize,
     ) -> Result<Motion, InputError> {
-        let at = |key: &'static str| {
-            [
-                KeySeg::Key("robot"),
-                KeySeg::Index(i),
-                KeySeg::Key("motion"),
-                KeySeg::Key(key),
-            ]
-        };
+        let at = |key: &'static str| motion_key(i, key);
         // The keys a kind does not use, with their values as given (for the message).
         let unused = |keys: &[(&'static str, Option<String>)]| -> Result<(), InputError> {
             match keys
@@ -751,14 +754,7 @@ impl Validator<'_> {
         samples: usize,
         n: usize,
     ) -> Result<Motion, InputError> {
-        let at = |key: &'static str| {
-            [
-                KeySeg::Key("robot"),
-                KeySeg::Index(i),
-                KeySeg::Key("motion"),
-                KeySeg::Key(key),
-            ]
-        };
+        let at = |key: &'static str| motion_key(i, key);
         let Some(rows) = &m.coefficients else {
             return Err(self.bad(
                 &at("coefficients"),
@@ -843,14 +839,7 @@ impl Validator<'_> {
         n: usize,
         period_s: Option<f64>,
     ) -> Result<Motion, InputError> {
-        let at = |key: &'static str| {
-            [
-                KeySeg::Key("robot"),
-                KeySeg::Index(i),
-                KeySeg::Key("motion"),
-                KeySeg::Key(key),
-            ]
-        };
+        let at = |key: &'static str| motion_key(i, key);
         let Some(csv) = &m.csv else {
             return Err(self.bad(
                 &at("kind"),

@@ -45,8 +45,9 @@ impl App {
         }
     }
 
-    /// Picks up finished background work (the analysis, the sweep, the map grid) and logs
-    /// any message it set. Returns whether the state changed.
+    /// Picks up finished background work (the analysis, the sweep, the map grid, the
+    /// certification), logs any message it set, and makes the results the next frame reads
+    /// for what arrived. Returns whether the state changed.
     pub fn poll(&mut self) -> bool {
         let before = self.message.clone();
         let mut changed = self.poll_jobs();
@@ -57,6 +58,10 @@ impl App {
         {
             self.message_fresh = true;
             self.log_message(m);
+        }
+        if changed {
+            // A new analysis clears the results made for the old one.
+            self.prepare();
         }
         changed
     }

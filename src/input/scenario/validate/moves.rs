@@ -11,6 +11,7 @@ use crate::input::toml_span::KeySeg;
 use crate::kernel::format::format_number;
 
 use super::Validator;
+use super::motion_key;
 
 /// Largest `period_s`, seconds: a minute per sample.
 pub(super) const MAX_PERIOD_S: f64 = 60.0;
@@ -18,14 +19,7 @@ pub(super) const MAX_PERIOD_S: f64 = 60.0;
 impl Validator<'_> {
     /// The keys only programmes or logs use, refused on other kinds.
     pub(super) fn new_keys_unused(&self, i: usize, m: &RawMotion) -> Result<(), InputError> {
-        let at = |key: &'static str| {
-            [
-                KeySeg::Key("robot"),
-                KeySeg::Index(i),
-                KeySeg::Key("motion"),
-                KeySeg::Key(key),
-            ]
-        };
+        let at = |key: &'static str| motion_key(i, key);
         let not = |key: &'static str, value: String| {
             Err(self.bad(
                 &at(key),
@@ -71,14 +65,7 @@ impl Validator<'_> {
         n: usize,
         period_s: Option<f64>,
     ) -> Result<Motion, InputError> {
-        let at = |key: &'static str| {
-            [
-                KeySeg::Key("robot"),
-                KeySeg::Index(i),
-                KeySeg::Key("motion"),
-                KeySeg::Key(key),
-            ]
-        };
+        let at = |key: &'static str| motion_key(i, key);
         let from_deg = self.pose(&at("from_deg"), m.from_deg.as_ref(), "programme", n)?;
         let Some(raw_moves) = &m.moves else {
             return Err(self.bad(
@@ -250,14 +237,7 @@ impl Validator<'_> {
         names: &[String],
         period_s: Option<f64>,
     ) -> Result<(Motion, Vec<String>), InputError> {
-        let at = |key: &'static str| {
-            [
-                KeySeg::Key("robot"),
-                KeySeg::Index(i),
-                KeySeg::Key("motion"),
-                KeySeg::Key(key),
-            ]
-        };
+        let at = |key: &'static str| motion_key(i, key);
         let need_period = |key: &'static str, value: String| {
             period_s.ok_or_else(|| {
                 self.bad(
